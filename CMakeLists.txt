@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.18...3.31)
+project(pydelaunay LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
+find_package(CGAL CONFIG QUIET)
+if(NOT CGAL_FOUND)
+  message(FATAL_ERROR
+    "pydelaunay needs CGAL (>= 5.5) and it was not found.\n"
+    "On Debian or Ubuntu install it with:  apt-get install libcgal-dev\n"
+    "(or run scripts/setup.sh, which installs everything pydelaunay needs).")
+endif()
+find_package(Python REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG REQUIRED)
+
+# cpp/src: plain C++ over CGAL, no Python; testable and profilable on its own.
+add_library(pydelaunay_core STATIC
+  cpp/src/delaunay.cpp
+  cpp/src/predicates.cpp
+  cpp/src/spatial_sort.cpp)
+target_include_directories(pydelaunay_core PUBLIC cpp/include)
+target_link_libraries(pydelaunay_core PUBLIC CGAL::CGAL)
+target_compile_options(pydelaunay_core PRIVATE -Wall -Wextra)
+set_target_properties(pydelaunay_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# cpp/bindings: the thin pybind11 layer.
+pybind11_add_module(_core
+  cpp/bindings/module.cpp
+  cpp/bindings/bind_delaunay.cpp
+  cpp/bindings/bind_predicates.cpp)
+target_link_libraries(_core PRIVATE pydelaunay_core)
+target_compile_options(_core PRIVATE -Wall -Wextra)
+install(TARGETS _core DESTINATION pydelaunay)

@@ -1,0 +1,31 @@
+// Moving numpy arrays across the boundary: validated views in, capsule-owned vectors out.
+#pragma once
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace pydelaunay {
+
+namespace py = pybind11;
+
+using PointArray = py::array_t<double, py::array::c_style>;
+
+// The Python layer validates first; this only guards against callers that skip it.
+inline void require_points(const PointArray& a, const char* name) {
+    if (a.ndim() != 2 || a.shape(1) != 2)
+        throw std::invalid_argument(std::string(name) + " must have shape (n, 2)");
+}
+
+// Hands the vector's buffer to numpy without copying; the capsule frees it with the array.
+template <class T>
+py::array_t<T> to_numpy(std::vector<T>&& values, std::vector<py::ssize_t> shape) {
+    auto* owner = new std::vector<T>(std::move(values));
+    py::capsule capsule(owner, [](void* p) { delete static_cast<std::vector<T>*>(p); });
+    return py::array_t<T>(std::move(shape), owner->data(), capsule);
+}
+
+}  // namespace pydelaunay

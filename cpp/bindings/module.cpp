@@ -1,0 +1,18 @@
+// pydelaunay._core: registers the exception mapping, then each topic's bindings.
+#include <CGAL/exceptions.h>
+#include <pybind11/pybind11.h>
+
+namespace py = pybind11;
+
+namespace pydelaunay {
+void bind_delaunay(py::module_& m);
+void bind_predicates(py::module_& m);
+}  // namespace pydelaunay
+
+PYBIND11_MODULE(_core, m) {
+    m.doc() = "pydelaunay's compiled core over CGAL. Use the pydelaunay package, not this module.";
+    // std::invalid_argument -> ValueError and std::bad_alloc -> MemoryError are pybind11's own.
+    py::register_exception<CGAL::Failure_exception>(m, "CGALError", PyExc_RuntimeError);
+    pydelaunay::bind_delaunay(m);
+    pydelaunay::bind_predicates(m);
+}

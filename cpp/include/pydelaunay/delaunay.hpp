@@ -1,0 +1,49 @@
+// The Delaunay triangulation core: CGAL's Delaunay_triangulation_2 behind flat arrays.
+#pragma once
+
+#include <cstddef>
+#include <shared_mutex>
+#include <vector>
+
+#include "pydelaunay/kernel.hpp"
+
+namespace pydelaunay {
+
+// Face arrays in the layout of scipy.spatial.Delaunay: counter-clockwise simplices, and
+// neighbors[3j + i] the row of the face opposite simplices[3j + i] (-1 on the hull).
+struct FaceArrays {
+    std::vector<Index> simplices;
+    std::vector<Index> neighbors;
+    std::vector<Index> hull_vertices;  // counter-clockwise loop of every hull vertex (dimension 2)
+};
+
+// Thread safety: insert() takes the object exclusively; queries share it, so any number of
+// threads may query one object at once.
+class DelaunayCore {
+  public:
+    DelaunayCore() = default;
+    DelaunayCore(const DelaunayCore& other);
+    DelaunayCore& operator=(const DelaunayCore&) = delete;
+
+    // Inserts n points (x, y interleaved), giving them the indices first_index, first_index+1, ...
+    // vertex_of_point[i] receives the index of the point kept at point i's position: i itself,
+    // or for an exact duplicate the lowest index that has the same coordinates.
+    void insert(const double* xy, std::size_t n, Index first_index, Index* vertex_of_point);
+
+    int dimension() const;
+    std::size_t number_of_vertices() const;
+    FaceArrays face_arrays() const;
+
+    // Row of a triangle containing each query point (boundary included), -1 outside the hull.
+    void find_simplex(const double* xy, std::size_t n, Index* out) const;
+    // Index of a nearest vertex for each query point, -1 when the triangulation is empty.
+    void nearest_vertex(const double* xy, std::size_t n, Index* out) const;
+
+  private:
+    void number_faces();
+
+    DelaunayTriangulation dt_;
+    mutable std::shared_mutex mutex_;
+};
+
+}  // namespace pydelaunay
