@@ -1,0 +1,358 @@
+"""`Delaunay`: the exact 2D Delaunay triangulation of a point set."""
+
+from __future__ import annotations
+
+import threading
+from typing import Any, Callable, TypeVar
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import _core
+from ._validation import as_points
+
+__all__ = ["Delaunay"]
+
+IndexArray = NDArray[np.int32]
+T = TypeVar("T")
+
+
+def _frozen(a: NDArray[Any]) -> NDArray[Any]:
+    a.flags.writeable = False
+    return a
+
+
+class Delaunay:
+    """Delaunay triangulation of points in the plane, computed with CGAL's exact predicates.
+
+    Every triangle's circumcircle is empty of other points, decided exactly: the result is a
+    valid Delaunay triangulation for any finite input, including grids (many cocircular
+    points), duplicates, near-collinear slivers, and coordinates offset by 1e15 or scaled by
+    1e-300 or 1e200.
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 2)
+        Coordinates of the points. Any finite real values.
+
+    Attributes
+    ----------
+    points : ndarray of float64, shape (n, 2)
+        The input points, in input order (read-only).
+    simplices : ndarray of int32, shape (m, 3)
+        Triangles as indices into ``points``, each counter-clockwise.
+    neighbors : ndarray of int32, shape (m, 3)
+        ``neighbors[j, i]`` is the triangle opposite ``simplices[j, i]``, -1 on the hull.
+    dimension : int
+        2 for a proper triangulation, 1 when all points are collinear, 0 for a single distinct
+        point, -1 for no points. Below 2 there are no simplices; ``edges`` follow the line.
+    vertex_of_point : ndarray of int32, shape (n,)
+        For each input point the index of the point kept in its place: itself, or for an exact
+        duplicate the lowest index with the same coordinates. Only kept points are vertices.
+
+    Notes
+    -----
+    Queries (:meth:`find_simplex`, :meth:`nearest_vertex`) release the GIL and may run from
+    several threads at once on one object; :meth:`insert` waits for running queries.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pydelaunay as pdl
+    >>> tri = pdl.Delaunay([[0, 0], [1, 0], [0, 1], [1, 1], [0.5, 0.4]])
+    >>> tri.simplices.shape
+    (4, 3)
+    >>> tri.find_simplex([[0.5, 0.1], [2.0, 2.0]]) >= 0
+    array([ True, False])
+    >>> tri.hull_vertices
+    array([0, 1, 3, 2], dtype=int32)
+    """
+
+    def __init__(self, points: Any) -> None:
+        pts = as_points(points)
+        self._core = _core.DelaunayCore()
+        self._lock = threading.Lock()
+        self._points = np.empty((0, 2), dtype=np.float64)
+        self._vertex_of_point = np.empty(0, dtype=np.int32)
+        self._batch_ends: list[int] = []
+        self._add(pts.copy() if pts is points else pts)
+
+    # -- construction ---------------------------------------------------------------------
+
+    def _add(self, pts: NDArray[np.float64]) -> None:
+        n = len(self._points)
+        vertex_of_point = self._core.insert(pts, n)
+        simplices, neighbors, hull = self._core.face_arrays()
+        if n:
+            pts = np.concatenate([self._points, pts])
+            vertex_of_point = np.concatenate([self._vertex_of_point, vertex_of_point])
+        self._points = _frozen(pts)
+        self._vertex_of_point = _frozen(vertex_of_point)
+        self._simplices = _frozen(simplices)
+        self._neighbors = _frozen(neighbors)
+        self._hull_loop = hull
+        self._dimension = self._core.dimension
+        self._batch_ends.append(len(pts))
+        self._cache: dict[str, Any] = {}
+
+    def insert(self, points: Any) -> None:
+        """Insert more points into the triangulation.
+
+        Existing point indices stay valid; the new points get indices ``npoints``,
+        ``npoints + 1``, ... in their input order. ``simplices`` and ``neighbors`` are
+        recomputed (triangle rows are renumbered).
+
+        Examples
+        --------
+        >>> import pydelaunay as pdl
+        >>> tri = pdl.Delaunay([[0, 0], [1, 0], [0, 1]])
+        >>> tri.insert([[1, 1]])
+        >>> tri.npoints, len(tri.simplices)
+        (4, 2)
+        """
+        pts = as_points(points)
+        with self._lock:
+            self._add(pts)
+
+    # -- pickling and copying -------------------------------------------------------------
+
+    def __getstate__(self) -> dict[str, Any]:
+        return {"points": self._points, "batch_ends": list(self._batch_ends)}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        # The insertion order is deterministic, so replaying the batches rebuilds the very same
+        # triangulation, simplex numbering included.
+        points, ends = state["points"], state["batch_ends"]
+        self.__init__(points[: ends[0]])  # type: ignore[misc]
+        for start, end in zip(ends, ends[1:]):
+            self.insert(points[start:end])
+
+    def __copy__(self) -> Delaunay:
+        clone = object.__new__(Delaunay)
+        clone.__dict__.update(self.__dict__)
+        clone._core = self._core.copy()
+        clone._lock = threading.Lock()
+        clone._batch_ends = list(self._batch_ends)
+        clone._cache = dict(self._cache)
+        return clone
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> Delaunay:
+        # The arrays are read-only and replaced, never modified, so sharing them is safe.
+        return self.__copy__()
+
+    def __repr__(self) -> str:
+        return (
+            f"Delaunay(npoints={self.npoints}, nsimplex={self.nsimplex}, "
+            f"dimension={self.dimension})"
+        )
+
+    # -- arrays from the core -------------------------------------------------------------
+
+    @property
+    def points(self) -> NDArray[np.float64]:
+        return self._points
+
+    @property
+    def npoints(self) -> int:
+        """Number of input points, duplicates included."""
+        return len(self._points)
+
+    @property
+    def simplices(self) -> IndexArray:
+        return self._simplices
+
+    @property
+    def nsimplex(self) -> int:
+        return len(self._simplices)
+
+    @property
+    def neighbors(self) -> IndexArray:
+        return self._neighbors
+
+    @property
+    def dimension(self) -> int:
+        return self._dimension
+
+    @property
+    def vertex_of_point(self) -> IndexArray:
+        return self._vertex_of_point
+
+    # -- arrays derived in numpy ----------------------------------------------------------
+
+    def _cached(self, name: str, compute: Callable[[], T]) -> T:
+        if name not in self._cache:
+            self._cache[name] = compute()
+        return self._cache[name]  # type: ignore[no-any-return]
+
+    @property
+    def vertices(self) -> IndexArray:
+        """Indices of the kept points (the vertices), ascending."""
+        return self._cached(
+            "vertices",
+            lambda: _frozen(np.flatnonzero(self._vertex_of_point == np.arange(self.npoints)).astype(np.int32)),
+        )
+
+    def _line_order(self) -> IndexArray:
+        """Vertices of a collinear set in their order along the line.
+
+        For collinear points, lexicographic (x, y) order is their order along the line, and it
+        is exact.
+        """
+        v = self.vertices
+        return v[np.lexsort((self._points[v, 1], self._points[v, 0]))]
+
+    @property
+    def edges(self) -> IndexArray:
+        """Every undirected edge once, as an (e, 2) int32 array with ``edges[:, 0] < edges[:, 1]``.
+
+        For collinear input (``dimension == 1``), the edges join consecutive points along the line.
+        """
+        return self._cached("edges", self._compute_edges)
+
+    def _compute_edges(self) -> IndexArray:
+        if self._dimension == 2:
+            s, nb = self._simplices, self._neighbors
+            # An edge is seen from both of its triangles; keep it in the higher-numbered one
+            # (a hull edge, whose neighbour is -1, in its only triangle).
+            keep = nb < np.arange(len(s), dtype=np.int32)[:, None]
+            a, b = s[:, [1, 2, 0]][keep], s[:, [2, 0, 1]][keep]
+        elif self._dimension == 1:
+            chain = self._line_order()
+            a, b = chain[:-1], chain[1:]
+        else:
+            a = b = np.empty(0, dtype=np.int32)
+        return _frozen(np.stack([np.minimum(a, b), np.maximum(a, b)], axis=1).astype(np.int32))
+
+    @property
+    def hull_vertices(self) -> IndexArray:
+        """Every vertex on the hull boundary, collinear ones included, as a counter-clockwise loop.
+
+        The loop starts at its lowest index and is not closed (the first vertex is not
+        repeated). For collinear input it runs along the line from the lexicographically
+        smallest point; for a single distinct point it is that point.
+        """
+        return self._cached("hull_vertices", self._compute_hull_vertices)
+
+    def _compute_hull_vertices(self) -> IndexArray:
+        if self._dimension == 2:
+            loop = self._hull_loop
+            return _frozen(np.roll(loop, -int(np.argmin(loop))))
+        return _frozen(self._line_order() if self._dimension == 1 else self.vertices.copy())
+
+    @property
+    def convex_hull(self) -> IndexArray:
+        """Hull edges as an (h, 2) int32 array, each directed counter-clockwise along the hull.
+
+        Collinear hull vertices split the hull edges they lie on. For collinear input these
+        are the ``edges``.
+        """
+        return self._cached("convex_hull", self._compute_convex_hull)
+
+    def _compute_convex_hull(self) -> IndexArray:
+        if self._dimension < 2:
+            return self.edges
+        loop = self.hull_vertices
+        return _frozen(np.stack([loop, np.roll(loop, -1)], axis=1))
+
+    @property
+    def vertex_neighbor_vertices(self) -> tuple[IndexArray, IndexArray]:
+        """Neighbouring vertices of each point, as in :class:`scipy.spatial.Delaunay`.
+
+        The neighbours of point ``k`` are ``indices[indptr[k]:indptr[k + 1]]``, ascending.
+        Duplicates that are not kept have none.
+        """
+        return self._cached("vertex_neighbor_vertices", self._compute_vertex_neighbor_vertices)
+
+    def _compute_vertex_neighbor_vertices(self) -> tuple[IndexArray, IndexArray]:
+        e = self.edges
+        src = np.concatenate([e[:, 0], e[:, 1]])
+        dst = np.concatenate([e[:, 1], e[:, 0]])
+        indices = dst[np.lexsort((dst, src))].astype(np.int32)
+        indptr = np.zeros(self.npoints + 1, dtype=np.int32)
+        np.cumsum(np.bincount(src, minlength=self.npoints), out=indptr[1:])
+        return _frozen(indptr), _frozen(indices)
+
+    @property
+    def vertex_to_simplex(self) -> IndexArray:
+        """For each point a triangle it is a vertex of, -1 if none (as in scipy.spatial)."""
+        return self._cached("vertex_to_simplex", self._compute_vertex_to_simplex)
+
+    def _compute_vertex_to_simplex(self) -> IndexArray:
+        out = np.full(self.npoints, -1, dtype=np.int32)
+        out[self._simplices.ravel()] = np.repeat(np.arange(self.nsimplex, dtype=np.int32), 3)
+        return _frozen(out)
+
+    @property
+    def circumcenters(self) -> NDArray[np.float64]:
+        """Centre of each triangle's circumcircle, shape (m, 2): the Voronoi vertices."""
+        return self._cached("circumcenters", self._compute_circumcenters)
+
+    def _compute_circumcenters(self) -> NDArray[np.float64]:
+        p = self._points[self._simplices]
+        a = p[:, 0]
+        d1, d2 = p[:, 1] - a, p[:, 2] - a
+        # Work in units of the triangle's size, so coordinates near 1e-300 or 1e200 neither
+        # underflow nor overflow when squared.
+        scale = np.maximum(np.abs(d1).max(axis=1), np.abs(d2).max(axis=1))[:, None]
+        d1, d2 = d1 / scale, d2 / scale
+        det = 2.0 * (d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0])
+        n1, n2 = (d1 * d1).sum(axis=1), (d2 * d2).sum(axis=1)
+        ux = (d2[:, 1] * n1 - d1[:, 1] * n2) / det
+        uy = (d1[:, 0] * n2 - d2[:, 0] * n1) / det
+        return _frozen(a + scale * np.stack([ux, uy], axis=1))
+
+    # -- queries --------------------------------------------------------------------------
+
+    def _query(self, method: Callable[[NDArray[np.float64]], IndexArray], xi: Any) -> IndexArray:
+        try:
+            shape: tuple[int, ...] | None = np.shape(xi)
+        except ValueError:
+            shape = None  # ragged: as_points names the bad row
+        if shape == (0,):
+            shape = (0, 2)
+        if shape is not None and (len(shape) == 0 or shape[-1] != 2):
+            raise ValueError(f"xi must have shape (..., 2), got shape {shape}")
+        flat = xi if shape is None or len(shape) == 2 else np.reshape(xi, (-1, 2))
+        result = method(as_points(flat, "xi"))
+        return result if shape is None else result.reshape(shape[:-1])
+
+    def find_simplex(self, xi: Any) -> IndexArray:
+        """Row of a triangle containing each query point, -1 outside the hull.
+
+        Points on an edge or vertex get one of the triangles there. Decided exactly.
+
+        Parameters
+        ----------
+        xi : array_like, shape (..., 2)
+
+        Returns
+        -------
+        ndarray of int32, shape (...)
+        """
+        return self._query(self._core.find_simplex, xi)
+
+    def nearest_vertex(self, xi: Any) -> IndexArray:
+        """Index of the vertex nearest to each query point (one of them on ties), exactly.
+
+        Returns -1 for every query when the triangulation has no points.
+
+        Parameters
+        ----------
+        xi : array_like, shape (..., 2)
+
+        Returns
+        -------
+        ndarray of int32, shape (...)
+        """
+        return self._query(self._core.nearest_vertex, xi)
+
+    # -- pictures -------------------------------------------------------------------------
+
+    def plot(self, ax: Any = None, *, voronoi: bool = False, **kwargs: Any) -> Any:
+        """Draw the triangulation (and optionally its Voronoi edges) with matplotlib.
+
+        Returns the matplotlib Axes. See :func:`pydelaunay.plotting.plot_delaunay`.
+        """
+        from .plotting import plot_delaunay
+
+        return plot_delaunay(self, ax=ax, voronoi=voronoi, **kwargs)
