@@ -9,7 +9,7 @@
 //                 no indices and no output: the fastest way CGAL builds the triangulation.
 //
 // Reading the file is not timed; building each path's input container from it is, and the
-// triangulation's destruction is not. Usage: cgal_baseline POINTS.bin [R=3]
+// triangulation's destruction is not. Usage: cgal_baseline POINTS.bin [R=3] | --version
 
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -17,6 +17,7 @@
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <CGAL/spatial_sort.h>
+#include <CGAL/version.h>
 
 #include <algorithm>
 #include <chrono>
@@ -115,8 +116,12 @@ Run best_of(int repeats, Path path, const std::vector<Point>& points) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    if (argc == 2 && std::string(argv[1]) == "--version") {
+        std::printf("%s\n", CGAL_VERSION_STR);
+        return 0;
+    }
     if (argc < 2 || argc > 3) {
-        std::cerr << "usage: " << argv[0] << " POINTS.bin [REPEATS=3]\n";
+        std::cerr << "usage: " << argv[0] << " POINTS.bin [REPEATS=3] | --version\n";
         return 2;
     }
     try {

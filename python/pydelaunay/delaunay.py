@@ -38,7 +38,9 @@ class Delaunay:
     Attributes
     ----------
     points : ndarray of float64, shape (n, 2)
-        The input points, in input order (read-only).
+        The input points, in input order: a read-only view of ``points`` itself when that is
+        already a C-contiguous float64 array (no copy is made, as in scipy.spatial), so do
+        not modify the input afterwards.
     simplices : ndarray of int32, shape (m, 3)
         Triangles as indices into ``points``, each counter-clockwise.
     neighbors : ndarray of int32, shape (m, 3)
@@ -75,7 +77,7 @@ class Delaunay:
         self._points = np.empty((0, 2), dtype=np.float64)
         self._vertex_of_point = np.empty(0, dtype=np.int32)
         self._batch_ends: list[int] = []
-        self._add(pts.copy() if pts is points else pts)
+        self._add(pts)
 
     # -- construction ---------------------------------------------------------------------
 
@@ -86,7 +88,7 @@ class Delaunay:
         if n:
             pts = np.concatenate([self._points, pts])
             vertex_of_point = np.concatenate([self._vertex_of_point, vertex_of_point])
-        self._points = _frozen(pts)
+        self._points = _frozen(pts.view())
         self._vertex_of_point = _frozen(vertex_of_point)
         self._simplices = _frozen(simplices)
         self._neighbors = _frozen(neighbors)
@@ -187,10 +189,11 @@ class Delaunay:
     @property
     def vertices(self) -> IndexArray:
         """Indices of the kept points (the vertices), ascending."""
-        return self._cached(
-            "vertices",
-            lambda: _frozen(np.flatnonzero(self._vertex_of_point == np.arange(self.npoints)).astype(np.int32)),
-        )
+        return self._cached("vertices", self._compute_vertices)
+
+    def _compute_vertices(self) -> IndexArray:
+        kept = self._vertex_of_point == np.arange(self.npoints)
+        return _frozen(np.flatnonzero(kept).astype(np.int32))
 
     def _line_order(self) -> IndexArray:
         """Vertices of a collinear set in their order along the line.

@@ -30,19 +30,21 @@ def sample_points(n: int = 2000, seed: int = 0) -> np.ndarray:
     return pts
 
 
-def run_demo(n: int = 2000, output: str | Path = "pydelaunay_demo.png", plot: bool = True) -> Delaunay:
+def run_demo(
+    n: int = 2000, output: str | Path = "pydelaunay_demo.png", plot: bool = True
+) -> Delaunay:
     """Triangulate the sample, print a summary and write a PNG when matplotlib is present."""
     pts = sample_points(n)
     start = time.perf_counter()
     tri = Delaunay(pts)
     elapsed = time.perf_counter() - start
-    distinct = len(tri.vertices)
+    distinct, hull = len(tri.vertices), len(tri.hull_vertices)
     print("pydelaunay demo: Delaunay triangulation of a built-in sample")
     print(f"  points        {tri.npoints} ({tri.npoints - distinct} exact duplicates kept once)")
     print(f"  triangles     {tri.nsimplex}")
     print(f"  edges         {len(tri.edges)}")
-    print(f"  hull size     {len(tri.hull_vertices)}")
-    print(f"  Euler check   f = 2n - 2 - k: {tri.nsimplex} = {2 * distinct - 2 - len(tri.hull_vertices)}")
+    print(f"  hull size     {hull}")
+    print(f"  Euler check   f = 2n - 2 - k: {tri.nsimplex} = {2 * distinct - 2 - hull}")
     print(f"  time          {elapsed * 1e3:.2f} ms")
     if plot:
         _draw(tri, Path(output))

@@ -16,10 +16,13 @@ def _pyplot() -> Any:
     try:
         import matplotlib.pyplot as plt
     except ImportError as exc:
-        raise ImportError(
-            "plotting needs matplotlib: pip install 'pydelaunay[plot]'"
-        ) from exc
+        raise ImportError("plotting needs matplotlib: pip install 'pydelaunay[plot]'") from exc
     return plt
+
+
+def _segments(array: np.ndarray) -> Any:
+    """An (s, 2, 2) array as LineCollection segments (it takes arrays; its stubs say sequences)."""
+    return array
 
 
 def _voronoi_segments(tri: Delaunay) -> np.ndarray:
@@ -49,12 +52,17 @@ def plot_delaunay(
         _, ax = _pyplot().subplots(figsize=(7, 7))
     pts = tri.points
     ax.add_collection(
-        LineCollection(pts[tri.edges], colors=triangle_color, linewidths=0.6, label="Delaunay")
+        LineCollection(
+            _segments(pts[tri.edges]), colors=triangle_color, linewidths=0.6, label="Delaunay"
+        )
     )
     if voronoi and tri.dimension == 2:
         ax.add_collection(
             LineCollection(
-                _voronoi_segments(tri), colors=voronoi_color, linewidths=0.6, label="Voronoi"
+                _segments(_voronoi_segments(tri)),
+                colors=voronoi_color,
+                linewidths=0.6,
+                label="Voronoi",
             )
         )
     if show_points and len(pts):

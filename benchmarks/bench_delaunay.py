@@ -1,0 +1,333 @@
+"""Delaunay benchmark: pydelaunay against CGAL in C++, Triangle and scipy.spatial.
+
+Every peer triangulates the same points in one run and returns triangles and neighbors:
+
+- pydelaunay: ``pdl.Delaunay(points)``, then ``.simplices`` and ``.neighbors``.
+- CGAL sorted_plain, range_info: ``cgal_baseline.cpp`` (best of R, in process; see its header).
+- triangle: ``triangle.triangulate({"vertices": points}, "Qzn")``.
+- scipy: ``scipy.spatial.Delaunay(points)``, then ``.simplices`` and ``.neighbors``.
+
+Inputs are uniform random points in the unit square and a 1000 x 1000 integer grid (many
+cocircular points). Python peers report the median of R runs. The peak memory of pydelaunay
+beyond its input is measured in a fresh interpreter per input.
+
+Usage::
+
+    python benchmarks/bench_delaunay.py                 # 10k, 100k, 1M, 10M and grid
+    python benchmarks/bench_delaunay.py --quick         # 10k, 100k and grid
+    python benchmarks/bench_delaunay.py --sizes 1M,grid --repeat 5 --json results.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass, field
+from importlib.metadata import version
+from pathlib import Path
+
+import numpy as np
+import scipy.spatial
+import triangle
+
+import pydelaunay as pdl
+
+HERE = Path(__file__).resolve().parent
+SEED = 2024
+UNIFORM_SIZES = {"10k": 10_000, "100k": 100_000, "1M": 1_000_000, "10M": 10_000_000}
+GRID_SIDE = 1000
+DEFAULT_SIZES = ("10k", "100k", "1M", "10M", "grid")
+QUICK_SIZES = ("10k", "100k", "grid")
+SCIPY_SKIPPED_FROM = 10_000_000  # qhull takes minutes here
+
+PYDELAUNAY = "pydelaunay"
+SORTED_PLAIN = "sorted_plain"
+RANGE_INFO = "range_info"
+TRIANGLE = "triangle"
+SCIPY = "scipy"
+PEERS = (PYDELAUNAY, SORTED_PLAIN, RANGE_INFO, TRIANGLE, SCIPY)
+
+Points = np.ndarray
+Faces = tuple[np.ndarray, np.ndarray]  # (simplices, neighbors)
+
+# Runs in a fresh interpreter, so the peak it reads belongs to one triangulation alone. Writing
+# 5 to clear_refs resets the peak RSS (which getrusage reports) to the current RSS.
+MEMORY_PROBE = """
+import os, resource, sys
+import numpy as np
+import pydelaunay as pdl
+points = np.fromfile(sys.argv[1]).reshape(-1, 2)
+with open("/proc/self/statm") as statm:
+    before = int(statm.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+with open("/proc/self/clear_refs", "w") as clear_refs:
+    clear_refs.write("5")
+tri = pdl.Delaunay(points)
+tri.simplices, tri.neighbors
+peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+print((peak - before) / len(points))
+"""
+
+
+@dataclass
+class Result:
+    """The timings of every peer on one input."""
+
+    label: str
+    name: str
+    n: int
+    repeats: int
+    seconds: dict[str, float | None] = field(default_factory=dict)  # None: skipped
+    faces: dict[str, int] = field(default_factory=dict)
+    bytes_per_point: float | None = None
+
+
+def log(message: str) -> None:
+    print(message, file=sys.stderr, flush=True)
+
+
+def make_points(label: str) -> Points:
+    """The input called `label`: a uniform size ("10k", ...) or "grid"."""
+    if label == "grid":
+        return np.indices((GRID_SIDE, GRID_SIDE), dtype=np.float64).reshape(2, -1).T.copy()
+    return np.random.default_rng(SEED).random((UNIFORM_SIZES[label], 2))
+
+
+def input_name(label: str) -> str:
+    return f"grid {GRID_SIDE}x{GRID_SIDE}" if label == "grid" else f"uniform {label}"
+
+
+def default_repeats(n: int) -> int:
+    return 5 if n < 1_000_000 else 3 if n < 10_000_000 else 1
+
+
+def run_pydelaunay(points: Points) -> Faces:
+    tri = pdl.Delaunay(points)
+    return tri.simplices, tri.neighbors
+
+
+def run_triangle(points: Points) -> Faces:
+    out = triangle.triangulate({"vertices": points}, "Qzn")
+    return out["triangles"], out["neighbors"]
+
+
+def run_scipy(points: Points) -> Faces:
+    tri = scipy.spatial.Delaunay(points)
+    return tri.simplices, tri.neighbors
+
+
+PYTHON_PEERS: dict[str, Callable[[Points], Faces]] = {
+    PYDELAUNAY: run_pydelaunay,
+    TRIANGLE: run_triangle,
+    SCIPY: run_scipy,
+}
+
+
+def time_median(run: Callable[[Points], Faces], points: Points, repeats: int) -> tuple[float, int]:
+    """Median seconds of `repeats` runs, and the number of triangles found."""
+    seconds = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        simplices, _neighbors = run(points)
+        seconds.append(time.perf_counter() - start)
+        faces = len(simplices)
+        del simplices, _neighbors
+    return statistics.median(seconds), faces
+
+
+def run_text(command: Sequence[str]) -> str:
+    """Standard output of `command`, which must succeed."""
+    return subprocess.run(command, check=True, capture_output=True, text=True).stdout
+
+
+def build_baseline() -> Path:
+    return Path(run_text(["bash", str(HERE / "build_baseline.sh")]).strip())
+
+
+def baseline_cgal_version(binary: Path) -> str:
+    return run_text([str(binary), "--version"]).strip()
+
+
+def run_baseline(binary: Path, points_file: Path, repeats: int) -> dict[str, float]:
+    """Best-of-`repeats` seconds of both CGAL paths, and their triangle count ("faces")."""
+    result: dict[str, float] = json.loads(run_text([str(binary), str(points_file), str(repeats)]))
+    return result
+
+
+def peak_bytes_per_point(points_file: Path) -> float:
+    return float(run_text([sys.executable, "-c", MEMORY_PROBE, str(points_file)]))
+
+
+def bench_input(label: str, args: argparse.Namespace, binary: Path, workdir: Path) -> Result:
+    points = make_points(label)
+    n = len(points)
+    result = Result(label, input_name(label), n, args.repeat or default_repeats(n))
+    points_file = workdir / f"{label}.bin"
+    points.tofile(points_file)
+    skip_scipy = n >= SCIPY_SKIPPED_FROM and not args.scipy_10m
+
+    for peer, run in PYTHON_PEERS.items():
+        if peer == SCIPY and skip_scipy:
+            log(f"[{label}] {peer}: skipped (--scipy-10m to include)")
+            result.seconds[peer] = None
+            continue
+        log(f"[{label}] {peer} x{result.repeats} ...")
+        result.seconds[peer], result.faces[peer] = time_median(run, points, result.repeats)
+
+    log(f"[{label}] CGAL C++ baseline x{result.repeats} ...")
+    baseline = run_baseline(binary, points_file, result.repeats)
+    for path in (SORTED_PLAIN, RANGE_INFO):
+        result.seconds[path] = float(baseline[path])
+        result.faces[path] = int(baseline["faces"])
+
+    log(f"[{label}] pydelaunay peak memory ...")
+    result.bytes_per_point = peak_bytes_per_point(points_file)
+    points_file.unlink()
+    warn_if_faces_differ(result)
+    return result
+
+
+def warn_if_faces_differ(result: Result) -> None:
+    if len(set(result.faces.values())) > 1:
+        log(f"[{result.label}] warning: triangle counts differ: {result.faces}")
+
+
+def ratio(numerator: float | None, denominator: float | None) -> str:
+    if numerator is None or denominator is None:
+        return "skipped"
+    return f"{numerator / denominator:.2f}x"
+
+
+def milliseconds(seconds: float | None) -> str:
+    return "skipped" if seconds is None else f"{1e3 * seconds:,.1f}"
+
+
+def micros_per_point(seconds: float | None, n: int) -> str:
+    return "skipped" if seconds is None else f"{1e6 * seconds / n:.3f}"
+
+
+def listed(names: Sequence[str]) -> str:
+    return ", ".join(names)
+
+
+def markdown_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
+    widths = [max(len(row[i]) for row in [header, *rows]) for i in range(len(header))]
+
+    def line(cells: Sequence[str]) -> str:
+        first, *rest = cells
+        padded = [first.ljust(widths[0])] + [c.rjust(w) for c, w in zip(rest, widths[1:])]
+        return "| " + " | ".join(padded) + " |"
+
+    rule = "|" + "|".join(["-" * (widths[0] + 2)] + ["-" * (w + 1) + ":" for w in widths[1:]])
+    return "\n".join([line(header), rule + "|", *(line(row) for row in rows)])
+
+
+def times_table(results: Sequence[Result]) -> str:
+    header = ["input", "n", "R", *(f"{p} ms" for p in PEERS)]
+    header += [
+        "pydelaunay / sorted_plain",
+        "pydelaunay / range_info",
+        "speed-up vs triangle",
+        "speed-up vs scipy",
+    ]
+    return markdown_table(header, [times_row(r) for r in results])
+
+
+def times_row(r: Result) -> list[str]:
+    times = [milliseconds(r.seconds[p]) for p in PEERS]
+    return [r.name, f"{r.n:,}", str(r.repeats), *times, *ratios(r.seconds)]
+
+
+def ratios(t: dict[str, float | None]) -> list[str]:
+    """pydelaunay's time over CGAL's two paths, then the other peers' over pydelaunay's."""
+    return [
+        ratio(t[PYDELAUNAY], t[SORTED_PLAIN]),
+        ratio(t[PYDELAUNAY], t[RANGE_INFO]),
+        ratio(t[TRIANGLE], t[PYDELAUNAY]),
+        ratio(t[SCIPY], t[PYDELAUNAY]),
+    ]
+
+
+def per_point_table(results: Sequence[Result]) -> str:
+    header = ["input", *(f"{p} µs/pt" for p in PEERS), "pydelaunay peak bytes/pt"]
+    rows = [
+        [r.name, *(micros_per_point(r.seconds[p], r.n) for p in PEERS), f"{r.bytes_per_point:.0f}"]
+        for r in results
+    ]
+    return markdown_table(header, rows)
+
+
+def environment(cgal_version: str) -> str:
+    peers = ", ".join(
+        f"{name} {version(name)}" for name in ("pydelaunay", "triangle", "scipy", "numpy")
+    )
+    return (
+        f"{peers}, CGAL {cgal_version} (g++ -O3); Python {platform.python_version()}, "
+        f"{platform.machine()}"
+    )
+
+
+def report(results: Sequence[Result], env: str) -> str:
+    return "\n".join(
+        [
+            env,
+            "",
+            "Time to triangles and neighbors (Python peers: median of R runs; "
+            "CGAL C++: best of R in one process)",
+            "",
+            times_table(results),
+            "",
+            "a / b: time of a over time of b (1.00x = as fast as CGAL in C++); "
+            "speed-up: peer's time over pydelaunay's.",
+            "",
+            "Time per point (n log n growth shows as a slow rise down a column) and "
+            "pydelaunay's peak memory beyond the input array",
+            "",
+            per_point_table(results),
+        ]
+    )
+
+
+def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--sizes", help=f"comma-separated, among {listed(DEFAULT_SIZES)}")
+    parser.add_argument("--quick", action="store_true", help=f"only {listed(QUICK_SIZES)}")
+    parser.add_argument("--repeat", type=int, help="runs per peer (default 5, 3 at 1M, 1 at 10M)")
+    parser.add_argument("--scipy-10m", action="store_true", help="also run scipy at 10M points")
+    parser.add_argument("--json", type=Path, metavar="PATH", help="save the results here")
+    args = parser.parse_args(argv)
+    args.labels = selected_labels(parser, args)
+    return args
+
+
+def selected_labels(parser: argparse.ArgumentParser, args: argparse.Namespace) -> list[str]:
+    if args.sizes is None:
+        return list(QUICK_SIZES if args.quick else DEFAULT_SIZES)
+    labels = [s.strip() for s in args.sizes.split(",") if s.strip()]
+    unknown = [s for s in labels if s not in DEFAULT_SIZES]
+    if unknown:
+        parser.error(f"--sizes: unknown {listed(unknown)}; choose among {listed(DEFAULT_SIZES)}")
+    return labels
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    args = parse_args(argv)
+    binary = build_baseline()
+    with tempfile.TemporaryDirectory(prefix="bench_delaunay_") as tmp:
+        results = [bench_input(label, args, binary, Path(tmp)) for label in args.labels]
+    env = environment(baseline_cgal_version(binary))
+    print(report(results, env))
+    if args.json:
+        payload = {"environment": env, "results": [asdict(r) for r in results]}
+        args.json.write_text(json.dumps(payload, indent=2) + "\n")
+        log(f"saved {args.json}")
+
+
+if __name__ == "__main__":
+    main()
