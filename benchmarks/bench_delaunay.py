@@ -53,14 +53,24 @@ RANGE_INFO = "range_info"
 TRIANGLE = "triangle"
 SCIPY = "scipy"
 PEERS = (PYDELAUNAY, SORTED_PLAIN, RANGE_INFO, TRIANGLE, SCIPY)
+# (column, a, b): time of a over time of b. pydelaunay over CGAL's paths reads as overhead,
+# the other peers over pydelaunay as pydelaunay's speed-up.
+RATIOS = (
+    ("pydelaunay / sorted_plain", PYDELAUNAY, SORTED_PLAIN),
+    ("pydelaunay / range_info", PYDELAUNAY, RANGE_INFO),
+    ("speed-up vs triangle", TRIANGLE, PYDELAUNAY),
+    ("speed-up vs scipy", SCIPY, PYDELAUNAY),
+)
 
 Points = np.ndarray
 Faces = tuple[np.ndarray, np.ndarray]  # (simplices, neighbors)
 
-# Runs in a fresh interpreter, so the peak it reads belongs to one triangulation alone. Writing
-# 5 to clear_refs resets the peak RSS (which getrusage reports) to the current RSS.
+# Runs in a fresh interpreter, so the memory it reads belongs to one triangulation alone. The
+# peak is VmHWM, the peak RSS of this process's own address space: getrusage's ru_maxrss would
+# carry over the (larger) peak of the benchmark process that spawned it. Writing 5 to clear_refs
+# resets VmHWM to the current RSS, so the peak counts only what the triangulation adds.
 MEMORY_PROBE = """
-import os, resource, sys
+import os, sys
 import numpy as np
 import pydelaunay as pdl
 points = np.fromfile(sys.argv[1]).reshape(-1, 2)
@@ -70,7 +80,8 @@ with open("/proc/self/clear_refs", "w") as clear_refs:
     clear_refs.write("5")
 tri = pdl.Delaunay(points)
 tri.simplices, tri.neighbors
-peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+with open("/proc/self/status") as status:
+    peak = 1024 * int(status.read().split("VmHWM:")[1].split()[0])
 print((peak - before) / len(points))
 """
 
@@ -229,29 +240,14 @@ def markdown_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
 
 
 def times_table(results: Sequence[Result]) -> str:
-    header = ["input", "n", "R", *(f"{p} ms" for p in PEERS)]
-    header += [
-        "pydelaunay / sorted_plain",
-        "pydelaunay / range_info",
-        "speed-up vs triangle",
-        "speed-up vs scipy",
-    ]
+    header = ["input", "n", "R", *(f"{p} ms" for p in PEERS), *(name for name, _, _ in RATIOS)]
     return markdown_table(header, [times_row(r) for r in results])
 
 
 def times_row(r: Result) -> list[str]:
     times = [milliseconds(r.seconds[p]) for p in PEERS]
-    return [r.name, f"{r.n:,}", str(r.repeats), *times, *ratios(r.seconds)]
-
-
-def ratios(t: dict[str, float | None]) -> list[str]:
-    """pydelaunay's time over CGAL's two paths, then the other peers' over pydelaunay's."""
-    return [
-        ratio(t[PYDELAUNAY], t[SORTED_PLAIN]),
-        ratio(t[PYDELAUNAY], t[RANGE_INFO]),
-        ratio(t[TRIANGLE], t[PYDELAUNAY]),
-        ratio(t[SCIPY], t[PYDELAUNAY]),
-    ]
+    ratios = [ratio(r.seconds[a], r.seconds[b]) for _, a, b in RATIOS]
+    return [r.name, f"{r.n:,}", str(r.repeats), *times, *ratios]
 
 
 def per_point_table(results: Sequence[Result]) -> str:
@@ -287,7 +283,7 @@ def report(results: Sequence[Result], env: str) -> str:
             "speed-up: peer's time over pydelaunay's.",
             "",
             "Time per point (n log n growth shows as a slow rise down a column) and "
-            "pydelaunay's peak memory beyond the input array",
+            "pydelaunay's peak memory beyond the input array (target: <= 200 bytes/pt at 1M)",
             "",
             per_point_table(results),
         ]
@@ -298,12 +294,21 @@ def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--sizes", help=f"comma-separated, among {listed(DEFAULT_SIZES)}")
     parser.add_argument("--quick", action="store_true", help=f"only {listed(QUICK_SIZES)}")
-    parser.add_argument("--repeat", type=int, help="runs per peer (default 5, 3 at 1M, 1 at 10M)")
+    parser.add_argument(
+        "--repeat", type=positive_int, help="runs per peer (default 5, 3 at 1M, 1 at 10M)"
+    )
     parser.add_argument("--scipy-10m", action="store_true", help="also run scipy at 10M points")
     parser.add_argument("--json", type=Path, metavar="PATH", help="save the results here")
     args = parser.parse_args(argv)
     args.labels = selected_labels(parser, args)
     return args
+
+
+def positive_int(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, not {value}")
+    return value
 
 
 def selected_labels(parser: argparse.ArgumentParser, args: argparse.Namespace) -> list[str]:

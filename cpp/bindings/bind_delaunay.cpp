@@ -21,26 +21,20 @@ py::array_t<Index> run_query(const DelaunayCore& self, const PointArray& xi) {
     return to_numpy(std::move(out), {static_cast<py::ssize_t>(n)});
 }
 
-py::array_t<Index> insert(DelaunayCore& self, const PointArray& points, Index first_index) {
+// Returns (vertex_of_point, simplices, neighbors, hull_vertices).
+py::tuple insert(DelaunayCore& self, const PointArray& points, Index first_index) {
     require_points(points, "points");
     const std::size_t n = static_cast<std::size_t>(points.shape(0));
     std::vector<Index> vertex_of_point(n);
-    {
-        py::gil_scoped_release release;
-        self.insert(points.data(), n, first_index, vertex_of_point.data());
-    }
-    return to_numpy(std::move(vertex_of_point), {static_cast<py::ssize_t>(n)});
-}
-
-py::tuple face_arrays(const DelaunayCore& self) {
     FaceArrays faces;
     {
         py::gil_scoped_release release;
-        faces = self.face_arrays();
+        faces = self.insert(points.data(), n, first_index, vertex_of_point.data());
     }
     const auto m = static_cast<py::ssize_t>(faces.simplices.size() / 3);
     const auto h = static_cast<py::ssize_t>(faces.hull_vertices.size());
-    return py::make_tuple(to_numpy(std::move(faces.simplices), {m, 3}),
+    return py::make_tuple(to_numpy(std::move(vertex_of_point), {static_cast<py::ssize_t>(n)}),
+                          to_numpy(std::move(faces.simplices), {m, 3}),
                           to_numpy(std::move(faces.neighbors), {m, 3}),
                           to_numpy(std::move(faces.hull_vertices), {h}));
 }
@@ -55,7 +49,6 @@ void bind_delaunay(py::module_& m) {
             return new DelaunayCore(self);
         })
         .def("insert", &insert, py::arg("points").noconvert(), py::arg("first_index"))
-        .def("face_arrays", &face_arrays)
         .def_property_readonly("dimension", &DelaunayCore::dimension)
         .def_property_readonly("number_of_vertices", &DelaunayCore::number_of_vertices)
         .def("find_simplex", &run_query<&DelaunayCore::find_simplex>, py::arg("xi").noconvert())

@@ -31,20 +31,30 @@ void for_each_query(const double* xy, std::size_t n, Visit visit) {
 DelaunayCore::DelaunayCore(const DelaunayCore& other) {
     std::shared_lock lock(other.mutex_);
     dt_ = other.dt_;  // copies vertex and face infos with the triangulation
+    numbered_ = other.numbered_;
 }
 
-void DelaunayCore::insert(const double* xy, std::size_t n, Index first_index, Index* vertex_of_point) {
+FaceArrays DelaunayCore::insert(const double* xy, std::size_t n, Index first_index,
+                               Index* vertex_of_point) {
     if (n > static_cast<std::size_t>(std::numeric_limits<Index>::max() - first_index))
         throw std::invalid_argument("points: too many points for int32 indices");
     std::unique_lock lock(mutex_);
+    insert_points(xy, n, first_index, vertex_of_point);
+    return number_faces();
+}
 
+// The sorted copy lives only here, so it is freed before the face arrays are allocated.
+void DelaunayCore::insert_points(const double* xy, std::size_t n, Index first_index,
+                                 Index* vertex_of_point) {
+    const std::vector<std::uint32_t> order = spatial_order(xy, n, /*brio=*/true);
     std::vector<Point> sorted;
-    std::vector<std::uint32_t> order = spatial_order(xy, n, /*brio=*/true);
     sorted.reserve(n);
     for (std::uint32_t i : order) sorted.push_back(point_at(xy, i));
 
-    // For a duplicate, keep the lowest index: a point is first mapped to the index its
-    // vertex carries when it is inserted, and chains are resolved once all are in.
+    for (std::size_t i = 0; i < n; ++i) vertex_of_point[i] = first_index + static_cast<Index>(i);
+    // A duplicate is mapped to the index its vertex carries; if it has the lower index it
+    // takes the vertex over. Chains this leaves are resolved once all points are in.
+    std::vector<Index> duplicates;
     Face_handle hint;
     for (std::size_t k = 0; k < n; ++k) {
         const Index index = first_index + static_cast<Index>(order[k]);
@@ -53,27 +63,54 @@ void DelaunayCore::insert(const double* xy, std::size_t n, Index first_index, In
         hint = v->face();
         if (dt_.number_of_vertices() != before) {
             v->info() = index;
-            vertex_of_point[order[k]] = index;
-        } else if (index < v->info()) {
-            if (v->info() >= first_index) vertex_of_point[v->info() - first_index] = index;
-            vertex_of_point[order[k]] = index;
-            v->info() = index;
-        } else {
-            vertex_of_point[order[k]] = v->info();
+            continue;
         }
+        const Index kept = std::min(index, v->info());
+        const Index other = std::max(index, v->info());
+        v->info() = kept;
+        vertex_of_point[other - first_index] = kept;
+        duplicates.push_back(other);
     }
-    for (std::size_t i = 0; i < n; ++i) {
-        Index r = vertex_of_point[i];
-        while (r >= first_index && vertex_of_point[r - first_index] != r) r = vertex_of_point[r - first_index];
-        vertex_of_point[i] = r;
+    for (Index d : duplicates) {
+        Index r = vertex_of_point[d - first_index];
+        while (r >= first_index && vertex_of_point[r - first_index] != r)
+            r = vertex_of_point[r - first_index];
+        vertex_of_point[d - first_index] = r;
     }
-    number_faces();
 }
 
-void DelaunayCore::number_faces() {
+// One pass over the faces numbers the finite ones, writes their vertices, and links each pair
+// of neighbours when the second of the two is reached. Infinite neighbours stay -1.
+FaceArrays DelaunayCore::number_faces() {
+    FaceArrays out;
+    if (dt_.dimension() < 2) return out;
+    if (numbered_)  // after an earlier numbering, rows left in faces would read as reached
+        for (auto f = dt_.all_faces_begin(); f != dt_.all_faces_end(); ++f) f->info().row = -1;
+    numbered_ = true;
+    const std::size_t m = dt_.number_of_faces();
+    out.simplices.reserve(3 * m);
+    out.neighbors.reserve(3 * m);
     Index row = 0;
-    for (auto f = dt_.all_faces_begin(); f != dt_.all_faces_end(); ++f)
-        f->info() = dt_.is_infinite(f) ? -1 : row++;
+    for (auto f = dt_.finite_faces_begin(); f != dt_.finite_faces_end(); ++f, ++row) {
+        f->info().row = row;
+        for (int i = 0; i < 3; ++i) {
+            out.simplices.push_back(f->vertex(i)->info());
+            out.neighbors.push_back(-1);
+        }
+        for (int i = 0; i < 3; ++i) {
+            const Face_handle g = f->neighbor(i);
+            if (g->info().row >= 0) {
+                out.neighbors[3 * row + i] = g->info().row;
+                out.neighbors[3 * g->info().row + g->index(f)] = row;
+            }
+        }
+    }
+    // Around the infinite vertex, counter-clockwise is clockwise along the hull.
+    auto circ = dt_.incident_vertices(dt_.infinite_vertex()), done = circ;
+    do {
+        out.hull_vertices.push_back(circ->info());
+    } while (--circ != done);
+    return out;
 }
 
 int DelaunayCore::dimension() const {
@@ -84,26 +121,6 @@ int DelaunayCore::dimension() const {
 std::size_t DelaunayCore::number_of_vertices() const {
     std::shared_lock lock(mutex_);
     return dt_.number_of_vertices();
-}
-
-FaceArrays DelaunayCore::face_arrays() const {
-    std::shared_lock lock(mutex_);
-    FaceArrays out;
-    if (dt_.dimension() < 2) return out;
-    out.simplices.reserve(3 * dt_.number_of_faces());
-    out.neighbors.reserve(3 * dt_.number_of_faces());
-    for (auto f = dt_.finite_faces_begin(); f != dt_.finite_faces_end(); ++f) {
-        for (int i = 0; i < 3; ++i) {
-            out.simplices.push_back(f->vertex(i)->info());
-            out.neighbors.push_back(f->neighbor(i)->info());
-        }
-    }
-    // Around the infinite vertex, counter-clockwise is clockwise along the hull.
-    auto circ = dt_.incident_vertices(dt_.infinite_vertex()), done = circ;
-    do {
-        out.hull_vertices.push_back(circ->info());
-    } while (--circ != done);
-    return out;
 }
 
 void DelaunayCore::find_simplex(const double* xy, std::size_t n, Index* out) const {
@@ -130,7 +147,7 @@ void DelaunayCore::find_simplex(const double* xy, std::size_t n, Index* out) con
                 f = faces;
             }
         }
-        out[k] = f->info();
+        out[k] = f->info().row;
         hint = f;
     });
 }

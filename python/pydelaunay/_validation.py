@@ -62,9 +62,8 @@ def as_points(x: Any, name: str = "points") -> NDArray[np.float64]:
     if raw.ndim != 2 or raw.shape[1] != 2:
         raise ValueError(f"{name} must have shape (n, 2), got shape {raw.shape}")
     points = np.ascontiguousarray(raw, dtype=np.float64)
-    finite = np.isfinite(points).all(axis=1)
-    if not finite.all():
-        row = int(np.argmin(finite))
+    if not np.isfinite(points).all():
+        row = int(np.argmin(np.isfinite(points).all(axis=1)))
         bad = points[row][~np.isfinite(points[row])][0]
         raise ValueError(f"{name} has a non-finite coordinate ({bad}) at row {row}")
     return points

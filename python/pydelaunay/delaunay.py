@@ -83,8 +83,7 @@ class Delaunay:
 
     def _add(self, pts: NDArray[np.float64]) -> None:
         n = len(self._points)
-        vertex_of_point = self._core.insert(pts, n)
-        simplices, neighbors, hull = self._core.face_arrays()
+        vertex_of_point, simplices, neighbors, hull = self._core.insert(pts, n)
         if n:
             pts = np.concatenate([self._points, pts])
             vertex_of_point = np.concatenate([self._vertex_of_point, vertex_of_point])

@@ -27,12 +27,12 @@ class DelaunayCore {
 
     // Inserts n points (x, y interleaved), giving them the indices first_index, first_index+1, ...
     // vertex_of_point[i] receives the index of the point kept at point i's position: i itself,
-    // or for an exact duplicate the lowest index that has the same coordinates.
-    void insert(const double* xy, std::size_t n, Index first_index, Index* vertex_of_point);
+    // or for an exact duplicate the lowest index that has the same coordinates. Returns the
+    // faces of the whole triangulation, numbered afresh.
+    FaceArrays insert(const double* xy, std::size_t n, Index first_index, Index* vertex_of_point);
 
     int dimension() const;
     std::size_t number_of_vertices() const;
-    FaceArrays face_arrays() const;
 
     // Row of a triangle containing each query point (boundary included), -1 outside the hull.
     void find_simplex(const double* xy, std::size_t n, Index* out) const;
@@ -40,9 +40,11 @@ class DelaunayCore {
     void nearest_vertex(const double* xy, std::size_t n, Index* out) const;
 
   private:
-    void number_faces();
+    void insert_points(const double* xy, std::size_t n, Index first_index, Index* vertex_of_point);
+    FaceArrays number_faces();
 
     DelaunayTriangulation dt_;
+    bool numbered_ = false;
     mutable std::shared_mutex mutex_;
 };
 

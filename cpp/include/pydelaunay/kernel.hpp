@@ -18,10 +18,16 @@ using Index = std::int32_t;
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = Kernel::Point_2;
 
-// Vertex info: the input index of the point. Face info: the face's row in `simplices`
-// (-1 for infinite faces), so neighbours and point location map straight to output rows.
+// A face's row in `simplices`; -1 until numbered, and always -1 for infinite faces. (CGAL
+// leaves a bare int info uninitialized.) Fits in the face's padding: a face stays 56 bytes.
+struct FaceRow {
+    Index row = -1;
+};
+
+// Vertex info: the input index of the point. Face info: its FaceRow, so neighbours and
+// point location map straight to output rows.
 using VertexBase = CGAL::Triangulation_vertex_base_with_info_2<Index, Kernel>;
-using FaceBase = CGAL::Triangulation_face_base_with_info_2<Index, Kernel>;
+using FaceBase = CGAL::Triangulation_face_base_with_info_2<FaceRow, Kernel>;
 using Tds = CGAL::Triangulation_data_structure_2<VertexBase, FaceBase>;
 using DelaunayTriangulation = CGAL::Delaunay_triangulation_2<Kernel, Tds>;
 
