@@ -18,6 +18,7 @@ if(NOT CGAL_FOUND)
 endif()
 find_package(Python REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
+find_package(Threads REQUIRED)
 
 # cpp/src: plain C++ over CGAL, no Python; testable and profilable on its own.
 add_library(pydelaunay_core STATIC
@@ -25,7 +26,7 @@ add_library(pydelaunay_core STATIC
   cpp/src/predicates.cpp
   cpp/src/spatial_sort.cpp)
 target_include_directories(pydelaunay_core PUBLIC cpp/include)
-target_link_libraries(pydelaunay_core PUBLIC CGAL::CGAL)
+target_link_libraries(pydelaunay_core PUBLIC CGAL::CGAL Threads::Threads)
 target_compile_options(pydelaunay_core PRIVATE -Wall -Wextra)
 set_target_properties(pydelaunay_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -129,11 +129,13 @@ def assert_nearest(tri: pdl.Delaunay, xi: np.ndarray, found: np.ndarray) -> None
     found = np.asarray(found).reshape(-1)
     v = tri.vertices
     assert np.all(tri.vertex_of_point[found] == found), "nearest_vertex returned a non-kept point"
+    # hypot neither overflows nor underflows at coordinates near 1e300 or 1e-300.
     best = np.empty(len(xi))
     for start in range(0, len(xi), 1000):
         diff = xi[start : start + 1000, None, :] - tri.points[v][None, :, :]
-        best[start : start + 1000] = np.sqrt((diff * diff).sum(axis=2)).min(axis=1)
-    got = np.linalg.norm(xi - tri.points[found], axis=1)
+        best[start : start + 1000] = np.hypot(diff[..., 0], diff[..., 1]).min(axis=1)
+    diff = xi - tri.points[found]
+    got = np.hypot(diff[:, 0], diff[:, 1])
     np.testing.assert_allclose(got, best, rtol=1e-12, atol=0)
 
 

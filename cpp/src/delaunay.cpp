@@ -1,7 +1,11 @@
 #include "pydelaunay/delaunay.hpp"
 
+#include <algorithm>
+#include <iterator>
+#include <limits>
 #include <mutex>
 #include <stdexcept>
+#include <thread>
 
 #include "pydelaunay/spatial_sort.hpp"
 
@@ -11,10 +15,14 @@ namespace {
 using Face_handle = DelaunayTriangulation::Face_handle;
 using Vertex_handle = DelaunayTriangulation::Vertex_handle;
 using Locate_type = DelaunayTriangulation::Locate_type;
+using Finite_faces_iterator = DelaunayTriangulation::Finite_faces_iterator;
 
 // Query batches at least this large are walked in Hilbert order, so each walk starts near
 // its target instead of crossing the triangulation.
 constexpr std::size_t kSortQueriesFrom = 64;
+
+// Below this many faces per thread, writing the face arrays is not worth another thread.
+constexpr std::size_t kFacesPerThread = 200000;
 
 // Runs visit(k) for every query k, in Hilbert order when the batch is large.
 template <class Visit>
@@ -32,6 +40,7 @@ DelaunayCore::DelaunayCore(const DelaunayCore& other) {
     std::shared_lock lock(other.mutex_);
     dt_ = other.dt_;  // copies vertex and face infos with the triangulation
     numbered_ = other.numbered_;
+    order_line();  // handles into the copied triangulation, not the original's
 }
 
 FaceArrays DelaunayCore::insert(const double* xy, std::size_t n, Index first_index,
@@ -40,6 +49,7 @@ FaceArrays DelaunayCore::insert(const double* xy, std::size_t n, Index first_ind
         throw std::invalid_argument("points: too many points for int32 indices");
     std::unique_lock lock(mutex_);
     insert_points(xy, n, first_index, vertex_of_point);
+    order_line();
     return number_faces();
 }
 
@@ -79,32 +89,56 @@ void DelaunayCore::insert_points(const double* xy, std::size_t n, Index first_in
     }
 }
 
-// One pass over the faces numbers the finite ones, writes their vertices, and links each pair
-// of neighbours when the second of the two is reached. Infinite neighbours stay -1.
+namespace {
+
+// Splits the m finite faces into one run per thread (runs of at least kFacesPerThread) and
+// calls visit(first face, first row, end row) for each run, concurrently.
+template <class Visit>
+void for_each_face_run(const DelaunayTriangulation& dt, std::size_t m, Visit visit) {
+    const std::size_t threads =
+        std::clamp<std::size_t>(m / kFacesPerThread, 1, std::max(1u, std::thread::hardware_concurrency()));
+    std::vector<std::thread> pool;
+    auto first = dt.finite_faces_begin();
+    for (std::size_t t = 0; t < threads; ++t) {
+        const auto begin = static_cast<Index>(m * t / threads);
+        const auto end = static_cast<Index>(m * (t + 1) / threads);
+        if (t + 1 == threads) {
+            visit(first, begin, end);  // the last run on this thread
+        } else {
+            pool.emplace_back(visit, first, begin, end);
+            std::advance(first, end - begin);
+        }
+    }
+    for (std::thread& worker : pool) worker.join();
+}
+
+}  // namespace
+
+// Numbers the finite faces in iteration order and writes their vertices, then, once every row
+// is known, their neighbours' rows (infinite faces keep row -1).
 FaceArrays DelaunayCore::number_faces() {
     FaceArrays out;
     if (dt_.dimension() < 2) return out;
-    if (numbered_)  // after an earlier numbering, rows left in faces would read as reached
+    if (numbered_)  // a face that has turned infinite may still hold an old row
         for (auto f = dt_.all_faces_begin(); f != dt_.all_faces_end(); ++f) f->info().row = -1;
     numbered_ = true;
+
     const std::size_t m = dt_.number_of_faces();
-    out.simplices.reserve(3 * m);
-    out.neighbors.reserve(3 * m);
-    Index row = 0;
-    for (auto f = dt_.finite_faces_begin(); f != dt_.finite_faces_end(); ++f, ++row) {
-        f->info().row = row;
-        for (int i = 0; i < 3; ++i) {
-            out.simplices.push_back(f->vertex(i)->info());
-            out.neighbors.push_back(-1);
+    out.simplices.resize(3 * m);
+    out.neighbors.resize(3 * m);
+    Index* simplices = out.simplices.data();
+    Index* neighbors = out.neighbors.data();
+    for_each_face_run(dt_, m, [simplices](Finite_faces_iterator f, Index row, Index end) {
+        for (; row < end; ++f, ++row) {
+            f->info().row = row;
+            for (int i = 0; i < 3; ++i) simplices[3 * row + i] = f->vertex(i)->info();
         }
-        for (int i = 0; i < 3; ++i) {
-            const Face_handle g = f->neighbor(i);
-            if (g->info().row >= 0) {
-                out.neighbors[3 * row + i] = g->info().row;
-                out.neighbors[3 * g->info().row + g->index(f)] = row;
-            }
-        }
-    }
+    });
+    for_each_face_run(dt_, m, [neighbors](Finite_faces_iterator f, Index row, Index end) {
+        for (; row < end; ++f, ++row)
+            for (int i = 0; i < 3; ++i) neighbors[3 * row + i] = f->neighbor(i)->info().row;
+    });
+
     // Around the infinite vertex, counter-clockwise is clockwise along the hull.
     auto circ = dt_.incident_vertices(dt_.infinite_vertex()), done = circ;
     do {
@@ -152,10 +186,39 @@ void DelaunayCore::find_simplex(const double* xy, std::size_t n, Index* out) con
     });
 }
 
+void DelaunayCore::order_line() {
+    line_.clear();
+    if (dt_.dimension() != 1) return;
+    for (auto v = dt_.finite_vertices_begin(); v != dt_.finite_vertices_end(); ++v) line_.push_back(v);
+    // On a line, lexicographic order is the order along it, and it is decided exactly.
+    const auto less_xy = dt_.geom_traits().less_xy_2_object();
+    std::sort(line_.begin(), line_.end(),
+              [&](Vertex_handle a, Vertex_handle b) { return less_xy(a->point(), b->point()); });
+}
+
+// Along the line the distance to p first falls, then rises: binary search for the first
+// vertex that is no farther from p than its successor, with exact distance comparisons.
+Index DelaunayCore::nearest_on_line(const Point& p) const {
+    const auto compare_distance = dt_.geom_traits().compare_distance_2_object();
+    std::size_t lo = 0, hi = line_.size() - 1;
+    while (lo < hi) {
+        const std::size_t mid = lo + (hi - lo) / 2;
+        if (compare_distance(p, line_[mid]->point(), line_[mid + 1]->point()) == CGAL::LARGER)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return line_[lo]->info();
+}
+
 void DelaunayCore::nearest_vertex(const double* xy, std::size_t n, Index* out) const {
     std::shared_lock lock(mutex_);
     if (dt_.number_of_vertices() == 0) {
         std::fill(out, out + n, Index{-1});
+        return;
+    }
+    if (dt_.dimension() == 1) {
+        for (std::size_t k = 0; k < n; ++k) out[k] = nearest_on_line(point_at(xy, k));
         return;
     }
     Face_handle hint;

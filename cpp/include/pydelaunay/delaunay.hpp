@@ -43,8 +43,14 @@ class DelaunayCore {
     void insert_points(const double* xy, std::size_t n, Index first_index, Index* vertex_of_point);
     FaceArrays number_faces();
 
+    void order_line();
+    Index nearest_on_line(const Point& p) const;
+
     DelaunayTriangulation dt_;
     bool numbered_ = false;
+    // Vertices of a collinear triangulation (dimension 1) in order along the line, for
+    // nearest-vertex queries by binary search; empty otherwise.
+    std::vector<DelaunayTriangulation::Vertex_handle> line_;
     mutable std::shared_mutex mutex_;
 };
 
