@@ -44,10 +44,11 @@ py::tuple insert(DelaunayCore& self, const PointArray& points, Index first_index
 void bind_delaunay(py::module_& m) {
     py::class_<DelaunayCore>(m, "DelaunayCore")
         .def(py::init<>())
-        .def("copy", [](const DelaunayCore& self) {
-            py::gil_scoped_release release;
-            return new DelaunayCore(self);
-        })
+        .def("copy",
+             [](const DelaunayCore& self) {
+                 py::gil_scoped_release release;
+                 return new DelaunayCore(self);
+             })
         .def("insert", &insert, py::arg("points").noconvert(), py::arg("first_index"))
         .def_property_readonly("dimension", &DelaunayCore::dimension)
         .def_property_readonly("number_of_vertices", &DelaunayCore::number_of_vertices)

@@ -43,8 +43,7 @@ DelaunayCore::DelaunayCore(const DelaunayCore& other) {
     order_line();  // handles into the copied triangulation, not the original's
 }
 
-FaceArrays DelaunayCore::insert(const double* xy, std::size_t n, Index first_index,
-                               Index* vertex_of_point) {
+FaceArrays DelaunayCore::insert(const double* xy, std::size_t n, Index first_index, Index* vertex_of_point) {
     if (n > static_cast<std::size_t>(std::numeric_limits<Index>::max() - first_index))
         throw std::invalid_argument("points: too many points for int32 indices");
     std::unique_lock lock(mutex_);
@@ -54,8 +53,7 @@ FaceArrays DelaunayCore::insert(const double* xy, std::size_t n, Index first_ind
 }
 
 // The sorted copy lives only here, so it is freed before the face arrays are allocated.
-void DelaunayCore::insert_points(const double* xy, std::size_t n, Index first_index,
-                                 Index* vertex_of_point) {
+void DelaunayCore::insert_points(const double* xy, std::size_t n, Index first_index, Index* vertex_of_point) {
     const std::vector<std::uint32_t> order = spatial_order(xy, n, /*brio=*/true);
     std::vector<Point> sorted;
     sorted.reserve(n);

@@ -13,8 +13,8 @@ void incircle(const double* a, const double* b, const double* c, const double* d
               std::int8_t* out) {
     const auto side = Kernel().side_of_oriented_circle_2_object();
     for (std::size_t k = 0; k < n; ++k)
-        out[k] = static_cast<std::int8_t>(
-            side(point_at(a, k), point_at(b, k), point_at(c, k), point_at(d, k)));
+        out[k] =
+            static_cast<std::int8_t>(side(point_at(a, k), point_at(b, k), point_at(c, k), point_at(d, k)));
 }
 
 }  // namespace pydelaunay

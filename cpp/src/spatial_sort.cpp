@@ -1,8 +1,8 @@
 #include "pydelaunay/spatial_sort.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Spatial_sort_traits_adapter_2.h>
 #include <CGAL/Hilbert_sort_2.h>
+#include <CGAL/Spatial_sort_traits_adapter_2.h>
 #include <CGAL/property_map.h>
 
 #include <algorithm>
@@ -111,7 +111,8 @@ void median_hilbert_sort(const double* xy, std::uint32_t* begin, std::uint32_t* 
     static_assert(sizeof(K::Point_2) == 2 * sizeof(double), "Point_2 must be two doubles");
     using Map = CGAL::Pointer_property_map<K::Point_2>::const_type;
     using Traits = CGAL::Spatial_sort_traits_adapter_2<K, Map>;
-    CGAL::Hilbert_sort_2<Traits, CGAL::Hilbert_sort_median_policy> sort(Traits(CGAL::make_property_map(points)));
+    CGAL::Hilbert_sort_2<Traits, CGAL::Hilbert_sort_median_policy> sort(
+        Traits(CGAL::make_property_map(points)));
     sort(begin, end);
 }
 
