@@ -57,7 +57,7 @@ def as_points(x: Any, name: str = "points") -> NDArray[np.float64]:
     if raw.dtype.kind not in "biuf":
         kind = "complex" if raw.dtype.kind == "c" else f"non-numeric ({raw.dtype})"
         raise _non_numeric(name, x, f"got {kind} values")
-    if raw.size == 0 and raw.ndim <= 2:
+    if raw.shape == (0,):  # an empty sequence: no points
         return np.empty((0, 2), dtype=np.float64)
     if raw.ndim != 2 or raw.shape[1] != 2:
         raise ValueError(f"{name} must have shape (n, 2), got shape {raw.shape}")
