@@ -1,6 +1,10 @@
 #include "pydelaunay/delaunay.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <condition_variable>
+#include <exception>
+#include <functional>
 #include <iterator>
 #include <limits>
 #include <mutex>
@@ -24,6 +28,60 @@ constexpr std::size_t kSortQueriesFrom = 64;
 // Below this many faces per thread, writing the face arrays is not worth another thread.
 constexpr std::size_t kFacesPerThread = 200000;
 
+// From this many points on, a second thread sorts the later BRIO rounds while the first
+// inserts the earlier ones.
+constexpr std::size_t kPipelineFrom = 50000;
+
+// Runs prepare(0), prepare(1), ... on a thread of its own (or, unpipelined, on demand in
+// wait_for), and lets the caller wait until a round is prepared. The destructor joins the
+// thread, so an exception on either side leaves no thread behind; one thrown by prepare is
+// rethrown by wait_for.
+class RoundPipeline {
+  public:
+    RoundPipeline(std::size_t rounds, bool pipelined, std::function<void(std::size_t)> prepare)
+        : rounds_(rounds), prepare_(std::move(prepare)) {
+        if (pipelined) worker_ = std::thread([this] { run(); });
+    }
+    ~RoundPipeline() {
+        stop_ = true;
+        if (worker_.joinable()) worker_.join();
+    }
+    RoundPipeline(const RoundPipeline&) = delete;
+    RoundPipeline& operator=(const RoundPipeline&) = delete;
+
+    void wait_for(std::size_t round) {
+        if (!worker_.joinable()) return prepare_(round);
+        std::unique_lock lock(mutex_);
+        ready_cv_.wait(lock, [&] { return ready_ > round || error_; });
+        if (error_) std::rethrow_exception(error_);
+    }
+
+  private:
+    void run() {
+        try {
+            for (std::size_t r = 0; r < rounds_ && !stop_; ++r) {
+                prepare_(r);
+                std::lock_guard lock(mutex_);
+                ready_ = r + 1;
+                ready_cv_.notify_one();
+            }
+        } catch (...) {
+            std::lock_guard lock(mutex_);
+            error_ = std::current_exception();
+            ready_cv_.notify_one();
+        }
+    }
+
+    const std::size_t rounds_;
+    std::function<void(std::size_t)> prepare_;
+    std::mutex mutex_;
+    std::condition_variable ready_cv_;
+    std::size_t ready_ = 0;
+    std::exception_ptr error_;
+    std::atomic<bool> stop_{false};
+    std::thread worker_;
+};
+
 // Runs visit(k) for every query k, in Hilbert order when the batch is large.
 template <class Visit>
 void for_each_query(const double* xy, std::size_t n, Visit visit) {
@@ -31,7 +89,7 @@ void for_each_query(const double* xy, std::size_t n, Visit visit) {
         for (std::size_t k = 0; k < n; ++k) visit(k);
         return;
     }
-    for (std::uint32_t k : spatial_order(xy, n, /*brio=*/false)) visit(k);
+    for (std::uint32_t k : hilbert_order(xy, n)) visit(k);
 }
 
 }  // namespace
@@ -54,30 +112,36 @@ FaceArrays DelaunayCore::insert(const double* xy, std::size_t n, Index first_ind
 
 // The sorted copy lives only here, so it is freed before the face arrays are allocated.
 void DelaunayCore::insert_points(const double* xy, std::size_t n, Index first_index, Index* vertex_of_point) {
-    const std::vector<std::uint32_t> order = spatial_order(xy, n, /*brio=*/true);
-    std::vector<Point> sorted;
-    sorted.reserve(n);
-    for (std::uint32_t i : order) sorted.push_back(point_at(xy, i));
+    BrioRounds brio(xy, n);
+    const std::vector<std::uint32_t>& order = brio.order();
+    std::vector<Point> sorted(n);
+    RoundPipeline rounds(brio.rounds(), n >= kPipelineFrom, [&](std::size_t r) {
+        brio.sort_round(r);
+        for (std::size_t k = brio.begin(r); k < brio.end(r); ++k) sorted[k] = point_at(xy, order[k]);
+    });
 
     for (std::size_t i = 0; i < n; ++i) vertex_of_point[i] = first_index + static_cast<Index>(i);
     // A duplicate is mapped to the index its vertex carries; if it has the lower index it
     // takes the vertex over. Chains this leaves are resolved once all points are in.
     std::vector<Index> duplicates;
     Face_handle hint;
-    for (std::size_t k = 0; k < n; ++k) {
-        const Index index = first_index + static_cast<Index>(order[k]);
-        const std::size_t before = dt_.number_of_vertices();
-        const Vertex_handle v = dt_.insert(sorted[k], hint);
-        hint = v->face();
-        if (dt_.number_of_vertices() != before) {
-            v->info() = index;
-            continue;
+    for (std::size_t r = 0; r < brio.rounds(); ++r) {
+        rounds.wait_for(r);
+        for (std::size_t k = brio.begin(r); k < brio.end(r); ++k) {
+            const Index index = first_index + static_cast<Index>(order[k]);
+            const std::size_t before = dt_.number_of_vertices();
+            const Vertex_handle v = dt_.insert(sorted[k], hint);
+            hint = v->face();
+            if (dt_.number_of_vertices() != before) {
+                v->info() = index;
+                continue;
+            }
+            const Index kept = std::min(index, v->info());
+            const Index other = std::max(index, v->info());
+            v->info() = kept;
+            vertex_of_point[other - first_index] = kept;
+            duplicates.push_back(other);
         }
-        const Index kept = std::min(index, v->info());
-        const Index other = std::max(index, v->info());
-        v->info() = kept;
-        vertex_of_point[other - first_index] = kept;
-        duplicates.push_back(other);
     }
     for (Index d : duplicates) {
         Index r = vertex_of_point[d - first_index];

@@ -71,22 +71,21 @@ unsigned brio_level(std::uint32_t i, unsigned max_level) {
     return std::min(level, max_level);
 }
 
-struct Keyed {
-    std::uint32_t key;
-    std::uint32_t index;
-};
-
-// Stable LSD radix sort on 32-bit keys, 11 bits per pass.
-void radix_sort(std::vector<Keyed>& items) {
-    std::vector<Keyed> scratch(items.size());
+// Stable LSD radix sort of [first, last) on the keys, 11 bits per pass, through `scratch`
+// (room for as many keys).
+void radix_sort(HilbertKey* first, HilbertKey* last, HilbertKey* scratch) {
+    const std::size_t n = static_cast<std::size_t>(last - first);
+    HilbertKey* from = first;
+    HilbertKey* to = scratch;
     for (unsigned shift = 0; shift < 32; shift += 11) {
         std::array<std::size_t, 2048> count{};
-        for (const Keyed& k : items) ++count[(k.key >> shift) & 2047u];
+        for (std::size_t i = 0; i < n; ++i) ++count[(from[i].key >> shift) & 2047u];
         std::size_t total = 0;
         for (std::size_t& c : count) total += std::exchange(c, total);
-        for (const Keyed& k : items) scratch[count[(k.key >> shift) & 2047u]++] = k;
-        items.swap(scratch);
+        for (std::size_t i = 0; i < n; ++i) to[count[(from[i].key >> shift) & 2047u]++] = from[i];
+        std::swap(from, to);
     }
+    if (from != first) std::copy(from, from + n, first);  // an odd number of passes
 }
 
 // Maps [lo, hi] onto [0, 2^16); halves first so that hi - lo cannot overflow.
@@ -116,12 +115,8 @@ void median_hilbert_sort(const double* xy, std::uint32_t* begin, std::uint32_t* 
     sort(begin, end);
 }
 
-}  // namespace
-
-std::vector<std::uint32_t> spatial_order(const double* xy, std::size_t n, bool brio) {
-    std::vector<std::uint32_t> order(n);
-    if (n == 0) return order;
-
+// Hilbert keys of the points on a 2^16 x 2^16 grid over their bounding box.
+std::vector<HilbertKey> hilbert_keys(const double* xy, std::size_t n) {
     double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin;
     double ymin = xmin, ymax = -xmin;
     for (std::size_t i = 0; i < n; ++i) {
@@ -131,31 +126,61 @@ std::vector<std::uint32_t> spatial_order(const double* xy, std::size_t n, bool b
         ymax = std::max(ymax, xy[2 * i + 1]);
     }
     const Quantizer qx(xmin, xmax), qy(ymin, ymax);
-
-    std::vector<Keyed> items(n);
+    std::vector<HilbertKey> items(n);
     for (std::size_t i = 0; i < n; ++i)
         items[i] = {hilbert_index(qx(xy[2 * i]), qy(xy[2 * i + 1])), static_cast<std::uint32_t>(i)};
-    radix_sort(items);
+    return items;
+}
 
+// Sorts [first, last) into Hilbert order and writes the point indices to `out`.
+void sort_along_curve(const double* xy, HilbertKey* first, HilbertKey* last, HilbertKey* scratch,
+                      std::uint32_t* out) {
+    radix_sort(first, last, scratch);
     std::size_t collisions = 0;
-    for (std::size_t i = 1; i < n; ++i) collisions += items[i].key == items[i - 1].key;
-    const bool grid_too_coarse = collisions > n / 4;
+    for (HilbertKey* it = first; it != last; ++it) {
+        collisions += it != first && it->key == (it - 1)->key;
+        out[it - first] = it->index;
+    }
+    if (collisions > static_cast<std::size_t>(last - first) / 4)
+        median_hilbert_sort(xy, out, out + (last - first));
+}
 
-    unsigned max_level = 0;
-    if (brio)
-        for (std::size_t m = n; m >= 4 * kSmallestRound; m /= 4) ++max_level;
+}  // namespace
 
-    // Stable counting pass by level, highest first: each round stays in Hilbert order.
-    std::vector<std::size_t> round_start(max_level + 2, 0);
-    for (const Keyed& k : items) ++round_start[max_level - brio_level(k.index, max_level) + 1];
-    for (unsigned r = 1; r <= max_level + 1; ++r) round_start[r] += round_start[r - 1];
-    std::vector<std::size_t> cursor(round_start.begin(), round_start.end() - 1);
-    for (const Keyed& k : items) order[cursor[max_level - brio_level(k.index, max_level)]++] = k.index;
-
-    if (grid_too_coarse)
-        for (unsigned r = 0; r <= max_level; ++r)
-            median_hilbert_sort(xy, order.data() + round_start[r], order.data() + round_start[r + 1]);
+std::vector<std::uint32_t> hilbert_order(const double* xy, std::size_t n) {
+    std::vector<HilbertKey> items = hilbert_keys(xy, n), scratch(n);
+    std::vector<std::uint32_t> order(n);
+    sort_along_curve(xy, items.data(), items.data() + n, scratch.data(), order.data());
     return order;
+}
+
+BrioRounds::BrioRounds(const double* xy, std::size_t n) : xy_(xy), order_(n) {
+    unsigned max_level = 0;
+    for (std::size_t m = n; m >= 4 * kSmallestRound; m /= 4) ++max_level;
+    const std::vector<HilbertKey> keyed = hilbert_keys(xy, n);
+
+    // A stable counting pass groups the points by round, highest level first.
+    start_.assign(max_level + 2, 0);
+    std::vector<unsigned char> round(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        round[i] =
+            static_cast<unsigned char>(max_level - brio_level(static_cast<std::uint32_t>(i), max_level));
+        ++start_[round[i] + 1];
+    }
+    for (std::size_t r = 1; r < start_.size(); ++r) start_[r] += start_[r - 1];
+    std::vector<std::size_t> cursor(start_.begin(), start_.end() - 1);
+    items_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) items_[cursor[round[i]]++] = keyed[i];
+    // Allocated here, not by the thread that sorts: memory a second thread allocates goes to
+    // an arena of its own, which keeps it after it is freed.
+    std::size_t largest = 0;
+    for (std::size_t r = 0; r < rounds(); ++r) largest = std::max(largest, end(r) - begin(r));
+    scratch_.resize(largest);
+}
+
+void BrioRounds::sort_round(std::size_t r) {
+    sort_along_curve(xy_, items_.data() + begin(r), items_.data() + end(r), scratch_.data(),
+                     order_.data() + begin(r));
 }
 
 }  // namespace pydelaunay

@@ -7,10 +7,40 @@
 
 namespace pydelaunay {
 
-// A permutation of [0, n) that visits the n points (x, y interleaved in `xy`) along a Hilbert
-// curve. With `brio`, the points are first split into biased randomized insertion rounds
-// (Amenta, Choi and Rote): a random quarter goes before the rest, recursively, and each round
-// is in Hilbert order. The rounds are drawn from a fixed seed, so the order is deterministic.
-std::vector<std::uint32_t> spatial_order(const double* xy, std::size_t n, bool brio);
+// A point's index with its key: its cell's position along the Hilbert curve.
+struct HilbertKey {
+    std::uint32_t key;
+    std::uint32_t index;
+};
+
+// A permutation of [0, n) that visits the n points (x, y interleaved in `xy`) along a
+// Hilbert curve.
+std::vector<std::uint32_t> hilbert_order(const double* xy, std::size_t n);
+
+// Biased randomized insertion order (Amenta, Choi and Rote): a random quarter of the points
+// goes before the rest, recursively, and each round is in Hilbert order. The rounds are
+// drawn from a fixed seed, so the order is deterministic. Rounds are sorted one at a time
+// by sort_round(), so that sorting later rounds can overlap inserting earlier ones (from one
+// other thread: the rounds share one scratch buffer).
+class BrioRounds {
+  public:
+    BrioRounds(const double* xy, std::size_t n);
+
+    std::size_t rounds() const { return start_.size() - 1; }
+    std::size_t begin(std::size_t round) const { return start_[round]; }
+    std::size_t end(std::size_t round) const { return start_[round + 1]; }
+
+    // Sorts the round into Hilbert order; afterwards order()[begin(round) .. end(round)) holds
+    // the indices of its points.
+    void sort_round(std::size_t round);
+    const std::vector<std::uint32_t>& order() const { return order_; }
+
+  private:
+    const double* xy_;
+    std::vector<HilbertKey> items_;    // grouped by round
+    std::vector<HilbertKey> scratch_;  // for one round's radix sort
+    std::vector<std::size_t> start_;
+    std::vector<std::uint32_t> order_;
+};
 
 }  // namespace pydelaunay
