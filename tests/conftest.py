@@ -7,11 +7,14 @@ in test_predicates.py) and numpy; they never trust the arrays they check to be c
 
 from __future__ import annotations
 
+import copy
+import pickle
 from collections.abc import Callable
 from fractions import Fraction
 
 import numpy as np
 import pytest
+from numpy.typing import ArrayLike
 
 import pydelaunay as pdl
 
@@ -64,14 +67,14 @@ def normalized(points: np.ndarray) -> np.ndarray:
     return (points - lo) / span
 
 
-def exact_orient(a, b, c) -> int:
+def exact_orient(a: ArrayLike, b: ArrayLike, c: ArrayLike) -> int:
     """Sign of the orientation of (a, b, c), with rational arithmetic."""
     ax, ay, bx, by, cx, cy = (Fraction(float(v)) for v in (*a, *b, *c))
     det = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
     return (det > 0) - (det < 0)
 
 
-def exact_incircle(a, b, c, d) -> int:
+def exact_incircle(a: ArrayLike, b: ArrayLike, c: ArrayLike, d: ArrayLike) -> int:
     """Sign of the in-circle determinant of (a, b, c; d), with rational arithmetic:
     +1 if d is inside the circle through a, b, c taken counter-clockwise."""
     dx, dy = Fraction(float(d[0])), Fraction(float(d[1]))
@@ -215,13 +218,20 @@ def _assert_locally_delaunay(tri: pdl.Delaunay) -> None:
     assert len(bad) == 0, f"not Delaunay: vertex {opposite[bad[0]]} inside a neighbour's circle"
 
 
+def _edge_keys(pairs: np.ndarray, n: int) -> np.ndarray:
+    """Undirected edges as sorted int64 keys (numpy, so large triangulations stay quick)."""
+    pairs = np.sort(pairs.astype(np.int64), axis=1)
+    return np.sort(pairs[:, 0] * n + pairs[:, 1])
+
+
 def _assert_edges(tri: pdl.Delaunay, n: int, h: int) -> None:
     e, s = tri.edges, tri.simplices
     assert e.dtype == np.int32 and e.ndim == 2 and e.shape[1] == 2
     assert np.all(e[:, 0] < e[:, 1])
-    assert len(edge_set(e)) == len(e), "an edge is listed twice"
+    keys = _edge_keys(e, tri.npoints)
+    assert np.all(np.diff(keys) > 0), "an edge is listed twice"
     from_triangles = np.concatenate([s[:, [0, 1]], s[:, [1, 2]], s[:, [2, 0]]])
-    assert edge_set(e) == edge_set(from_triangles)
+    np.testing.assert_array_equal(keys, np.unique(_edge_keys(from_triangles, tri.npoints)))
     assert tri.nsimplex == 2 * n - 2 - h, "Euler: triangles != 2n - 2 - k"
     assert len(e) == 3 * n - 3 - h, "Euler: edges != 3n - 3 - k"
 
@@ -237,13 +247,15 @@ def _assert_hull(tri: pdl.Delaunay, kept: np.ndarray) -> None:
     assert directed == boundary, "hull loop is not the boundary of the triangles"
     assert set(map(tuple, tri.convex_hull.tolist())) == directed
     # Convex and counter-clockwise, decided exactly: every vertex is on or left of every hull
-    # edge, and consecutive hull edges never turn right.
+    # edge, and the loop turns left somewhere.
     nxt = np.roll(loop, -1)
-    a = np.repeat(p[loop], len(kept), axis=0)
-    b = np.repeat(p[nxt], len(kept), axis=0)
-    c = np.tile(p[kept], (len(loop), 1))
-    assert np.all(pdl.orient2d(a, b, c) >= 0), "a vertex lies outside the hull"
-    assert shoelace(normalized(p)[loop]) > 0
+    block = max(1, 2_000_000 // len(kept))
+    for start in range(0, len(loop), block):
+        edges = slice(start, start + block)
+        a, b = (np.repeat(p[ends[edges]], len(kept), axis=0) for ends in (loop, nxt))
+        c = np.tile(p[kept], (len(a) // len(kept), 1))
+        assert np.all(pdl.orient2d(a, b, c) >= 0), "a vertex lies outside the hull"
+    assert np.any(pdl.orient2d(p[np.roll(loop, 1)], p[loop], p[nxt]) == 1)
 
 
 def _assert_area_tiles_hull(tri: pdl.Delaunay) -> None:
@@ -282,6 +294,18 @@ def assert_globally_delaunay(tri: pdl.Delaunay, chunk: int = 100_000) -> None:
         t, q = s[tj[start : start + chunk]], v[pk[start : start + chunk]]
         inc = pdl.incircle(p[t[:, 0]], p[t[:, 1]], p[t[:, 2]], p[q])
         assert np.all(inc <= 0), "a vertex lies inside a circumcircle"
+
+
+def _pickled(tri: pdl.Delaunay) -> pdl.Delaunay:
+    return pickle.loads(pickle.dumps(tri))
+
+
+# The ways to duplicate a triangulation; each copy must be independent of the original.
+CLONES: dict[str, Callable[[pdl.Delaunay], pdl.Delaunay]] = {
+    "copy": copy.copy,
+    "deepcopy": copy.deepcopy,
+    "pickle": _pickled,
+}
 
 
 # -- inputs ------------------------------------------------------------------------------------

@@ -8,6 +8,7 @@ import pytest
 
 import pydelaunay as pdl
 from conftest import (
+    CLONES,
     assert_nearest,
     assert_valid_delaunay,
     edge_set,
@@ -147,6 +148,21 @@ def test_nearest_vertex_below_dimension_2(
     assert_nearest(tri, xi, tri.nearest_vertex(xi))
 
 
+@pytest.mark.parametrize("clone", CLONES.values(), ids=CLONES.keys())
+def test_collinear_queries_on_copies_and_after_insert(
+    line_points: np.ndarray, rng: np.random.Generator, clone
+) -> None:
+    tri = pdl.Delaunay(line_points[:30])
+    twin = clone(tri)
+    twin.insert(line_points[30:])
+    xi = rng.uniform(-30, 30, (200, 2))
+    for t in (tri, twin):
+        assert t.dimension == 1
+        assert_nearest(t, xi, t.nearest_vertex(xi))
+        np.testing.assert_array_equal(t.nearest_vertex(t.points), t.vertex_of_point)
+    assert tri.npoints == 30 and twin.npoints == len(line_points)
+
+
 # -- exact grids: many cocircular points --------------------------------------------------------
 
 # (scale, offset) maps that are exact in floating point on integers below 2^20, so every
@@ -236,6 +252,16 @@ def test_circumcenters_scale_with_the_points(
     got = scaled.circumcenters[[rows[t] for t in common]] / scale
     radius = np.linalg.norm(pts[[t[0] for t in common]] - expected, axis=1)
     assert np.all(np.abs(got - expected).max(axis=1) <= rtol * radius)
+
+
+def test_circumcenters_near_the_largest_double() -> None:
+    # Coordinate differences overflow here, yet every circumcentre is a side's midpoint: a
+    # representable double.
+    s = 1.5e308
+    tri = pdl.Delaunay([[s, s], [-s, s], [-s, -s], [s, -s], [0.0, 0.0]])
+    assert tri.nsimplex == 4 and np.all((tri.simplices == 4).any(axis=1))
+    got = sorted(map(tuple, tri.circumcenters.tolist()))
+    np.testing.assert_allclose(got, sorted([(s, 0.0), (0.0, s), (-s, 0.0), (0.0, -s)]), rtol=1e-12)
 
 
 @pytest.mark.parametrize("offset", [1e15, -1e15, 2.0**52], ids=["1e15", "-1e15", "2^52"])

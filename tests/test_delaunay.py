@@ -3,18 +3,19 @@ the degenerate corpus; duplicates; insert; pickling, copying and threads."""
 
 from __future__ import annotations
 
-import copy
 import pickle
 from concurrent.futures import ThreadPoolExecutor
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
+import scipy.sparse.csgraph
 import scipy.spatial
 import triangle
 
 import pydelaunay as pdl
 from conftest import (
+    CLONES,
     assert_globally_delaunay,
     assert_located,
     assert_nearest,
@@ -173,6 +174,46 @@ def test_euclidean_mst_is_in_the_triangulation(tri: pdl.Delaunay) -> None:
     dense = scipy.spatial.distance_matrix(tri.points, tri.points)
     mst = scipy.sparse.csgraph.minimum_spanning_tree(dense).tocoo()
     assert edge_set(np.stack([mst.row, mst.col], axis=1)) <= edge_set(tri.edges)
+
+
+def test_array_likes_give_the_same_result(random_points: np.ndarray) -> None:
+    wide = np.concatenate([random_points, random_points[::-1]], axis=1)
+    reference = pdl.Delaunay(random_points)
+    for like in (
+        wide[:, :2],  # strided view
+        np.asfortranarray(random_points),
+        random_points.tolist(),
+        tuple(map(tuple, random_points)),
+    ):
+        tri = pdl.Delaunay(like)
+        np.testing.assert_array_equal(tri.points, random_points)
+        np.testing.assert_array_equal(tri.simplices, reference.simplices)
+        np.testing.assert_array_equal(tri.find_simplex(like), reference.find_simplex(random_points))
+        np.testing.assert_array_equal(tri.nearest_vertex(like), np.arange(len(random_points)))
+    small = np.array([[0, 0], [3, 0], [0, 3], [1, 1]])
+    for dtype in (np.int8, np.int64, np.uint16, np.float32):
+        tri = pdl.Delaunay(small.astype(dtype))
+        assert tri.points.dtype == np.float64 and triangle_set(tri.simplices) == triangle_set(
+            pdl.Delaunay(small.astype(np.float64)).simplices
+        )
+
+
+def test_large_input_matches_triangle(rng: np.random.Generator) -> None:
+    # Large enough for the core's pipelined insertion and multi-threaded output arrays.
+    pts = rng.random((250_000, 2))
+    tri = pdl.Delaunay(pts)
+    assert_valid_delaunay(tri)
+    reference = triangle.triangulate({"vertices": pts})["triangles"]
+    assert triangle_set(tri.simplices) == triangle_set(reference)
+
+
+def test_large_grid_with_duplicates_in_two_batches(rng: np.random.Generator) -> None:
+    g = rng.permutation(grid(300))
+    tri = pdl.Delaunay(g[:60_000])
+    tri.insert(np.concatenate([g[60_000:], g[:20_000]]))
+    assert_valid_delaunay(tri)
+    assert tri.nsimplex == 2 * 90_000 - 2 - 4 * 299
+    np.testing.assert_array_equal(tri.vertex_of_point[90_000:], np.arange(20_000))
 
 
 # -- the checks themselves catch broken triangulations -----------------------------------------
@@ -342,11 +383,11 @@ def test_pickle_after_insert(random_points: np.ndarray, queries: np.ndarray) -> 
     assert_valid_delaunay(restored)
 
 
-@pytest.mark.parametrize("clone", [copy.copy, copy.deepcopy], ids=["copy", "deepcopy"])
+@pytest.mark.parametrize("clone", CLONES.values(), ids=CLONES.keys())
 def test_copies_are_independent(
     tri: pdl.Delaunay, queries: np.ndarray, rng: np.random.Generator, clone
 ) -> None:
-    snapshot = pickle.loads(pickle.dumps(tri))
+    snapshot = pickle.loads(pickle.dumps(tri))  # rebuilt from the points alone
     located, nearest = tri.find_simplex(queries), tri.nearest_vertex(queries)
     twin = clone(tri)
     assert twin is not tri

@@ -54,7 +54,7 @@ def rescaled_grid_points(draw: st.DrawFn) -> np.ndarray:
 any_points = st.one_of(float_points, grid_points, repeated_points(), rescaled_grid_points())
 
 
-@settings(max_examples=250, deadline=None)
+@settings(max_examples=400, deadline=None)
 @given(any_points)
 def test_any_points_give_a_valid_delaunay_triangulation(points: np.ndarray) -> None:
     tri = pdl.Delaunay(points)
@@ -70,7 +70,7 @@ def points_and_splits(draw: st.DrawFn) -> tuple[np.ndarray, list[int]]:
     return points, sorted(cuts)
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=200, deadline=None)
 @given(points_and_splits())
 def test_insert_in_batches_equals_one_go(case: tuple[np.ndarray, list[int]]) -> None:
     points, cuts = case
@@ -91,7 +91,7 @@ def test_insert_in_batches_equals_one_go(case: tuple[np.ndarray, list[int]]) -> 
     assert_same_triangulation(pickle.loads(pickle.dumps(tri)), tri)
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=200, deadline=None)
 @given(any_points, st.data())
 def test_queries_are_right(points: np.ndarray, data: st.DataObject) -> None:
     tri = pdl.Delaunay(points)
