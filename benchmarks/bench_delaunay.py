@@ -63,7 +63,9 @@ RATIOS = (
 )
 
 Points = np.ndarray
-Faces = tuple[np.ndarray, np.ndarray]  # (simplices, neighbors)
+# (the peer's result object, simplices, neighbors): the object is returned too so that its
+# destruction falls outside the timing, as in the C++ baseline.
+Faces = tuple[object, np.ndarray, np.ndarray]
 
 # Runs in a fresh interpreter, so the memory it reads belongs to one triangulation alone. The
 # peak is VmHWM, the peak RSS of this process's own address space: getrusage's ru_maxrss would
@@ -120,17 +122,17 @@ def default_repeats(n: int) -> int:
 
 def run_pydelaunay(points: Points) -> Faces:
     tri = pdl.Delaunay(points)
-    return tri.simplices, tri.neighbors
+    return tri, tri.simplices, tri.neighbors
 
 
 def run_triangle(points: Points) -> Faces:
     out = triangle.triangulate({"vertices": points}, "Qzn")
-    return out["triangles"], out["neighbors"]
+    return out, out["triangles"], out["neighbors"]
 
 
 def run_scipy(points: Points) -> Faces:
     tri = scipy.spatial.Delaunay(points)
-    return tri.simplices, tri.neighbors
+    return tri, tri.simplices, tri.neighbors
 
 
 PYTHON_PEERS: dict[str, Callable[[Points], Faces]] = {
@@ -145,10 +147,10 @@ def time_median(run: Callable[[Points], Faces], points: Points, repeats: int) ->
     seconds = []
     for _ in range(repeats):
         start = time.perf_counter()
-        simplices, _neighbors = run(points)
+        result = run(points)
         seconds.append(time.perf_counter() - start)
-        faces = len(simplices)
-        del simplices, _neighbors
+        faces = len(result[1])
+        del result
     return statistics.median(seconds), faces
 
 
