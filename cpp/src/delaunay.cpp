@@ -101,17 +101,19 @@ DelaunayCore::DelaunayCore(const DelaunayCore& other) {
     order_line();  // handles into the copied triangulation, not the original's
 }
 
-FaceArrays DelaunayCore::insert(const double* xy, std::size_t n, Index first_index, Index* vertex_of_point) {
+FaceArrays DelaunayCore::insert(const double* xy, std::size_t n, Index first_index, Index* vertex_of_point,
+                                const Progress& progress) {
     if (n > static_cast<std::size_t>(std::numeric_limits<Index>::max() - first_index))
         throw std::invalid_argument("points: too many points for int32 indices");
     std::unique_lock lock(mutex_);
-    insert_points(xy, n, first_index, vertex_of_point);
+    insert_points(xy, n, first_index, vertex_of_point, progress);
     order_line();
     return number_faces();
 }
 
 // The sorted copy lives only here, so it is freed before the face arrays are allocated.
-void DelaunayCore::insert_points(const double* xy, std::size_t n, Index first_index, Index* vertex_of_point) {
+void DelaunayCore::insert_points(const double* xy, std::size_t n, Index first_index, Index* vertex_of_point,
+                                 const Progress& progress) {
     BrioRounds brio(xy, n);
     const std::vector<std::uint32_t>& order = brio.order();
     std::vector<Point> sorted(n);
@@ -130,6 +132,7 @@ void DelaunayCore::insert_points(const double* xy, std::size_t n, Index first_in
         for (std::size_t k = brio.begin(r); k < brio.end(r); ++k) {
             const Index index = first_index + static_cast<Index>(order[k]);
             const std::size_t before = dt_.number_of_vertices();
+            if (progress && k % kProgressEvery == 0 && k > 0) progress(k);
             const Vertex_handle v = dt_.insert(sorted[k], hint);
             hint = v->face();
             if (dt_.number_of_vertices() != before) {

@@ -1,4 +1,6 @@
 # Type stubs for the compiled core (cpp/bindings). Users import pydelaunay, not this module.
+from typing import Callable
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -7,8 +9,13 @@ class CGALError(RuntimeError): ...
 class DelaunayCore:
     def __init__(self) -> None: ...
     def copy(self) -> DelaunayCore: ...
+    progress_every: int  # points between two progress reports
     def insert(
-        self, points: NDArray[np.float64], first_index: int
+        self,
+        points: NDArray[np.float64],
+        first_index: int,
+        progress: Callable[[int], object] | None = None,
+        check_interrupts: bool = False,
     ) -> tuple[NDArray[np.int32], NDArray[np.int32], NDArray[np.int32], NDArray[np.int32]]:
         """Returns (vertex_of_point, simplices, neighbors, hull_vertices)."""
     @property

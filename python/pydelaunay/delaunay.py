@@ -9,6 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _core
+from ._progress import Progress, ProgressArg, on_main_thread
 from ._validation import as_points
 
 __all__ = ["Delaunay"]
@@ -34,6 +35,10 @@ class Delaunay:
     ----------
     points : array_like, shape (n, 2)
         Coordinates of the points. Any finite real values.
+    progress : bool or callable, optional
+        Report progress while inserting (every 65,536 points): True shows a tqdm bar (a line on
+        stderr without tqdm), a callable is called as ``progress(done, total)``. Ctrl-C stops
+        the work within one report interval from the main thread, with or without it.
 
     Attributes
     ----------
@@ -70,20 +75,28 @@ class Delaunay:
     array([0, 1, 3, 2], dtype=int32)
     """
 
-    def __init__(self, points: Any) -> None:
+    def __init__(self, points: Any, *, progress: ProgressArg = False) -> None:
         pts = as_points(points)
         self._core = _core.DelaunayCore()
         self._lock = threading.Lock()
         self._points = np.empty((0, 2), dtype=np.float64)
         self._vertex_of_point = np.empty(0, dtype=np.int32)
         self._batch_ends: list[int] = []
-        self._add(pts)
+        self._add(pts, progress)
 
     # -- construction ---------------------------------------------------------------------
 
-    def _add(self, pts: NDArray[np.float64]) -> None:
+    def _add(self, pts: NDArray[np.float64], progress: ProgressArg = False) -> None:
         n = len(self._points)
-        vertex_of_point, simplices, neighbors, hull = self._core.insert(pts, n)
+        try:
+            with Progress(progress, len(pts), "Delaunay") as report:
+                vertex_of_point, simplices, neighbors, hull = self._core.insert(
+                    pts, n, report if report.enabled else None, on_main_thread()
+                )
+        except BaseException:
+            if n:  # the core holds part of this batch now: rebuild it from the earlier ones
+                self._core = self._replayed(self._points, self._batch_ends)._core
+            raise
         if n:
             pts = np.concatenate([self._points, pts])
             vertex_of_point = np.concatenate([self._vertex_of_point, vertex_of_point])
@@ -96,12 +109,13 @@ class Delaunay:
         self._batch_ends.append(len(pts))
         self._cache: dict[str, Any] = {}
 
-    def insert(self, points: Any) -> None:
+    def insert(self, points: Any, *, progress: ProgressArg = False) -> None:
         """Insert more points into the triangulation.
 
         Existing point indices stay valid; the new points get indices ``npoints``,
         ``npoints + 1``, ... in their input order. ``simplices`` and ``neighbors`` are
-        recomputed (triangle rows are renumbered).
+        recomputed (triangle rows are renumbered). ``progress`` is as for the constructor. If
+        the insertion is interrupted (Ctrl-C), the object is left as it was before the call.
 
         Examples
         --------
@@ -113,7 +127,7 @@ class Delaunay:
         """
         pts = as_points(points)
         with self._lock:
-            self._add(pts)
+            self._add(pts, progress)
 
     # -- pickling and copying -------------------------------------------------------------
 
@@ -121,12 +135,19 @@ class Delaunay:
         return {"points": self._points, "batch_ends": list(self._batch_ends)}
 
     def __setstate__(self, state: dict[str, Any]) -> None:
-        # The insertion order is deterministic, so replaying the batches rebuilds the very same
-        # triangulation, simplex numbering included.
-        points, ends = state["points"], state["batch_ends"]
-        self.__init__(points[: ends[0]])  # type: ignore[misc]
-        for start, end in zip(ends, ends[1:]):
-            self.insert(points[start:end])
+        self.__dict__.update(self._replayed(state["points"], state["batch_ends"]).__dict__)
+
+    @staticmethod
+    def _replayed(points: NDArray[np.float64], batch_ends: list[int]) -> Delaunay:
+        """A triangulation built by inserting the same batches again.
+
+        The insertion order is deterministic, so this is the very same triangulation, simplex
+        numbering included.
+        """
+        tri = Delaunay(points[: batch_ends[0]])
+        for start, end in zip(batch_ends, batch_ends[1:]):
+            tri.insert(points[start:end])
+        return tri
 
     def __copy__(self) -> Delaunay:
         clone = object.__new__(Delaunay)

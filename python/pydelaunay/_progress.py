@@ -1,0 +1,65 @@
+"""Progress reports for long work: a tqdm bar, a plain line on stderr, or the caller's callback."""
+
+from __future__ import annotations
+
+import sys
+import threading
+import time
+from typing import Any, Callable, Union
+
+__all__ = ["Progress", "ProgressArg", "on_main_thread"]
+
+#: ``progress=`` takes False (silent), True (a tqdm bar, or a line on stderr without tqdm), or a
+#: callable ``f(done, total)``.
+ProgressArg = Union[bool, Callable[[int, int], Any], None]
+
+
+def on_main_thread() -> bool:
+    """Whether Ctrl-C can reach this thread (Python delivers signals to the main thread only)."""
+    return threading.current_thread() is threading.main_thread()
+
+
+class Progress:
+    """Reports ``done`` of ``total`` items; use as a context manager, call with counts."""
+
+    def __init__(self, progress: ProgressArg, total: int, desc: str) -> None:
+        self.total, self.desc = total, desc
+        self._callback: Callable[[int, int], Any] | None = None
+        self._bar: Any = None
+        self._last_line = 0.0
+        if callable(progress):
+            self._callback = progress
+        elif progress:
+            try:
+                from tqdm.auto import tqdm
+            except ImportError:
+                self._callback = self._print
+            else:
+                self._bar = tqdm(total=total, desc=desc, unit="pt", unit_scale=True)
+
+    @property
+    def enabled(self) -> bool:
+        return self._callback is not None or self._bar is not None
+
+    def __call__(self, done: int) -> None:
+        if self._bar is not None:
+            self._bar.update(done - self._bar.n)
+        elif self._callback is not None:
+            self._callback(done, self.total)
+
+    def _print(self, done: int, total: int) -> None:
+        now = time.monotonic()
+        if done < total and now - self._last_line < 0.5:
+            return
+        self._last_line = now
+        end = "\n" if done >= total else "\r"
+        print(f"{self.desc}: {done:,} / {total:,} points", end=end, file=sys.stderr, flush=True)
+
+    def __enter__(self) -> Progress:
+        return self
+
+    def __exit__(self, exc_type: object, *rest: object) -> None:
+        if exc_type is None and self.enabled:
+            self(self.total)
+        if self._bar is not None:
+            self._bar.close()
