@@ -23,6 +23,7 @@ find_package(Threads REQUIRED)
 # cpp/src: plain C++ over CGAL, no Python; testable and profilable on its own.
 add_library(pydelaunay_core STATIC
   cpp/src/delaunay.cpp
+  cpp/src/insertion.cpp
   cpp/src/predicates.cpp
   cpp/src/spatial_sort.cpp)
 target_include_directories(pydelaunay_core PUBLIC cpp/include)

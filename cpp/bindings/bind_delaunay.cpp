@@ -24,7 +24,7 @@ py::array_t<Index> run_query(const DelaunayCore& self, const PointArray& xi) {
 // Reports progress to `progress(done)` when it is not None, and turns a pending Ctrl-C into
 // KeyboardInterrupt when `check_interrupts` (signals reach only the main thread), taking the
 // GIL back for that moment. Neither: no report at all, so other threads never wait for the GIL.
-DelaunayCore::Progress progress_reporter(const py::object& progress, bool check_interrupts) {
+Progress progress_reporter(const py::object& progress, bool check_interrupts) {
     if (progress.is_none() && !check_interrupts) return {};
     return [&progress](std::size_t done) {
         py::gil_scoped_acquire gil;
@@ -39,7 +39,7 @@ py::tuple insert(DelaunayCore& self, const PointArray& points, Index first_index
     require_points(points, "points");
     const std::size_t n = static_cast<std::size_t>(points.shape(0));
     std::vector<Index> vertex_of_point(n);
-    const DelaunayCore::Progress report = progress_reporter(progress, check_interrupts);
+    const Progress report = progress_reporter(progress, check_interrupts);
     FaceArrays faces;
     {
         py::gil_scoped_release release;
@@ -65,8 +65,7 @@ void bind_delaunay(py::module_& m) {
              })
         .def("insert", &insert, py::arg("points").noconvert(), py::arg("first_index"),
              py::arg("progress") = py::none(), py::arg("check_interrupts") = false)
-        .def_property_readonly_static("progress_every",
-                                      [](const py::object&) { return DelaunayCore::kProgressEvery; })
+        .def_property_readonly_static("progress_every", [](const py::object&) { return kProgressEvery; })
         .def_property_readonly("dimension", &DelaunayCore::dimension)
         .def_property_readonly("number_of_vertices", &DelaunayCore::number_of_vertices)
         .def("find_simplex", &run_query<&DelaunayCore::find_simplex>, py::arg("xi").noconvert())

@@ -1,16 +1,13 @@
 #include "pydelaunay/delaunay.hpp"
 
 #include <algorithm>
-#include <atomic>
-#include <condition_variable>
-#include <exception>
-#include <functional>
 #include <iterator>
 #include <limits>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
 
+#include "pydelaunay/insertion.hpp"
 #include "pydelaunay/spatial_sort.hpp"
 
 namespace pydelaunay {
@@ -27,60 +24,6 @@ constexpr std::size_t kSortQueriesFrom = 64;
 
 // Below this many faces per thread, writing the face arrays is not worth another thread.
 constexpr std::size_t kFacesPerThread = 200000;
-
-// From this many points on, a second thread sorts the later BRIO rounds while the first
-// inserts the earlier ones.
-constexpr std::size_t kPipelineFrom = 50000;
-
-// Runs prepare(0), prepare(1), ... on a thread of its own (or, unpipelined, on demand in
-// wait_for), and lets the caller wait until a round is prepared. The destructor joins the
-// thread, so an exception on either side leaves no thread behind; one thrown by prepare is
-// rethrown by wait_for.
-class RoundPipeline {
-  public:
-    RoundPipeline(std::size_t rounds, bool pipelined, std::function<void(std::size_t)> prepare)
-        : rounds_(rounds), prepare_(std::move(prepare)) {
-        if (pipelined) worker_ = std::thread([this] { run(); });
-    }
-    ~RoundPipeline() {
-        stop_ = true;
-        if (worker_.joinable()) worker_.join();
-    }
-    RoundPipeline(const RoundPipeline&) = delete;
-    RoundPipeline& operator=(const RoundPipeline&) = delete;
-
-    void wait_for(std::size_t round) {
-        if (!worker_.joinable()) return prepare_(round);
-        std::unique_lock lock(mutex_);
-        ready_cv_.wait(lock, [&] { return ready_ > round || error_; });
-        if (error_) std::rethrow_exception(error_);
-    }
-
-  private:
-    void run() {
-        try {
-            for (std::size_t r = 0; r < rounds_ && !stop_; ++r) {
-                prepare_(r);
-                std::lock_guard lock(mutex_);
-                ready_ = r + 1;
-                ready_cv_.notify_one();
-            }
-        } catch (...) {
-            std::lock_guard lock(mutex_);
-            error_ = std::current_exception();
-            ready_cv_.notify_one();
-        }
-    }
-
-    const std::size_t rounds_;
-    std::function<void(std::size_t)> prepare_;
-    std::mutex mutex_;
-    std::condition_variable ready_cv_;
-    std::size_t ready_ = 0;
-    std::exception_ptr error_;
-    std::atomic<bool> stop_{false};
-    std::thread worker_;
-};
 
 // Runs visit(k) for every query k, in Hilbert order when the batch is large.
 template <class Visit>
@@ -106,52 +49,11 @@ FaceArrays DelaunayCore::insert(const double* xy, std::size_t n, Index first_ind
     if (n > static_cast<std::size_t>(std::numeric_limits<Index>::max() - first_index))
         throw std::invalid_argument("points: too many points for int32 indices");
     std::unique_lock lock(mutex_);
-    insert_points(xy, n, first_index, vertex_of_point, progress);
+    // The sorted copy lives only in insert_points, so it is freed before the face arrays are
+    // allocated.
+    insert_points(dt_, xy, n, first_index, vertex_of_point, progress, [](std::size_t, Vertex_handle) {});
     order_line();
     return number_faces();
-}
-
-// The sorted copy lives only here, so it is freed before the face arrays are allocated.
-void DelaunayCore::insert_points(const double* xy, std::size_t n, Index first_index, Index* vertex_of_point,
-                                 const Progress& progress) {
-    BrioRounds brio(xy, n);
-    const std::vector<std::uint32_t>& order = brio.order();
-    std::vector<Point> sorted(n);
-    RoundPipeline rounds(brio.rounds(), n >= kPipelineFrom, [&](std::size_t r) {
-        brio.sort_round(r);
-        for (std::size_t k = brio.begin(r); k < brio.end(r); ++k) sorted[k] = point_at(xy, order[k]);
-    });
-
-    for (std::size_t i = 0; i < n; ++i) vertex_of_point[i] = first_index + static_cast<Index>(i);
-    // A duplicate is mapped to the index its vertex carries; if it has the lower index it
-    // takes the vertex over. Chains this leaves are resolved once all points are in.
-    std::vector<Index> duplicates;
-    Face_handle hint;
-    for (std::size_t r = 0; r < brio.rounds(); ++r) {
-        rounds.wait_for(r);
-        for (std::size_t k = brio.begin(r); k < brio.end(r); ++k) {
-            const Index index = first_index + static_cast<Index>(order[k]);
-            const std::size_t before = dt_.number_of_vertices();
-            if (progress && k % kProgressEvery == 0 && k > 0) progress(k);
-            const Vertex_handle v = dt_.insert(sorted[k], hint);
-            hint = v->face();
-            if (dt_.number_of_vertices() != before) {
-                v->info() = index;
-                continue;
-            }
-            const Index kept = std::min(index, v->info());
-            const Index other = std::max(index, v->info());
-            v->info() = kept;
-            vertex_of_point[other - first_index] = kept;
-            duplicates.push_back(other);
-        }
-    }
-    for (Index d : duplicates) {
-        Index r = vertex_of_point[d - first_index];
-        while (r >= first_index && vertex_of_point[r - first_index] != r)
-            r = vertex_of_point[r - first_index];
-        vertex_of_point[d - first_index] = r;
-    }
 }
 
 namespace {
@@ -196,7 +98,7 @@ FaceArrays DelaunayCore::number_faces() {
     for_each_face_run(dt_, m, [simplices](Finite_faces_iterator f, Index row, Index end) {
         for (; row < end; ++f, ++row) {
             f->info().row = row;
-            for (int i = 0; i < 3; ++i) simplices[3 * row + i] = f->vertex(i)->info();
+            for (int i = 0; i < 3; ++i) simplices[3 * row + i] = f->vertex(i)->info().index;
         }
     });
     for_each_face_run(dt_, m, [neighbors](Finite_faces_iterator f, Index row, Index end) {
@@ -207,7 +109,7 @@ FaceArrays DelaunayCore::number_faces() {
     // Around the infinite vertex, counter-clockwise is clockwise along the hull.
     auto circ = dt_.incident_vertices(dt_.infinite_vertex()), done = circ;
     do {
-        out.hull_vertices.push_back(circ->info());
+        out.hull_vertices.push_back(circ->info().index);
     } while (--circ != done);
     return out;
 }
@@ -273,7 +175,7 @@ Index DelaunayCore::nearest_on_line(const Point& p) const {
         else
             hi = mid;
     }
-    return line_[lo]->info();
+    return line_[lo]->info().index;
 }
 
 void DelaunayCore::nearest_vertex(const double* xy, std::size_t n, Index* out) const {
@@ -289,7 +191,7 @@ void DelaunayCore::nearest_vertex(const double* xy, std::size_t n, Index* out) c
     Face_handle hint;
     for_each_query(xy, n, [&](std::size_t k) {
         const Vertex_handle v = dt_.nearest_vertex(point_at(xy, k), hint);
-        out[k] = v->info();
+        out[k] = v->info().index;
         hint = v->face();
     });
 }

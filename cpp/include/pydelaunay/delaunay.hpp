@@ -6,6 +6,7 @@
 #include <shared_mutex>
 #include <vector>
 
+#include "pydelaunay/insertion.hpp"
 #include "pydelaunay/kernel.hpp"
 
 namespace pydelaunay {
@@ -26,12 +27,6 @@ class DelaunayCore {
     DelaunayCore(const DelaunayCore& other);
     DelaunayCore& operator=(const DelaunayCore&) = delete;
 
-    // Called with the number of points inserted so far, every kProgressEvery points. It may
-    // throw to stop the insertion (a Ctrl-C); the triangulation then holds only some of the
-    // points and the caller must discard it or rebuild it.
-    using Progress = std::function<void(std::size_t done)>;
-    static constexpr std::size_t kProgressEvery = 1 << 16;
-
     // Inserts n points (x, y interleaved), giving them the indices first_index, first_index+1, ...
     // vertex_of_point[i] receives the index of the point kept at point i's position: i itself,
     // or for an exact duplicate the lowest index that has the same coordinates. Returns the
@@ -48,8 +43,6 @@ class DelaunayCore {
     void nearest_vertex(const double* xy, std::size_t n, Index* out) const;
 
   private:
-    void insert_points(const double* xy, std::size_t n, Index first_index, Index* vertex_of_point,
-                       const Progress& progress);
     FaceArrays number_faces();
 
     void order_line();

@@ -18,6 +18,13 @@ using Index = std::int32_t;
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = Kernel::Point_2;
 
+// A vertex's index into `points`: input points keep theirs; points CGAL adds (constraint
+// crossings, refinement) start at -1 and are numbered after the input. (CGAL leaves a bare
+// int info uninitialized.)
+struct VertexIndex {
+    Index index = -1;
+};
+
 // A face's row in `simplices`; -1 until numbered, and always -1 for infinite faces. (CGAL
 // leaves a bare int info uninitialized.) Fits in the face's padding: a face stays 56 bytes.
 struct FaceRow {
@@ -26,7 +33,7 @@ struct FaceRow {
 
 // Vertex info: the input index of the point. Face info: its FaceRow, so neighbours and
 // point location map straight to output rows.
-using VertexBase = CGAL::Triangulation_vertex_base_with_info_2<Index, Kernel>;
+using VertexBase = CGAL::Triangulation_vertex_base_with_info_2<VertexIndex, Kernel>;
 using FaceBase = CGAL::Triangulation_face_base_with_info_2<FaceRow, Kernel>;
 using Tds = CGAL::Triangulation_data_structure_2<VertexBase, FaceBase>;
 using DelaunayTriangulation = CGAL::Delaunay_triangulation_2<Kernel, Tds>;
