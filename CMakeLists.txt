@@ -22,9 +22,11 @@ find_package(Threads REQUIRED)
 
 # cpp/src: plain C++ over CGAL, no Python; testable and profilable on its own.
 add_library(pydelaunay_core STATIC
+  cpp/src/constrained.cpp
   cpp/src/delaunay.cpp
   cpp/src/insertion.cpp
   cpp/src/predicates.cpp
+  cpp/src/refine.cpp
   cpp/src/spatial_sort.cpp)
 target_include_directories(pydelaunay_core PUBLIC cpp/include)
 target_link_libraries(pydelaunay_core PUBLIC CGAL::CGAL Threads::Threads)
@@ -34,6 +36,7 @@ set_target_properties(pydelaunay_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # cpp/bindings: the thin pybind11 layer.
 pybind11_add_module(_core
   cpp/bindings/module.cpp
+  cpp/bindings/bind_constrained.cpp
   cpp/bindings/bind_delaunay.cpp
   cpp/bindings/bind_predicates.cpp)
 target_link_libraries(_core PRIVATE pydelaunay_core)

@@ -5,6 +5,7 @@
 namespace py = pybind11;
 
 namespace pydelaunay {
+void bind_constrained(py::module_& m);
 void bind_delaunay(py::module_& m);
 void bind_predicates(py::module_& m);
 }  // namespace pydelaunay
@@ -14,5 +15,6 @@ PYBIND11_MODULE(_core, m) {
     // std::invalid_argument -> ValueError and std::bad_alloc -> MemoryError are pybind11's own.
     py::register_exception<CGAL::Failure_exception>(m, "CGALError", PyExc_RuntimeError);
     pydelaunay::bind_delaunay(m);
+    pydelaunay::bind_constrained(m);
     pydelaunay::bind_predicates(m);
 }

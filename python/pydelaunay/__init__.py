@@ -7,9 +7,19 @@
 """
 
 from ._core import CGALError
+from .constrained import ConstrainedDelaunay, IntersectingConstraintsError, triangulate_polygon
 from .delaunay import Delaunay
 from .predicates import incircle, orient2d
 
 __version__ = "0.1.0"
 
-__all__ = ["CGALError", "Delaunay", "__version__", "incircle", "orient2d"]
+__all__ = [
+    "CGALError",
+    "ConstrainedDelaunay",
+    "Delaunay",
+    "IntersectingConstraintsError",
+    "__version__",
+    "incircle",
+    "orient2d",
+    "triangulate_polygon",
+]

@@ -1,5 +1,5 @@
 # Type stubs for the compiled core (cpp/bindings). Users import pydelaunay, not this module.
-from typing import Callable
+from typing import Any, Callable
 
 import numpy as np
 from numpy.typing import NDArray
@@ -31,3 +31,28 @@ def orient2d(
 def incircle(
     a: NDArray[np.float64], b: NDArray[np.float64], c: NDArray[np.float64], d: NDArray[np.float64]
 ) -> NDArray[np.int8]: ...
+
+class ConstrainedCore:
+    def __init__(self) -> None: ...
+    def copy(self) -> ConstrainedCore: ...
+    def build(self, points: NDArray[np.float64], segments: NDArray[np.int32]) -> NDArray[np.int32]:
+        """Inserts points then segments; returns vertex_of_point."""
+    def crossings(self) -> list[tuple[int, int, float, float]]:
+        """(segment, segment, x, y) for each pair of input segments that cross or overlap."""
+    def mark_domain(self, rule: str, holes: NDArray[np.float64]) -> list[int]:
+        """Marks the domain by rule ('hull', 'enclosed', 'nesting'); returns useless seeds."""
+    def arrays(self) -> dict[str, NDArray[Any]]:
+        """added_points, simplices, neighbors, is_constrained, region, constraint_edges/source."""
+    def find_simplex(self, xi: NDArray[np.float64]) -> NDArray[np.int32]: ...
+    def make_conforming(self, gabriel: bool) -> None: ...
+    def refine(
+        self,
+        min_angle: float,
+        max_area: float,
+        max_edge: float,
+        max_points: int,
+        lloyd_iterations: int,
+    ) -> bool:
+        """Refines in place; returns whether every criterion was met within max_points."""
+    @property
+    def number_of_points(self) -> int: ...

@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["as_points"]
+__all__ = ["as_points", "as_segments"]
 
 
 def _first_bad_row(raw: Any) -> int | None:
@@ -67,3 +67,52 @@ def as_points(x: Any, name: str = "points") -> NDArray[np.float64]:
         bad = points[row][~np.isfinite(points[row])][0]
         raise ValueError(f"{name} has a non-finite coordinate ({bad}) at row {row}")
     return points
+
+
+def as_segments(x: Any, points: NDArray[np.float64], name: str = "segments") -> NDArray[np.int32]:
+    """Return segments as a C-contiguous int32 array of shape (s, 2) of valid point indices.
+
+    ``None`` or an empty sequence gives shape (0, 2). A segment must join two different
+    points: equal indices or equal coordinates are an error.
+
+    Examples
+    --------
+    >>> pts = as_points([[0, 0], [1, 0], [1, 1]])
+    >>> as_segments([[0, 1], [1, 2]], pts).tolist()
+    [[0, 1], [1, 2]]
+    >>> as_segments([[0, 3]], pts)
+    Traceback (most recent call last):
+        ...
+    ValueError: segments has an index out of range (3, for 3 points) at row 0
+    """
+    if x is None:
+        return np.empty((0, 2), dtype=np.int32)
+    try:
+        raw = np.asarray(x)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be an integer array of shape (s, 2): {exc}") from None
+    if raw.shape == (0,):
+        return np.empty((0, 2), dtype=np.int32)
+    if raw.ndim != 2 or raw.shape[1] != 2:
+        raise ValueError(f"{name} must have shape (s, 2), got shape {raw.shape}")
+    if raw.dtype.kind not in "iu":
+        if raw.dtype.kind == "f" and np.all(np.isfinite(raw)) and np.all(raw == np.round(raw)):
+            raw = raw.astype(np.int64)
+        else:
+            raise ValueError(f"{name} must hold integer point indices, got {raw.dtype} values")
+    bad = np.flatnonzero(((raw < 0) | (raw >= len(points))).any(axis=1))
+    if len(bad):
+        row = int(bad[0])
+        value = raw[row][(raw[row] < 0) | (raw[row] >= len(points))][0]
+        raise ValueError(
+            f"{name} has an index out of range ({value}, for {len(points)} points) at row {row}"
+        )
+    segs = np.ascontiguousarray(raw, dtype=np.int32)
+    same = np.flatnonzero((points[segs[:, 0]] == points[segs[:, 1]]).all(axis=1))
+    if len(same):
+        row = int(same[0])
+        raise ValueError(
+            f"{name} has a zero-length segment at row {row} (points {segs[row, 0]} and "
+            f"{segs[row, 1]} coincide)"
+        )
+    return segs

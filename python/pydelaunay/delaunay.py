@@ -23,6 +23,20 @@ def _frozen(a: NDArray[Any]) -> NDArray[Any]:
     return a
 
 
+def _query_points(xi: Any) -> tuple[NDArray[np.float64], tuple[int, ...]]:
+    """Query points ``xi`` of shape (..., 2) as validated (q, 2) points, and the shape (...)."""
+    try:
+        shape: tuple[int, ...] | None = np.shape(xi)
+    except ValueError:
+        shape = None  # ragged: as_points names the bad row
+    if shape == (0,):
+        shape = (0, 2)
+    if shape is not None and (len(shape) == 0 or shape[-1] != 2):
+        raise ValueError(f"xi must have shape (..., 2), got shape {shape}")
+    flat = as_points(xi if shape is None or len(shape) == 2 else np.reshape(xi, (-1, 2)), "xi")
+    return flat, (len(flat),) if shape is None else shape[:-1]
+
+
 class Delaunay:
     """Delaunay triangulation of points in the plane, computed with CGAL's exact predicates.
 
@@ -328,17 +342,8 @@ class Delaunay:
     # -- queries --------------------------------------------------------------------------
 
     def _query(self, method: Callable[[NDArray[np.float64]], IndexArray], xi: Any) -> IndexArray:
-        try:
-            shape: tuple[int, ...] | None = np.shape(xi)
-        except ValueError:
-            shape = None  # ragged: as_points names the bad row
-        if shape == (0,):
-            shape = (0, 2)
-        if shape is not None and (len(shape) == 0 or shape[-1] != 2):
-            raise ValueError(f"xi must have shape (..., 2), got shape {shape}")
-        flat = xi if shape is None or len(shape) == 2 else np.reshape(xi, (-1, 2))
-        result = method(as_points(flat, "xi"))
-        return result if shape is None else result.reshape(shape[:-1])
+        flat, shape = _query_points(xi)
+        return method(flat).reshape(shape)
 
     def find_simplex(self, xi: Any) -> IndexArray:
         """Row of a triangle containing each query point, -1 outside the hull.

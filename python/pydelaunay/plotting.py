@@ -7,9 +7,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 if TYPE_CHECKING:
+    from .constrained import ConstrainedDelaunay
     from .delaunay import Delaunay
 
-__all__ = ["plot_delaunay"]
+__all__ = ["plot_constrained", "plot_delaunay"]
 
 
 def _pyplot() -> Any:
@@ -67,6 +68,39 @@ def plot_delaunay(
         )
     if show_points and len(pts):
         ax.plot(pts[:, 0], pts[:, 1], ".", color="black", markersize=2)
+    if len(pts):
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        pad = 0.02 * max(float((hi - lo).max()), 1e-300)
+        ax.set_xlim(lo[0] - pad, hi[0] + pad)
+        ax.set_ylim(lo[1] - pad, hi[1] + pad)
+    ax.set_aspect("equal")
+    return ax
+
+
+def plot_constrained(
+    cdt: ConstrainedDelaunay,
+    ax: Any = None,
+    *,
+    edge_color: str = "#1f5fa8",
+    constraint_color: str = "#d0542c",
+    fill_regions: bool = True,
+) -> Any:
+    """Draw a constrained triangulation: its triangles (filled by region), edges, constraints."""
+    from matplotlib.collections import LineCollection, PolyCollection
+
+    if ax is None:
+        _, ax = _pyplot().subplots(figsize=(7, 7))
+    pts, s = cdt.points, cdt.simplices
+    if fill_regions and len(s):
+        colors = _pyplot().get_cmap("Pastel1")(cdt.region % 9)
+        ax.add_collection(PolyCollection(_segments(pts[s]), facecolors=colors, edgecolors="none"))
+    edges = np.concatenate([s[:, [1, 2]], s[:, [2, 0]], s[:, [0, 1]]])
+    ax.add_collection(LineCollection(_segments(pts[edges]), colors=edge_color, linewidths=0.4))
+    ax.add_collection(
+        LineCollection(
+            _segments(pts[cdt.constraint_edges]), colors=constraint_color, linewidths=1.4
+        )
+    )
     if len(pts):
         lo, hi = pts.min(axis=0), pts.max(axis=0)
         pad = 0.02 * max(float((hi - lo).max()), 1e-300)

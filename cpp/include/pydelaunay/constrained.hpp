@@ -2,6 +2,9 @@
 // Constrained_Delaunay_triangulation_2, with the face and vertex bases Mesh_2 needs.
 #pragma once
 
+// CGAL 5.5's Mesh_2 headers (Constrained_voronoi_diagram_2.h) use its macros without it.
+#include <CGAL/triangulation_assertions.h>
+//
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Constrained_triangulation_plus_2.h>
 #include <CGAL/Delaunay_mesh_face_base_2.h>
@@ -85,6 +88,7 @@ class ConstrainedCore {
 
   private:
     void number_added_points();
+    std::vector<Point> domain_seeds() const;  // a point inside each region of the domain
     Index source_of(ConstrainedTriangulation::Vertex_handle a,
                     ConstrainedTriangulation::Vertex_handle b) const;
     std::vector<Index> sources_of_edge(ConstrainedTriangulation::Vertex_handle a,

@@ -1,0 +1,113 @@
+// Refinement and conforming of the constrained triangulation: CGAL's Mesh_2 package.
+#include <CGAL/Delaunay_mesh_size_criteria_2.h>
+#include <CGAL/Delaunay_mesher_2.h>
+#include <CGAL/Triangulation_conformer_2.h>
+#include <CGAL/lloyd_optimize_mesh_2.h>
+
+#include <cmath>
+#include <mutex>
+#include <set>
+#include <vector>
+
+#include "pydelaunay/constrained.hpp"  // first: it includes what Mesh_2's headers forget
+
+namespace pydelaunay {
+namespace {
+
+using Face_handle = ConstrainedTriangulation::Face_handle;
+
+// CGAL's angle-and-edge-length criteria with an area bound on top: a triangle larger than
+// max_area is as bad as one with too long an edge.
+class Criteria : public CGAL::Delaunay_mesh_size_criteria_2<ConstrainedTriangulation> {
+    using Base = CGAL::Delaunay_mesh_size_criteria_2<ConstrainedTriangulation>;
+
+  public:
+    Criteria(double min_angle_degrees, double max_edge, double max_area)
+        : CGAL::Delaunay_mesh_criteria_2<ConstrainedTriangulation>(sine_squared(min_angle_degrees)),
+          Base(sine_squared(min_angle_degrees), max_edge),
+          max_area_(max_area) {}
+
+    class Is_bad : public Base::Is_bad {
+      public:
+        Is_bad(double b, double max_edge, double max_area, const Kernel& k)
+            : Base::Is_bad(b, max_edge, k), max_area_(max_area) {}
+        using Base::Is_bad::operator();
+        CGAL::Mesh_2::Face_badness operator()(const ConstrainedTriangulation::Face_handle& f,
+                                              Quality& q) const {
+            const CGAL::Mesh_2::Face_badness badness = Base::Is_bad::operator()(f, q);
+            if (max_area_ <= 0 || badness == CGAL::Mesh_2::IMPERATIVELY_BAD) return badness;
+            const double area =
+                std::abs(CGAL::area(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point()));
+            if (area <= max_area_) return badness;
+            q.second = std::max(q.second, area / max_area_);  // "size" above 1: split it first
+            q.first = 1;
+            return CGAL::Mesh_2::IMPERATIVELY_BAD;
+        }
+
+      private:
+        double max_area_;
+    };
+
+    Is_bad is_bad_object() const { return Is_bad(this->bound(), this->size_bound(), max_area_, Kernel()); }
+
+  private:
+    static double sine_squared(double degrees) {
+        const double s = std::sin(degrees * M_PI / 180.0);
+        return s * s;
+    }
+    double max_area_;
+};
+
+}  // namespace
+
+std::vector<Point> ConstrainedCore::domain_seeds() const {
+    std::vector<Point> seeds;
+    std::set<Face_handle> seen;
+    for (auto f = ct_.finite_faces_begin(); f != ct_.finite_faces_end(); ++f) {
+        if (!f->is_in_domain() || seen.count(f)) continue;
+        seeds.push_back(CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point()));
+        std::vector<Face_handle> stack{f};
+        seen.insert(f);
+        while (!stack.empty()) {
+            const Face_handle g = stack.back();
+            stack.pop_back();
+            for (int i = 0; i < 3; ++i) {
+                const Face_handle h = g->neighbor(i);
+                if (!g->is_constrained(i) && h->is_in_domain() && seen.insert(h).second) stack.push_back(h);
+            }
+        }
+    }
+    return seeds;
+}
+
+void ConstrainedCore::make_conforming(bool gabriel) {
+    std::unique_lock lock(mutex_);
+    if (gabriel)
+        CGAL::make_conforming_Gabriel_2(ct_);
+    else
+        CGAL::make_conforming_Delaunay_2(ct_);
+}
+
+bool ConstrainedCore::refine(double min_angle, double max_area, double max_edge, std::size_t max_points,
+                             int lloyd_iterations) {
+    std::unique_lock lock(mutex_);
+    const Criteria criteria(min_angle, max_edge, max_area);
+    CGAL::Delaunay_mesher_2<ConstrainedTriangulation, Criteria> mesher(ct_, criteria);
+    mesher.init(/*domain_specified=*/true);
+    // Mesher's own refine_mesh() is this loop without the point budget.
+    while (!mesher.is_refinement_done() && ct_.number_of_vertices() < max_points)
+        mesher.step_by_step_refine_mesh();
+    const bool done = mesher.is_refinement_done();
+    if (lloyd_iterations > 0) {
+        // Lloyd re-marks the domain after each move, from seeds: give it a point inside each
+        // region of the domain as it stands (constrained vertices do not move, so each point
+        // stays in its region).
+        const std::vector<Point> seeds = domain_seeds();
+        CGAL::lloyd_optimize_mesh_2(ct_, CGAL::parameters::max_iteration_number = lloyd_iterations,
+                                    CGAL::parameters::seeds_begin = seeds.begin(),
+                                    CGAL::parameters::seeds_end = seeds.end(), CGAL::parameters::mark = true);
+    }
+    return done;
+}
+
+}  // namespace pydelaunay

@@ -1,0 +1,360 @@
+"""`ConstrainedDelaunay`: constrained Delaunay triangulations, polygon domains, quality meshes."""
+
+from __future__ import annotations
+
+import math
+import threading
+import warnings
+from collections.abc import Sequence
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import _core
+from ._validation import as_points, as_segments
+
+__all__ = ["ConstrainedDelaunay", "IntersectingConstraintsError", "triangulate_polygon"]
+
+IndexArray = NDArray[np.int32]
+Domain = Literal["hull", "enclosed", "nesting"]
+
+#: Beyond this smallest angle CGAL's mesher is not guaranteed to terminate (arcsin(1/(2*sqrt 2))).
+GUARANTEED_MIN_ANGLE = math.degrees(math.asin(1 / (2 * math.sqrt(2))))
+
+
+class IntersectingConstraintsError(ValueError):
+    """Two input segments cross or overlap, and ``on_intersection="raise"`` was asked for."""
+
+
+def _frozen(a: NDArray[Any]) -> NDArray[Any]:
+    a.flags.writeable = False
+    return a
+
+
+class ConstrainedDelaunay:
+    """Constrained Delaunay triangulation of points and segments, over CGAL.
+
+    Every input segment is a chain of edges of the triangulation, and every triangle is
+    constrained-Delaunay: no vertex visible from inside it lies inside its circumcircle
+    (decided with exact predicates).
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 2)
+        The vertices. Every input point is a vertex of the result, unless it lies outside the
+        domain (reported in ``points_outside_domain``, with a warning).
+    segments : array_like of int, shape (s, 2), optional
+        Constraints, as pairs of indices into ``points``. Crossing or overlapping segments are
+        split where they meet: CGAL computes the crossing points, which join ``points`` after
+        the input, and ``constraint_source`` tells which input segment each piece came from.
+    holes : array_like, shape (h, 2), optional
+        Hole seeds, as in Triangle: the region around each seed, up to the segments that
+        enclose it, is removed from the domain. A seed outside the domain warns.
+    conforming : {None, "delaunay", "gabriel"}
+        Split constrained edges (CGAL's ``make_conforming_Delaunay_2`` /
+        ``make_conforming_Gabriel_2``) until every one is a Delaunay (or Gabriel) edge.
+    domain : {"hull", "enclosed", "nesting"}, optional
+        Which triangles make the domain. "hull": the whole convex hull. "enclosed": what the
+        segments enclose, as Triangle's ``-p`` (triangles reachable from outside the hull
+        without crossing a segment are removed). "nesting": the odd nesting levels between
+        closed rings, as in CGAL's polygon example (a polygon minus its holes). The default is
+        "enclosed" when ``holes`` are given and "hull" otherwise.
+    on_intersection : {"split", "raise"}
+        "raise" makes crossing or overlapping segments an :class:`IntersectingConstraintsError`.
+
+    Attributes
+    ----------
+    points : ndarray of float64, shape (n + extra, 2)
+        The input points in input order, then the points the algorithm added.
+    simplices : ndarray of int32, shape (m, 3)
+        The domain's triangles, counter-clockwise.
+    neighbors : ndarray of int32, shape (m, 3)
+        ``neighbors[j, i]`` is the triangle opposite ``simplices[j, i]``, -1 across the domain
+        boundary.
+    is_constrained : ndarray of bool, shape (m, 3)
+        Whether the edge opposite ``simplices[j, i]`` is a constraint.
+    constraint_edges : ndarray of int32, shape (c, 2)
+        The constrained edges (pieces of the input segments), each once, lower index first.
+    constraint_source : ndarray of int32, shape (c,)
+        The input segment each piece came from (the lowest, where segments overlap).
+    region : ndarray of int32, shape (m,)
+        The connected region between constraints that each triangle lies in.
+    vertex_of_point : ndarray of int32, shape (n,)
+        As for :class:`pydelaunay.Delaunay`: duplicates map to the lowest equal index.
+
+    Examples
+    --------
+    >>> import pydelaunay as pdl
+    >>> square = [[0, 0], [2, 0], [2, 2], [0, 2]]
+    >>> cdt = pdl.ConstrainedDelaunay(square + [[1, 1]], [[0, 1], [1, 2], [2, 3], [3, 0]])
+    >>> cdt.simplices.shape, int(cdt.is_constrained.sum())
+    ((4, 3), 4)
+    """
+
+    def __init__(
+        self,
+        points: Any,
+        segments: Any = None,
+        *,
+        holes: Any = None,
+        conforming: Literal["delaunay", "gabriel"] | None = None,
+        domain: Domain | None = None,
+        on_intersection: Literal["split", "raise"] = "split",
+    ) -> None:
+        pts = as_points(points)
+        segs = as_segments(segments, pts)
+        seeds = as_points([] if holes is None else holes, "holes")
+        if conforming not in (None, "delaunay", "gabriel"):
+            raise ValueError(
+                f"conforming must be None, 'delaunay' or 'gabriel', not {conforming!r}"
+            )
+        if on_intersection not in ("split", "raise"):
+            raise ValueError(f"on_intersection must be 'split' or 'raise', not {on_intersection!r}")
+        rule = domain or ("enclosed" if holes is not None else "hull")
+        core = _core.ConstrainedCore()
+        vertex_of_point = core.build(pts, segs)
+        if on_intersection == "raise":
+            _raise_on_crossings(core.crossings())
+        if conforming is not None:
+            core.make_conforming(conforming == "gabriel")
+        useless = core.mark_domain(rule, seeds)
+        if useless:
+            warnings.warn(
+                f"holes: seed(s) {useless} lie outside the domain and remove nothing",
+                stacklevel=2,
+            )
+        self._init(core, pts, vertex_of_point, rule, seeds)
+
+    def _init(
+        self,
+        core: _core.ConstrainedCore,
+        input_points: NDArray[np.float64],
+        vertex_of_point: IndexArray,
+        rule: str,
+        seeds: NDArray[np.float64],
+    ) -> None:
+        self._core = core
+        self._lock = threading.Lock()
+        self._input_points = input_points
+        self._rule, self._seeds = rule, seeds
+        arrays = core.arrays()
+        self._points = _frozen(np.concatenate([input_points, arrays.pop("added_points")]))
+        self._vertex_of_point = _frozen(vertex_of_point)
+        self._arrays: dict[str, NDArray[Any]] = {k: _frozen(v) for k, v in arrays.items()}
+        self._arrays["is_constrained"] = _frozen(self._arrays["is_constrained"].view(bool))
+        self.refinement_complete = True
+        used = np.zeros(len(self._points), dtype=bool)
+        used[self._arrays["simplices"].ravel()] = True
+        kept = vertex_of_point == np.arange(len(vertex_of_point))
+        self.points_outside_domain = _frozen(
+            np.flatnonzero(~used[: len(input_points)] & kept).astype(np.int32)
+        )
+
+    # -- arrays ---------------------------------------------------------------------------
+
+    @property
+    def points(self) -> NDArray[np.float64]:
+        return self._points
+
+    @property
+    def simplices(self) -> IndexArray:
+        return self._arrays["simplices"]
+
+    @property
+    def neighbors(self) -> IndexArray:
+        return self._arrays["neighbors"]
+
+    @property
+    def is_constrained(self) -> NDArray[np.bool_]:
+        return self._arrays["is_constrained"]
+
+    @property
+    def constraint_edges(self) -> IndexArray:
+        return self._arrays["constraint_edges"]
+
+    @property
+    def constraint_source(self) -> IndexArray:
+        return self._arrays["constraint_source"]
+
+    @property
+    def region(self) -> IndexArray:
+        return self._arrays["region"]
+
+    @property
+    def vertex_of_point(self) -> IndexArray:
+        return self._vertex_of_point
+
+    @property
+    def npoints(self) -> int:
+        return len(self._points)
+
+    @property
+    def nsimplex(self) -> int:
+        return len(self.simplices)
+
+    @property
+    def areas(self) -> NDArray[np.float64]:
+        """Area of each triangle."""
+        p = self._points[self.simplices]
+        d1, d2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
+        area: NDArray[np.float64] = 0.5 * (d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0])
+        return area
+
+    @property
+    def angles(self) -> NDArray[np.float64]:
+        """Interior angles in degrees, shape (m, 3): ``angles[j, i]`` is at ``simplices[j, i]``."""
+        p = self._points[self.simplices]
+        out = np.empty((len(p), 3))
+        for i in range(3):
+            u = p[:, (i + 1) % 3] - p[:, i]
+            v = p[:, (i + 2) % 3] - p[:, i]
+            cross = u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]
+            out[:, i] = np.degrees(np.arctan2(np.abs(cross), (u * v).sum(axis=1)))
+        return out
+
+    @property
+    def smallest_angle(self) -> float:
+        """The smallest interior angle of the mesh, in degrees (nan without triangles)."""
+        return float(self.angles.min()) if self.nsimplex else math.nan
+
+    def __repr__(self) -> str:
+        return (
+            f"ConstrainedDelaunay(npoints={self.npoints}, nsimplex={self.nsimplex}, "
+            f"constraints={len(self.constraint_edges)})"
+        )
+
+    # -- queries and refinement -----------------------------------------------------------
+
+    def find_simplex(self, xi: Any) -> IndexArray:
+        """Row of a domain triangle containing each query point; -1 outside the domain."""
+        from .delaunay import _query_points
+
+        flat, shape = _query_points(xi)
+        found: IndexArray = self._core.find_simplex(flat)
+        return found.reshape(shape)
+
+    def refine(
+        self,
+        min_angle: float = 20.0,
+        max_area: float | None = None,
+        max_edge: float | None = None,
+        *,
+        lloyd_iterations: int = 0,
+        max_points: int | None = None,
+    ) -> ConstrainedDelaunay:
+        """A quality mesh of the domain: a new ConstrainedDelaunay (CGAL's Delaunay_mesher_2).
+
+        Parameters
+        ----------
+        min_angle : float
+            Smallest angle wanted, in degrees. CGAL guarantees termination up to about 20.7°
+            (``GUARANTEED_MIN_ANGLE``); larger angles are attempted with a warning, and the
+            point budget ``max_points`` bounds the work.
+        max_area, max_edge : float, optional
+            Upper bounds on triangle area and edge length.
+        lloyd_iterations : int
+            Rounds of Lloyd smoothing afterwards (CGAL's ``lloyd_optimize_mesh_2``).
+        max_points : int, optional
+            Stop once the mesh has this many points (default: 10 million more than now).
+            ``refinement_complete`` tells whether the criteria were all met.
+
+        The mesh reports ``smallest_angle``; constrained edges are split, never removed, and
+        holes and regions are kept.
+        """
+        if not 0 < min_angle < 60:
+            raise ValueError(f"min_angle must be in (0, 60) degrees, got {min_angle}")
+        for name, bound in (("max_area", max_area), ("max_edge", max_edge)):
+            if bound is not None and not (math.isfinite(bound) and bound > 0):
+                raise ValueError(f"{name} must be a positive finite number, got {bound}")
+        if lloyd_iterations < 0:
+            raise ValueError(f"lloyd_iterations must be >= 0, got {lloyd_iterations}")
+        budget = self.npoints + 10_000_000 if max_points is None else int(max_points)
+        if min_angle > GUARANTEED_MIN_ANGLE:
+            warnings.warn(
+                f"min_angle={min_angle} is above {GUARANTEED_MIN_ANGLE:.2f} degrees, where CGAL's "
+                f"mesher may not terminate: refinement stops at {budget} points",
+                stacklevel=2,
+            )
+        core = self._core.copy()
+        done = core.refine(min_angle, max_area or 0.0, max_edge or 0.0, budget, lloyd_iterations)
+        mesh = object.__new__(ConstrainedDelaunay)
+        mesh._init(core, self._input_points, self._vertex_of_point, self._rule, self._seeds)
+        mesh.refinement_complete = done
+        if not done:
+            warnings.warn(f"refinement stopped at the point budget ({budget})", stacklevel=2)
+        return mesh
+
+    def plot(self, ax: Any = None, **kwargs: Any) -> Any:
+        """Draw the mesh with its constrained edges emphasised (matplotlib)."""
+        from .plotting import plot_constrained
+
+        return plot_constrained(self, ax=ax, **kwargs)
+
+
+def _raise_on_crossings(crossings: list[tuple[int, int, float, float]]) -> None:
+    if crossings:
+        a, b, x, y = crossings[0]
+        more = f" (and {len(crossings) - 1} more)" if len(crossings) > 1 else ""
+        raise IntersectingConstraintsError(
+            f"segments {a} and {b} cross or overlap at ({x!r}, {y!r}){more}"
+        )
+
+
+def _rings_of(exterior: Any, holes: Sequence[Any]) -> list[tuple[str, Any]]:
+    """(name, ring) for every ring, from arrays or a shapely Polygon / MultiPolygon."""
+    geoms = getattr(exterior, "geoms", None)
+    if hasattr(exterior, "exterior") or geoms is not None:
+        polygons = list(geoms) if geoms is not None else [exterior]
+        rings: list[tuple[str, Any]] = []
+        for k, poly in enumerate(polygons):
+            rings.append((f"polygon {k} exterior", np.asarray(poly.exterior.coords)))
+            rings += [
+                (f"polygon {k} hole {h}", np.asarray(r.coords))
+                for h, r in enumerate(poly.interiors)
+            ]
+        return rings + [(f"holes[{h}]", r) for h, r in enumerate(holes)]
+    return [("exterior", exterior)] + [(f"holes[{h}]", r) for h, r in enumerate(holes)]
+
+
+def triangulate_polygon(
+    exterior: Any, holes: Sequence[Any] = (), **kwargs: Any
+) -> ConstrainedDelaunay:
+    """Constrained Delaunay triangulation of a polygon with holes.
+
+    Parameters
+    ----------
+    exterior : array_like (k, 2), or a shapely Polygon / MultiPolygon
+        The outer ring (closed or not). A shapely geometry brings its own holes.
+    holes : sequence of array_like (k, 2)
+        Inner rings.
+    **kwargs
+        Passed to :class:`ConstrainedDelaunay` (``conforming``, ``on_intersection``).
+
+    The domain is the odd nesting levels of the rings: the polygon minus its holes (and an
+    island inside a hole is in again).
+
+    Examples
+    --------
+    >>> import pydelaunay as pdl
+    >>> square = [[0, 0], [3, 0], [3, 3], [0, 3]]
+    >>> cdt = pdl.triangulate_polygon(square, holes=[[[1, 1], [2, 1], [2, 2], [1, 2]]])
+    >>> round(float(cdt.areas.sum()), 12)
+    8.0
+    """
+    points, segments = [], []
+    start = 0
+    for name, ring in _rings_of(exterior, list(holes)):
+        pts = as_points(ring, name)
+        # Repeated consecutive points (a closed ring's last point among them) are one vertex.
+        pts = pts[np.any(pts != np.roll(pts, 1, axis=0), axis=1)] if len(pts) > 1 else pts
+        if len(np.unique(pts, axis=0)) < 3:
+            raise ValueError(f"{name} must have at least 3 distinct points, got {len(pts)}")
+        k = len(pts)
+        idx = np.arange(start, start + k)
+        segments.append(np.stack([idx, np.roll(idx, -1)], axis=1))
+        points.append(pts)
+        start += k
+    return ConstrainedDelaunay(
+        np.concatenate(points), np.concatenate(segments), domain="nesting", **kwargs
+    )
