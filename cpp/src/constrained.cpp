@@ -5,6 +5,7 @@
 #include <limits>
 #include <mutex>
 #include <stdexcept>
+#include <tuple>
 
 #include "pydelaunay/insertion.hpp"
 
@@ -55,24 +56,22 @@ void ConstrainedCore::build(const double* xy, std::size_t n, const Index* segmen
     }
 }
 
+Index ConstrainedCore::source_of_constraint(Vertex_handle front, Vertex_handle back) const {
+    return segment_of_ends_.at(ordered(front->info().index, back->info().index));
+}
+
 std::vector<Index> ConstrainedCore::sources_of_edge(Vertex_handle a, Vertex_handle b) const {
     std::vector<Index> sources;
     for (auto ctx = ct_.contexts_begin(a, b); ctx != ct_.contexts_end(a, b); ++ctx) {
         auto context = *ctx;
         const auto cid = context.id();
-        const Vertex_handle front = *ct_.vertices_in_constraint_begin(cid);
         // Not std::prev: the iterator has operator-- but claims to be a forward iterator.
         auto last = ct_.vertices_in_constraint_end(cid);
-        const Vertex_handle back = *--last;
-        sources.push_back(segment_of_ends_.at(ordered(front->info().index, back->info().index)));
+        sources.push_back(source_of_constraint(*ct_.vertices_in_constraint_begin(cid), *--last));
     }
     std::sort(sources.begin(), sources.end());
     sources.erase(std::unique(sources.begin(), sources.end()), sources.end());
     return sources;
-}
-
-Index ConstrainedCore::source_of(Vertex_handle a, Vertex_handle b) const {
-    return sources_of_edge(a, b).front();
 }
 
 std::vector<Crossing> ConstrainedCore::crossings() const {
@@ -244,13 +243,25 @@ CdtArrays ConstrainedCore::arrays() {
         }
         ++regions;
     }
-    for (auto e = ct_.finite_edges_begin(); e != ct_.finite_edges_end(); ++e) {
-        if (!ct_.is_constrained(*e)) continue;
-        const Vertex_handle a = e->first->vertex(CT::cw(e->second)), b = e->first->vertex(CT::ccw(e->second));
-        const auto [lo, hi] = ordered(a->info().index, b->info().index);
+    // Pieces of constraint: consecutive vertices along each input constraint, whose source is
+    // found once per constraint; a piece that overlapping constraints share keeps the lowest.
+    std::vector<std::tuple<Index, Index, Index>> pieces;
+    for (auto c = ct_.constraints_begin(); c != ct_.constraints_end(); ++c) {
+        auto v = ct_.vertices_in_constraint_begin(*c), end = ct_.vertices_in_constraint_end(*c);
+        auto last = end;
+        const Index source = source_of_constraint(*v, *--last);
+        for (auto w = std::next(v); w != end; ++v, ++w) {
+            const auto [lo, hi] = ordered((*v)->info().index, (*w)->info().index);
+            pieces.emplace_back(lo, hi, source);
+        }
+    }
+    std::sort(pieces.begin(), pieces.end());
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
+        const auto [lo, hi, source] = pieces[k];
+        if (k > 0 && std::get<0>(pieces[k - 1]) == lo && std::get<1>(pieces[k - 1]) == hi) continue;
         out.constraint_edges.push_back(lo);
         out.constraint_edges.push_back(hi);
-        out.constraint_source.push_back(source_of(a, b));
+        out.constraint_source.push_back(source);
     }
     return out;
 }

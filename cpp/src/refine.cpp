@@ -1,4 +1,6 @@
 // Refinement and conforming of the constrained triangulation: CGAL's Mesh_2 package.
+#include "pydelaunay/constrained.hpp"  // first: it includes what Mesh_2's headers forget
+
 #include <CGAL/Delaunay_mesh_size_criteria_2.h>
 #include <CGAL/Delaunay_mesher_2.h>
 #include <CGAL/Triangulation_conformer_2.h>
@@ -8,8 +10,6 @@
 #include <mutex>
 #include <set>
 #include <vector>
-
-#include "pydelaunay/constrained.hpp"  // first: it includes what Mesh_2's headers forget
 
 namespace pydelaunay {
 namespace {

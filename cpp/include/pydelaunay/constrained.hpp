@@ -89,8 +89,8 @@ class ConstrainedCore {
   private:
     void number_added_points();
     std::vector<Point> domain_seeds() const;  // a point inside each region of the domain
-    Index source_of(ConstrainedTriangulation::Vertex_handle a,
-                    ConstrainedTriangulation::Vertex_handle b) const;
+    Index source_of_constraint(ConstrainedTriangulation::Vertex_handle front,
+                               ConstrainedTriangulation::Vertex_handle back) const;
     std::vector<Index> sources_of_edge(ConstrainedTriangulation::Vertex_handle a,
                                        ConstrainedTriangulation::Vertex_handle b) const;
 
