@@ -36,6 +36,8 @@ ConstrainedCore::ConstrainedCore(const ConstrainedCore& other) {
     std::shared_lock lock(other.mutex_);
     ct_ = other.ct_;
     input_points_ = other.input_points_;
+    rule_ = other.rule_;
+    hole_seeds_ = other.hole_seeds_;
     next_index_ = other.next_index_;
     segment_of_ends_ = other.segment_of_ends_;
 }
@@ -110,6 +112,13 @@ std::vector<Crossing> ConstrainedCore::crossings() const {
 
 std::vector<Index> ConstrainedCore::mark_domain(DomainRule rule, const double* seeds, std::size_t h) {
     std::unique_lock lock(mutex_);
+    rule_ = rule;
+    hole_seeds_.assign(seeds, seeds + 2 * h);
+    return mark_domain_unlocked(rule, seeds, h);
+}
+
+std::vector<Index> ConstrainedCore::mark_domain_unlocked(DomainRule rule, const double* seeds,
+                                                         std::size_t h) {
     std::vector<Index> useless;
     if (ct_.dimension() < 2) {
         for (std::size_t k = 0; k < h; ++k) useless.push_back(static_cast<Index>(k));

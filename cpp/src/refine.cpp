@@ -6,10 +6,13 @@
 #include <CGAL/Triangulation_conformer_2.h>
 #include <CGAL/lloyd_optimize_mesh_2.h>
 
+#include <algorithm>
 #include <cmath>
 #include <mutex>
 #include <set>
 #include <vector>
+
+#include "pydelaunay/spatial_sort.hpp"
 
 namespace pydelaunay {
 namespace {
@@ -88,9 +91,52 @@ void ConstrainedCore::make_conforming(bool gabriel) {
         CGAL::make_conforming_Delaunay_2(ct_);
 }
 
+// Rows of a triangular lattice over the domain's bounding box, kept where they fall in the
+// domain and at least half a spacing from its constrained edges, inserted in Hilbert order.
+void ConstrainedCore::seed_lattice(double spacing) {
+    double xmin = HUGE_VAL, ymin = HUGE_VAL, xmax = -HUGE_VAL, ymax = -HUGE_VAL;
+    for (auto f = ct_.finite_faces_begin(); f != ct_.finite_faces_end(); ++f) {
+        if (!f->is_in_domain()) continue;
+        for (int i = 0; i < 3; ++i) {
+            const Point& p = f->vertex(i)->point();
+            xmin = std::min(xmin, p.x()), xmax = std::max(xmax, p.x());
+            ymin = std::min(ymin, p.y()), ymax = std::max(ymax, p.y());
+        }
+    }
+    const double row_height = spacing * std::sqrt(3.0) / 2, clearance = 0.25 * spacing * spacing;
+    if (!(xmax > xmin) || (xmax - xmin) / spacing * (ymax - ymin) / row_height > 1e9) return;
+    std::vector<double> xy;
+    Face_handle hint;
+    for (std::size_t row = 0; ymin + row * row_height < ymax; ++row) {
+        const double y = ymin + (row + 0.5) * row_height;
+        for (double x = xmin + (row % 2 ? 0.5 : 0.0) * spacing + 0.25 * spacing; x < xmax; x += spacing) {
+            const Point p(x, y);
+            const Face_handle f = ct_.locate(p, hint);
+            if (ct_.is_infinite(f)) continue;
+            hint = f;
+            if (!f->is_in_domain()) continue;
+            bool clear = true;
+            for (int i = 0; i < 3 && clear; ++i)
+                clear = !f->is_constrained(i) || CGAL::squared_distance(p, ct_.segment(f, i)) >= clearance;
+            if (!clear) continue;
+            xy.push_back(x);
+            xy.push_back(y);
+        }
+    }
+    hint = Face_handle();
+    for (std::uint32_t k : hilbert_order(xy.data(), xy.size() / 2))
+        hint = ct_.insert(point_at(xy.data(), k), hint)->face();
+    mark_domain_unlocked(rule_, hole_seeds_.data(), hole_seeds_.size() / 2);
+}
+
 bool ConstrainedCore::refine(double min_angle, double max_area, double max_edge, std::size_t max_points,
                              int lloyd_iterations) {
     std::unique_lock lock(mutex_);
+    // Equilateral triangles of side s have area s^2 sqrt(3) / 4; a margin keeps the lattice's
+    // triangles inside the bounds.
+    double spacing = max_edge > 0 ? max_edge : HUGE_VAL;
+    if (max_area > 0) spacing = std::min(spacing, std::sqrt(4 * max_area / std::sqrt(3.0)));
+    if (spacing < HUGE_VAL) seed_lattice(0.9 * spacing);
     const Criteria criteria(min_angle, max_edge, max_area);
     CGAL::Delaunay_mesher_2<ConstrainedTriangulation, Criteria> mesher(ct_, criteria);
     mesher.init(/*domain_specified=*/true);

@@ -67,6 +67,7 @@ class ConstrainedCore {
     // Marks the domain; the hole seeds' regions are removed from it. Returns the seeds that
     // fell outside the domain as it stood (they removed nothing).
     std::vector<Index> mark_domain(DomainRule rule, const double* seeds, std::size_t h);
+    std::vector<Index> mark_domain_unlocked(DomainRule rule, const double* seeds, std::size_t h);
 
     // Gives the points CGAL added their indices, numbers the domain's faces, writes the arrays.
     CdtArrays arrays();
@@ -82,12 +83,15 @@ class ConstrainedCore {
     // Refines the domain with CGAL's Delaunay_mesher_2: smallest angle at least min_angle
     // degrees, and where bounds are positive, areas and edge lengths below them. Stops after
     // max_points points in all. Then lloyd_iterations of Lloyd smoothing. Returns whether the
-    // mesher finished (false when the point budget ran out).
+    // mesher finished (false when the point budget ran out). With a size bound, the domain is
+    // first seeded with a triangular lattice just inside the bound, so the mesher only has
+    // to repair what the lattice leaves near the boundary.
     bool refine(double min_angle, double max_area, double max_edge, std::size_t max_points,
                 int lloyd_iterations);
 
   private:
     void number_added_points();
+    void seed_lattice(double spacing);
     std::vector<Point> domain_seeds() const;  // a point inside each region of the domain
     Index source_of_constraint(ConstrainedTriangulation::Vertex_handle front,
                                ConstrainedTriangulation::Vertex_handle back) const;
@@ -100,6 +104,9 @@ class ConstrainedCore {
     // The lowest input segment with these end points (vertex indices, lower first): the source
     // of every piece of a constraint, found again after copies and refinement.
     std::map<std::pair<Index, Index>, Index> segment_of_ends_;
+    // How the domain was marked, to mark it again after points are added.
+    DomainRule rule_ = DomainRule::hull;
+    std::vector<double> hole_seeds_;
     mutable std::shared_mutex mutex_;
 };
 
