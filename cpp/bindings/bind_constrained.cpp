@@ -1,5 +1,7 @@
 #include <pybind11/stl.h>
 
+#include <optional>
+
 #include "arrays.hpp"
 #include "pydelaunay/constrained.hpp"
 
@@ -22,7 +24,8 @@ py::array_t<T> column(std::vector<T>&& values, py::ssize_t width) {
     return to_numpy(std::move(values), {rows, width});
 }
 
-py::array_t<Index> build(ConstrainedCore& self, const PointArray& points, const IndexArray& segments) {
+py::array_t<Index> build(ConstrainedCore& self, const PointArray& points, const IndexArray& segments,
+                         const std::optional<IndexArray>& sources) {
     require_points(points, "points");
     if (segments.ndim() != 2 || segments.shape(1) != 2)
         throw std::invalid_argument("segments must have shape (s, 2)");
@@ -31,10 +34,13 @@ py::array_t<Index> build(ConstrainedCore& self, const PointArray& points, const 
     for (std::size_t k = 0; k < 2 * s; ++k)
         if (segments.data()[k] < 0 || static_cast<std::size_t>(segments.data()[k]) >= n)
             throw std::invalid_argument("segments: index out of range in row " + std::to_string(k / 2));
+    if (sources && (sources->ndim() != 1 || static_cast<std::size_t>(sources->shape(0)) != s))
+        throw std::invalid_argument("sources must have one entry per segment");
     std::vector<Index> vertex_of_point(n);
     {
         py::gil_scoped_release release;
-        self.build(points.data(), n, segments.data(), s, vertex_of_point.data());
+        self.build(points.data(), n, segments.data(), s, vertex_of_point.data(),
+                   sources ? sources->data() : nullptr);
     }
     return to_numpy(std::move(vertex_of_point), {static_cast<py::ssize_t>(n)});
 }
@@ -95,7 +101,8 @@ void bind_constrained(py::module_& m) {
                  py::gil_scoped_release release;
                  return new ConstrainedCore(self);
              })
-        .def("build", &build, py::arg("points").noconvert(), py::arg("segments").noconvert())
+        .def("build", &build, py::arg("points").noconvert(), py::arg("segments").noconvert(),
+             py::arg("sources").noconvert() = py::none())
         .def("crossings", &crossings)
         .def("mark_domain", &mark_domain, py::arg("rule"), py::arg("holes").noconvert())
         .def("arrays", &arrays)

@@ -43,7 +43,7 @@ ConstrainedCore::ConstrainedCore(const ConstrainedCore& other) {
 }
 
 void ConstrainedCore::build(const double* xy, std::size_t n, const Index* segments, std::size_t s,
-                            Index* vertex_of_point) {
+                            Index* vertex_of_point, const Index* sources) {
     if (n > static_cast<std::size_t>(std::numeric_limits<Index>::max()))
         throw std::invalid_argument("points: too many points for int32 indices");
     std::unique_lock lock(mutex_);
@@ -53,7 +53,8 @@ void ConstrainedCore::build(const double* xy, std::size_t n, const Index* segmen
     input_points_ = next_index_ = static_cast<Index>(n);
     for (std::size_t t = 0; t < s; ++t) {
         const Vertex_handle a = vertex[segments[2 * t]], b = vertex[segments[2 * t + 1]];
-        segment_of_ends_.emplace(ordered(a->info().index, b->info().index), static_cast<Index>(t));
+        segment_of_ends_.emplace(ordered(a->info().index, b->info().index),
+                                 sources ? sources[t] : static_cast<Index>(t));
         ct_.insert_constraint(a, b);
     }
 }

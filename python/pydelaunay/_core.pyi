@@ -35,8 +35,13 @@ def incircle(
 class ConstrainedCore:
     def __init__(self) -> None: ...
     def copy(self) -> ConstrainedCore: ...
-    def build(self, points: NDArray[np.float64], segments: NDArray[np.int32]) -> NDArray[np.int32]:
-        """Inserts points then segments; returns vertex_of_point."""
+    def build(
+        self,
+        points: NDArray[np.float64],
+        segments: NDArray[np.int32],
+        sources: NDArray[np.int32] | None = None,
+    ) -> NDArray[np.int32]:
+        """Inserts points then segments (labelled sources[t], or t); returns vertex_of_point."""
     def crossings(self) -> list[tuple[int, int, float, float]]:
         """(segment, segment, x, y) for each pair of input segments that cross or overlap."""
     def mark_domain(self, rule: str, holes: NDArray[np.float64]) -> list[int]:

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import threading
 import warnings
 from collections.abc import Sequence
 from typing import Any, Literal
@@ -82,6 +81,10 @@ class ConstrainedDelaunay:
         The connected region between constraints that each triangle lies in.
     vertex_of_point : ndarray of int32, shape (n,)
         As for :class:`pydelaunay.Delaunay`: duplicates map to the lowest equal index.
+    points_outside_domain : ndarray of int32
+        Input points (kept ones) that are in no triangle of the domain.
+    refinement_complete : bool
+        For a mesh from :meth:`refine`: whether every criterion was met within the budget.
 
     Examples
     --------
@@ -125,6 +128,12 @@ class ConstrainedDelaunay:
                 stacklevel=2,
             )
         self._init(core, pts, vertex_of_point, rule, seeds)
+        if len(self.points_outside_domain):
+            warnings.warn(
+                f"points: {len(self.points_outside_domain)} input points lie outside the domain "
+                "and are in no triangle (see points_outside_domain)",
+                stacklevel=2,
+            )
 
     def _init(
         self,
@@ -134,8 +143,8 @@ class ConstrainedDelaunay:
         rule: str,
         seeds: NDArray[np.float64],
     ) -> None:
+        """Read the arrays of a built core. ``input_points`` are the points it was built from."""
         self._core = core
-        self._lock = threading.Lock()
         self._input_points = input_points
         self._rule, self._seeds = rule, seeds
         arrays = core.arrays()
@@ -148,7 +157,7 @@ class ConstrainedDelaunay:
         used[self._arrays["simplices"].ravel()] = True
         kept = vertex_of_point == np.arange(len(vertex_of_point))
         self.points_outside_domain = _frozen(
-            np.flatnonzero(~used[: len(input_points)] & kept).astype(np.int32)
+            np.flatnonzero(~used[: len(vertex_of_point)] & kept).astype(np.int32)
         )
 
     # -- arrays ---------------------------------------------------------------------------
@@ -217,6 +226,44 @@ class ConstrainedDelaunay:
     def smallest_angle(self) -> float:
         """The smallest interior angle of the mesh, in degrees (nan without triangles)."""
         return float(self.angles.min()) if self.nsimplex else math.nan
+
+    # -- pickling and copying -------------------------------------------------------------
+
+    def __getstate__(self) -> dict[str, Any]:
+        # A constrained Delaunay triangulation is fixed by its points and constrained edges
+        # (up to the diagonals of cocircular points), so those rebuild it: row numbering may
+        # differ, everything else is the same.
+        return {
+            "points": self._points,
+            "constraint_edges": self.constraint_edges,
+            "constraint_source": self.constraint_source,
+            "vertex_of_point": self._vertex_of_point,
+            "rule": self._rule,
+            "seeds": self._seeds,
+            "refinement_complete": self.refinement_complete,
+        }
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        points = np.ascontiguousarray(state["points"])
+        core = _core.ConstrainedCore()
+        core.build(
+            points,
+            np.ascontiguousarray(state["constraint_edges"]),
+            np.ascontiguousarray(state["constraint_source"]),
+        )
+        core.mark_domain(state["rule"], state["seeds"])
+        self._init(core, points, state["vertex_of_point"], state["rule"], state["seeds"])
+        self.refinement_complete = state["refinement_complete"]
+
+    def __copy__(self) -> ConstrainedDelaunay:
+        clone = object.__new__(ConstrainedDelaunay)
+        clone.__dict__.update(self.__dict__)
+        clone._core = self._core.copy()
+        return clone
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> ConstrainedDelaunay:
+        # The arrays are read-only and never modified, so sharing them is safe.
+        return self.__copy__()
 
     def __repr__(self) -> str:
         return (

@@ -58,8 +58,10 @@ class ConstrainedCore {
     ConstrainedCore& operator=(const ConstrainedCore&) = delete;
 
     // Inserts the n points and the s segments (pairs of indices into the points, already
-    // checked). vertex_of_point as for DelaunayCore.
-    void build(const double* xy, std::size_t n, const Index* segments, std::size_t s, Index* vertex_of_point);
+    // checked). vertex_of_point as for DelaunayCore. Segment t is reported as the source of
+    // its pieces as sources[t], or t when sources is null.
+    void build(const double* xy, std::size_t n, const Index* segments, std::size_t s, Index* vertex_of_point,
+               const Index* sources = nullptr);
 
     // Pairs of segments that cross or overlap (distinct segments only), lowest first.
     std::vector<Crossing> crossings() const;
