@@ -215,6 +215,26 @@ CdtArrays ConstrainedCore::arrays() {
         out.added_points[2 * k] = v->point().x();
         out.added_points[2 * k + 1] = v->point().y();
     }
+    // Pieces of constraint: consecutive vertices along each input constraint, whose source is
+    // found once per constraint; a piece that overlapping constraints share keeps the lowest.
+    std::vector<std::tuple<Index, Index, Index>> pieces;
+    for (auto c = ct_.constraints_begin(); c != ct_.constraints_end(); ++c) {
+        auto v = ct_.vertices_in_constraint_begin(*c), end = ct_.vertices_in_constraint_end(*c);
+        auto last = end;
+        const Index source = source_of_constraint(*v, *--last);
+        for (auto w = std::next(v); w != end; ++v, ++w) {
+            const auto [lo, hi] = ordered((*v)->info().index, (*w)->info().index);
+            pieces.emplace_back(lo, hi, source);
+        }
+    }
+    std::sort(pieces.begin(), pieces.end());
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
+        const auto [lo, hi, source] = pieces[k];
+        if (k > 0 && std::get<0>(pieces[k - 1]) == lo && std::get<1>(pieces[k - 1]) == hi) continue;
+        out.constraint_edges.push_back(lo);
+        out.constraint_edges.push_back(hi);
+        out.constraint_source.push_back(source);
+    }
     if (ct_.dimension() < 2) return out;
 
     Index rows = 0;
@@ -252,26 +272,6 @@ CdtArrays ConstrainedCore::arrays() {
             }
         }
         ++regions;
-    }
-    // Pieces of constraint: consecutive vertices along each input constraint, whose source is
-    // found once per constraint; a piece that overlapping constraints share keeps the lowest.
-    std::vector<std::tuple<Index, Index, Index>> pieces;
-    for (auto c = ct_.constraints_begin(); c != ct_.constraints_end(); ++c) {
-        auto v = ct_.vertices_in_constraint_begin(*c), end = ct_.vertices_in_constraint_end(*c);
-        auto last = end;
-        const Index source = source_of_constraint(*v, *--last);
-        for (auto w = std::next(v); w != end; ++v, ++w) {
-            const auto [lo, hi] = ordered((*v)->info().index, (*w)->info().index);
-            pieces.emplace_back(lo, hi, source);
-        }
-    }
-    std::sort(pieces.begin(), pieces.end());
-    for (std::size_t k = 0; k < pieces.size(); ++k) {
-        const auto [lo, hi, source] = pieces[k];
-        if (k > 0 && std::get<0>(pieces[k - 1]) == lo && std::get<1>(pieces[k - 1]) == hi) continue;
-        out.constraint_edges.push_back(lo);
-        out.constraint_edges.push_back(hi);
-        out.constraint_source.push_back(source);
     }
     return out;
 }

@@ -18,6 +18,7 @@ namespace pydelaunay {
 namespace {
 
 using Face_handle = ConstrainedTriangulation::Face_handle;
+using Vertex_handle = ConstrainedTriangulation::Vertex_handle;
 
 // CGAL's angle-and-edge-length criteria with an area bound on top: a triangle larger than
 // max_area is as bad as one with too long an edge.
@@ -85,10 +86,30 @@ std::vector<Point> ConstrainedCore::domain_seeds() const {
 
 void ConstrainedCore::make_conforming(bool gabriel) {
     std::unique_lock lock(mutex_);
+    if (ct_.dimension() < 2) return;  // collinear input: nothing to conform, and Mesh_2 needs 2D
     if (gabriel)
         CGAL::make_conforming_Gabriel_2(ct_);
     else
         CGAL::make_conforming_Delaunay_2(ct_);
+}
+
+// Mesh_2 takes what the outside reaches without crossing a constraint as outside the domain,
+// and must not insert points beyond the hull: constrain the hull edges, as Triangle's -c does.
+// Their pieces have source -1.
+void ConstrainedCore::constrain_hull() {
+    std::vector<std::pair<Vertex_handle, Vertex_handle>> hull;
+    auto f = ct_.incident_faces(ct_.infinite_vertex()), done = f;
+    do {
+        const int i = f->index(ct_.infinite_vertex());
+        if (!f->is_constrained(i))
+            hull.emplace_back(f->vertex(ConstrainedTriangulation::ccw(i)),
+                              f->vertex(ConstrainedTriangulation::cw(i)));
+    } while (++f != done);
+    for (const auto& [a, b] : hull) {
+        segment_of_ends_.emplace(std::minmax(a->info().index, b->info().index), Index{-1});
+        ct_.insert_constraint(a, b);
+    }
+    mark_domain_unlocked(rule_, hole_seeds_.data(), hole_seeds_.size() / 2);
 }
 
 // Rows of a triangular lattice over the domain's bounding box, kept where they fall in the
@@ -132,6 +153,8 @@ void ConstrainedCore::seed_lattice(double spacing) {
 bool ConstrainedCore::refine(double min_angle, double max_area, double max_edge, std::size_t max_points,
                              int lloyd_iterations) {
     std::unique_lock lock(mutex_);
+    if (ct_.dimension() < 2) return true;  // no triangles to refine
+    if (rule_ == DomainRule::hull) constrain_hull();
     // Equilateral triangles of side s have area s^2 sqrt(3) / 4; a margin keeps the lattice's
     // triangles inside the bounds.
     double spacing = max_edge > 0 ? max_edge : HUGE_VAL;

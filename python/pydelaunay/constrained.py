@@ -76,7 +76,8 @@ class ConstrainedDelaunay:
     constraint_edges : ndarray of int32, shape (c, 2)
         The constrained edges (pieces of the input segments), each once, lower index first.
     constraint_source : ndarray of int32, shape (c,)
-        The input segment each piece came from (the lowest, where segments overlap).
+        The input segment each piece came from (the lowest, where segments overlap); -1 for
+        the hull edges that :meth:`refine` constrains when the domain is the whole hull.
     region : ndarray of int32, shape (m,)
         The connected region between constraints that each triangle lies in.
     vertex_of_point : ndarray of int32, shape (n,)
@@ -307,7 +308,8 @@ class ConstrainedDelaunay:
             ``refinement_complete`` tells whether the criteria were all met.
 
         The mesh reports ``smallest_angle``; constrained edges are split, never removed, and
-        holes and regions are kept.
+        holes and regions are kept. When the domain is the whole hull, its unconstrained hull
+        edges are constrained first (as Triangle's ``-c``), with ``constraint_source`` -1.
         """
         if not 0 < min_angle < 60:
             raise ValueError(f"min_angle must be in (0, 60) degrees, got {min_angle}")

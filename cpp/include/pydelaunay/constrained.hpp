@@ -94,6 +94,7 @@ class ConstrainedCore {
   private:
     void number_added_points();
     void seed_lattice(double spacing);
+    void constrain_hull();
     std::vector<Point> domain_seeds() const;  // a point inside each region of the domain
     Index source_of_constraint(ConstrainedTriangulation::Vertex_handle front,
                                ConstrainedTriangulation::Vertex_handle back) const;
