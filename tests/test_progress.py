@@ -65,30 +65,32 @@ def run_child(script: str) -> subprocess.CompletedProcess[str]:
 
 
 # Signals that arrive while the core works are handled inside the call: the core checks for
-# them every `progress_every` points. Python runs a handler once per check however often the
-# signal came, so five signals well apart reach the handler more than once only if they are
-# handled during the call; after it they would all be handled as one.
+# them every `progress_every` points. Python runs a handler at most once per check however
+# often the signal came, and after the call a pending signal is handled once: so a stream of
+# signals reaches the handler many times only if the core checks for them while it works.
 SIGNALS_DURING_CALL = """
 import os, signal, threading, time
 import numpy as np, pydelaunay as pdl
 points = np.random.default_rng(0).random((4_000_000, 2))
 handled = []
 signal.signal(signal.SIGINT, lambda *args: handled.append(1))
+stop = threading.Event()
 def send():
-    for _ in range(5):
-        time.sleep(0.05)
+    while not stop.is_set():
         os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(0.02)
 sender = threading.Thread(target=send)
 sender.start()
 pdl.Delaunay(points)
-print(len(handled))
+stop.set()
 sender.join()
+print(len(handled))
 """
 
 
 def test_signals_are_handled_while_the_core_works() -> None:
     result = run_child(SIGNALS_DURING_CALL)
-    assert int(result.stdout) >= 2, result.stderr
+    assert int(result.stdout) >= 5, result.stderr
 
 
 CTRL_C = """

@@ -53,9 +53,12 @@ void ConstrainedCore::build(const double* xy, std::size_t n, const Index* segmen
     input_points_ = next_index_ = static_cast<Index>(n);
     for (std::size_t t = 0; t < s; ++t) {
         const Vertex_handle a = vertex[segments[2 * t]], b = vertex[segments[2 * t + 1]];
-        segment_of_ends_.emplace(ordered(a->info().index, b->info().index),
-                                 sources ? sources[t] : static_cast<Index>(t));
-        ct_.insert_constraint(a, b);
+        // A repeated segment is inserted once: again, it would cross the crossings of its
+        // first copy and add a second, slightly different crossing point.
+        if (segment_of_ends_
+                .emplace(ordered(a->info().index, b->info().index), sources ? sources[t] : Index(t))
+                .second)
+            ct_.insert_constraint(a, b);
     }
 }
 
@@ -183,12 +186,14 @@ std::vector<Index> ConstrainedCore::mark_domain_unlocked(DomainRule rule, const 
             break;
         }
     }
+    // Seeds are located first: one that lies in a hole another seed removes is not useless.
+    std::vector<Face_handle> start(h);
     for (std::size_t k = 0; k < h; ++k) {
-        const Face_handle f = ct_.locate(point_at(seeds, k));
-        if (ct_.is_infinite(f) || !f->is_in_domain()) {
-            useless.push_back(static_cast<Index>(k));
-            continue;
-        }
+        start[k] = ct_.locate(point_at(seeds, k), start[k > 0 ? k - 1 : 0]);
+        if (ct_.is_infinite(start[k]) || !start[k]->is_in_domain()) useless.push_back(static_cast<Index>(k));
+    }
+    for (const Face_handle f : start) {
+        if (ct_.is_infinite(f) || !f->is_in_domain()) continue;
         f->set_in_domain(false);
         flood({f}, [](Face_handle g) {
             if (!g->is_in_domain()) return false;

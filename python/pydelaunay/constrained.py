@@ -58,7 +58,7 @@ class ConstrainedDelaunay:
         segments enclose, as Triangle's ``-p`` (triangles reachable from outside the hull
         without crossing a segment are removed). "nesting": the odd nesting levels between
         closed rings, as in CGAL's polygon example (a polygon minus its holes). The default is
-        "enclosed" when ``holes`` are given and "hull" otherwise.
+        "enclosed" when hole seeds are given and "hull" otherwise.
     on_intersection : {"split", "raise"}
         "raise" makes crossing or overlapping segments an :class:`IntersectingConstraintsError`.
 
@@ -115,7 +115,7 @@ class ConstrainedDelaunay:
             )
         if on_intersection not in ("split", "raise"):
             raise ValueError(f"on_intersection must be 'split' or 'raise', not {on_intersection!r}")
-        rule = domain or ("enclosed" if holes is not None else "hull")
+        rule = domain or ("enclosed" if len(seeds) else "hull")
         core = _core.ConstrainedCore()
         vertex_of_point = core.build(pts, segs)
         if on_intersection == "raise":
