@@ -21,16 +21,12 @@ Usage::
 from __future__ import annotations
 
 import argparse
+import functools
 import json
-import platform
-import statistics
-import subprocess
 import sys
 import tempfile
-import time
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
-from importlib.metadata import version
 from pathlib import Path
 
 import numpy as np
@@ -38,14 +34,28 @@ import scipy.spatial
 import triangle
 
 import pydelaunay as pdl
+from _common import (
+    SEED,
+    baseline_cgal_version,
+    build_baseline,
+    default_repeats,
+    environment,
+    listed,
+    log,
+    markdown_table,
+    milliseconds,
+    positive_int,
+    ratio,
+    run_text,
+    time_median,
+)
 
-HERE = Path(__file__).resolve().parent
-SEED = 2024
 UNIFORM_SIZES = {"10k": 10_000, "100k": 100_000, "1M": 1_000_000, "10M": 10_000_000}
 GRID_SIDE = 1000
 DEFAULT_SIZES = ("10k", "100k", "1M", "10M", "grid")
 QUICK_SIZES = ("10k", "100k", "grid")
 SCIPY_SKIPPED_FROM = 10_000_000  # qhull takes minutes here
+PACKAGES = ("pydelaunay", "triangle", "scipy", "numpy")
 
 PYDELAUNAY = "pydelaunay"
 SORTED_PLAIN = "sorted_plain"
@@ -101,10 +111,6 @@ class Result:
     bytes_per_point: float | None = None
 
 
-def log(message: str) -> None:
-    print(message, file=sys.stderr, flush=True)
-
-
 def make_points(label: str) -> Points:
     """The input called `label`: a uniform size ("10k", ...) or "grid"."""
     if label == "grid":
@@ -114,10 +120,6 @@ def make_points(label: str) -> Points:
 
 def input_name(label: str) -> str:
     return f"grid {GRID_SIDE}x{GRID_SIDE}" if label == "grid" else f"uniform {label}"
-
-
-def default_repeats(n: int) -> int:
-    return 5 if n < 1_000_000 else 3 if n < 10_000_000 else 1
 
 
 def run_pydelaunay(points: Points) -> Faces:
@@ -140,31 +142,6 @@ PYTHON_PEERS: dict[str, Callable[[Points], Faces]] = {
     TRIANGLE: run_triangle,
     SCIPY: run_scipy,
 }
-
-
-def time_median(run: Callable[[Points], Faces], points: Points, repeats: int) -> tuple[float, int]:
-    """Median seconds of `repeats` runs, and the number of triangles found."""
-    seconds = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        result = run(points)
-        seconds.append(time.perf_counter() - start)
-        faces = len(result[1])
-        del result
-    return statistics.median(seconds), faces
-
-
-def run_text(command: Sequence[str]) -> str:
-    """Standard output of `command`, which must succeed."""
-    return subprocess.run(command, check=True, capture_output=True, text=True).stdout
-
-
-def build_baseline() -> Path:
-    return Path(run_text(["bash", str(HERE / "build_baseline.sh")]).strip())
-
-
-def baseline_cgal_version(binary: Path) -> str:
-    return run_text([str(binary), "--version"]).strip()
 
 
 def run_baseline(binary: Path, points_file: Path, repeats: int) -> dict[str, float]:
@@ -191,7 +168,9 @@ def bench_input(label: str, args: argparse.Namespace, binary: Path, workdir: Pat
             result.seconds[peer] = None
             continue
         log(f"[{label}] {peer} x{result.repeats} ...")
-        result.seconds[peer], result.faces[peer] = time_median(run, points, result.repeats)
+        result.seconds[peer], result.faces[peer] = time_median(
+            functools.partial(run, points), result.repeats
+        )
 
     log(f"[{label}] CGAL C++ baseline x{result.repeats} ...")
     baseline = run_baseline(binary, points_file, result.repeats)
@@ -211,34 +190,8 @@ def warn_if_faces_differ(result: Result) -> None:
         log(f"[{result.label}] warning: triangle counts differ: {result.faces}")
 
 
-def ratio(numerator: float | None, denominator: float | None) -> str:
-    if numerator is None or denominator is None:
-        return "skipped"
-    return f"{numerator / denominator:.2f}x"
-
-
-def milliseconds(seconds: float | None) -> str:
-    return "skipped" if seconds is None else f"{1e3 * seconds:,.1f}"
-
-
 def micros_per_point(seconds: float | None, n: int) -> str:
     return "skipped" if seconds is None else f"{1e6 * seconds / n:.3f}"
-
-
-def listed(names: Sequence[str]) -> str:
-    return ", ".join(names)
-
-
-def markdown_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
-    widths = [max(len(row[i]) for row in [header, *rows]) for i in range(len(header))]
-
-    def line(cells: Sequence[str]) -> str:
-        first, *rest = cells
-        padded = [first.ljust(widths[0])] + [c.rjust(w) for c, w in zip(rest, widths[1:])]
-        return "| " + " | ".join(padded) + " |"
-
-    rule = "|" + "|".join(["-" * (widths[0] + 2)] + ["-" * (w + 1) + ":" for w in widths[1:]])
-    return "\n".join([line(header), rule + "|", *(line(row) for row in rows)])
 
 
 def times_table(results: Sequence[Result]) -> str:
@@ -259,16 +212,6 @@ def per_point_table(results: Sequence[Result]) -> str:
         for r in results
     ]
     return markdown_table(header, rows)
-
-
-def environment(cgal_version: str) -> str:
-    peers = ", ".join(
-        f"{name} {version(name)}" for name in ("pydelaunay", "triangle", "scipy", "numpy")
-    )
-    return (
-        f"{peers}, CGAL {cgal_version} (g++ -O3); Python {platform.python_version()}, "
-        f"{platform.machine()}"
-    )
 
 
 def report(results: Sequence[Result], env: str) -> str:
@@ -306,13 +249,6 @@ def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
     return args
 
 
-def positive_int(text: str) -> int:
-    value = int(text)
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, not {value}")
-    return value
-
-
 def selected_labels(parser: argparse.ArgumentParser, args: argparse.Namespace) -> list[str]:
     if args.sizes is None:
         return list(QUICK_SIZES if args.quick else DEFAULT_SIZES)
@@ -328,7 +264,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     binary = build_baseline()
     with tempfile.TemporaryDirectory(prefix="bench_delaunay_") as tmp:
         results = [bench_input(label, args, binary, Path(tmp)) for label in args.labels]
-    env = environment(baseline_cgal_version(binary))
+    env = environment(PACKAGES, baseline_cgal_version(binary))
     print(report(results, env))
     if args.json:
         payload = {"environment": env, "results": [asdict(r) for r in results]}

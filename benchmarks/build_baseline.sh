@@ -1,12 +1,18 @@
 #!/usr/bin/env bash
-# Builds benchmarks/bin/cgal_baseline from cgal_baseline.cpp when the binary is missing or older
-# than the source, and prints the binary's path. Needs g++ and CGAL's headers (libcgal-dev).
+# Builds benchmarks/bin/NAME from NAME.cpp (NAME: cgal_baseline, the default, or
+# cgal_cdt_baseline) when the binary is missing or older than the source, and prints the binary's
+# path. Needs g++ and CGAL's headers (libcgal-dev).
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-src="$here/cgal_baseline.cpp"
-bin="$here/bin/cgal_baseline"
+name="${1:-cgal_baseline}"
+src="$here/$name.cpp"
+bin="$here/bin/$name"
 
+if [[ ! -f "$src" ]]; then
+  echo "build_baseline.sh: no $src" >&2
+  exit 2
+fi
 if [[ ! -x "$bin" || "$src" -nt "$bin" ]]; then
   mkdir -p "$here/bin"
   echo "building $bin" >&2
