@@ -114,7 +114,7 @@ void ConstrainedCore::constrain_hull() {
 
 // Rows of a triangular lattice over the domain's bounding box, kept where they fall in the
 // domain and at least half a spacing from its constrained edges, inserted in Hilbert order.
-void ConstrainedCore::seed_lattice(double spacing) {
+void ConstrainedCore::seed_lattice(double spacing, std::size_t max_points) {
     double xmin = HUGE_VAL, ymin = HUGE_VAL, xmax = -HUGE_VAL, ymax = -HUGE_VAL;
     for (auto f = ct_.finite_faces_begin(); f != ct_.finite_faces_end(); ++f) {
         if (!f->is_in_domain()) continue;
@@ -125,7 +125,9 @@ void ConstrainedCore::seed_lattice(double spacing) {
         }
     }
     const double row_height = spacing * std::sqrt(3.0) / 2, clearance = 0.25 * spacing * spacing;
-    if (!(xmax > xmin) || (xmax - xmin) / spacing * (ymax - ymin) / row_height > 1e9) return;
+    // Not beyond the point budget: then the mesher alone refines, up to the budget.
+    const double lattice_points = (xmax - xmin) / spacing * (ymax - ymin) / row_height;
+    if (!(xmax > xmin) || lattice_points + ct_.number_of_vertices() > static_cast<double>(max_points)) return;
     std::vector<double> xy;
     Face_handle hint;
     for (std::size_t row = 0; ymin + row * row_height < ymax; ++row) {
@@ -159,13 +161,17 @@ bool ConstrainedCore::refine(double min_angle, double max_area, double max_edge,
     // triangles inside the bounds.
     double spacing = max_edge > 0 ? max_edge : HUGE_VAL;
     if (max_area > 0) spacing = std::min(spacing, std::sqrt(4 * max_area / std::sqrt(3.0)));
-    if (spacing < HUGE_VAL) seed_lattice(0.9 * spacing);
+    if (spacing < HUGE_VAL) seed_lattice(0.9 * spacing, max_points);
     const Criteria criteria(min_angle, max_edge, max_area);
     CGAL::Delaunay_mesher_2<ConstrainedTriangulation, Criteria> mesher(ct_, criteria);
     mesher.init(/*domain_specified=*/true);
-    // Mesher's own refine_mesh() is this loop without the point budget.
-    while (!mesher.is_refinement_done() && ct_.number_of_vertices() < max_points)
-        mesher.step_by_step_refine_mesh();
+    // Mesher's own refine_mesh() is this loop without the budgets. One step is one element
+    // (an encroached edge or a bad face); near a point closer to an edge than floating point
+    // can split, steps may add no point, so they have a budget of their own.
+    const std::size_t max_steps = 8 * max_points + 1000;
+    for (std::size_t step = 0;
+         !mesher.is_refinement_done() && ct_.number_of_vertices() < max_points && step < max_steps; ++step)
+        mesher.try_one_step_refine_mesh();
     const bool done = mesher.is_refinement_done();
     if (lloyd_iterations > 0) {
         // Lloyd re-marks the domain after each move, from seeds: give it a point inside each

@@ -120,9 +120,15 @@ class ConstrainedDelaunay:
         vertex_of_point = core.build(pts, segs)
         if on_intersection == "raise":
             _raise_on_crossings(core.crossings())
+        # refine() starts from the unconformed triangulation: its meshes conform anyway (the
+        # mesher leaves no constrained edge encroached), and CGAL 5.5's mesher can crash on
+        # the rounded split points that its conformer leaves.
+        self._unconformed = core.copy() if conforming is not None else None
         if conforming is not None:
             core.make_conforming(conforming == "gabriel")
         useless = core.mark_domain(rule, seeds)
+        if self._unconformed is not None:
+            self._unconformed.mark_domain(rule, seeds)
         if useless:
             warnings.warn(
                 f"holes: seed(s) {useless} lie outside the domain and remove nothing",
@@ -253,6 +259,7 @@ class ConstrainedDelaunay:
             np.ascontiguousarray(state["constraint_source"]),
         )
         core.mark_domain(state["rule"], state["seeds"])
+        self._unconformed = None
         self._init(core, points, state["vertex_of_point"], state["rule"], state["seeds"])
         self.refinement_complete = state["refinement_complete"]
 
@@ -260,6 +267,7 @@ class ConstrainedDelaunay:
         clone = object.__new__(ConstrainedDelaunay)
         clone.__dict__.update(self.__dict__)
         clone._core = self._core.copy()
+        clone._unconformed = self._unconformed and self._unconformed.copy()
         return clone
 
     def __deepcopy__(self, memo: dict[int, Any]) -> ConstrainedDelaunay:
@@ -318,6 +326,8 @@ class ConstrainedDelaunay:
                 raise ValueError(f"{name} must be a positive finite number, got {bound}")
         if lloyd_iterations < 0:
             raise ValueError(f"lloyd_iterations must be >= 0, got {lloyd_iterations}")
+        if max_points is not None and max_points < 0:
+            raise ValueError(f"max_points must be >= 0, got {max_points}")
         budget = self.npoints + 10_000_000 if max_points is None else int(max_points)
         if min_angle > GUARANTEED_MIN_ANGLE:
             warnings.warn(
@@ -325,9 +335,10 @@ class ConstrainedDelaunay:
                 f"mesher may not terminate: refinement stops at {budget} points",
                 stacklevel=2,
             )
-        core = self._core.copy()
+        core = (self._unconformed or self._core).copy()
         done = core.refine(min_angle, max_area or 0.0, max_edge or 0.0, budget, lloyd_iterations)
         mesh = object.__new__(ConstrainedDelaunay)
+        mesh._unconformed = None
         mesh._init(core, self._input_points, self._vertex_of_point, self._rule, self._seeds)
         mesh.refinement_complete = done
         if not done:

@@ -93,7 +93,7 @@ class ConstrainedCore {
 
   private:
     void number_added_points();
-    void seed_lattice(double spacing);
+    void seed_lattice(double spacing, std::size_t max_points);
     void constrain_hull();
     std::vector<Point> domain_seeds() const;  // a point inside each region of the domain
     Index source_of_constraint(ConstrainedTriangulation::Vertex_handle front,
