@@ -109,11 +109,11 @@ void bind_constrained(py::module_& m) {
         .def("find_simplex", &find_simplex, py::arg("xi").noconvert())
         .def(
             "make_conforming",
-            [](ConstrainedCore& self, bool gabriel) {
+            [](ConstrainedCore& self, bool gabriel, std::size_t max_points) {
                 py::gil_scoped_release release;
-                self.make_conforming(gabriel);
+                return self.make_conforming(gabriel, max_points);
             },
-            py::arg("gabriel"))
+            py::arg("gabriel"), py::arg("max_points"))
         .def(
             "refine",
             [](ConstrainedCore& self, double min_angle, double max_area, double max_edge,

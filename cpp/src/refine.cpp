@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <mutex>
 #include <set>
 #include <vector>
@@ -84,13 +85,56 @@ std::vector<Point> ConstrainedCore::domain_seeds() const {
     return seeds;
 }
 
-void ConstrainedCore::make_conforming(bool gabriel) {
+// The course's "recurse with midpoint": split each constrained edge that is not locally
+// Delaunay (or Gabriel) at its midpoint, forced onto the edge as CGAL's mesher does, and check
+// the pieces and the edges around the new vertex again. (CGAL 5.5's make_conforming_*_2 crash
+// on rounded crossing points and near-degenerate gaps.) Stops at max_points, or where doubles
+// cannot split an edge any further.
+bool ConstrainedCore::make_conforming(bool gabriel, std::size_t max_points) {
     std::unique_lock lock(mutex_);
-    if (ct_.dimension() < 2) return;  // collinear input: nothing to conform, and Mesh_2 needs 2D
-    if (gabriel)
-        CGAL::make_conforming_Gabriel_2(ct_);
-    else
-        CGAL::make_conforming_Delaunay_2(ct_);
+    if (ct_.dimension() < 2) return true;  // collinear input: nothing to conform
+    using CT = ConstrainedTriangulation;
+    std::deque<std::pair<Vertex_handle, Vertex_handle>> queue;
+    for (auto e = ct_.finite_edges_begin(); e != ct_.finite_edges_end(); ++e)
+        if (ct_.is_constrained(*e))
+            queue.emplace_back(e->first->vertex(CT::cw(e->second)), e->first->vertex(CT::ccw(e->second)));
+    const auto conforms = [&](Face_handle f, int i) {
+        const Point &a = f->vertex(CT::cw(i))->point(), &b = f->vertex(CT::ccw(i))->point();
+        for (const auto& [g, j] : {std::pair{f, i}, std::pair{f->neighbor(i), ct_.mirror_index(f, i)}}) {
+            if (ct_.is_infinite(g->vertex(j))) continue;
+            const Point& p = g->vertex(j)->point();
+            if (gabriel ? CGAL::angle(a, p, b) == CGAL::OBTUSE
+                        : ct_.side_of_oriented_circle(g->neighbor(j), p, false) == CGAL::ON_POSITIVE_SIDE)
+                return false;
+        }
+        return true;
+    };
+    bool complete = true;
+    while (!queue.empty()) {
+        const auto [a, b] = queue.front();
+        queue.pop_front();
+        Face_handle f;
+        int i;
+        if (!ct_.is_edge(a, b, f, i) || !f->is_constrained(i) || conforms(f, i)) continue;
+        const Point m = CGAL::midpoint(a->point(), b->point());
+        // A midpoint on an existing vertex (the edge is a piece bent by a rounded crossing) or
+        // at an end point (doubles ran out) cannot split it.
+        CT::Locate_type lt;
+        int li;
+        ct_.locate(m, lt, li, f);
+        if (ct_.number_of_vertices() >= max_points || lt == CT::VERTEX) {
+            complete = false;
+            continue;
+        }
+        const Vertex_handle v = ct_.insert(m, CT::EDGE, f, i);
+        auto around = ct_.incident_faces(v), done = around;
+        do {
+            for (int k = 0; k < 3; ++k)
+                if (around->is_constrained(k) && !ct_.is_infinite(around, k))
+                    queue.emplace_back(around->vertex(CT::cw(k)), around->vertex(CT::ccw(k)));
+        } while (++around != done);
+    }
+    return complete;
 }
 
 // Mesh_2 takes what the outside reaches without crossing a constraint as outside the domain,

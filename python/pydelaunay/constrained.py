@@ -122,10 +122,16 @@ class ConstrainedDelaunay:
             _raise_on_crossings(core.crossings())
         # refine() starts from the unconformed triangulation: its meshes conform anyway (the
         # mesher leaves no constrained edge encroached), and CGAL 5.5's mesher can crash on
-        # the rounded split points that its conformer leaves.
+        # split points rounded off their edge.
         self._unconformed = core.copy() if conforming is not None else None
         if conforming is not None:
-            core.make_conforming(conforming == "gabriel")
+            budget = 100 * len(pts) + 100_000
+            if not core.make_conforming(conforming == "gabriel", budget):
+                warnings.warn(
+                    f"conforming={conforming!r}: some constrained edges could not be split "
+                    f"further (doubles ran out, or {budget} points were reached)",
+                    stacklevel=2,
+                )
         useless = core.mark_domain(rule, seeds)
         if self._unconformed is not None:
             self._unconformed.mark_domain(rule, seeds)

@@ -79,8 +79,9 @@ class ConstrainedCore {
     // Row of a domain triangle containing each query point, -1 outside the domain.
     void find_simplex(const double* xy, std::size_t n, Index* out) const;
 
-    // Splits constrained edges until they are Delaunay (gabriel = false) or Gabriel edges.
-    void make_conforming(bool gabriel);
+    // Splits constrained edges until they are Delaunay (gabriel = false) or Gabriel edges, up
+    // to max_points points. Returns whether every constrained edge conforms.
+    bool make_conforming(bool gabriel, std::size_t max_points);
 
     // Refines the domain with CGAL's Delaunay_mesher_2: smallest angle at least min_angle
     // degrees, and where bounds are positive, areas and edge lengths below them. Stops after
