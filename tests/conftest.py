@@ -67,9 +67,15 @@ def normalized(points: np.ndarray) -> np.ndarray:
     return (points - lo) / span
 
 
+def rational(v: float | Fraction) -> Fraction:
+    """A float (numpy's included) as the exact Fraction it stands for; Fractions unchanged."""
+    return v if isinstance(v, Fraction) else Fraction(float(v))
+
+
 def exact_orient(a: ArrayLike, b: ArrayLike, c: ArrayLike) -> int:
-    """Sign of the orientation of (a, b, c), with rational arithmetic."""
-    ax, ay, bx, by, cx, cy = (Fraction(float(v)) for v in (*a, *b, *c))
+    """Sign of the orientation of (a, b, c), with rational arithmetic (coordinates may be
+    floats or Fractions)."""
+    ax, ay, bx, by, cx, cy = (rational(v) for v in (*a, *b, *c))
     det = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
     return (det > 0) - (det < 0)
 
@@ -197,7 +203,9 @@ def _assert_lower_dimensional(tri: pdl.Delaunay, kept: np.ndarray) -> None:
     np.testing.assert_array_equal(tri.convex_hull, tri.edges)
 
 
-def _assert_ccw_and_neighbors(tri: pdl.Delaunay) -> None:
+def assert_ccw_and_neighbors(tri: pdl.Delaunay) -> None:
+    """Simplices counter-clockwise (exact); neighbours in range, symmetric, and sharing the edge
+    they are across. Also for anything with ``points``, ``simplices`` and ``neighbors``."""
     p, s, nb = tri.points, tri.simplices, tri.neighbors
     assert s.dtype == np.int32 and nb.dtype == np.int32
     assert s.ndim == 2 and s.shape[1] == 3 and nb.shape == s.shape
@@ -276,7 +284,7 @@ def assert_valid_delaunay(tri: pdl.Delaunay) -> None:
     if tri.dimension < 2:
         _assert_lower_dimensional(tri, kept)
         return
-    _assert_ccw_and_neighbors(tri)
+    assert_ccw_and_neighbors(tri)
     _assert_locally_delaunay(tri)
     np.testing.assert_array_equal(np.unique(tri.simplices), kept)
     h = len(tri.hull_vertices)
