@@ -72,3 +72,14 @@ def test_plot_handles_lower_dimensions(points: object) -> None:
     ax = tri.plot(voronoi=True)
     assert len(ax.collections[0].get_segments()) == len(tri.edges)
     matplotlib.pyplot.close(ax.figure)
+
+
+def test_plot_constrained_draws_regions_edges_and_constraints() -> None:
+    square = [[0, 0], [2, 0], [2, 2], [0, 2]]
+    cdt = pdl.triangulate_polygon(square, holes=[[[0.5, 0.5], [1.5, 0.5], [1.5, 1.5], [0.5, 1.5]]])
+    ax = cdt.plot()
+    regions, edges, constraints = ax.collections
+    assert len(regions.get_paths()) == cdt.nsimplex
+    assert len(edges.get_segments()) == 3 * cdt.nsimplex
+    assert len(constraints.get_segments()) == len(cdt.constraint_edges) == 8
+    matplotlib.pyplot.close(ax.figure)

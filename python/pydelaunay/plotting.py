@@ -26,6 +26,17 @@ def _segments(array: np.ndarray) -> Any:
     return array
 
 
+def _frame(ax: Any, pts: np.ndarray) -> Any:
+    """Fit the view to the points, with equal axes; returns ax."""
+    if len(pts):
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        pad = 0.02 * max(float((hi - lo).max()), 1e-300)
+        ax.set_xlim(lo[0] - pad, hi[0] + pad)
+        ax.set_ylim(lo[1] - pad, hi[1] + pad)
+    ax.set_aspect("equal")
+    return ax
+
+
 def _voronoi_segments(tri: Delaunay) -> np.ndarray:
     """Finite Voronoi edges: circumcentres of each pair of adjacent triangles."""
     j, i = np.nonzero(tri.neighbors > np.arange(tri.nsimplex)[:, None])
@@ -68,13 +79,7 @@ def plot_delaunay(
         )
     if show_points and len(pts):
         ax.plot(pts[:, 0], pts[:, 1], ".", color="black", markersize=2)
-    if len(pts):
-        lo, hi = pts.min(axis=0), pts.max(axis=0)
-        pad = 0.02 * max(float((hi - lo).max()), 1e-300)
-        ax.set_xlim(lo[0] - pad, hi[0] + pad)
-        ax.set_ylim(lo[1] - pad, hi[1] + pad)
-    ax.set_aspect("equal")
-    return ax
+    return _frame(ax, pts)
 
 
 def plot_constrained(
@@ -101,10 +106,4 @@ def plot_constrained(
             _segments(pts[cdt.constraint_edges]), colors=constraint_color, linewidths=1.4
         )
     )
-    if len(pts):
-        lo, hi = pts.min(axis=0), pts.max(axis=0)
-        pad = 0.02 * max(float((hi - lo).max()), 1e-300)
-        ax.set_xlim(lo[0] - pad, hi[0] + pad)
-        ax.set_ylim(lo[1] - pad, hi[1] + pad)
-    ax.set_aspect("equal")
-    return ax
+    return _frame(ax, pts)
