@@ -51,8 +51,9 @@ class ConstrainedDelaunay:
         Hole seeds, as in Triangle: the region around each seed, up to the segments that
         enclose it, is removed from the domain. A seed outside the domain warns.
     conforming : {None, "delaunay", "gabriel"}
-        Split constrained edges (CGAL's ``make_conforming_Delaunay_2`` /
-        ``make_conforming_Gabriel_2``) until every one is a Delaunay (or Gabriel) edge.
+        Split constrained edges at their midpoints until every one is a Delaunay (or Gabriel)
+        edge: no vertex of a neighbouring triangle strictly inside the circumcircle (or the
+        diametral circle). Warns where doubles cannot split an edge any further.
     domain : {"hull", "enclosed", "nesting"}, optional
         Which triangles make the domain. "hull": the whole convex hull. "enclosed": what the
         segments enclose, as Triangle's ``-p`` (triangles reachable from outside the hull
