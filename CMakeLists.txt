@@ -32,6 +32,10 @@ target_include_directories(pydelaunay_core PUBLIC cpp/include)
 target_link_libraries(pydelaunay_core PUBLIC CGAL::CGAL Threads::Threads)
 target_compile_options(pydelaunay_core PRIVATE -Wall -Wextra)
 set_target_properties(pydelaunay_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# CGAL's Mesh_2 fails some of its assertions on near-degenerate input (rounded split points,
+# smallest angles beyond its guarantee); compiled out they become crashes. Kept in, they throw
+# CGAL::Failure_exception, which reaches Python as pydelaunay.CGALError.
+set_source_files_properties(cpp/src/refine.cpp PROPERTIES COMPILE_OPTIONS "-UNDEBUG")
 
 # cpp/bindings: the thin pybind11 layer.
 pybind11_add_module(_core
