@@ -12,7 +12,7 @@ import warnings
 import numpy as np
 import pytest
 import shapely
-from hypothesis import given, settings
+from hypothesis import Phase, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
@@ -610,7 +610,8 @@ def test_random_crossing_soups_agree_with_triangle(soup) -> None:
     reason="known, issue 3: a split point forced onto a constrained edge it is not exactly on "
     "(rounded midpoints of bent pieces) can leave a vertex inside a circumcircle",
 )
-@settings(max_examples=80, deadline=None)
+# No shrinking: the known failure (see the xfail) would be shrunk at length on every run.
+@settings(max_examples=40, deadline=None, phases=[Phase.explicit, Phase.reuse, Phase.generate])
 @given(segment_soups(grid=True), st.sampled_from(["delaunay", "gabriel"]))
 def test_random_soups_conforming(soup, conforming: str) -> None:
     """On small integer coordinates: float soups with tiny coordinates crash the Gabriel

@@ -126,7 +126,8 @@ class ConstrainedDelaunay:
         # split points rounded off their edge.
         self._unconformed = core.copy() if conforming is not None else None
         if conforming is not None:
-            budget = 100 * len(pts) + 100_000
+            # Midpoint splitting cascades forever at small input angles: bound it.
+            budget = 10 * (len(pts) + len(segs)) + 1000
             if not core.make_conforming(conforming == "gabriel", budget):
                 warnings.warn(
                     f"conforming={conforming!r}: some constrained edges could not be split "
