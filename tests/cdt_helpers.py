@@ -384,9 +384,10 @@ def assert_conforming_gabriel(cdt: pdl.ConstrainedDelaunay) -> None:
 
 def segment_chain(cdt: pdl.ConstrainedDelaunay, segment: np.ndarray) -> list[int]:
     """Rows of constraint_edges that chain the input segment from one end to the other, walked
-    from the first end: each step goes to a vertex within NEAR of the segment (in units of its
-    length), strictly nearer the other end; the nearest to the segment's line where there is a
-    choice (two crossings a hair apart), then the nearest along it. Decided exactly."""
+    from the first end: each step goes to a new vertex within NEAR of the segment (in units of
+    its length), strictly nearer the other end where there is one; the nearest to the
+    segment's line where there is a choice (two crossings a hair apart), then the nearest
+    along it. Decided exactly."""
     p = cdt.points
     start, end = (int(cdt.vertex_of_point[e]) for e in segment)
     adjacent: dict[int, list[tuple[int, int]]] = defaultdict(list)
@@ -403,17 +404,19 @@ def segment_chain(cdt: pdl.ConstrainedDelaunay, segment: np.ndarray) -> list[int
         cross = dx * y - dy * x
         return cross * cross / (length2 * length2), (dx * x + dy * y) / length2
 
-    chain, v, t = [], start, Fraction(0)
+    chain, v, t, seen = [], start, Fraction(0), {start}
     while v != end:
-        steps = []
-        for w, row in adjacent[v]:
-            gap2, along = place(w)
-            if gap2 <= NEAR**2 and t < along <= 1 + NEAR:
-                steps.append((gap2, along, w, row))
+        near = [(*place(w), w, row) for w, row in adjacent[v] if w not in seen]
+        near = [step for step in near if step[0] <= NEAR**2 and step[1] <= 1 + NEAR]
+        # Forward if possible; else a step aside within NEAR (a crossing routed through a
+        # vertex a hair off the segment, level with the current one).
+        forward = [step for step in near if step[1] > t]
+        steps = forward or [step for step in near if step[1] >= t - NEAR]
         assert steps, f"segment {segment.tolist()}: the chain of constraints stops at vertex {v}"
         _, t, v, row = min(steps)
+        t = max(t, Fraction(0))
         chain.append(row)
-        assert len(chain) <= len(cdt.constraint_edges), "the chain walks in circles"
+        seen.add(v)
     return chain
 
 
