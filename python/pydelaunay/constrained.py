@@ -314,7 +314,8 @@ class ConstrainedDelaunay:
         min_angle : float
             Smallest angle wanted, in degrees. CGAL guarantees termination up to about 20.7°
             (``GUARANTEED_MIN_ANGLE``); larger angles are attempted with a warning, and the
-            point budget ``max_points`` bounds the work.
+            point budget ``max_points`` bounds the work. The guarantee assumes input corners
+            of at least 60°: next to sharper corners of the input, smaller angles remain.
         max_area, max_edge : float, optional
             Upper bounds on triangle area and edge length.
         lloyd_iterations : int
