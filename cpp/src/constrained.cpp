@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "pydelaunay/insertion.hpp"
+#include "pydelaunay/spatial_sort.hpp"
 
 namespace pydelaunay {
 namespace {
@@ -288,7 +289,7 @@ void ConstrainedCore::find_simplex(const double* xy, std::size_t n, Index* out) 
         return;
     }
     Face_handle hint;
-    for (std::size_t k = 0; k < n; ++k) {
+    for_each_query(xy, n, [&](std::size_t k) {
         CT::Locate_type lt;
         int li;
         const Face_handle f = ct_.locate(point_at(xy, k), lt, li, hint);
@@ -303,7 +304,7 @@ void ConstrainedCore::find_simplex(const double* xy, std::size_t n, Index* out) 
             } while (++around != done);
         }
         out[k] = row;
-    }
+    });
 }
 
 }  // namespace pydelaunay

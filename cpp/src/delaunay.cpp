@@ -18,22 +18,8 @@ using Vertex_handle = DelaunayTriangulation::Vertex_handle;
 using Locate_type = DelaunayTriangulation::Locate_type;
 using Finite_faces_iterator = DelaunayTriangulation::Finite_faces_iterator;
 
-// Query batches at least this large are walked in Hilbert order, so each walk starts near
-// its target instead of crossing the triangulation.
-constexpr std::size_t kSortQueriesFrom = 64;
-
 // Below this many faces per thread, writing the face arrays is not worth another thread.
 constexpr std::size_t kFacesPerThread = 200000;
-
-// Runs visit(k) for every query k, in Hilbert order when the batch is large.
-template <class Visit>
-void for_each_query(const double* xy, std::size_t n, Visit visit) {
-    if (n < kSortQueriesFrom) {
-        for (std::size_t k = 0; k < n; ++k) visit(k);
-        return;
-    }
-    for (std::uint32_t k : hilbert_order(xy, n)) visit(k);
-}
 
 }  // namespace
 

@@ -17,6 +17,18 @@ struct HilbertKey {
 // Hilbert curve.
 std::vector<std::uint32_t> hilbert_order(const double* xy, std::size_t n);
 
+// Runs visit(k) for every query point k, in Hilbert order when the batch is large, so that
+// each point-location walk starts near its target instead of crossing the triangulation.
+template <class Visit>
+void for_each_query(const double* xy, std::size_t n, Visit visit) {
+    constexpr std::size_t kSortQueriesFrom = 64;
+    if (n < kSortQueriesFrom) {
+        for (std::size_t k = 0; k < n; ++k) visit(k);
+        return;
+    }
+    for (std::uint32_t k : hilbert_order(xy, n)) visit(k);
+}
+
 // Biased randomized insertion order (Amenta, Choi and Rote): a random quarter of the points
 // goes before the rest, recursively, and each round is in Hilbert order. The rounds are
 // drawn from a fixed seed, so the order is deterministic. Rounds are sorted one at a time
