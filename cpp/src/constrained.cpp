@@ -31,16 +31,55 @@ void flood(std::deque<Face_handle> queue, Enter enter) {
     }
 }
 
+Vertex_handle other_end(const Cdt::Edge& e, Vertex_handle v) {
+    const Vertex_handle a = e.first->vertex(Cdt::cw(e.second));
+    return a == v ? e.first->vertex(Cdt::ccw(e.second)) : a;
+}
+
+// The next vertex after v on its segment towards b, along a constrained edge: b itself, or the
+// vertex strictly between them on the segment (exactly collinear while no crossing made one).
+Vertex_handle next_on_segment(const Cdt& t, Vertex_handle v, Vertex_handle b) {
+    Vertex_handle next;
+    auto e = t.incident_edges(v), done = e;
+    do {
+        if (t.is_infinite(e) || !e->first->is_constrained(e->second)) continue;
+        const Vertex_handle w = other_end(*e, v);
+        if (w == b) return b;
+        if (next == Vertex_handle() &&
+            CGAL::orientation(v->point(), w->point(), b->point()) == CGAL::COLLINEAR &&
+            CGAL::collinear_are_strictly_ordered_along_line(v->point(), w->point(), b->point()))
+            next = w;
+    } while (++e != done);
+    if (next == Vertex_handle()) throw std::logic_error("a segment's pieces are not on it");
+    return next;
+}
+
+// Inserts the points as into a Delaunay triangulation, then swaps them into `target`.
+void insert_delaunay(Cdt& target, const double* xy, std::size_t n, Index* vertex_of_point,
+                     std::vector<Vertex_handle>& vertex) {
+    CdtDelaunay dt;
+    insert_points(dt, xy, n, 0, vertex_of_point, Progress(),
+                  [&](std::size_t i, Vertex_handle v) { vertex[i] = v; });
+    target.clear();
+    static_cast<CdtBase&>(target).swap(dt);
+}
+
 }  // namespace
 
 ConstrainedCore::ConstrainedCore(const ConstrainedCore& other) {
     std::shared_lock lock(other.mutex_);
+    plain_ = other.plain_;
     ct_ = other.ct_;
+    plus_ = other.plus_;
     input_points_ = other.input_points_;
     rule_ = other.rule_;
     hole_seeds_ = other.hole_seeds_;
     next_index_ = other.next_index_;
-    segment_of_ends_ = other.segment_of_ends_;
+    segments_ = other.segments_;
+    if (plus_) return;
+    input_vertex_.assign(static_cast<std::size_t>(input_points_), Vertex_handle());
+    for (auto v = plain_.finite_vertices_begin(); v != plain_.finite_vertices_end(); ++v)
+        input_vertex_[v->info().index] = v;
 }
 
 void ConstrainedCore::build(const double* xy, std::size_t n, const Index* segments, std::size_t s,
@@ -48,23 +87,71 @@ void ConstrainedCore::build(const double* xy, std::size_t n, const Index* segmen
     if (n > static_cast<std::size_t>(std::numeric_limits<Index>::max()))
         throw std::invalid_argument("points: too many points for int32 indices");
     std::unique_lock lock(mutex_);
-    std::vector<Vertex_handle> vertex(n);
-    insert_points(ct_, xy, n, 0, vertex_of_point, Progress(),
-                  [&](std::size_t i, Vertex_handle v) { vertex[i] = v; });
     input_points_ = next_index_ = static_cast<Index>(n);
-    for (std::size_t t = 0; t < s; ++t) {
-        const Vertex_handle a = vertex[segments[2 * t]], b = vertex[segments[2 * t + 1]];
-        // A repeated segment is inserted once: again, it would cross the crossings of its
-        // first copy and add a second, slightly different crossing point.
-        if (segment_of_ends_
-                .emplace(ordered(a->info().index, b->info().index), sources ? sources[t] : Index(t))
-                .second)
-            ct_.insert_constraint(a, b);
+    input_vertex_.assign(n, Vertex_handle());
+    insert_delaunay(plain_, xy, n, vertex_of_point, input_vertex_);
+    // A repeated segment is inserted once: again, it would cross the crossings of its first
+    // copy and add a second, slightly different crossing point. Its first copy is the source.
+    std::vector<std::size_t> order(s);
+    for (std::size_t t = 0; t < s; ++t) order[t] = t;
+    const auto ends = [&](std::size_t t) {
+        return ordered(vertex_of_point[segments[2 * t]], vertex_of_point[segments[2 * t + 1]]);
+    };
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t p, std::size_t q) { return ends(p) < ends(q); });
+    order.erase(std::unique(order.begin(), order.end(),
+                            [&](std::size_t p, std::size_t q) { return ends(p) == ends(q); }),
+                order.end());
+    segments_.clear();
+    for (std::size_t t : order) {
+        const auto [lo, hi] = ends(t);
+        segments_.push_back({lo, hi, sources ? sources[t] : Index(t)});
     }
+    std::sort(order.begin(), order.end());
+
+    plus_ = false;
+    if (plain_.dimension() == 2) {
+        const std::size_t vertices = plain_.number_of_vertices();
+        for (std::size_t t : order) {
+            plain_.insert_constraint(input_vertex_[segments[2 * t]], input_vertex_[segments[2 * t + 1]]);
+            // A crossing made a vertex: the pieces need the hierarchy to be told apart.
+            if (plain_.number_of_vertices() != vertices)
+                return build_plus(xy, n, segments, order, vertex_of_point);
+        }
+        return;
+    }
+    build_plus(xy, n, segments, order, vertex_of_point);
+}
+
+void ConstrainedCore::build_plus(const double* xy, std::size_t n, const Index* segments,
+                                 const std::vector<std::size_t>& order, Index* vertex_of_point) {
+    plain_.clear();
+    plus_ = true;
+    insert_delaunay(ct_, xy, n, vertex_of_point, input_vertex_);
+    for (std::size_t t : order)
+        ct_.insert_constraint(input_vertex_[segments[2 * t]], input_vertex_[segments[2 * t + 1]]);
+    input_vertex_.clear();
+}
+
+void ConstrainedCore::promote() {
+    if (plus_) return;
+    ct_.clear();
+    static_cast<CdtBase&>(ct_).swap(plain_);
+    plus_ = true;
+    // The edges are constrained already: the hierarchy only records which constraint each is.
+    for (const SegmentEnds& s : segments_) ct_.insert_constraint(input_vertex_[s.lo], input_vertex_[s.hi]);
+    input_vertex_.clear();
 }
 
 Index ConstrainedCore::source_of_constraint(Vertex_handle front, Vertex_handle back) const {
-    return segment_of_ends_.at(ordered(front->info().index, back->info().index));
+    const auto [lo, hi] = ordered(front->info().index, back->info().index);
+    const auto s = std::lower_bound(segments_.begin(), segments_.end(), std::pair{lo, hi},
+                                    [](const SegmentEnds& e, std::pair<Index, Index> key) {
+                                        return std::pair{e.lo, e.hi} < key;
+                                    });
+    if (s == segments_.end() || s->lo != lo || s->hi != hi)
+        throw std::logic_error("constraint of no segment");
+    return s->source;
 }
 
 std::vector<Index> ConstrainedCore::sources_of_edge(Vertex_handle a, Vertex_handle b) const {
@@ -84,26 +171,36 @@ std::vector<Index> ConstrainedCore::sources_of_edge(Vertex_handle a, Vertex_hand
 std::vector<Crossing> ConstrainedCore::crossings() const {
     std::shared_lock lock(mutex_);
     std::vector<Crossing> out;
+    if (!plus_) {
+        // No crossing made a vertex; overlapping segments share pieces.
+        std::vector<std::tuple<Index, Index, Index>> all;
+        pieces(all);
+        std::sort(all.begin(), all.end());
+        for (std::size_t k = 1; k < all.size(); ++k) {
+            const auto [lo, hi, source] = all[k];
+            const auto [plo, phi, first] = all[k - 1];
+            if (lo != plo || hi != phi || source == first) continue;
+            if (k >= 2 && std::get<0>(all[k - 2]) == lo && std::get<1>(all[k - 2]) == hi) continue;
+            const Point& at = input_vertex_[lo]->point();
+            out.push_back({first, source, at.x(), at.y()});
+        }
+    }
     // A vertex that no input point made was made where constraints cross.
-    for (auto it = ct_.finite_vertices_begin(); it != ct_.finite_vertices_end(); ++it) {
+    for (auto it = ct_.finite_vertices_begin(); plus_ && it != ct_.finite_vertices_end(); ++it) {
         const Vertex_handle v = it;
         if (v->info().index >= 0 && v->info().index < input_points_) continue;
         std::vector<Index> through;
         auto e = ct_.incident_edges(v), done = e;
         do {
-            if (!ct_.is_infinite(e) && ct_.is_constrained(*e)) {
-                const Vertex_handle w = e->first->vertex(CT::ccw(e->second)) == v
-                                            ? e->first->vertex(CT::cw(e->second))
-                                            : e->first->vertex(CT::ccw(e->second));
-                for (Index t : sources_of_edge(v, w)) through.push_back(t);
-            }
+            if (!ct_.is_infinite(e) && ct_.is_constrained(*e))
+                for (Index t : sources_of_edge(v, other_end(*e, v))) through.push_back(t);
         } while (++e != done);
         std::sort(through.begin(), through.end());
         through.erase(std::unique(through.begin(), through.end()), through.end());
         if (through.size() >= 2) out.push_back({through[0], through[1], v->point().x(), v->point().y()});
     }
     // A piece of constraint that two input segments share: they overlap.
-    for (auto e = ct_.finite_edges_begin(); e != ct_.finite_edges_end(); ++e) {
+    for (auto e = ct_.finite_edges_begin(); plus_ && e != ct_.finite_edges_end(); ++e) {
         if (!ct_.is_constrained(*e)) continue;
         const Vertex_handle a = e->first->vertex(CT::cw(e->second)), b = e->first->vertex(CT::ccw(e->second));
         const std::vector<Index> sources = sources_of_edge(a, b);
@@ -124,21 +221,22 @@ std::vector<Index> ConstrainedCore::mark_domain(DomainRule rule, const double* s
 
 std::vector<Index> ConstrainedCore::mark_domain_unlocked(DomainRule rule, const double* seeds,
                                                          std::size_t h) {
+    Cdt& tr = tri();
     std::vector<Index> useless;
-    if (ct_.dimension() < 2) {
+    if (tr.dimension() < 2) {
         for (std::size_t k = 0; k < h; ++k) useless.push_back(static_cast<Index>(k));
         return useless;
     }
-    for (auto f = ct_.all_faces_begin(); f != ct_.all_faces_end(); ++f) f->set_in_domain(false);
-    std::deque<Face_handle> outside{ct_.infinite_face()};
+    for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f) f->set_in_domain(false);
+    std::deque<Face_handle> outside{tr.infinite_face()};
     switch (rule) {
         case DomainRule::hull:
-            for (auto f = ct_.finite_faces_begin(); f != ct_.finite_faces_end(); ++f) f->set_in_domain(true);
+            for (auto f = tr.finite_faces_begin(); f != tr.finite_faces_end(); ++f) f->set_in_domain(true);
             break;
         case DomainRule::enclosed: {
             // Temporarily "in domain" means "reached from outside"; flipped below.
-            ct_.infinite_face()->set_in_domain(true);
-            auto around = ct_.incident_faces(ct_.infinite_vertex()), done = around;
+            tr.infinite_face()->set_in_domain(true);
+            auto around = tr.incident_faces(tr.infinite_vertex()), done = around;
             do {
                 around->set_in_domain(true);
                 outside.push_back(around);
@@ -148,15 +246,15 @@ std::vector<Index> ConstrainedCore::mark_domain_unlocked(DomainRule rule, const 
                 f->set_in_domain(true);
                 return true;
             });
-            for (auto f = ct_.all_faces_begin(); f != ct_.all_faces_end(); ++f)
-                f->set_in_domain(!f->is_in_domain() && !ct_.is_infinite(f));
+            for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f)
+                f->set_in_domain(!f->is_in_domain() && !tr.is_infinite(f));
             break;
         }
         case DomainRule::nesting: {
             // Nesting levels by breadth-first search from the outside, in the faces' row slot.
-            for (auto f = ct_.all_faces_begin(); f != ct_.all_faces_end(); ++f) f->info().row = -1;
-            std::deque<Face_handle> level{ct_.infinite_face()};
-            ct_.infinite_face()->info().row = 0;
+            for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f) f->info().row = -1;
+            std::deque<Face_handle> level{tr.infinite_face()};
+            tr.infinite_face()->info().row = 0;
             while (!level.empty()) {
                 std::deque<Face_handle> next;
                 const Index depth = level.front()->info().row;
@@ -182,7 +280,7 @@ std::vector<Index> ConstrainedCore::mark_domain_unlocked(DomainRule rule, const 
                         level.push_back(g);
                     }
             }
-            for (auto f = ct_.finite_faces_begin(); f != ct_.finite_faces_end(); ++f)
+            for (auto f = tr.finite_faces_begin(); f != tr.finite_faces_end(); ++f)
                 f->set_in_domain(f->info().row % 2 == 1);
             break;
         }
@@ -190,11 +288,11 @@ std::vector<Index> ConstrainedCore::mark_domain_unlocked(DomainRule rule, const 
     // Seeds are located first: one that lies in a hole another seed removes is not useless.
     std::vector<Face_handle> start(h);
     for (std::size_t k = 0; k < h; ++k) {
-        start[k] = ct_.locate(point_at(seeds, k), start[k > 0 ? k - 1 : 0]);
-        if (ct_.is_infinite(start[k]) || !start[k]->is_in_domain()) useless.push_back(static_cast<Index>(k));
+        start[k] = tr.locate(point_at(seeds, k), start[k > 0 ? k - 1 : 0]);
+        if (tr.is_infinite(start[k]) || !start[k]->is_in_domain()) useless.push_back(static_cast<Index>(k));
     }
     for (const Face_handle f : start) {
-        if (ct_.is_infinite(f) || !f->is_in_domain()) continue;
+        if (tr.is_infinite(f) || !f->is_in_domain()) continue;
         f->set_in_domain(false);
         flood({f}, [](Face_handle g) {
             if (!g->is_in_domain()) return false;
@@ -205,34 +303,50 @@ std::vector<Index> ConstrainedCore::mark_domain_unlocked(DomainRule rule, const 
     return useless;
 }
 
-void ConstrainedCore::number_added_points() {
-    for (auto v = ct_.finite_vertices_begin(); v != ct_.finite_vertices_end(); ++v)
-        if (v->info().index < 0) v->info().index = next_index_++;
-}
-
-CdtArrays ConstrainedCore::arrays() {
-    std::unique_lock lock(mutex_);
-    number_added_points();
-    CdtArrays out;
-    out.added_points.resize(2 * static_cast<std::size_t>(next_index_ - input_points_));
-    for (auto v = ct_.finite_vertices_begin(); v != ct_.finite_vertices_end(); ++v) {
-        const Index k = v->info().index - input_points_;
-        if (k < 0) continue;
-        out.added_points[2 * k] = v->point().x();
-        out.added_points[2 * k + 1] = v->point().y();
+// Pieces of constraint (ends lower first, source): consecutive vertices along each constraint.
+void ConstrainedCore::pieces(std::vector<std::tuple<Index, Index, Index>>& out) const {
+    if (!plus_) {
+        for (const SegmentEnds& s : segments_)
+            for (Vertex_handle v = input_vertex_[s.lo], w; v != input_vertex_[s.hi]; v = w) {
+                w = next_on_segment(plain_, v, input_vertex_[s.hi]);
+                const auto [lo, hi] = ordered(v->info().index, w->info().index);
+                out.emplace_back(lo, hi, s.source);
+            }
+        return;
     }
-    // Pieces of constraint: consecutive vertices along each input constraint, whose source is
-    // found once per constraint; a piece that overlapping constraints share keeps the lowest.
-    std::vector<std::tuple<Index, Index, Index>> pieces;
+    // The source is found once per constraint.
     for (auto c = ct_.constraints_begin(); c != ct_.constraints_end(); ++c) {
         auto v = ct_.vertices_in_constraint_begin(*c), end = ct_.vertices_in_constraint_end(*c);
         auto last = end;
         const Index source = source_of_constraint(*v, *--last);
         for (auto w = std::next(v); w != end; ++v, ++w) {
             const auto [lo, hi] = ordered((*v)->info().index, (*w)->info().index);
-            pieces.emplace_back(lo, hi, source);
+            out.emplace_back(lo, hi, source);
         }
     }
+}
+
+void ConstrainedCore::number_added_points() {
+    Cdt& tr = tri();
+    for (auto v = tr.finite_vertices_begin(); v != tr.finite_vertices_end(); ++v)
+        if (v->info().index < 0) v->info().index = next_index_++;
+}
+
+CdtArrays ConstrainedCore::arrays() {
+    std::unique_lock lock(mutex_);
+    Cdt& tr = tri();
+    number_added_points();
+    CdtArrays out;
+    out.added_points.resize(2 * static_cast<std::size_t>(next_index_ - input_points_));
+    for (auto v = tr.finite_vertices_begin(); v != tr.finite_vertices_end(); ++v) {
+        const Index k = v->info().index - input_points_;
+        if (k < 0) continue;
+        out.added_points[2 * k] = v->point().x();
+        out.added_points[2 * k + 1] = v->point().y();
+    }
+    // A piece that overlapping constraints share keeps the lowest source.
+    std::vector<std::tuple<Index, Index, Index>> pieces;
+    this->pieces(pieces);
     std::sort(pieces.begin(), pieces.end());
     for (std::size_t k = 0; k < pieces.size(); ++k) {
         const auto [lo, hi, source] = pieces[k];
@@ -241,15 +355,15 @@ CdtArrays ConstrainedCore::arrays() {
         out.constraint_edges.push_back(hi);
         out.constraint_source.push_back(source);
     }
-    if (ct_.dimension() < 2) return out;
+    if (tr.dimension() < 2) return out;
 
     Index rows = 0;
-    for (auto f = ct_.all_faces_begin(); f != ct_.all_faces_end(); ++f)
-        f->info().row = !ct_.is_infinite(f) && f->is_in_domain() ? rows++ : -1;
+    for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f)
+        f->info().row = !tr.is_infinite(f) && f->is_in_domain() ? rows++ : -1;
     out.simplices.resize(3 * static_cast<std::size_t>(rows));
     out.neighbors.resize(3 * static_cast<std::size_t>(rows));
     out.is_constrained.resize(3 * static_cast<std::size_t>(rows));
-    for (auto f = ct_.finite_faces_begin(); f != ct_.finite_faces_end(); ++f) {
+    for (auto f = tr.finite_faces_begin(); f != tr.finite_faces_end(); ++f) {
         const Index row = f->info().row;
         if (row < 0) continue;
         for (int i = 0; i < 3; ++i) {
@@ -284,7 +398,8 @@ CdtArrays ConstrainedCore::arrays() {
 
 void ConstrainedCore::find_simplex(const double* xy, std::size_t n, Index* out) const {
     std::shared_lock lock(mutex_);
-    if (ct_.dimension() < 2) {
+    const Cdt& tr = tri();
+    if (tr.dimension() < 2) {
         std::fill(out, out + n, Index{-1});
         return;
     }
@@ -292,15 +407,15 @@ void ConstrainedCore::find_simplex(const double* xy, std::size_t n, Index* out) 
     for_each_query(xy, n, [&](std::size_t k) {
         CT::Locate_type lt;
         int li;
-        const Face_handle f = ct_.locate(point_at(xy, k), lt, li, hint);
-        Index row = ct_.is_infinite(f) ? -1 : f->info().row;
-        if (!ct_.is_infinite(f)) hint = f;
+        const Face_handle f = tr.locate(point_at(xy, k), lt, li, hint);
+        Index row = tr.is_infinite(f) ? -1 : f->info().row;
+        if (!tr.is_infinite(f)) hint = f;
         // On an edge or a vertex: any domain triangle there will do.
         if (row < 0 && lt == CT::EDGE) row = f->neighbor(li)->info().row;
         if (row < 0 && lt == CT::VERTEX) {
-            auto around = ct_.incident_faces(f->vertex(li)), done = around;
+            auto around = tr.incident_faces(f->vertex(li)), done = around;
             do {
-                if (!ct_.is_infinite(around)) row = std::max(row, around->info().row);
+                if (!tr.is_infinite(around)) row = std::max(row, around->info().row);
             } while (++around != done);
         }
         out[k] = row;

@@ -92,6 +92,7 @@ std::vector<Point> ConstrainedCore::domain_seeds() const {
 // cannot split an edge any further.
 bool ConstrainedCore::make_conforming(bool gabriel, std::size_t max_points) {
     std::unique_lock lock(mutex_);
+    promote();
     if (ct_.dimension() < 2) return true;  // collinear input: nothing to conform
     using CT = ConstrainedTriangulation;
     std::deque<std::pair<Vertex_handle, Vertex_handle>> queue;
@@ -150,9 +151,13 @@ void ConstrainedCore::constrain_hull() {
                               f->vertex(ConstrainedTriangulation::cw(i)));
     } while (++f != done);
     for (const auto& [a, b] : hull) {
-        segment_of_ends_.emplace(std::minmax(a->info().index, b->info().index), Index{-1});
+        const auto [lo, hi] = std::minmax(a->info().index, b->info().index);
+        segments_.push_back({lo, hi, Index{-1}});
         ct_.insert_constraint(a, b);
     }
+    std::stable_sort(segments_.begin(), segments_.end(), [](const SegmentEnds& p, const SegmentEnds& q) {
+        return std::pair{p.lo, p.hi} < std::pair{q.lo, q.hi};
+    });
     mark_domain_unlocked(rule_, hole_seeds_.data(), hole_seeds_.size() / 2);
 }
 
@@ -199,6 +204,7 @@ void ConstrainedCore::seed_lattice(double spacing, std::size_t max_points) {
 bool ConstrainedCore::refine(double min_angle, double max_area, double max_edge, std::size_t max_points,
                              int lloyd_iterations) {
     std::unique_lock lock(mutex_);
+    promote();
     if (ct_.dimension() < 2) return true;  // no triangles to refine
     if (rule_ == DomainRule::hull) constrain_hull();
     // Equilateral triangles of side s have area s^2 sqrt(3) / 4; a margin keeps the lattice's

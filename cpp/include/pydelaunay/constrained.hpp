@@ -1,5 +1,6 @@
-// The constrained Delaunay triangulation core: CGAL's Constrained_triangulation_plus_2 over a
-// Constrained_Delaunay_triangulation_2, with the face and vertex bases Mesh_2 needs.
+// The constrained Delaunay triangulation core: CGAL's Constrained_Delaunay_triangulation_2 with
+// the face and vertex bases Mesh_2 needs, and its Constrained_triangulation_plus_2 when
+// constraints cross or the mesh is refined.
 #pragma once
 
 // CGAL 5.5's Mesh_2 headers (Constrained_voronoi_diagram_2.h) use its macros without it.
@@ -9,11 +10,12 @@
 #include <CGAL/Constrained_triangulation_plus_2.h>
 #include <CGAL/Delaunay_mesh_face_base_2.h>
 #include <CGAL/Delaunay_mesh_vertex_base_2.h>
+#include <CGAL/Delaunay_triangulation_2.h>
 
 #include <cstddef>
 #include <cstdint>
-#include <map>
 #include <shared_mutex>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -30,6 +32,10 @@ using CdtFaceBase = CGAL::Delaunay_mesh_face_base_2<
 using CdtTds = CGAL::Triangulation_data_structure_2<CdtVertexBase, CdtFaceBase>;
 using Cdt = CGAL::Constrained_Delaunay_triangulation_2<Kernel, CdtTds, CGAL::Exact_predicates_tag>;
 using ConstrainedTriangulation = CGAL::Constrained_triangulation_plus_2<Cdt>;
+// Points go in as into a Delaunay triangulation on the same data structure (its insertion is
+// faster than the constrained one's flips), which is then swapped into the constrained one.
+using CdtDelaunay = CGAL::Delaunay_triangulation_2<Kernel, CdtTds>;
+using CdtBase = CGAL::Triangulation_2<Kernel, CdtTds>;
 
 // Which faces make the domain.
 enum class DomainRule {
@@ -49,6 +55,11 @@ struct CdtArrays {
 struct Crossing {
     Index first, second;
     double x, y;
+};
+
+// An input segment by its end points (vertex indices, lower first) and the source it reports.
+struct SegmentEnds {
+    Index lo, hi, source;
 };
 
 class ConstrainedCore {
@@ -93,21 +104,35 @@ class ConstrainedCore {
                 int lloyd_iterations);
 
   private:
+    using Vertex_handle = Cdt::Vertex_handle;
+
+    Cdt& tri() { return plus_ ? ct_ : plain_; }
+    const Cdt& tri() const { return plus_ ? ct_ : plain_; }
+    // Moves the triangulation into ct_ and registers its constraints in the hierarchy.
+    void promote();
+    void build_plus(const double* xy, std::size_t n, const Index* segments,
+                    const std::vector<std::size_t>& order, Index* vertex_of_point);
+    void pieces(std::vector<std::tuple<Index, Index, Index>>& out) const;
     void number_added_points();
     void seed_lattice(double spacing, std::size_t max_points);
     void constrain_hull();
     std::vector<Point> domain_seeds() const;  // a point inside each region of the domain
-    Index source_of_constraint(ConstrainedTriangulation::Vertex_handle front,
-                               ConstrainedTriangulation::Vertex_handle back) const;
-    std::vector<Index> sources_of_edge(ConstrainedTriangulation::Vertex_handle a,
-                                       ConstrainedTriangulation::Vertex_handle b) const;
+    Index source_of_constraint(Vertex_handle front, Vertex_handle back) const;
+    std::vector<Index> sources_of_edge(Vertex_handle a, Vertex_handle b) const;
 
+    // While no two constraints cross, the plain triangulation serves: a segment's pieces are
+    // then found by walking along its exactly collinear input vertices. Crossings, conforming
+    // and refinement need the constraint hierarchy of ct_, whose bookkeeping triples the time
+    // constraints take to insert.
+    Cdt plain_;
     ConstrainedTriangulation ct_;
+    bool plus_ = false;
+    std::vector<Vertex_handle> input_vertex_;  // plain_: the vertex of each input point
     Index input_points_ = 0;
     Index next_index_ = 0;
-    // The lowest input segment with these end points (vertex indices, lower first): the source
-    // of every piece of a constraint, found again after copies and refinement.
-    std::map<std::pair<Index, Index>, Index> segment_of_ends_;
+    // One per distinct pair of end points, sorted, with the lowest input segment's source: the
+    // source of every piece of a constraint, found again after copies and refinement.
+    std::vector<SegmentEnds> segments_;
     // How the domain was marked, to mark it again after points are added.
     DomainRule rule_ = DomainRule::hull;
     std::vector<double> hole_seeds_;
