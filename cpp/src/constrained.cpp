@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <deque>
+#include <future>
 #include <limits>
 #include <mutex>
 #include <stdexcept>
@@ -16,6 +17,9 @@ namespace {
 using CT = ConstrainedTriangulation;
 using Face_handle = CT::Face_handle;
 using Vertex_handle = CT::Vertex_handle;
+
+// From this many domain triangles on, arrays() uses a second thread.
+constexpr std::size_t kConcurrentRowsFrom = 50000;
 
 std::pair<Index, Index> ordered(Index a, Index b) { return {std::min(a, b), std::max(a, b)}; }
 
@@ -92,20 +96,21 @@ void ConstrainedCore::build(const double* xy, std::size_t n, const Index* segmen
     insert_delaunay(plain_, xy, n, vertex_of_point, input_vertex_);
     // A repeated segment is inserted once: again, it would cross the crossings of its first
     // copy and add a second, slightly different crossing point. Its first copy is the source.
-    std::vector<std::size_t> order(s);
-    for (std::size_t t = 0; t < s; ++t) order[t] = t;
-    const auto ends = [&](std::size_t t) {
-        return ordered(vertex_of_point[segments[2 * t]], vertex_of_point[segments[2 * t + 1]]);
-    };
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t p, std::size_t q) { return ends(p) < ends(q); });
-    order.erase(std::unique(order.begin(), order.end(),
-                            [&](std::size_t p, std::size_t q) { return ends(p) == ends(q); }),
-                order.end());
+    // Sorted by end points (packed in one key), then by input order.
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(s);
+    for (std::size_t t = 0; t < s; ++t) {
+        const auto [lo, hi] = ordered(vertex_of_point[segments[2 * t]], vertex_of_point[segments[2 * t + 1]]);
+        keys[t] = {std::uint64_t(lo) << 32 | std::uint32_t(hi), std::uint32_t(t)};
+    }
+    std::sort(keys.begin(), keys.end());
     segments_.clear();
-    for (std::size_t t : order) {
-        const auto [lo, hi] = ends(t);
-        segments_.push_back({lo, hi, sources ? sources[t] : Index(t)});
+    std::vector<std::size_t> order;
+    for (std::size_t k = 0; k < s; ++k) {
+        if (k > 0 && keys[k].first == keys[k - 1].first) continue;
+        const std::size_t t = keys[k].second;
+        order.push_back(t);
+        segments_.push_back({Index(keys[k].first >> 32), Index(keys[k].first & 0xffffffffu),
+                             sources ? sources[t] : Index(t)});
     }
     std::sort(order.begin(), order.end());
 
@@ -251,17 +256,17 @@ std::vector<Index> ConstrainedCore::mark_domain_unlocked(DomainRule rule, const 
             break;
         }
         case DomainRule::nesting: {
-            // Nesting levels by breadth-first search from the outside, in the faces' row slot.
+            // Nesting levels, in the faces' row slot: each level is flooded from the faces that
+            // a constrained edge separates from the level before.
             for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f) f->info().row = -1;
-            std::deque<Face_handle> level{tr.infinite_face()};
+            std::vector<Face_handle> level{tr.infinite_face()}, next, stack;
             tr.infinite_face()->info().row = 0;
-            while (!level.empty()) {
-                std::deque<Face_handle> next;
-                const Index depth = level.front()->info().row;
-                std::deque<Face_handle> queue = level;
-                while (!queue.empty()) {
-                    const Face_handle f = queue.front();
-                    queue.pop_front();
+            for (Index depth = 0; !level.empty(); ++depth) {
+                stack.swap(level);
+                next.clear();
+                while (!stack.empty()) {
+                    const Face_handle f = stack.back();
+                    stack.pop_back();
                     for (int i = 0; i < 3; ++i) {
                         const Face_handle g = f->neighbor(i);
                         if (g->info().row != -1) continue;
@@ -269,7 +274,7 @@ std::vector<Index> ConstrainedCore::mark_domain_unlocked(DomainRule rule, const 
                             next.push_back(g);
                         } else {
                             g->info().row = depth;
-                            queue.push_back(g);
+                            stack.push_back(g);
                         }
                     }
                 }
@@ -332,67 +337,91 @@ void ConstrainedCore::number_added_points() {
         if (v->info().index < 0) v->info().index = next_index_++;
 }
 
-CdtArrays ConstrainedCore::arrays() {
-    std::unique_lock lock(mutex_);
-    Cdt& tr = tri();
-    number_added_points();
-    CdtArrays out;
-    out.added_points.resize(2 * static_cast<std::size_t>(next_index_ - input_points_));
-    for (auto v = tr.finite_vertices_begin(); v != tr.finite_vertices_end(); ++v) {
-        const Index k = v->info().index - input_points_;
-        if (k < 0) continue;
-        out.added_points[2 * k] = v->point().x();
-        out.added_points[2 * k + 1] = v->point().y();
-    }
-    // A piece that overlapping constraints share keeps the lowest source.
-    std::vector<std::tuple<Index, Index, Index>> pieces;
-    this->pieces(pieces);
-    std::sort(pieces.begin(), pieces.end());
-    for (std::size_t k = 0; k < pieces.size(); ++k) {
-        const auto [lo, hi, source] = pieces[k];
-        if (k > 0 && std::get<0>(pieces[k - 1]) == lo && std::get<1>(pieces[k - 1]) == hi) continue;
+// Pieces of constraint as constraint_edges and constraint_source. A piece that overlapping
+// constraints share keeps the lowest source.
+void ConstrainedCore::constraint_pieces(CdtArrays& out) const {
+    std::vector<std::tuple<Index, Index, Index>> all;
+    pieces(all);
+    if (!std::is_sorted(all.begin(), all.end())) std::sort(all.begin(), all.end());
+    out.constraint_edges.reserve(2 * all.size());
+    out.constraint_source.reserve(all.size());
+    for (std::size_t k = 0; k < all.size(); ++k) {
+        const auto [lo, hi, source] = all[k];
+        if (k > 0 && std::get<0>(all[k - 1]) == lo && std::get<1>(all[k - 1]) == hi) continue;
         out.constraint_edges.push_back(lo);
         out.constraint_edges.push_back(hi);
         out.constraint_source.push_back(source);
     }
-    if (tr.dimension() < 2) return out;
+}
 
-    Index rows = 0;
-    for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f)
-        f->info().row = !tr.is_infinite(f) && f->is_in_domain() ? rows++ : -1;
-    out.simplices.resize(3 * static_cast<std::size_t>(rows));
-    out.neighbors.resize(3 * static_cast<std::size_t>(rows));
-    out.is_constrained.resize(3 * static_cast<std::size_t>(rows));
-    for (auto f = tr.finite_faces_begin(); f != tr.finite_faces_end(); ++f) {
-        const Index row = f->info().row;
-        if (row < 0) continue;
+// Regions: connected across unconstrained edges, numbered in row order.
+void ConstrainedCore::number_regions(const std::vector<Face_handle>& faces, std::vector<Index>& region) {
+    Index regions = 0;
+    std::vector<Face_handle> stack;
+    for (std::size_t start = 0; start < faces.size(); ++start) {
+        if (region[start] >= 0) continue;
+        region[start] = regions;
+        stack.push_back(faces[start]);
+        while (!stack.empty()) {
+            const Face_handle f = stack.back();
+            stack.pop_back();
+            for (int i = 0; i < 3; ++i) {
+                const Index g = f->neighbor(i)->info().row;
+                if (g >= 0 && !f->is_constrained(i) && region[g] < 0) {
+                    region[g] = regions;
+                    stack.push_back(f->neighbor(i));
+                }
+            }
+        }
+        ++regions;
+    }
+}
+
+CdtArrays ConstrainedCore::arrays() {
+    std::unique_lock lock(mutex_);
+    Cdt& tr = tri();
+    CdtArrays out;
+    if (plus_) {  // only the hierarchy's triangulation can have points CGAL added
+        number_added_points();
+        out.added_points.resize(2 * static_cast<std::size_t>(next_index_ - input_points_));
+        for (auto v = tr.finite_vertices_begin(); v != tr.finite_vertices_end(); ++v) {
+            const Index k = v->info().index - input_points_;
+            if (k < 0) continue;
+            out.added_points[2 * k] = v->point().x();
+            out.added_points[2 * k + 1] = v->point().y();
+        }
+    }
+    if (tr.dimension() < 2) {
+        constraint_pieces(out);
+        return out;
+    }
+
+    std::vector<Face_handle> faces;  // the domain's faces by row
+    faces.reserve(tr.number_of_faces());
+    for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f) {
+        const bool in = !tr.is_infinite(f) && f->is_in_domain();
+        f->info().row = in ? static_cast<Index>(faces.size()) : -1;
+        if (in) faces.push_back(f);
+    }
+    const std::size_t rows = faces.size();
+    out.simplices.resize(3 * rows);
+    out.neighbors.resize(3 * rows);
+    out.is_constrained.resize(3 * rows);
+    out.region.assign(rows, -1);
+    // The pieces and the regions on a second thread while this one writes the faces.
+    auto side = std::async(rows >= kConcurrentRowsFrom ? std::launch::async : std::launch::deferred, [&] {
+        constraint_pieces(out);
+        number_regions(faces, out.region);
+    });
+    for (std::size_t row = 0; row < rows; ++row) {
+        const Face_handle f = faces[row];
         for (int i = 0; i < 3; ++i) {
             out.simplices[3 * row + i] = f->vertex(i)->info().index;
             out.neighbors[3 * row + i] = f->neighbor(i)->info().row;
             out.is_constrained[3 * row + i] = f->is_constrained(i);
         }
     }
-    // Regions: connected across unconstrained edges, numbered in row order.
-    out.region.assign(static_cast<std::size_t>(rows), -1);
-    Index regions = 0;
-    std::vector<Index> stack;
-    for (Index start = 0; start < rows; ++start) {
-        if (out.region[start] >= 0) continue;
-        out.region[start] = regions;
-        stack.push_back(start);
-        while (!stack.empty()) {
-            const Index r = stack.back();
-            stack.pop_back();
-            for (int i = 0; i < 3; ++i) {
-                const Index g = out.neighbors[3 * r + i];
-                if (g >= 0 && !out.is_constrained[3 * r + i] && out.region[g] < 0) {
-                    out.region[g] = regions;
-                    stack.push_back(g);
-                }
-            }
-        }
-        ++regions;
-    }
+    side.get();
     return out;
 }
 

@@ -113,6 +113,8 @@ class ConstrainedCore {
     void build_plus(const double* xy, std::size_t n, const Index* segments,
                     const std::vector<std::size_t>& order, Index* vertex_of_point);
     void pieces(std::vector<std::tuple<Index, Index, Index>>& out) const;
+    void constraint_pieces(CdtArrays& out) const;
+    static void number_regions(const std::vector<Cdt::Face_handle>& faces, std::vector<Index>& region);
     void number_added_points();
     void seed_lattice(double spacing, std::size_t max_points);
     void constrain_hull();
