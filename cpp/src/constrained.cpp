@@ -118,7 +118,17 @@ void ConstrainedCore::build(const double* xy, std::size_t n, const Index* segmen
     if (plain_.dimension() == 2) {
         const std::size_t vertices = plain_.number_of_vertices();
         for (std::size_t t : order) {
-            plain_.insert_constraint(input_vertex_[segments[2 * t]], input_vertex_[segments[2 * t + 1]]);
+            const Vertex_handle a = input_vertex_[segments[2 * t]], b = input_vertex_[segments[2 * t + 1]];
+            Face_handle f;
+            int i;
+            // Most segments of a fine ring are Delaunay edges already: marking them is 3x
+            // faster than the general insertion.
+            if (plain_.is_edge(a, b, f, i)) {
+                f->set_constraint(i, true);
+                f->neighbor(i)->set_constraint(plain_.mirror_index(f, i), true);
+                continue;
+            }
+            plain_.insert_constraint(a, b);
             // A crossing made a vertex: the pieces need the hierarchy to be told apart.
             if (plain_.number_of_vertices() != vertices)
                 return build_plus(xy, n, segments, order, vertex_of_point);
@@ -232,13 +242,14 @@ std::vector<Index> ConstrainedCore::mark_domain_unlocked(DomainRule rule, const 
         for (std::size_t k = 0; k < h; ++k) useless.push_back(static_cast<Index>(k));
         return useless;
     }
-    for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f) f->set_in_domain(false);
     std::deque<Face_handle> outside{tr.infinite_face()};
     switch (rule) {
         case DomainRule::hull:
-            for (auto f = tr.finite_faces_begin(); f != tr.finite_faces_end(); ++f) f->set_in_domain(true);
+            for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f)
+                f->set_in_domain(!tr.is_infinite(f));
             break;
         case DomainRule::enclosed: {
+            for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f) f->set_in_domain(false);
             // Temporarily "in domain" means "reached from outside"; flipped below.
             tr.infinite_face()->set_in_domain(true);
             auto around = tr.incident_faces(tr.infinite_vertex()), done = around;
@@ -285,7 +296,8 @@ std::vector<Index> ConstrainedCore::mark_domain_unlocked(DomainRule rule, const 
                         level.push_back(g);
                     }
             }
-            for (auto f = tr.finite_faces_begin(); f != tr.finite_faces_end(); ++f)
+            // Every face has a level: the infinite ones are at 0, outside.
+            for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f)
                 f->set_in_domain(f->info().row % 2 == 1);
             break;
         }

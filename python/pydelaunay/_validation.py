@@ -100,8 +100,9 @@ def as_segments(x: Any, points: NDArray[np.float64], name: str = "segments") -> 
             raw = raw.astype(np.int64)
         else:
             raise ValueError(f"{name} must hold integer point indices, got {raw.dtype} values")
-    bad = np.flatnonzero(((raw < 0) | (raw >= len(points))).any(axis=1))
-    if len(bad):
+    # The row search only when min and max say there is one to find.
+    if raw.size and (raw.min() < 0 or raw.max() >= len(points)):
+        bad = np.flatnonzero(((raw < 0) | (raw >= len(points))).any(axis=1))
         row = int(bad[0])
         value = raw[row][(raw[row] < 0) | (raw[row] >= len(points))][0]
         raise ValueError(
