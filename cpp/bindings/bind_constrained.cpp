@@ -72,11 +72,31 @@ py::dict arrays(ConstrainedCore& self) {
     py::dict out;
     out["added_points"] = column(std::move(a.added_points), 2);
     out["simplices"] = column(std::move(a.simplices), 3);
+    return out;
+}
+
+py::dict face_arrays(const ConstrainedCore& self) {
+    CdtFaceArrays a;
+    {
+        py::gil_scoped_release release;
+        a = self.face_arrays();
+    }
+    py::dict out;
     out["neighbors"] = column(std::move(a.neighbors), 3);
     out["is_constrained"] = column(std::move(a.is_constrained), 3);
     out["region"] = column(std::move(a.region), 1);
-    out["constraint_edges"] = column(std::move(a.constraint_edges), 2);
-    out["constraint_source"] = column(std::move(a.constraint_source), 1);
+    return out;
+}
+
+py::dict constraint_pieces(const ConstrainedCore& self) {
+    CdtPieces a;
+    {
+        py::gil_scoped_release release;
+        a = self.constraint_pieces();
+    }
+    py::dict out;
+    out["constraint_edges"] = column(std::move(a.edges), 2);
+    out["constraint_source"] = column(std::move(a.source), 1);
     return out;
 }
 
@@ -106,6 +126,8 @@ void bind_constrained(py::module_& m) {
         .def("crossings", &crossings)
         .def("mark_domain", &mark_domain, py::arg("rule"), py::arg("holes").noconvert())
         .def("arrays", &arrays)
+        .def("face_arrays", &face_arrays)
+        .def("constraint_pieces", &constraint_pieces)
         .def("find_simplex", &find_simplex, py::arg("xi").noconvert())
         .def(
             "make_conforming",

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <deque>
-#include <future>
 #include <limits>
 #include <mutex>
 #include <stdexcept>
@@ -17,9 +16,6 @@ namespace {
 using CT = ConstrainedTriangulation;
 using Face_handle = CT::Face_handle;
 using Vertex_handle = CT::Vertex_handle;
-
-// From this many domain triangles on, arrays() uses a second thread.
-constexpr std::size_t kConcurrentRowsFrom = 50000;
 
 std::pair<Index, Index> ordered(Index a, Index b) { return {std::min(a, b), std::max(a, b)}; }
 
@@ -80,6 +76,10 @@ ConstrainedCore::ConstrainedCore(const ConstrainedCore& other) {
     hole_seeds_ = other.hole_seeds_;
     next_index_ = other.next_index_;
     segments_ = other.segments_;
+    rows_.assign(other.rows_.size(), Face_handle());
+    for (auto f = tri().finite_faces_begin(); f != tri().finite_faces_end(); ++f)
+        if (f->info().row >= 0 && static_cast<std::size_t>(f->info().row) < rows_.size())
+            rows_[f->info().row] = f;
     if (plus_) return;
     input_vertex_.assign(static_cast<std::size_t>(input_points_), Vertex_handle());
     for (auto v = plain_.finite_vertices_begin(); v != plain_.finite_vertices_end(); ++v)
@@ -349,44 +349,23 @@ void ConstrainedCore::number_added_points() {
         if (v->info().index < 0) v->info().index = next_index_++;
 }
 
-// Pieces of constraint as constraint_edges and constraint_source. A piece that overlapping
-// constraints share keeps the lowest source.
-void ConstrainedCore::constraint_pieces(CdtArrays& out) const {
+// A piece that overlapping constraints share keeps the lowest source.
+CdtPieces ConstrainedCore::constraint_pieces() const {
+    std::shared_lock lock(mutex_);
     std::vector<std::tuple<Index, Index, Index>> all;
     pieces(all);
     if (!std::is_sorted(all.begin(), all.end())) std::sort(all.begin(), all.end());
-    out.constraint_edges.reserve(2 * all.size());
-    out.constraint_source.reserve(all.size());
+    CdtPieces out;
+    out.edges.reserve(2 * all.size());
+    out.source.reserve(all.size());
     for (std::size_t k = 0; k < all.size(); ++k) {
         const auto [lo, hi, source] = all[k];
         if (k > 0 && std::get<0>(all[k - 1]) == lo && std::get<1>(all[k - 1]) == hi) continue;
-        out.constraint_edges.push_back(lo);
-        out.constraint_edges.push_back(hi);
-        out.constraint_source.push_back(source);
+        out.edges.push_back(lo);
+        out.edges.push_back(hi);
+        out.source.push_back(source);
     }
-}
-
-// Regions: connected across unconstrained edges, numbered in row order.
-void ConstrainedCore::number_regions(const std::vector<Face_handle>& faces, std::vector<Index>& region) {
-    Index regions = 0;
-    std::vector<Face_handle> stack;
-    for (std::size_t start = 0; start < faces.size(); ++start) {
-        if (region[start] >= 0) continue;
-        region[start] = regions;
-        stack.push_back(faces[start]);
-        while (!stack.empty()) {
-            const Face_handle f = stack.back();
-            stack.pop_back();
-            for (int i = 0; i < 3; ++i) {
-                const Index g = f->neighbor(i)->info().row;
-                if (g >= 0 && !f->is_constrained(i) && region[g] < 0) {
-                    region[g] = regions;
-                    stack.push_back(f->neighbor(i));
-                }
-            }
-        }
-        ++regions;
-    }
+    return out;
 }
 
 CdtArrays ConstrainedCore::arrays() {
@@ -403,37 +382,59 @@ CdtArrays ConstrainedCore::arrays() {
             out.added_points[2 * k + 1] = v->point().y();
         }
     }
-    if (tr.dimension() < 2) {
-        constraint_pieces(out);
-        return out;
-    }
+    number_rows();
+    out.simplices.resize(3 * rows_.size());
+    for (std::size_t row = 0; row < rows_.size(); ++row)
+        for (int i = 0; i < 3; ++i) out.simplices[3 * row + i] = rows_[row]->vertex(i)->info().index;
+    return out;
+}
 
-    std::vector<Face_handle> faces;  // the domain's faces by row
-    faces.reserve(tr.number_of_faces());
+void ConstrainedCore::number_rows() {
+    Cdt& tr = tri();
+    rows_.clear();
+    if (tr.dimension() < 2) return;
+    rows_.reserve(tr.number_of_faces());
     for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f) {
         const bool in = !tr.is_infinite(f) && f->is_in_domain();
-        f->info().row = in ? static_cast<Index>(faces.size()) : -1;
-        if (in) faces.push_back(f);
+        f->info().row = in ? static_cast<Index>(rows_.size()) : -1;
+        if (in) rows_.push_back(f);
     }
-    const std::size_t rows = faces.size();
-    out.simplices.resize(3 * rows);
+}
+
+CdtFaceArrays ConstrainedCore::face_arrays() const {
+    std::shared_lock lock(mutex_);
+    const std::size_t rows = rows_.size();
+    CdtFaceArrays out;
     out.neighbors.resize(3 * rows);
     out.is_constrained.resize(3 * rows);
-    out.region.assign(rows, -1);
-    // The pieces and the regions on a second thread while this one writes the faces.
-    auto side = std::async(rows >= kConcurrentRowsFrom ? std::launch::async : std::launch::deferred, [&] {
-        constraint_pieces(out);
-        number_regions(faces, out.region);
-    });
     for (std::size_t row = 0; row < rows; ++row) {
-        const Face_handle f = faces[row];
+        const Face_handle f = rows_[row];
         for (int i = 0; i < 3; ++i) {
-            out.simplices[3 * row + i] = f->vertex(i)->info().index;
             out.neighbors[3 * row + i] = f->neighbor(i)->info().row;
             out.is_constrained[3 * row + i] = f->is_constrained(i);
         }
     }
-    side.get();
+    // Regions: connected across unconstrained edges, numbered in row order.
+    out.region.assign(rows, -1);
+    Index regions = 0;
+    std::vector<Index> stack;
+    for (std::size_t start = 0; start < rows; ++start) {
+        if (out.region[start] >= 0) continue;
+        out.region[start] = regions;
+        stack.push_back(static_cast<Index>(start));
+        while (!stack.empty()) {
+            const Index r = stack.back();
+            stack.pop_back();
+            for (int i = 0; i < 3; ++i) {
+                const Index g = out.neighbors[3 * r + i];
+                if (g >= 0 && !out.is_constrained[3 * r + i] && out.region[g] < 0) {
+                    out.region[g] = regions;
+                    stack.push_back(g);
+                }
+            }
+        }
+        ++regions;
+    }
     return out;
 }
 

@@ -47,7 +47,11 @@ class ConstrainedCore:
     def mark_domain(self, rule: str, holes: NDArray[np.float64]) -> list[int]:
         """Marks the domain by rule ('hull', 'enclosed', 'nesting'); returns useless seeds."""
     def arrays(self) -> dict[str, NDArray[Any]]:
-        """added_points, simplices, neighbors, is_constrained, region, constraint_edges/source."""
+        """Numbers the domain's triangles: added_points and simplices."""
+    def face_arrays(self) -> dict[str, NDArray[Any]]:
+        """neighbors, is_constrained and region, in the rows of the last arrays()."""
+    def constraint_pieces(self) -> dict[str, NDArray[Any]]:
+        """constraint_edges and constraint_source."""
     def find_simplex(self, xi: NDArray[np.float64]) -> NDArray[np.int32]: ...
     def make_conforming(self, gabriel: bool, max_points: int) -> bool: ...
     def refine(

@@ -165,8 +165,8 @@ class ConstrainedDelaunay:
         arrays = core.arrays()
         self._points = _frozen(np.concatenate([input_points, arrays.pop("added_points")]))
         self._vertex_of_point = _frozen(vertex_of_point)
+        # neighbors, is_constrained, region and the constraint pieces come when first asked for.
         self._arrays: dict[str, NDArray[Any]] = {k: _frozen(v) for k, v in arrays.items()}
-        self._arrays["is_constrained"] = _frozen(self._arrays["is_constrained"].view(bool))
         self.refinement_complete = True
         used = np.zeros(len(self._points), dtype=bool)
         used[self._arrays["simplices"].ravel()] = True
@@ -176,6 +176,20 @@ class ConstrainedDelaunay:
         )
 
     # -- arrays ---------------------------------------------------------------------------
+
+    def _array(self, name: str) -> NDArray[Any]:
+        found = self._arrays.get(name)
+        if found is None:
+            fresh = (
+                self._core.face_arrays()
+                if name in ("neighbors", "is_constrained", "region")
+                else self._core.constraint_pieces()
+            )
+            if "is_constrained" in fresh:
+                fresh["is_constrained"] = fresh["is_constrained"].view(bool)
+            self._arrays.update({k: _frozen(v) for k, v in fresh.items()})
+            found = self._arrays[name]
+        return found
 
     @property
     def points(self) -> NDArray[np.float64]:
@@ -187,23 +201,23 @@ class ConstrainedDelaunay:
 
     @property
     def neighbors(self) -> IndexArray:
-        return self._arrays["neighbors"]
+        return self._array("neighbors")
 
     @property
     def is_constrained(self) -> NDArray[np.bool_]:
-        return self._arrays["is_constrained"]
+        return self._array("is_constrained")
 
     @property
     def constraint_edges(self) -> IndexArray:
-        return self._arrays["constraint_edges"]
+        return self._array("constraint_edges")
 
     @property
     def constraint_source(self) -> IndexArray:
-        return self._arrays["constraint_source"]
+        return self._array("constraint_source")
 
     @property
     def region(self) -> IndexArray:
-        return self._arrays["region"]
+        return self._array("region")
 
     @property
     def vertex_of_point(self) -> IndexArray:
@@ -274,6 +288,7 @@ class ConstrainedDelaunay:
     def __copy__(self) -> ConstrainedDelaunay:
         clone = object.__new__(ConstrainedDelaunay)
         clone.__dict__.update(self.__dict__)
+        clone._arrays = dict(self._arrays)
         clone._core = self._core.copy()
         clone._unconformed = self._unconformed and self._unconformed.copy()
         return clone

@@ -46,9 +46,17 @@ enum class DomainRule {
 
 struct CdtArrays {
     std::vector<double> added_points;  // (x, y) of the points CGAL added, in index order
-    std::vector<Index> simplices, neighbors, region;
+    std::vector<Index> simplices;
+};
+
+// Per domain triangle, in the rows of CdtArrays::simplices.
+struct CdtFaceArrays {
+    std::vector<Index> neighbors, region;
     std::vector<std::uint8_t> is_constrained;
-    std::vector<Index> constraint_edges, constraint_source;
+};
+
+struct CdtPieces {
+    std::vector<Index> edges, source;
 };
 
 // Two input segments that cross or overlap; `at` is a crossing point (or one end of the overlap).
@@ -82,8 +90,13 @@ class ConstrainedCore {
     std::vector<Index> mark_domain(DomainRule rule, const double* seeds, std::size_t h);
     std::vector<Index> mark_domain_unlocked(DomainRule rule, const double* seeds, std::size_t h);
 
-    // Gives the points CGAL added their indices, numbers the domain's faces, writes the arrays.
+    // Gives the points CGAL added their indices, numbers the domain's faces, writes their
+    // vertices. The rest waits until asked for: face_arrays() and constraint_pieces(), both
+    // in the rows of the last arrays().
     CdtArrays arrays();
+    CdtFaceArrays face_arrays() const;
+    // Pieces of constraint: consecutive vertices along each constraint, ends lower first.
+    CdtPieces constraint_pieces() const;
 
     Index number_of_points() const { return next_index_; }
 
@@ -113,8 +126,7 @@ class ConstrainedCore {
     void build_plus(const double* xy, std::size_t n, const Index* segments,
                     const std::vector<std::size_t>& order, Index* vertex_of_point);
     void pieces(std::vector<std::tuple<Index, Index, Index>>& out) const;
-    void constraint_pieces(CdtArrays& out) const;
-    static void number_regions(const std::vector<Cdt::Face_handle>& faces, std::vector<Index>& region);
+    void number_rows();
     void number_added_points();
     void seed_lattice(double spacing, std::size_t max_points);
     void constrain_hull();
@@ -135,6 +147,7 @@ class ConstrainedCore {
     // One per distinct pair of end points, sorted, with the lowest input segment's source: the
     // source of every piece of a constraint, found again after copies and refinement.
     std::vector<SegmentEnds> segments_;
+    std::vector<Cdt::Face_handle> rows_;  // the domain's faces by row
     // How the domain was marked, to mark it again after points are added.
     DomainRule rule_ = DomainRule::hull;
     std::vector<double> hole_seeds_;
