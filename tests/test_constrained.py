@@ -797,6 +797,24 @@ def test_clones_are_the_same_triangulation(clone) -> None:
     np.testing.assert_array_equal(cdt.simplices, before)
 
 
+@pytest.mark.parametrize("clone", CLONES.values(), ids=CLONES.keys())
+def test_clones_taken_before_the_arrays_are_read(clone) -> None:
+    # Without crossings the core keeps no constraint hierarchy and computes neighbors, regions
+    # and pieces only when asked: a clone taken first must still give the same ones.
+    square = [[0, 0], [4, 0], [4, 4], [0, 4]]
+    hole = [[1, 1], [1, 2], [2, 2], [2, 1]]
+    cdt = pdl.triangulate_polygon(square, holes=[hole])
+    other = clone(cdt)
+    for name in ("neighbors", "is_constrained", "region", "constraint_edges", "constraint_source"):
+        if name in ("neighbors", "is_constrained", "region") and clone is CLONES["pickle"]:
+            continue  # a pickled clone is rebuilt: its rows may differ
+        np.testing.assert_array_equal(getattr(other, name), getattr(cdt, name), err_msg=name)
+    assert pieces(other) == pieces(cdt)
+    rings = [[0, 1], [1, 2], [2, 3], [3, 0], [4, 5], [5, 6], [6, 7], [7, 4]]
+    assert_valid_cdt(other, square + hole, rings)
+    assert other.areas.sum() == pytest.approx(15.0)
+
+
 def test_results_are_read_only() -> None:
     cdt = pdl.ConstrainedDelaunay(*square_with_hole(), holes=[[2, 2]])
     for name in (
