@@ -404,19 +404,35 @@ def segment_chain(cdt: pdl.ConstrainedDelaunay, segment: np.ndarray) -> list[int
         cross = dx * y - dy * x
         return cross * cross / (length2 * length2), (dx * x + dy * y) / length2
 
-    chain, v, t, seen = [], start, Fraction(0), {start}
-    while v != end:
+    def steps(v: int, t: Fraction, seen: set[int]) -> list[tuple[Fraction, int, int]]:
+        """(distance along, vertex, row) of the steps from v, the preferred one last."""
         near = [(*place(w), w, row) for w, row in adjacent[v] if w not in seen]
         near = [step for step in near if step[0] <= NEAR**2 and step[1] <= 1 + NEAR]
         # Forward if possible; else a step aside within NEAR (a crossing routed through a
         # vertex a hair off the segment, level with the current one).
         forward = [step for step in near if step[1] > t]
-        steps = forward or [step for step in near if step[1] >= t - NEAR]
-        assert steps, f"segment {segment.tolist()}: the chain of constraints stops at vertex {v}"
-        _, t, v, row = min(steps)
-        t = max(t, Fraction(0))
+        ranked = sorted(forward or [step for step in near if step[1] >= t - NEAR])
+        return [(max(along, Fraction(0)), w, row) for _, along, w, row in reversed(ranked)]
+
+    # Depth first, backtracking: a vertex a hair off the segment can be a dead end where a
+    # crossing's vertex beside it is not.
+    chain: list[int] = []
+    path, seen = [start], {start}
+    pending = [steps(start, Fraction(0), seen)]
+    while path[-1] != end:
+        if not pending[-1]:
+            assert len(path) > 1, (
+                f"segment {segment.tolist()}: no chain of constraints joins its ends"
+            )
+            seen.discard(path.pop())
+            pending.pop()
+            chain.pop()
+            continue
+        along, w, row = pending[-1].pop()
+        path.append(w)
+        seen.add(w)
         chain.append(row)
-        seen.add(v)
+        pending.append(steps(w, along, seen))
     return chain
 
 

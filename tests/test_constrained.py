@@ -131,11 +131,6 @@ def test_crossing_segments_meet_at_an_added_point() -> None:
     assert_constrained_delaunay_brute(cdt)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="known, issue 3: CGAL's Epick kernel rounds constructed crossing points, even "
-    "representable ones (3.0000000000000004 for 3.0); exact ones need exact constructions",
-)
 def test_representable_crossing_is_exact() -> None:
     """(1, 0)-(4, 3) and (3, 3)-(3, 0) cross at (3, 2) exactly, a double: the crossing point
     must be that point, so that the vertical segment stays straight and passes through the
@@ -146,6 +141,36 @@ def test_representable_crossing_is_exact() -> None:
     np.testing.assert_array_equal(cdt.points[5], [3.0, 2.0])
     assert_valid_cdt(cdt, points, [[3, 4], [2, 0]])
     assert {(0, 1), (1, 5), (2, 5)} <= edge_set(cdt.constraint_edges)
+
+
+def test_crossing_is_the_nearest_double() -> None:
+    """(0, 0)-(1, 1) and (0, 1)-(3, 0) cross at (3/4, 3/4); (0, 0)-(1, 3) and (0, 1)-(1, 0)
+    at (1/4, 3/4); (0, 0)-(3, 1) and (0, 1)-(1, 0) at (3/4, 1/4): all doubles. And
+    (0, 0)-(1, 1) with (0, 1)-(10, 0) cross at (10/11, 10/11), which is not: the crossing is
+    the double nearest to it."""
+    from fractions import Fraction
+
+    for a, b, c, d, want in [
+        ((0, 0), (1, 1), (0, 1), (3, 0), (Fraction(3, 4), Fraction(3, 4))),
+        ((0, 0), (1, 3), (0, 1), (1, 0), (Fraction(1, 4), Fraction(3, 4))),
+        ((0, 0), (3, 1), (0, 1), (1, 0), (Fraction(3, 4), Fraction(1, 4))),
+        ((0, 0), (1, 1), (0, 1), (10, 0), (Fraction(10, 11), Fraction(10, 11))),
+        ((0.1, 0.2), (0.7, 0.9), (0.0, 0.8), (0.9, 0.3), None),
+    ]:
+        points = np.array([a, b, c, d], dtype=float)
+        cdt = pdl.ConstrainedDelaunay(points, [[0, 1], [2, 3]])
+        assert cdt.npoints == 5
+        got = cdt.points[4]
+        if want is None:  # the exact crossing of the four doubles, with Fractions
+            pa, pb, pc, pd = (tuple(map(Fraction, p)) for p in points)
+            den = (pb[0] - pa[0]) * (pd[1] - pc[1]) - (pb[1] - pa[1]) * (pd[0] - pc[0])
+            t = ((pc[0] - pa[0]) * (pd[1] - pc[1]) - (pc[1] - pa[1]) * (pd[0] - pc[0])) / den
+            want = (pa[0] + t * (pb[0] - pa[0]), pa[1] + t * (pb[1] - pa[1]))
+        for coordinate, exact in zip(got, want):
+            error = abs(Fraction(float(coordinate)) - exact)
+            below, above = np.nextafter(coordinate, -np.inf), np.nextafter(coordinate, np.inf)
+            assert error <= abs(Fraction(float(below)) - exact), (coordinate, exact)
+            assert error <= abs(Fraction(float(above)) - exact), (coordinate, exact)
 
 
 @pytest.mark.parametrize("conforming", ["delaunay", "gabriel"])
@@ -575,9 +600,9 @@ def test_random_polygons_with_holes(rings, free: np.ndarray) -> None:
 
 @pytest.mark.xfail(
     strict=False,
-    reason="known, issue 3: random soups keep finding crossings that CGAL's inexact "
-    "constructions round past the chain check's tolerance (a piece skips an input point on "
-    "its segment, or bends through a vertex off it)",
+    reason="known, issue 3: crossings are the nearest doubles, not the exact points, so next "
+    "to one a piece can skip an input point that lies exactly on its segment, or bend past "
+    "the chain check's tolerance; only snap rounding of the whole arrangement avoids that",
 )
 # No shrinking: the known failure would be shrunk at length on every run.
 @settings(max_examples=150, deadline=None, phases=[Phase.explicit, Phase.reuse, Phase.generate])

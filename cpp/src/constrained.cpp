@@ -115,8 +115,8 @@ void ConstrainedCore::build(const double* xy, std::size_t n, const Index* segmen
     std::sort(order.begin(), order.end());
 
     plus_ = false;
+    plain_.clear_crossed();
     if (plain_.dimension() == 2) {
-        const std::size_t vertices = plain_.number_of_vertices();
         for (std::size_t t : order) {
             const Vertex_handle a = input_vertex_[segments[2 * t]], b = input_vertex_[segments[2 * t + 1]];
             Face_handle f;
@@ -129,9 +129,8 @@ void ConstrainedCore::build(const double* xy, std::size_t n, const Index* segmen
                 continue;
             }
             plain_.insert_constraint(a, b);
-            // A crossing made a vertex: the pieces need the hierarchy to be told apart.
-            if (plain_.number_of_vertices() != vertices)
-                return build_plus(xy, n, segments, order, vertex_of_point);
+            // The pieces of crossing constraints need the hierarchy to be told apart.
+            if (plain_.crossed()) return build_plus(xy, n, segments, order, vertex_of_point);
         }
         return;
     }

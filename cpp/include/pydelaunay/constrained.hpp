@@ -11,7 +11,10 @@
 #include <CGAL/Delaunay_mesh_face_base_2.h>
 #include <CGAL/Delaunay_mesh_vertex_base_2.h>
 #include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Gmpq.h>
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <shared_mutex>
@@ -20,6 +23,50 @@
 #include <vector>
 
 #include "pydelaunay/kernel.hpp"
+
+namespace pydelaunay {
+
+// The double nearest to q (ties to even).
+inline double nearest_double(const CGAL::Gmpq& q) {
+    const auto [lo, hi] = CGAL::to_interval(q);  // equal, or neighbouring doubles
+    if (lo == hi) return lo;
+    const CGAL::Comparison_result side = CGAL::compare(q, (CGAL::Gmpq(lo) + CGAL::Gmpq(hi)) / 2);
+    if (side != CGAL::EQUAL) return side == CGAL::SMALLER ? lo : hi;
+    return std::fmod(std::ldexp(std::frexp(lo, nullptr), 53), 2.0) == 0 ? lo : hi;
+}
+
+}  // namespace pydelaunay
+
+namespace CGAL {
+
+// Where constraints cross, CGAL's triangulation with exact predicates computes the crossing in
+// doubles (3.0000000000000004 for 3.0) and snaps it to an end point within 4 ulps. This
+// computes it exactly and rounds it to the nearest double instead: a crossing that is a double
+// is that double, and any other is as close as doubles allow. The snapping is CGAL's.
+template <>
+inline bool intersection<Epick>(const Epick&, const Epick::Point_2& pa, const Epick::Point_2& pb,
+                                const Epick::Point_2& pc, const Epick::Point_2& pd, Epick::Point_2& pi,
+                                Exact_predicates_tag) {
+    using Q = Gmpq;
+    const Q ax(pa.x()), ay(pa.y()), bx(pb.x()), by(pb.y()), cx(pc.x()), cy(pc.y()), dx(pd.x()), dy(pd.y());
+    const Q denominator = (bx - ax) * (dy - cy) - (by - ay) * (dx - cx);
+    if (CGAL::sign(denominator) == ZERO) return false;  // parallel
+    const Q t = ((cx - ax) * (dy - cy) - (cy - ay) * (dx - cx)) / denominator;
+    const Q u = ((cx - ax) * (by - ay) - (cy - ay) * (bx - ax)) / denominator;
+    // Pieces of earlier rounded crossings may cross in the triangulation and not exactly:
+    // then, as with CGAL's own, no point and the nearest end.
+    if (t < 0 || t > 1 || u < 0 || u > 1) return false;
+    pi = Epick::Point_2(pydelaunay::nearest_double(ax + t * (bx - ax)),
+                        pydelaunay::nearest_double(ay + t * (by - ay)));
+    if (pi == pa || pi == pb || pi == pc || pi == pd) return true;
+    auto box = pi.bbox();
+    box.dilate(4);
+    for (const Epick::Point_2* end : {&pa, &pb, &pc, &pd})
+        if (do_overlap(box, end->bbox())) pi = *end;
+    return true;
+}
+
+}  // namespace CGAL
 
 namespace pydelaunay {
 
@@ -32,6 +79,22 @@ using CdtFaceBase = CGAL::Delaunay_mesh_face_base_2<
 using CdtTds = CGAL::Triangulation_data_structure_2<CdtVertexBase, CdtFaceBase>;
 using Cdt = CGAL::Constrained_Delaunay_triangulation_2<Kernel, CdtTds, CGAL::Exact_predicates_tag>;
 using ConstrainedTriangulation = CGAL::Constrained_triangulation_plus_2<Cdt>;
+// A constrained triangulation that notes whether a constraint crossed another: CGAL may
+// resolve a crossing with an existing vertex near it, so counting vertices is not enough.
+class PlainCdt : public Cdt {
+  public:
+    bool crossed() const { return crossed_; }
+    void clear_crossed() { crossed_ = false; }
+
+  protected:
+    Vertex_handle intersect(Face_handle f, int i, Vertex_handle vaa, Vertex_handle vbb) override {
+        crossed_ = true;
+        return Cdt::intersect(f, i, vaa, vbb);
+    }
+
+  private:
+    bool crossed_ = false;
+};
 // Points go in as into a Delaunay triangulation on the same data structure (its insertion is
 // faster than the constrained one's flips), which is then swapped into the constrained one.
 using CdtDelaunay = CGAL::Delaunay_triangulation_2<Kernel, CdtTds>;
@@ -119,8 +182,8 @@ class ConstrainedCore {
   private:
     using Vertex_handle = Cdt::Vertex_handle;
 
-    Cdt& tri() { return plus_ ? ct_ : plain_; }
-    const Cdt& tri() const { return plus_ ? ct_ : plain_; }
+    Cdt& tri() { return plus_ ? static_cast<Cdt&>(ct_) : plain_; }
+    const Cdt& tri() const { return plus_ ? static_cast<const Cdt&>(ct_) : plain_; }
     // Moves the triangulation into ct_ and registers its constraints in the hierarchy.
     void promote();
     void build_plus(const double* xy, std::size_t n, const Index* segments,
@@ -138,7 +201,7 @@ class ConstrainedCore {
     // then found by walking along its exactly collinear input vertices. Crossings, conforming
     // and refinement need the constraint hierarchy of ct_, whose bookkeeping triples the time
     // constraints take to insert.
-    Cdt plain_;
+    PlainCdt plain_;
     ConstrainedTriangulation ct_;
     bool plus_ = false;
     std::vector<Vertex_handle> input_vertex_;  // plain_: the vertex of each input point
