@@ -260,6 +260,18 @@ def test_raise_on_crossing_names_both_segments() -> None:
         pdl.ConstrainedDelaunay(points, [[4, 5], [0, 1], [2, 3]], on_intersection="raise")
 
 
+def test_crossing_resolved_with_a_nearby_input_point() -> None:
+    """(0, 0)-(2, 0) and (1, 5e-324)-(1, -1) cross at (1, 0), within an ulp of the input point
+    (1, 5e-324): CGAL resolves the crossing with that point, so no point is added and the
+    horizontal segment bends through it. It is still a crossing."""
+    points = [[0.0, 0.0], [2.0, 0.0], [1.0, 5e-324], [1.0, -1.0]]
+    cdt = pdl.ConstrainedDelaunay(points, [[0, 1], [2, 3]])
+    assert cdt.npoints == 4
+    assert pieces(cdt) == {(0, 2): 0, (1, 2): 0, (2, 3): 1}
+    with pytest.raises(pdl.IntersectingConstraintsError, match=r"^segments 0 and 1 cross"):
+        pdl.ConstrainedDelaunay(points, [[0, 1], [2, 3]], on_intersection="raise")
+
+
 def test_raise_counts_the_other_crossings() -> None:
     points = np.array([[0.0, 0.0], [2.0, 2.0], [0.0, 2.0], [2.0, 0.0], [1.5, -1.0], [1.5, 3.0]])
     with pytest.raises(pdl.IntersectingConstraintsError, match=r"^segments 0 and 1 .*\(and 2 more"):

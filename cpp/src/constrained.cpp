@@ -199,19 +199,43 @@ std::vector<Crossing> ConstrainedCore::crossings() const {
             out.push_back({first, source, at.x(), at.y()});
         }
     }
+    // The input segments whose pieces meet at v.
+    const auto through = [&](Vertex_handle v) {
+        std::vector<Index> sources;
+        auto e = ct_.incident_edges(v), done = e;
+        do {
+            if (!ct_.is_infinite(e) && ct_.is_constrained(*e))
+                for (Index t : sources_of_edge(v, other_end(*e, v))) sources.push_back(t);
+        } while (++e != done);
+        std::sort(sources.begin(), sources.end());
+        sources.erase(std::unique(sources.begin(), sources.end()), sources.end());
+        return sources;
+    };
     // A vertex that no input point made was made where constraints cross.
     for (auto it = ct_.finite_vertices_begin(); plus_ && it != ct_.finite_vertices_end(); ++it) {
         const Vertex_handle v = it;
         if (v->info().index >= 0 && v->info().index < input_points_) continue;
-        std::vector<Index> through;
-        auto e = ct_.incident_edges(v), done = e;
-        do {
-            if (!ct_.is_infinite(e) && ct_.is_constrained(*e))
-                for (Index t : sources_of_edge(v, other_end(*e, v))) through.push_back(t);
-        } while (++e != done);
-        std::sort(through.begin(), through.end());
-        through.erase(std::unique(through.begin(), through.end()), through.end());
-        if (through.size() >= 2) out.push_back({through[0], through[1], v->point().x(), v->point().y()});
+        const std::vector<Index> sources = through(v);
+        if (sources.size() >= 2) out.push_back({sources[0], sources[1], v->point().x(), v->point().y()});
+    }
+    // CGAL resolves a crossing a few ulps from an input point with that point: the constraint
+    // then bends through a vertex off its segment.
+    for (auto c = ct_.constraints_begin(); plus_ && c != ct_.constraints_end(); ++c) {
+        auto v = ct_.vertices_in_constraint_begin(*c), end = ct_.vertices_in_constraint_end(*c);
+        auto last = end;
+        const Point &a = (*v)->point(), &b = (*--last)->point();
+        const Index source = source_of_constraint(*v, *last);
+        for (++v; v != last; ++v) {
+            if ((*v)->info().index >= input_points_ ||
+                CGAL::orientation(a, b, (*v)->point()) == CGAL::COLLINEAR)
+                continue;
+            for (Index other : through(*v))
+                if (other != source) {
+                    out.push_back({std::min(source, other), std::max(source, other), (*v)->point().x(),
+                                   (*v)->point().y()});
+                    break;
+                }
+        }
     }
     // A piece of constraint that two input segments share: they overlap.
     for (auto e = ct_.finite_edges_begin(); plus_ && e != ct_.finite_edges_end(); ++e) {
