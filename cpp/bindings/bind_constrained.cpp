@@ -72,6 +72,7 @@ py::dict arrays(ConstrainedCore& self) {
     py::dict out;
     out["added_points"] = column(std::move(a.added_points), 2);
     out["simplices"] = column(std::move(a.simplices), 3);
+    out["outside"] = column(std::move(a.outside), 1);
     return out;
 }
 

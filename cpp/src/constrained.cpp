@@ -407,8 +407,16 @@ CdtArrays ConstrainedCore::arrays() {
     }
     number_rows();
     out.simplices.resize(3 * rows_.size());
+    std::vector<std::uint8_t> used(static_cast<std::size_t>(next_index_));
     for (std::size_t row = 0; row < rows_.size(); ++row)
-        for (int i = 0; i < 3; ++i) out.simplices[3 * row + i] = rows_[row]->vertex(i)->info().index;
+        for (int i = 0; i < 3; ++i) {
+            const Index v = rows_[row]->vertex(i)->info().index;
+            out.simplices[3 * row + i] = v;
+            used[v] = 1;
+        }
+    for (auto v = tr.finite_vertices_begin(); v != tr.finite_vertices_end(); ++v)
+        if (v->info().index < input_points_ && !used[v->info().index]) out.outside.push_back(v->info().index);
+    std::sort(out.outside.begin(), out.outside.end());
     return out;
 }
 

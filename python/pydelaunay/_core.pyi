@@ -47,7 +47,8 @@ class ConstrainedCore:
     def mark_domain(self, rule: str, holes: NDArray[np.float64]) -> list[int]:
         """Marks the domain by rule ('hull', 'enclosed', 'nesting'); returns useless seeds."""
     def arrays(self) -> dict[str, NDArray[Any]]:
-        """Numbers the domain's triangles: added_points and simplices."""
+        """Numbers the domain's triangles: added_points, simplices, and the input points that
+        are vertices of none (outside)."""
     def face_arrays(self) -> dict[str, NDArray[Any]]:
         """neighbors, is_constrained and region, in the rows of the last arrays()."""
     def constraint_pieces(self) -> dict[str, NDArray[Any]]:

@@ -162,18 +162,13 @@ class ConstrainedDelaunay:
         self._core = core
         self._input_points = input_points
         self._rule, self._seeds = rule, seeds
-        arrays = core.arrays()
+        arrays = core.arrays()  # added_points, simplices, outside
         self._points = _frozen(np.concatenate([input_points, arrays.pop("added_points")]))
         self._vertex_of_point = _frozen(vertex_of_point)
         # neighbors, is_constrained, region and the constraint pieces come when first asked for.
         self._arrays: dict[str, NDArray[Any]] = {k: _frozen(v) for k, v in arrays.items()}
         self.refinement_complete = True
-        used = np.zeros(len(self._points), dtype=bool)
-        used[self._arrays["simplices"].ravel()] = True
-        kept = vertex_of_point == np.arange(len(vertex_of_point))
-        self.points_outside_domain = _frozen(
-            np.flatnonzero(~used[: len(vertex_of_point)] & kept).astype(np.int32)
-        )
+        self.points_outside_domain = self._arrays.pop("outside")
 
     # -- arrays ---------------------------------------------------------------------------
 

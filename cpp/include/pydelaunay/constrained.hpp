@@ -110,6 +110,7 @@ enum class DomainRule {
 struct CdtArrays {
     std::vector<double> added_points;  // (x, y) of the points CGAL added, in index order
     std::vector<Index> simplices;
+    std::vector<Index> outside;  // input points that are vertices of no domain triangle, in order
 };
 
 // Per domain triangle, in the rows of CdtArrays::simplices.
