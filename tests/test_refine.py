@@ -317,21 +317,25 @@ def test_refine_stops_at_the_budget_near_a_degenerate_point() -> None:
     assert result.returncode == 0, result.stderr[-2000:]
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="known, issue 3: CGAL 5.5's mesher fails an assertion (v == V[2]) on this sliver; "
-    "refine() raises pydelaunay.CGALError instead of returning",
-)
 @pytest.mark.parametrize("height", [1e-200, 1e-308], ids=["1e-200", "subnormal"])
 def test_refine_a_sliver_with_a_tiny_angle(height: float) -> None:
     """A right triangle 1 long and 1e-200 high: its angle of 1e-200 radians cannot be refined
-    away, but refine() must still return (with the budget, refinement_complete False), not
-    fail one of CGAL's assertions (or, in earlier builds, crash or hang)."""
+    away, and CGAL 5.5's mesher fails an assertion (v == V[2]) on it after it has broken the
+    triangulation. refine() must still return a valid mesh of the same domain (the steps
+    before the failure, replayed), refinement_complete False, with a warning."""
     result = run_isolated(
         f"cdt = pdl.triangulate_polygon([[0.0, 0.0], [1.0, 0.0], [1.0, {height!r}]])\n"
-        "mesh = cdt.refine(20.0, max_points=1000)\n"
-        "assert mesh.npoints <= 1000\n"
+        "import warnings\n"
+        "with warnings.catch_warnings(record=True) as caught:\n"
+        "    warnings.simplefilter('always')\n"
+        "    mesh = cdt.refine(20.0, max_points=1000)\n"
+        'assert any("CGAL\'s mesher failed" in str(w.message) for w in caught), caught\n'
+        "assert not mesh.refinement_complete\n"
+        "assert cdt.npoints < mesh.npoints <= 1000\n"
         "assert abs(mesh.areas.sum() - cdt.areas.sum()) <= 1e-12 * cdt.areas.sum()\n"
+        "p, s = mesh.points, mesh.simplices\n"
+        "assert (pdl.orient2d(p[s[:, 0]], p[s[:, 1]], p[s[:, 2]]) > 0).all()\n"
+        "assert set(range(3)) <= set(s.ravel().tolist())\n"
     )
     assert result.returncode == 0, result.stderr[-2000:]
 

@@ -1,4 +1,4 @@
-"""Refinement beyond CGAL's guarantees fails with an exception, never a crash."""
+"""Refinement beyond CGAL's guarantees returns a valid mesh: no crash, no exception."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import sys
 
 # Integer points with duplicates and five segments: CGAL 5.5's Delaunay_mesher_2 fails an
 # assertion (Refine_edges.h, n == zone.fh) refining it to 30 degrees. Compiled out, that was
-# a segmentation fault; kept in, it is pydelaunay.CGALError.
+# a segmentation fault; kept in, refine() stops there and returns the mesh so far.
 SCRIPT = """
 import warnings
 warnings.simplefilter("ignore")
@@ -16,16 +16,15 @@ points = np.array([[2, 2], [3, 5], [4, 3], [2, 2], [4, 0], [5, 1], [2, 5], [5, 5
                    [2, 0], [1, 4], [5, 1]], dtype=float)
 segments = [[8, 7], [7, 2], [11, 4], [6, 3], [9, 2]]
 cdt = pdl.ConstrainedDelaunay(points, segments)
-try:
-    mesh = cdt.refine(30, max_points=3000)
-    print("refined", mesh.npoints <= 3000)
-except pdl.CGALError:
-    print("CGALError")
+mesh = cdt.refine(30, max_points=3000)
+p, s = mesh.points, mesh.simplices
+valid = (pdl.orient2d(p[s[:, 0]], p[s[:, 1]], p[s[:, 2]]) > 0).all()
+print("refined", mesh.npoints <= 3000 and valid and abs(mesh.areas.sum() - cdt.areas.sum()) < 1e-9)
 print(cdt.refine(20).refinement_complete)
 """
 
 
-def test_refinement_beyond_the_guarantee_raises_instead_of_crashing() -> None:
+def test_refinement_beyond_the_guarantee_returns_a_valid_mesh() -> None:
     result = subprocess.run(
         [sys.executable, "-X", "faulthandler", "-c", SCRIPT],
         capture_output=True,
@@ -34,5 +33,5 @@ def test_refinement_beyond_the_guarantee_raises_instead_of_crashing() -> None:
     )
     assert result.returncode == 0, result.stderr[-2000:]
     first, second = result.stdout.split("\n")[:2]
-    assert first in ("CGALError", "refined True")
+    assert first == "refined True"
     assert second == "True"

@@ -140,12 +140,17 @@ void bind_constrained(py::module_& m) {
         .def(
             "refine",
             [](ConstrainedCore& self, double min_angle, double max_area, double max_edge,
-               std::size_t max_points, int lloyd_iterations) {
-                py::gil_scoped_release release;
-                return self.refine(min_angle, max_area, max_edge, max_points, lloyd_iterations);
+               std::size_t max_points, int lloyd_iterations, std::size_t max_steps) {
+                RefineResult result;
+                {
+                    py::gil_scoped_release release;
+                    result =
+                        self.refine(min_angle, max_area, max_edge, max_points, lloyd_iterations, max_steps);
+                }
+                return py::make_tuple(result.done, result.failure, result.broken_at);
             },
             py::arg("min_angle"), py::arg("max_area"), py::arg("max_edge"), py::arg("max_points"),
-            py::arg("lloyd_iterations"))
+            py::arg("lloyd_iterations"), py::arg("max_steps") = 0)
         .def_property_readonly("number_of_points", &ConstrainedCore::number_of_points);
 }
 

@@ -201,11 +201,11 @@ void ConstrainedCore::seed_lattice(double spacing, std::size_t max_points) {
     mark_domain_unlocked(rule_, hole_seeds_.data(), hole_seeds_.size() / 2);
 }
 
-bool ConstrainedCore::refine(double min_angle, double max_area, double max_edge, std::size_t max_points,
-                             int lloyd_iterations) {
+RefineResult ConstrainedCore::refine(double min_angle, double max_area, double max_edge,
+                                     std::size_t max_points, int lloyd_iterations, std::size_t max_steps) {
     std::unique_lock lock(mutex_);
     promote();
-    if (ct_.dimension() < 2) return true;  // no triangles to refine
+    if (ct_.dimension() < 2) return {};  // no triangles to refine
     if (rule_ == DomainRule::hull) constrain_hull();
     // Equilateral triangles of side s have area s^2 sqrt(3) / 4; a margin keeps the lattice's
     // triangles inside the bounds.
@@ -218,10 +218,28 @@ bool ConstrainedCore::refine(double min_angle, double max_area, double max_edge,
     // Mesher's own refine_mesh() is this loop without the budgets. One step is one element
     // (an encroached edge or a bad face); near a point closer to an edge than floating point
     // can split, steps may add no point, so they have a budget of their own.
-    const std::size_t max_steps = 8 * max_points + 1000;
-    for (std::size_t step = 0;
-         !mesher.is_refinement_done() && ct_.number_of_vertices() < max_points && step < max_steps; ++step)
-        mesher.try_one_step_refine_mesh();
+    if (max_steps == 0) max_steps = 8 * max_points + 1000;
+    std::size_t step = 0;
+    try {
+        for (; !mesher.is_refinement_done() && ct_.number_of_vertices() < max_points && step < max_steps;
+             ++step)
+            mesher.try_one_step_refine_mesh();
+    } catch (const CGAL::Failure_exception& failure) {
+        // CGAL 5.5's mesher fails assertions next to angles near 1e-200 radians, sometimes
+        // before it changes anything (the mesh so far is then the result), sometimes after
+        // (the caller can replay the refinement up to the step before).
+        bool valid = false;
+        try {
+            valid = ct_.is_valid();
+        } catch (const CGAL::Failure_exception&) {
+        }
+        if (!valid) {
+            ct_.clear();
+            return {false, failure.what(), static_cast<long long>(step)};
+        }
+        mark_domain_unlocked(rule_, hole_seeds_.data(), hole_seeds_.size() / 2);
+        return {false, failure.what()};
+    }
     const bool done = mesher.is_refinement_done();
     if (lloyd_iterations > 0) {
         // Lloyd re-marks the domain after each move, from seeds: give it a point inside each
@@ -232,7 +250,7 @@ bool ConstrainedCore::refine(double min_angle, double max_area, double max_edge,
                                     CGAL::parameters::seeds_begin = seeds.begin(),
                                     CGAL::parameters::seeds_end = seeds.end(), CGAL::parameters::mark = true);
     }
-    return done;
+    return {done && step < max_steps, {}};
 }
 
 }  // namespace pydelaunay

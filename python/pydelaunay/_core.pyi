@@ -62,7 +62,10 @@ class ConstrainedCore:
         max_edge: float,
         max_points: int,
         lloyd_iterations: int,
-    ) -> bool:
-        """Refines in place; returns whether every criterion was met within max_points."""
+        max_steps: int = 0,
+    ) -> tuple[bool, str, int]:
+        """Refines in place; returns whether every criterion was met within the budgets, CGAL's
+        message where its mesher failed an assertion and stopped (else ''), and the step at
+        which that failure left the triangulation invalid and cleared (else -1)."""
     @property
     def number_of_points(self) -> int: ...

@@ -334,6 +334,10 @@ class ConstrainedDelaunay:
             Stop once the mesh has this many points (default: 10 million more than now).
             ``refinement_complete`` tells whether the criteria were all met.
 
+        Where CGAL's mesher fails one of its assertions (next to angles of about 1e-200
+        radians), refinement stops with a warning and the valid mesh reached before the
+        failure is returned, ``refinement_complete`` False.
+
         The mesh reports ``smallest_angle``; constrained edges are split, never removed, and
         holes and regions are kept. When the domain is the whole hull, its unconstrained hull
         edges are constrained first (as Triangle's ``-c``), with ``constraint_source`` -1.
@@ -354,13 +358,29 @@ class ConstrainedDelaunay:
                 f"mesher may not terminate: refinement stops at {budget} points",
                 stacklevel=2,
             )
-        core = (self._unconformed or self._core).copy()
-        done = core.refine(min_angle, max_area or 0.0, max_edge or 0.0, budget, lloyd_iterations)
+        base = self._unconformed or self._core
+        args = (min_angle, max_area or 0.0, max_edge or 0.0, budget)
+        core = base.copy()
+        done, failure, broken_at = core.refine(*args, lloyd_iterations)
+        if broken_at >= 0:
+            # CGAL's mesher broke the triangulation in that step: replay the steps before it
+            # (the mesher is deterministic), or keep the unrefined triangulation should it
+            # break in the first step or the replay break too.
+            core = base.copy()
+            if broken_at == 0 or core.refine(*args, 0, broken_at)[2] >= 0:
+                core = base.copy()
         mesh = object.__new__(ConstrainedDelaunay)
         mesh._unconformed = None
         mesh._init(core, self._input_points, self._vertex_of_point, self._rule, self._seeds)
         mesh.refinement_complete = done
-        if not done:
+        if failure:
+            mesh.refinement_complete = False
+            warnings.warn(
+                "refinement stopped where CGAL's mesher failed on a near-degenerate triangle "
+                f"(the mesh so far is valid; lloyd_iterations were skipped): {failure}",
+                stacklevel=2,
+            )
+        elif not done:
             warnings.warn(f"refinement stopped at the point budget ({budget})", stacklevel=2)
         return mesh
 

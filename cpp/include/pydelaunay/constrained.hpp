@@ -18,6 +18,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <shared_mutex>
+#include <string>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -129,6 +130,13 @@ struct Crossing {
     double x, y;
 };
 
+struct RefineResult {
+    bool done = true;     // every criterion met (false: a budget ran out, or a failure)
+    std::string failure;  // CGAL's message where the mesher failed an assertion, else empty
+    // The step at which the failure left the triangulation invalid (it is then cleared), or -1.
+    long long broken_at = -1;
+};
+
 // An input segment by its end points (vertex indices, lower first) and the source it reports.
 struct SegmentEnds {
     Index lo, hi, source;
@@ -173,12 +181,12 @@ class ConstrainedCore {
 
     // Refines the domain with CGAL's Delaunay_mesher_2: smallest angle at least min_angle
     // degrees, and where bounds are positive, areas and edge lengths below them. Stops after
-    // max_points points in all. Then lloyd_iterations of Lloyd smoothing. Returns whether the
-    // mesher finished (false when the point budget ran out). With a size bound, the domain is
-    // first seeded with a triangular lattice just inside the bound, so the mesher only has
-    // to repair what the lattice leaves near the boundary.
-    bool refine(double min_angle, double max_area, double max_edge, std::size_t max_points,
-                int lloyd_iterations);
+    // max_points points in all. Then lloyd_iterations of Lloyd smoothing. With a size bound,
+    // the domain is first seeded with a triangular lattice just inside the bound, so the
+    // mesher only has to repair what the lattice leaves near the boundary. At most max_steps
+    // mesher steps (0: a bound from max_points).
+    RefineResult refine(double min_angle, double max_area, double max_edge, std::size_t max_points,
+                        int lloyd_iterations, std::size_t max_steps = 0);
 
   private:
     using Vertex_handle = Cdt::Vertex_handle;
