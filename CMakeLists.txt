@@ -26,6 +26,7 @@ add_library(pydelaunay_core STATIC
   cpp/src/delaunay.cpp
   cpp/src/insertion.cpp
   cpp/src/predicates.cpp
+  cpp/src/proximity.cpp
   cpp/src/refine.cpp
   cpp/src/spatial_sort.cpp)
 target_include_directories(pydelaunay_core PUBLIC cpp/include)
@@ -42,7 +43,8 @@ pybind11_add_module(_core
   cpp/bindings/module.cpp
   cpp/bindings/bind_constrained.cpp
   cpp/bindings/bind_delaunay.cpp
-  cpp/bindings/bind_predicates.cpp)
+  cpp/bindings/bind_predicates.cpp
+  cpp/bindings/bind_proximity.cpp)
 target_link_libraries(_core PRIVATE pydelaunay_core)
 target_compile_options(_core PRIVATE -Wall -Wextra)
 install(TARGETS _core DESTINATION pydelaunay)

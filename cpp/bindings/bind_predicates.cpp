@@ -16,12 +16,15 @@ std::size_t common_length(std::initializer_list<const PointArray*> arrays) {
     return static_cast<std::size_t>(first.shape(0));
 }
 
-Signs orient2d_array(const PointArray& a, const PointArray& b, const PointArray& c) {
+using ThreePointPredicate = void (*)(const double*, const double*, const double*, std::size_t, std::int8_t*);
+
+template <ThreePointPredicate predicate>
+Signs three_point_signs(const PointArray& a, const PointArray& b, const PointArray& c) {
     const std::size_t n = common_length({&a, &b, &c});
     std::vector<std::int8_t> out(n);
     {
         py::gil_scoped_release release;
-        orient2d(a.data(), b.data(), c.data(), n, out.data());
+        predicate(a.data(), b.data(), c.data(), n, out.data());
     }
     return to_numpy(std::move(out), {static_cast<py::ssize_t>(n)});
 }
@@ -39,10 +42,12 @@ Signs incircle_array(const PointArray& a, const PointArray& b, const PointArray&
 }  // namespace
 
 void bind_predicates(py::module_& m) {
-    m.def("orient2d", &orient2d_array, py::arg("a").noconvert(), py::arg("b").noconvert(),
+    m.def("orient2d", &three_point_signs<&orient2d>, py::arg("a").noconvert(), py::arg("b").noconvert(),
           py::arg("c").noconvert());
     m.def("incircle", &incircle_array, py::arg("a").noconvert(), py::arg("b").noconvert(),
           py::arg("c").noconvert(), py::arg("d").noconvert());
+    m.def("in_diametral_circle", &three_point_signs<&in_diametral_circle>, py::arg("a").noconvert(),
+          py::arg("b").noconvert(), py::arg("c").noconvert());
 }
 
 }  // namespace pydelaunay

@@ -15,4 +15,8 @@ void orient2d(const double* a, const double* b, const double* c, std::size_t n, 
 void incircle(const double* a, const double* b, const double* c, const double* d, std::size_t n,
               std::int8_t* out);
 
+// out[k] = +1 when c[k] lies inside the circle with diameter a[k]b[k], -1 outside, 0 on it:
+// the Gabriel test.
+void in_diametral_circle(const double* a, const double* b, const double* c, std::size_t n, std::int8_t* out);
+
 }  // namespace pydelaunay

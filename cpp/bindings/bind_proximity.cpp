@@ -1,0 +1,126 @@
+#include <pybind11/stl.h>
+
+#include <optional>
+#include <thread>
+
+#include "arrays.hpp"
+#include "pydelaunay/proximity.hpp"
+
+namespace pydelaunay {
+namespace {
+
+using IndexArray = py::array_t<Index, py::array::c_style>;
+
+// The Python layer builds these arrays itself; the checks guard against other callers.
+std::size_t pairs(const IndexArray& a, const char* name) {
+    if (a.ndim() != 2 || a.shape(1) != 2)
+        throw std::invalid_argument(std::string(name) + " must have shape (m, 2)");
+    return static_cast<std::size_t>(a.shape(0));
+}
+
+Csr rows(const IndexArray& indptr, const IndexArray& indices) {
+    if (indptr.ndim() != 1 || indices.ndim() != 1 || indptr.shape(0) < 1)
+        throw std::invalid_argument("a graph needs 1-dimensional indptr and indices");
+    return {indptr.data(), indices.data()};
+}
+
+py::ssize_t ssize(std::size_t n) { return static_cast<py::ssize_t>(n); }
+
+py::tuple adjacency_arrays(const IndexArray& edges, std::size_t n) {
+    const std::size_t m = pairs(edges, "edges");
+    std::vector<Index> indptr, indices;
+    {
+        py::gil_scoped_release release;
+        adjacency(edges.data(), m, n, indptr, indices);
+    }
+    return py::make_tuple(to_numpy(std::move(indptr), {ssize(n + 1)}),
+                          to_numpy(std::move(indices), {ssize(2 * m)}));
+}
+
+py::tuple knn_arrays(const PointArray& points, const IndexArray& indptr, const IndexArray& indices,
+                     const IndexArray& group_indptr, const IndexArray& group_indices,
+                     const PointArray& queries, const IndexArray& start,
+                     const std::optional<IndexArray>& exclude, std::size_t k) {
+    require_points(points, "points");
+    require_points(queries, "queries");
+    const std::size_t n = static_cast<std::size_t>(points.shape(0)),
+                      q = static_cast<std::size_t>(queries.shape(0));
+    if (static_cast<std::size_t>(group_indptr.size()) != n + 1 ||
+        static_cast<std::size_t>(start.size()) != q ||
+        (exclude && static_cast<std::size_t>(exclude->size()) != q))
+        throw std::invalid_argument("knn: inconsistent array lengths");
+    std::vector<Index> index(q * k);
+    std::vector<double> distance(q * k);
+    {
+        py::gil_scoped_release release;
+        knn(points.data(), n, rows(indptr, indices), rows(group_indptr, group_indices),
+            {queries.data(), start.data(), exclude ? exclude->data() : nullptr, q}, k,
+            std::thread::hardware_concurrency(), index.data(), distance.data());
+    }
+    return py::make_tuple(to_numpy(std::move(index), {ssize(q), ssize(k)}),
+                          to_numpy(std::move(distance), {ssize(q), ssize(k)}));
+}
+
+py::tuple tree_arrays(const PointArray& points, const IndexArray& edges) {
+    require_points(points, "points");
+    const std::size_t m = pairs(edges, "edges");
+    Tree tree;
+    {
+        py::gil_scoped_release release;
+        tree =
+            minimum_spanning_tree(points.data(), edges.data(), m, static_cast<std::size_t>(points.shape(0)));
+    }
+    const std::size_t t = tree.lengths.size();
+    return py::make_tuple(to_numpy(std::move(tree.edges), {ssize(t), 2}),
+                          to_numpy(std::move(tree.lengths), {ssize(t)}));
+}
+
+py::array_t<std::uint8_t> rng_mask(const PointArray& points, const IndexArray& indptr,
+                                   const IndexArray& indices, const IndexArray& edges) {
+    require_points(points, "points");
+    const std::size_t m = pairs(edges, "edges");
+    std::vector<std::uint8_t> keep(m);
+    {
+        py::gil_scoped_release release;
+        relative_neighborhood(points.data(), rows(indptr, indices), edges.data(), m,
+                              static_cast<std::size_t>(points.shape(0)), keep.data());
+    }
+    return to_numpy(std::move(keep), {ssize(m)});
+}
+
+py::tuple crossing_arrays(const PointArray& points, const IndexArray& indptr, const IndexArray& indices,
+                          const PointArray& a, const PointArray& b, const IndexArray& start) {
+    require_points(points, "points");
+    require_points(a, "a");
+    require_points(b, "b");
+    const std::size_t s = static_cast<std::size_t>(a.shape(0));
+    if (static_cast<std::size_t>(b.shape(0)) != s || static_cast<std::size_t>(start.size()) != s)
+        throw std::invalid_argument("voronoi_crossings: inconsistent array lengths");
+    Crossings out;
+    {
+        py::gil_scoped_release release;
+        out = voronoi_crossings(points.data(), rows(indptr, indices), a.data(), b.data(), start.data(), s);
+    }
+    const std::size_t c = out.radius.size();
+    return py::make_tuple(to_numpy(std::move(out.xy), {ssize(c), 2}),
+                          to_numpy(std::move(out.radius), {ssize(c)}),
+                          to_numpy(std::move(out.sites), {ssize(c), 2}));
+}
+
+}  // namespace
+
+void bind_proximity(py::module_& m) {
+    m.def("adjacency", &adjacency_arrays, py::arg("edges").noconvert(), py::arg("n"));
+    m.def("knn", &knn_arrays, py::arg("points").noconvert(), py::arg("indptr").noconvert(),
+          py::arg("indices").noconvert(), py::arg("group_indptr").noconvert(),
+          py::arg("group_indices").noconvert(), py::arg("queries").noconvert(), py::arg("start").noconvert(),
+          py::arg("exclude").noconvert(), py::arg("k"));
+    m.def("minimum_spanning_tree", &tree_arrays, py::arg("points").noconvert(), py::arg("edges").noconvert());
+    m.def("relative_neighborhood", &rng_mask, py::arg("points").noconvert(), py::arg("indptr").noconvert(),
+          py::arg("indices").noconvert(), py::arg("edges").noconvert());
+    m.def("voronoi_crossings", &crossing_arrays, py::arg("points").noconvert(), py::arg("indptr").noconvert(),
+          py::arg("indices").noconvert(), py::arg("a").noconvert(), py::arg("b").noconvert(),
+          py::arg("start").noconvert());
+}
+
+}  // namespace pydelaunay

@@ -1,0 +1,70 @@
+// Proximity structures over a Delaunay graph: k nearest neighbours, the Euclidean minimum
+// spanning tree, the relative neighbourhood graph and walks through Voronoi cells.
+//
+// Plain arrays only (no CGAL): every function works on the Delaunay graph in compressed rows, as
+// scipy's vertex_neighbor_vertices, and on (x, y) interleaved coordinates. Distances are
+// compared as squared distances in double precision; callers scale the coordinates by a power
+// of two first, so that squares neither overflow nor underflow.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace pydelaunay {
+
+using Index = std::int32_t;
+
+// A graph in compressed rows: the neighbours of v are indices[indptr[v]:indptr[v + 1]].
+struct Csr {
+    const Index* indptr;
+    const Index* indices;
+};
+
+// Builds the symmetric adjacency of m undirected edges over n vertices, each row ascending.
+void adjacency(const Index* edges, std::size_t m, std::size_t n, std::vector<Index>& indptr,
+               std::vector<Index>& indices);
+
+struct KnnQuery {
+    const double* xy;      // q query points
+    const Index* start;    // a Delaunay vertex nearest to each query
+    const Index* exclude;  // per query, a point index never to report (-1: none); may be null
+    std::size_t count;
+};
+
+// The k nearest points of each query, nearest first, ties by lower index, by best-first search
+// from its nearest vertex over the Delaunay graph `graph` of the kept points; `groups` lists
+// the points at each kept vertex's position (duplicates included), so they count separately.
+// n is the number of points. Missing neighbours (fewer than k points) are -1 at distance +inf. Runs on
+// `threads` threads.
+void knn(const double* xy, std::size_t n, Csr graph, Csr groups, const KnnQuery& query, std::size_t k,
+         unsigned threads, Index* out_index, double* out_distance);
+
+struct Tree {
+    std::vector<Index> edges;  // (n - 1) x 2, lower index first, by length then indices
+    std::vector<double> lengths;
+};
+
+// The minimum spanning tree of m candidate edges (the Delaunay edges and the zero-length edges
+// joining duplicates) over n points, by Borůvka's algorithm with ties broken by edge indices.
+// A forest when the candidates do not connect all points.
+Tree minimum_spanning_tree(const double* xy, const Index* edges, std::size_t m, std::size_t n);
+
+// keep[e] = whether edge e (a Gabriel edge) is a relative-neighbourhood edge: no point r with
+// max(|pr|, |qr|) < |pq|. Such an r is within |pq| of p, and those points form a connected
+// subgraph of the Delaunay graph around p, so a search bounded by |pq| finds every candidate.
+void relative_neighborhood(const double* xy, Csr graph, const Index* edges, std::size_t m, std::size_t n,
+                           std::uint8_t* keep);
+
+// Where segments cross Voronoi edges: walking each segment from a to b through the cells of the
+// Delaunay vertices, starting in the cell of its given nearest vertex. Each crossing, and each
+// segment's start, is a candidate centre for a largest empty circle.
+struct Crossings {
+    std::vector<double> xy;      // candidate centres
+    std::vector<double> radius;  // distance to the nearest point(s)
+    std::vector<Index> sites;    // c x 2: the two points equidistant there (-1 for a start)
+};
+Crossings voronoi_crossings(const double* xy, Csr graph, const double* a, const double* b, const Index* start,
+                            std::size_t segments);
+
+}  // namespace pydelaunay

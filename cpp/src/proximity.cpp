@@ -1,0 +1,249 @@
+#include "pydelaunay/proximity.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <numeric>
+#include <thread>
+#include <tuple>
+#include <utility>
+
+namespace pydelaunay {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+inline double squared_distance(const double* p, const double* q) {
+    const double dx = p[0] - q[0], dy = p[1] - q[1];
+    return dx * dx + dy * dy;
+}
+
+inline double squared_distance(const double* xy, Index i, Index j) {
+    return squared_distance(xy + 2 * static_cast<std::size_t>(i), xy + 2 * static_cast<std::size_t>(j));
+}
+
+// Marks vertices as seen by one search, without clearing between searches.
+class Visited {
+  public:
+    explicit Visited(std::size_t n) : stamp_(n, 0) {}
+    void next() { ++current_; }
+    // True the first time v is seen in the current search.
+    bool first(Index v) {
+        auto& s = stamp_[static_cast<std::size_t>(v)];
+        if (s == current_) return false;
+        s = current_;
+        return true;
+    }
+
+  private:
+    std::vector<std::uint64_t> stamp_;
+    std::uint64_t current_ = 0;
+};
+
+using Entry = std::pair<double, Index>;  // (squared distance, index): ties go to lower indices
+
+class KnnSearch {
+  public:
+    KnnSearch(const double* xy, Csr graph, Csr groups, std::size_t n, std::size_t k)
+        : xy_(xy), graph_(graph), groups_(groups), k_(k), visited_(n) {}
+
+    void run(const double* q, Index start, Index exclude, Index* out_index, double* out_distance) {
+        visited_.next();
+        heap_.clear();
+        found_.clear();
+        push(q, start);
+        // Pops come nearest first, and the next nearest point is always a neighbour of a popped
+        // one; once k points are found, only ties with the k-th can still join.
+        double kth = kInf;
+        while (!heap_.empty()) {
+            std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
+            const auto [d, v] = heap_.back();
+            heap_.pop_back();
+            if (d > kth) break;
+            for (Index g = groups_.indptr[v]; g < groups_.indptr[v + 1]; ++g)
+                if (groups_.indices[g] != exclude) found_.emplace_back(d, groups_.indices[g]);
+            if (found_.size() >= k_) kth = d;
+            for (Index e = graph_.indptr[v]; e < graph_.indptr[v + 1]; ++e) push(q, graph_.indices[e]);
+        }
+        const std::size_t take = std::min(k_, found_.size());
+        std::partial_sort(found_.begin(), found_.begin() + static_cast<std::ptrdiff_t>(take), found_.end());
+        for (std::size_t i = 0; i < k_; ++i) {
+            out_index[i] = i < take ? found_[i].second : -1;
+            out_distance[i] = i < take ? std::sqrt(found_[i].first) : kInf;
+        }
+    }
+
+  private:
+    void push(const double* q, Index v) {
+        if (!visited_.first(v)) return;
+        heap_.emplace_back(squared_distance(q, xy_ + 2 * static_cast<std::size_t>(v)), v);
+        std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
+    }
+
+    const double* xy_;
+    Csr graph_, groups_;
+    std::size_t k_;
+    Visited visited_;
+    std::vector<Entry> heap_, found_;
+};
+
+Index find_root(std::vector<Index>& parent, Index v) {
+    while (parent[v] != v) {
+        parent[v] = parent[parent[v]];  // path halving
+        v = parent[v];
+    }
+    return v;
+}
+
+}  // namespace
+
+void adjacency(const Index* edges, std::size_t m, std::size_t n, std::vector<Index>& indptr,
+               std::vector<Index>& indices) {
+    // Two stable counting sorts (by target, then by source) leave every row ascending.
+    std::vector<Index> count(n + 1, 0);
+    for (std::size_t e = 0; e < 2 * m; ++e) ++count[static_cast<std::size_t>(edges[e]) + 1];
+    std::partial_sum(count.begin(), count.end(), count.begin());
+    std::vector<Index> by_target(2 * m);
+    std::vector<Index> fill(count.begin(), count.end() - 1);
+    for (std::size_t e = 0; e < 2 * m; ++e) by_target[fill[edges[e]]++] = static_cast<Index>(e);
+    indptr = count;
+    fill.assign(count.begin(), count.end() - 1);
+    indices.assign(2 * m, 0);
+    for (const Index h : by_target) {
+        const Index source = edges[h ^ 1];  // the other end of the directed half-edge
+        indices[fill[source]++] = edges[h];
+    }
+}
+
+void knn(const double* xy, std::size_t n, Csr graph, Csr groups, const KnnQuery& query, std::size_t k,
+         unsigned threads, Index* out_index, double* out_distance) {
+    const std::size_t q = query.count;
+    // Below a thousand queries or so, starting a thread costs more than it saves.
+    threads = std::max(1u, std::min<unsigned>(threads, static_cast<unsigned>((q + 1023) / 1024)));
+    auto work = [&](std::size_t lo, std::size_t hi) {
+        KnnSearch search(xy, graph, groups, n, k);
+        for (std::size_t i = lo; i < hi; ++i)
+            search.run(query.xy + 2 * i, query.start[i], query.exclude ? query.exclude[i] : -1,
+                       out_index + i * k, out_distance + i * k);
+    };
+    std::vector<std::thread> pool;
+    const std::size_t chunk = (q + threads - 1) / threads;
+    for (unsigned t = 1; t < threads; ++t)
+        pool.emplace_back(work, std::min(q, t * chunk), std::min(q, (t + 1) * chunk));
+    work(0, std::min(q, chunk));
+    for (auto& thread : pool) thread.join();
+}
+
+Tree minimum_spanning_tree(const double* xy, const Index* edges, std::size_t m, std::size_t n) {
+    std::vector<double> d2(m);
+    for (std::size_t e = 0; e < m; ++e) d2[e] = squared_distance(xy, edges[2 * e], edges[2 * e + 1]);
+    // Ordering edges by (length, index) makes all lengths distinct, so each round's choices
+    // form no cycle.
+    auto lighter = [&](Index e, Index f) { return f < 0 || d2[e] < d2[f] || (d2[e] == d2[f] && e < f); };
+    std::vector<Index> parent(n), best(n, -1), live(m), chosen;
+    std::iota(parent.begin(), parent.end(), 0);
+    std::iota(live.begin(), live.end(), 0);
+    while (!live.empty()) {
+        std::size_t kept = 0;
+        for (const Index e : live) {
+            const Index ra = find_root(parent, edges[2 * e]), rb = find_root(parent, edges[2 * e + 1]);
+            if (ra == rb) continue;  // inside a component for good
+            live[kept++] = e;
+            if (lighter(e, best[ra])) best[ra] = e;
+            if (lighter(e, best[rb])) best[rb] = e;
+        }
+        live.resize(kept);
+        for (std::size_t v = 0; v < n; ++v) {
+            const Index e = best[v];
+            if (e < 0) continue;
+            best[v] = -1;
+            const Index ra = find_root(parent, edges[2 * e]), rb = find_root(parent, edges[2 * e + 1]);
+            if (ra == rb) continue;  // both components chose the same edge
+            parent[ra] = rb;
+            chosen.push_back(e);
+        }
+    }
+    auto key = [&](Index e) {
+        const Index a = edges[2 * e], b = edges[2 * e + 1];
+        return std::make_tuple(d2[e], std::min(a, b), std::max(a, b));
+    };
+    std::sort(chosen.begin(), chosen.end(), [&](Index e, Index f) { return key(e) < key(f); });
+    Tree tree;
+    tree.edges.reserve(2 * chosen.size());
+    tree.lengths.reserve(chosen.size());
+    for (const Index e : chosen) {
+        tree.edges.push_back(std::min(edges[2 * e], edges[2 * e + 1]));
+        tree.edges.push_back(std::max(edges[2 * e], edges[2 * e + 1]));
+        tree.lengths.push_back(std::sqrt(d2[e]));
+    }
+    return tree;
+}
+
+void relative_neighborhood(const double* xy, Csr graph, const Index* edges, std::size_t m, std::size_t n,
+                           std::uint8_t* keep) {
+    Visited visited(n);
+    std::vector<Index> stack;
+    for (std::size_t e = 0; e < m; ++e) {
+        const Index p = edges[2 * e], q = edges[2 * e + 1];
+        const double pq = squared_distance(xy, p, q);
+        visited.next();
+        visited.first(p);
+        stack.assign(1, p);
+        bool empty = true;
+        while (empty && !stack.empty()) {
+            const Index u = stack.back();
+            stack.pop_back();
+            for (Index i = graph.indptr[u]; i < graph.indptr[u + 1] && empty; ++i) {
+                const Index r = graph.indices[i];
+                if (squared_distance(xy, p, r) >= pq || !visited.first(r)) continue;
+                empty = squared_distance(xy, q, r) >= pq;
+                stack.push_back(r);
+            }
+        }
+        keep[e] = empty;
+    }
+}
+
+Crossings voronoi_crossings(const double* xy, Csr graph, const double* a, const double* b, const Index* start,
+                            std::size_t segments) {
+    Crossings out;
+    auto emit = [&](double x, double y, Index v, Index w) {
+        const double p[2] = {x, y};
+        out.xy.insert(out.xy.end(), {x, y});
+        out.radius.push_back(std::sqrt(squared_distance(p, xy + 2 * static_cast<std::size_t>(v))));
+        out.sites.insert(out.sites.end(), {v, w});
+    };
+    for (std::size_t s = 0; s < segments; ++s) {
+        const double ax = a[2 * s], ay = a[2 * s + 1];
+        const double dx = b[2 * s] - ax, dy = b[2 * s + 1] - ay;
+        Index v = start[s];
+        double t = 0.0;
+        emit(ax, ay, v, -1);
+        for (;;) {
+            // Leave v's cell through the first bisector ahead: with w - v pointing along the
+            // segment, |x(t) - w|^2 - |x(t) - v|^2 falls linearly to zero there. Every step
+            // moves to a site further along the segment's direction, so the walk ends.
+            const double x0 = ax + t * dx, y0 = ay + t * dy;
+            const double vx = xy[2 * v], vy = xy[2 * v + 1];
+            double exit = kInf;
+            Index next = -1;
+            for (Index i = graph.indptr[v]; i < graph.indptr[v + 1]; ++i) {
+                const Index w = graph.indices[i];
+                const double wx = xy[2 * w] - vx, wy = xy[2 * w + 1] - vy;
+                const double toward = 2.0 * (dx * wx + dy * wy);
+                if (!(toward > 0.0)) continue;
+                const double gap = wx * (xy[2 * w] + vx - 2.0 * x0) + wy * (xy[2 * w + 1] + vy - 2.0 * y0);
+                const double tw = t + std::max(gap, 0.0) / toward;
+                if (tw < exit) exit = tw, next = w;
+            }
+            if (next < 0 || exit >= 1.0) break;
+            t = exit;
+            emit(ax + t * dx, ay + t * dy, v, next);
+            v = next;
+        }
+    }
+    return out;
+}
+
+}  // namespace pydelaunay
