@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import threading
-from typing import Any, Callable, TypeVar
+from typing import TYPE_CHECKING, Any, Callable, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -11,6 +11,9 @@ from numpy.typing import NDArray
 from . import _core
 from ._progress import Progress, ProgressArg, on_main_thread
 from ._validation import as_points
+
+if TYPE_CHECKING:
+    from .graphs import Graph
 
 __all__ = ["Delaunay"]
 
@@ -301,12 +304,8 @@ class Delaunay:
         return self._cached("vertex_neighbor_vertices", self._compute_vertex_neighbor_vertices)
 
     def _compute_vertex_neighbor_vertices(self) -> tuple[IndexArray, IndexArray]:
-        e = self.edges
-        src = np.concatenate([e[:, 0], e[:, 1]])
-        dst = np.concatenate([e[:, 1], e[:, 0]])
-        indices = dst[np.lexsort((dst, src))].astype(np.int32)
-        indptr = np.zeros(self.npoints + 1, dtype=np.int32)
-        np.cumsum(np.bincount(src, minlength=self.npoints), out=indptr[1:])
+        # Two counting sorts in the core: linear, where numpy's lexsort takes 5x longer.
+        indptr, indices = _core.adjacency(self.edges, self.npoints)
         return _frozen(indptr), _frozen(indices)
 
     @property
@@ -338,6 +337,21 @@ class Delaunay:
         ux = (d2[:, 1] * n1 - d1[:, 1] * n2) / det
         uy = (d1[:, 0] * n2 - d2[:, 0] * n1) / det
         return _frozen(2.0 * (a + scale * np.stack([ux, uy], axis=1)))
+
+    def graph(self) -> Graph:
+        """The Delaunay graph: every edge once, sorted, with its length.
+
+        See :class:`pydelaunay.Graph`. Duplicates that are not kept have no edges.
+
+        Examples
+        --------
+        >>> import pydelaunay as pdl
+        >>> pdl.Delaunay([[0, 0], [1, 0], [0, 1]]).graph().edges.tolist()
+        [[0, 1], [0, 2], [1, 2]]
+        """
+        from .graphs import delaunay_graph
+
+        return delaunay_graph(self)
 
     # -- queries --------------------------------------------------------------------------
 

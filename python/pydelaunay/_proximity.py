@@ -1,0 +1,73 @@
+"""What the proximity modules share: a triangulation from points or a Delaunay object, its graph
+and duplicate groups in compressed rows, and coordinates scaled for squared distances."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .delaunay import Delaunay, IndexArray, _frozen
+
+__all__ = ["duplicate_groups", "scale_factor", "scaled", "triangulation"]
+
+
+def triangulation(points: Any) -> Delaunay:
+    """``points`` itself when it is a :class:`Delaunay`, else the triangulation of ``points``."""
+    return points if isinstance(points, Delaunay) else Delaunay(points)
+
+
+def duplicate_groups(tri: Delaunay) -> tuple[IndexArray, IndexArray]:
+    """The points at each kept vertex's position, in compressed rows over all point indices.
+
+    Row v lists, ascending, the points whose ``vertex_of_point`` is v (v first); rows of points
+    that are not kept are empty.
+    """
+    return tri._cached("duplicate_groups", lambda: _compute_groups(tri.vertex_of_point))
+
+
+def _compute_groups(vertex_of_point: IndexArray) -> tuple[IndexArray, IndexArray]:
+    n = len(vertex_of_point)
+    identity = np.arange(n, dtype=np.int32)
+    if np.array_equal(vertex_of_point, identity):
+        order = identity
+    else:
+        order = np.argsort(vertex_of_point, kind="stable").astype(np.int32)
+    indptr = np.zeros(n + 1, dtype=np.int32)
+    np.cumsum(np.bincount(vertex_of_point, minlength=n), out=indptr[1:])
+    return _frozen(indptr), _frozen(order)
+
+
+def scale_factor(*arrays: NDArray[np.float64]) -> float:
+    """A power of two that brings the common extent of ``arrays`` near 1.
+
+    Multiplying by a power of two is exact, so distances keep their order; in those units
+    squared distances neither overflow (coordinates near 1e300) nor underflow (1e-300).
+    """
+    filled = [a for a in arrays if len(a)]
+    if not filled:
+        return 1.0
+    lo = np.min([a.min(axis=0) for a in filled], axis=0)
+    hi = np.max([a.max(axis=0) for a in filled], axis=0)
+    # Half the difference: it cannot overflow even between -1.8e308 and 1.8e308.
+    extent = float(np.max(0.5 * hi - 0.5 * lo))
+    if extent == 0.0:
+        return 1.0
+    return math.ldexp(1.0, -math.frexp(extent)[1])
+
+
+def scaled(tri: Delaunay, *others: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
+    """A factor from :func:`scale_factor` for the points and ``others``, and the points times it.
+
+    The points' own scaling is cached on the triangulation.
+    """
+    own: tuple[float, NDArray[np.float64]] = tri._cached("scaled_points", lambda: _scale(tri.points))
+    factor = scale_factor(tri.points, *others) if others else own[0]
+    return (factor, own[1]) if factor == own[0] else (factor, tri.points * factor)
+
+
+def _scale(points: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
+    factor = scale_factor(points)
+    return factor, _frozen(points * factor)

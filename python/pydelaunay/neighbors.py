@@ -1,0 +1,130 @@
+"""Nearest neighbours by best-first search over the Delaunay graph.
+
+The nearest neighbour of a point is one of its Delaunay neighbours, and its k-th nearest is a
+Delaunay neighbour of one of the k - 1 nearer ones (for a query point too: from any point
+further away, a Delaunay neighbour is strictly closer to the query). So a search from the
+vertex nearest to each query, always expanding the nearest point seen so far, meets the
+neighbours in order and looks at only a few dozen points.
+"""
+
+from __future__ import annotations
+
+import operator
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import _core
+from ._proximity import duplicate_groups, scaled, triangulation
+from ._validation import as_points
+from .delaunay import Delaunay, IndexArray
+
+__all__ = ["knn", "nearest_neighbors"]
+
+
+def nearest_neighbors(points: Any) -> tuple[IndexArray, NDArray[np.float64]]:
+    """The nearest other point of each point, and its distance.
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 2), or Delaunay
+        The points, or a triangulation of them (reused, not rebuilt).
+
+    Returns
+    -------
+    index : ndarray of int32, shape (n,)
+        The nearest other point; on ties the lowest index. A duplicate's nearest point is its
+        twin, at distance 0. -1 when there is no other point.
+    distance : ndarray of float64, shape (n,)
+        The Euclidean distance to it (``inf`` where ``index`` is -1).
+
+    Examples
+    --------
+    >>> import pydelaunay as pdl
+    >>> index, distance = pdl.nearest_neighbors([[0, 0], [1, 0], [3, 0], [3, 0]])
+    >>> index.tolist(), distance.tolist()
+    ([1, 0, 3, 2], [1.0, 1.0, 0.0, 0.0])
+    """
+    index, distance = _self_search(triangulation(points), 1)
+    return index[:, 0], distance[:, 0]
+
+
+def knn(points: Any, k: int, queries: Any = None) -> tuple[IndexArray, NDArray[np.float64]]:
+    """The k nearest points of each point, or of each query point.
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 2), or Delaunay
+        The points, or a triangulation of them (reused, not rebuilt).
+    k : int
+        How many neighbours: at least 1 and less than the number of distinct points.
+    queries : array_like, shape (q, 2), optional
+        Query points. Without them each input point is a query and is not its own neighbour.
+
+    Returns
+    -------
+    indices : ndarray of int32, shape (n, k) or (q, k)
+        Nearest first; equal distances in ascending index order. Duplicates count as separate
+        points (as in :class:`scipy.spatial.cKDTree`). Where fewer than k other points exist
+        (duplicates of a point excluded from being distinct), the row ends in -1.
+    distances : ndarray of float64, same shape
+        The Euclidean distances (``inf`` where ``indices`` is -1).
+
+    Examples
+    --------
+    >>> import pydelaunay as pdl
+    >>> pts = [[0, 0], [1, 0], [0, 2], [3, 0]]
+    >>> indices, distances = pdl.knn(pts, 2)
+    >>> indices.tolist()
+    [[1, 2], [0, 3], [0, 1], [1, 0]]
+    >>> pdl.knn(pts, 1, queries=[[2.9, 0.1]])[0].tolist()
+    [[3]]
+    """
+    tri = triangulation(points)
+    k = _checked_k(k, tri)
+    if queries is None:
+        return _self_search(tri, k)
+    xi = as_points(queries, "queries")
+    factor, pts = scaled(tri, xi)
+    start = tri._core.nearest_vertex(xi)
+    return _search(tri, pts, factor, np.ascontiguousarray(xi * factor), start, None, k)
+
+
+def _checked_k(k: Any, tri: Delaunay) -> int:
+    distinct = len(tri.vertices)
+    try:
+        value = operator.index(k)
+    except TypeError:
+        raise ValueError(f"k must be an integer, got {k!r}") from None
+    if isinstance(k, bool) or not 1 <= value < distinct:
+        raise ValueError(
+            f"k must be at least 1 and less than the number of distinct points ({distinct}), "
+            f"got {k!r}"
+        )
+    return value
+
+
+def _self_search(tri: Delaunay, k: int) -> tuple[IndexArray, NDArray[np.float64]]:
+    factor, pts = scaled(tri)
+    self_index = np.arange(tri.npoints, dtype=np.int32)
+    return _search(tri, pts, factor, pts, tri.vertex_of_point, self_index, k)
+
+
+def _search(
+    tri: Delaunay,
+    pts: NDArray[np.float64],
+    factor: float,
+    queries: NDArray[np.float64],
+    start: IndexArray,
+    exclude: IndexArray | None,
+    k: int,
+) -> tuple[IndexArray, NDArray[np.float64]]:
+    indptr, indices = tri.vertex_neighbor_vertices
+    group_indptr, group_indices = duplicate_groups(tri)
+    index, distance = _core.knn(
+        pts, indptr, indices, group_indptr, group_indices, queries, start, exclude, k
+    )
+    if factor != 1.0:
+        distance /= factor
+    return index, distance
