@@ -9,6 +9,15 @@
 from ._core import CGALError
 from .constrained import ConstrainedDelaunay, IntersectingConstraintsError, triangulate_polygon
 from .delaunay import Delaunay
+from .empty_circle import LargestEmptyCircle, largest_empty_circle
+from .graphs import (
+    Graph,
+    SpanningTree,
+    euclidean_mst,
+    gabriel_graph,
+    relative_neighborhood_graph,
+)
+from .neighbors import knn, nearest_neighbors
 from .predicates import incircle, orient2d
 
 __version__ = "0.1.0"
@@ -17,9 +26,18 @@ __all__ = [
     "CGALError",
     "ConstrainedDelaunay",
     "Delaunay",
+    "Graph",
     "IntersectingConstraintsError",
+    "LargestEmptyCircle",
+    "SpanningTree",
     "__version__",
+    "euclidean_mst",
+    "gabriel_graph",
     "incircle",
+    "knn",
+    "largest_empty_circle",
+    "nearest_neighbors",
     "orient2d",
+    "relative_neighborhood_graph",
     "triangulate_polygon",
 ]

@@ -32,6 +32,45 @@ def incircle(
     a: NDArray[np.float64], b: NDArray[np.float64], c: NDArray[np.float64], d: NDArray[np.float64]
 ) -> NDArray[np.int8]: ...
 
+def in_diametral_circle(
+    a: NDArray[np.float64], b: NDArray[np.float64], c: NDArray[np.float64]
+) -> NDArray[np.int8]: ...
+
+# Proximity over the Delaunay graph in compressed rows (cpp/src/proximity.cpp).
+def adjacency(edges: NDArray[np.int32], n: int) -> tuple[NDArray[np.int32], NDArray[np.int32]]:
+    """Returns (indptr, indices), each row ascending."""
+def knn(
+    points: NDArray[np.float64],
+    indptr: NDArray[np.int32],
+    indices: NDArray[np.int32],
+    group_indptr: NDArray[np.int32],
+    group_indices: NDArray[np.int32],
+    queries: NDArray[np.float64],
+    start: NDArray[np.int32],
+    exclude: NDArray[np.int32] | None,
+    k: int,
+) -> tuple[NDArray[np.int32], NDArray[np.float64]]:
+    """Returns (indices, distances), each (q, k); -1 and inf where fewer than k points."""
+def minimum_spanning_tree(
+    points: NDArray[np.float64], edges: NDArray[np.int32]
+) -> tuple[NDArray[np.int32], NDArray[np.float64]]:
+    """Returns (edges, lengths), shortest first."""
+def relative_neighborhood(
+    points: NDArray[np.float64],
+    indptr: NDArray[np.int32],
+    indices: NDArray[np.int32],
+    edges: NDArray[np.int32],
+) -> NDArray[np.uint8]: ...
+def voronoi_crossings(
+    points: NDArray[np.float64],
+    indptr: NDArray[np.int32],
+    indices: NDArray[np.int32],
+    a: NDArray[np.float64],
+    b: NDArray[np.float64],
+    start: NDArray[np.int32],
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.int32]]:
+    """Returns (centres, radii, sites (c, 2)) of each segment start and Voronoi-edge crossing."""
+
 class ConstrainedCore:
     def __init__(self) -> None: ...
     def copy(self) -> ConstrainedCore: ...

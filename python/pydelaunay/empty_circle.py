@@ -1,0 +1,187 @@
+"""The largest empty circle: the biggest circle free of input points whose centre lies in the
+convex hull, or in a polygon with holes.
+
+The distance to the nearest point is, in each Voronoi cell, the distance to one point: convex,
+so over a cell clipped to the domain it peaks at a corner of the clipped cell. The corners are
+Voronoi vertices (the circumcentres of the Delaunay triangles) inside the domain, the points
+where Voronoi edges cross the domain's boundary, and the domain's own corners. The crossings
+are found by walking each boundary edge through the cells it passes (in the compiled core).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import _core
+from ._proximity import scaled, triangulation
+from ._validation import as_points
+from .constrained import ConstrainedDelaunay, IntersectingConstraintsError, triangulate_polygon
+from .delaunay import Delaunay, IndexArray, _frozen
+from .neighbors import _search
+
+__all__ = ["LargestEmptyCircle", "largest_empty_circle"]
+
+#: Points this much further than the radius (relatively) still count as on the circle: the
+#: centre is rounded, so cocircular points are at distances a few ulps apart.
+ON_CIRCLE = 1e-10
+
+#: The largest circumcircles are checked against the domain this many at a time at first.
+BATCH = 64
+
+
+@dataclass(frozen=True)
+class LargestEmptyCircle:
+    """A largest empty circle.
+
+    Attributes
+    ----------
+    center : ndarray of float64, shape (2,)
+    radius : float
+    sites : ndarray of int32
+        The input points on the circle (duplicates included), ascending.
+    """
+
+    center: NDArray[np.float64]
+    radius: float
+    sites: IndexArray
+
+
+def largest_empty_circle(points: Any, within: Any = None) -> LargestEmptyCircle:
+    """The largest circle with no input point inside, centred in the hull or in ``within``.
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 2), or Delaunay
+        The points (at least one), or a triangulation of them (reused, not rebuilt).
+    within : optional
+        Where the centre may lie. None: the convex hull of the points (a segment for collinear
+        points, the point itself for one distinct point). Otherwise a polygon with holes: a
+        shapely Polygon or MultiPolygon, a ring as array_like (k, 2), or a sequence of rings
+        whose first is the exterior and the rest holes. The points may lie anywhere.
+        Self-intersecting rings are a ValueError.
+
+    Returns
+    -------
+    LargestEmptyCircle
+        ``center``, ``radius`` and the ``sites`` on the circle. Among equal radii one circle
+        is chosen. The circle's interior holds no input point; the radius is exact up to the
+        rounding of the centre.
+
+    Examples
+    --------
+    >>> import pydelaunay as pdl
+    >>> square = [[0, 0], [2, 0], [2, 2], [0, 2]]
+    >>> circle = pdl.largest_empty_circle(square)
+    >>> circle.center.tolist(), round(circle.radius, 12), circle.sites.tolist()
+    ([1.0, 1.0], 1.414213562373, [0, 1, 2, 3])
+    >>> pdl.largest_empty_circle(square, within=[[0, 0], [4, 0], [4, 4], [0, 4]]).center.tolist()
+    [4.0, 4.0]
+    """
+    tri = triangulation(points)
+    if tri.npoints == 0:
+        raise ValueError("points must have at least one point")
+    if within is None:
+        if tri.dimension == 0:
+            return _circle(tri, tri.points[0], 0.0)
+        segments, corners = tri.convex_hull, tri.points
+        start = segments[:, 0]
+        contains: Callable[[NDArray[np.float64]], NDArray[np.bool_]] = _in(tri)
+    else:
+        domain = _domain(within)
+        segments, corners = domain.constraint_edges, domain.points
+        start = tri.nearest_vertex(corners[segments[:, 0]])
+        contains = _in(domain)
+    center, radius = _on_boundary(tri, corners[segments[:, 0]], corners[segments[:, 1]], start)
+    if tri.dimension == 2:
+        center, radius = _at_voronoi_vertex(tri, contains, center, radius)
+    return _circle(tri, center, radius)
+
+
+def _in(domain: Delaunay | ConstrainedDelaunay) -> Callable[[NDArray[np.float64]], NDArray[Any]]:
+    return lambda xy: domain.find_simplex(xy) >= 0
+
+
+def _domain(within: Any) -> ConstrainedDelaunay:
+    """The polygon ``within`` as a triangulated domain (its odd nesting levels)."""
+    if hasattr(within, "exterior") or hasattr(within, "geoms"):
+        exterior, holes = within, []
+    else:
+        try:
+            one_ring = np.ndim(within) == 2
+        except ValueError:  # rings of different lengths
+            one_ring = False
+        exterior, holes = (within, []) if one_ring else (within[0], list(within[1:]))
+    try:
+        return triangulate_polygon(exterior, holes, on_intersection="raise")
+    except IntersectingConstraintsError as exc:
+        raise ValueError(f"within must not intersect itself: {exc}") from None
+    except (ValueError, TypeError, IndexError) as exc:
+        raise ValueError(f"within is not a valid polygon: {exc}") from None
+
+
+def _on_boundary(
+    tri: Delaunay, a: NDArray[np.float64], b: NDArray[np.float64], start: IndexArray
+) -> tuple[NDArray[np.float64], float]:
+    """The best centre on the boundary segments a-b: a corner or a crossing of a Voronoi edge."""
+    factor, pts = scaled(tri, a, b)
+    indptr, indices = tri.vertex_neighbor_vertices
+    xy, radius, _ = _core.voronoi_crossings(
+        pts,
+        indptr,
+        indices,
+        np.ascontiguousarray(a * factor),
+        np.ascontiguousarray(b * factor),
+        np.ascontiguousarray(start, dtype=np.int32),
+    )
+    best = int(np.argmax(radius))
+    return xy[best] / factor, float(radius[best]) / factor
+
+
+def _at_voronoi_vertex(
+    tri: Delaunay,
+    contains: Callable[[NDArray[np.float64]], NDArray[np.bool_]],
+    center: NDArray[np.float64],
+    radius: float,
+) -> tuple[NDArray[np.float64], float]:
+    """The largest circumcircle centred in the domain, if it beats ``radius``.
+
+    Only the largest few need a point location: they are checked in growing batches.
+    """
+    cc = tri.circumcenters
+    d = cc - tri.points[tri.simplices[:, 0]]
+    r = np.hypot(d[:, 0], d[:, 1])
+    left = np.flatnonzero(r > radius)
+    batch = BATCH
+    while len(left):
+        if len(left) > batch:
+            split = np.argpartition(-r[left], batch)
+            top, left = left[split[:batch]], left[split[batch:]]
+        else:
+            top, left = left, left[:0]
+        inside = top[contains(cc[top])]
+        if len(inside):
+            best = inside[np.argmax(r[inside])]
+            return cc[best], float(r[best])
+        batch *= 4
+    return center, radius
+
+
+def _circle(tri: Delaunay, center: NDArray[np.float64], radius: float) -> LargestEmptyCircle:
+    """The circle with the input points on it, found by a nearest-neighbour search."""
+    xi = as_points(np.reshape(center, (1, 2)), "center")
+    factor, pts = scaled(tri, xi)
+    start = tri._core.nearest_vertex(xi)
+    k = 8
+    while True:
+        k = min(k, tri.npoints)
+        index, distance = _search(tri, pts, factor, xi * factor, start, None, k)
+        near = index[0][distance[0] <= radius * (1 + ON_CIRCLE)]
+        if len(near) < k or k == tri.npoints:
+            break
+        k *= 4
+    return LargestEmptyCircle(_frozen(np.array(center, dtype=np.float64)), radius, np.sort(near))
