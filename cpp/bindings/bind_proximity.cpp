@@ -40,25 +40,80 @@ py::tuple adjacency_arrays(const IndexArray& edges, std::size_t n) {
 py::tuple knn_arrays(const PointArray& points, const IndexArray& indptr, const IndexArray& indices,
                      const IndexArray& group_indptr, const IndexArray& group_indices,
                      const PointArray& queries, const IndexArray& start,
-                     const std::optional<IndexArray>& exclude, std::size_t k) {
+                     const std::optional<IndexArray>& exclude, const std::optional<IndexArray>& order,
+                     std::size_t k) {
     require_points(points, "points");
     require_points(queries, "queries");
     const std::size_t n = static_cast<std::size_t>(points.shape(0)),
                       q = static_cast<std::size_t>(queries.shape(0));
     if (static_cast<std::size_t>(group_indptr.size()) != n + 1 ||
         static_cast<std::size_t>(start.size()) != q ||
-        (exclude && static_cast<std::size_t>(exclude->size()) != q))
+        (exclude && static_cast<std::size_t>(exclude->size()) != q) ||
+        (order && static_cast<std::size_t>(order->size()) != q))
         throw std::invalid_argument("knn: inconsistent array lengths");
     std::vector<Index> index(q * k);
     std::vector<double> distance(q * k);
     {
         py::gil_scoped_release release;
         knn(points.data(), n, rows(indptr, indices), rows(group_indptr, group_indices),
-            {queries.data(), start.data(), exclude ? exclude->data() : nullptr, q}, k,
-            std::thread::hardware_concurrency(), index.data(), distance.data());
+            {queries.data(), start.data(), exclude ? exclude->data() : nullptr,
+             order ? order->data() : nullptr, q},
+            k, std::thread::hardware_concurrency(), index.data(), distance.data());
     }
     return py::make_tuple(to_numpy(std::move(index), {ssize(q), ssize(k)}),
                           to_numpy(std::move(distance), {ssize(q), ssize(k)}));
+}
+
+py::array_t<Index> edges_of_triangles(const IndexArray& simplices, const IndexArray& neighbors) {
+    if (simplices.ndim() != 2 || simplices.shape(1) != 3 || neighbors.ndim() != 2 ||
+        neighbors.shape(0) != simplices.shape(0) || neighbors.shape(1) != 3)
+        throw std::invalid_argument("simplices and neighbors must have equal shapes (m, 3)");
+    std::vector<Index> edges;
+    {
+        py::gil_scoped_release release;
+        triangle_edges(simplices.data(), neighbors.data(), static_cast<std::size_t>(simplices.shape(0)),
+                       edges);
+    }
+    const std::size_t e = edges.size() / 2;
+    return to_numpy(std::move(edges), {ssize(e), 2});
+}
+
+py::tuple nearest_arrays(const PointArray& points, const IndexArray& edges) {
+    require_points(points, "points");
+    const std::size_t m = pairs(edges, "edges"), n = static_cast<std::size_t>(points.shape(0));
+    std::vector<Index> nearest(n);
+    std::vector<double> distance(n);
+    {
+        py::gil_scoped_release release;
+        nearest_by_edges(points.data(), edges.data(), m, n, nearest.data(), distance.data());
+    }
+    return py::make_tuple(to_numpy(std::move(nearest), {ssize(n)}),
+                          to_numpy(std::move(distance), {ssize(n)}));
+}
+
+py::array_t<Index> order_array(const PointArray& points) {
+    require_points(points, "points");
+    std::vector<Index> order;
+    {
+        py::gil_scoped_release release;
+        spatial_order(points.data(), static_cast<std::size_t>(points.shape(0)), order);
+    }
+    const std::size_t n = order.size();
+    return to_numpy(std::move(order), {ssize(n)});
+}
+
+py::tuple circumcircle_arrays(const PointArray& points, const IndexArray& simplices) {
+    require_points(points, "points");
+    if (simplices.ndim() != 2 || simplices.shape(1) != 3)
+        throw std::invalid_argument("simplices must have shape (m, 3)");
+    const std::size_t m = static_cast<std::size_t>(simplices.shape(0));
+    std::vector<double> center(2 * m), radius(m);
+    {
+        py::gil_scoped_release release;
+        circumcircles(points.data(), simplices.data(), m, center.data(), radius.data());
+    }
+    return py::make_tuple(to_numpy(std::move(center), {ssize(m), 2}),
+                          to_numpy(std::move(radius), {ssize(m)}));
 }
 
 py::tuple tree_arrays(const PointArray& points, const IndexArray& edges) {
@@ -114,7 +169,13 @@ void bind_proximity(py::module_& m) {
     m.def("knn", &knn_arrays, py::arg("points").noconvert(), py::arg("indptr").noconvert(),
           py::arg("indices").noconvert(), py::arg("group_indptr").noconvert(),
           py::arg("group_indices").noconvert(), py::arg("queries").noconvert(), py::arg("start").noconvert(),
-          py::arg("exclude").noconvert(), py::arg("k"));
+          py::arg("exclude").noconvert(), py::arg("order").noconvert(), py::arg("k"));
+    m.def("triangle_edges", &edges_of_triangles, py::arg("simplices").noconvert(),
+          py::arg("neighbors").noconvert());
+    m.def("nearest_by_edges", &nearest_arrays, py::arg("points").noconvert(), py::arg("edges").noconvert());
+    m.def("spatial_order", &order_array, py::arg("points").noconvert());
+    m.def("circumcircles", &circumcircle_arrays, py::arg("points").noconvert(),
+          py::arg("simplices").noconvert());
     m.def("minimum_spanning_tree", &tree_arrays, py::arg("points").noconvert(), py::arg("edges").noconvert());
     m.def("relative_neighborhood", &rng_mask, py::arg("points").noconvert(), py::arg("indptr").noconvert(),
           py::arg("indices").noconvert(), py::arg("edges").noconvert());

@@ -100,20 +100,85 @@ Index find_root(std::vector<Index>& parent, Index v) {
 
 void adjacency(const Index* edges, std::size_t m, std::size_t n, std::vector<Index>& indptr,
                std::vector<Index>& indices) {
-    // Two stable counting sorts (by target, then by source) leave every row ascending.
-    std::vector<Index> count(n + 1, 0);
-    for (std::size_t e = 0; e < 2 * m; ++e) ++count[static_cast<std::size_t>(edges[e]) + 1];
-    std::partial_sum(count.begin(), count.end(), count.begin());
-    std::vector<Index> by_target(2 * m);
-    std::vector<Index> fill(count.begin(), count.end() - 1);
-    for (std::size_t e = 0; e < 2 * m; ++e) by_target[fill[edges[e]]++] = static_cast<Index>(e);
-    indptr = count;
-    fill.assign(count.begin(), count.end() - 1);
-    indices.assign(2 * m, 0);
-    for (const Index h : by_target) {
-        const Index source = edges[h ^ 1];  // the other end of the directed half-edge
-        indices[fill[source]++] = edges[h];
+    indptr.assign(n + 1, 0);
+    for (std::size_t e = 0; e < 2 * m; ++e) ++indptr[static_cast<std::size_t>(edges[e]) + 1];
+    std::partial_sum(indptr.begin(), indptr.end(), indptr.begin());
+    std::vector<Index> fill(indptr.begin(), indptr.end() - 1);
+    indices.resize(2 * m);
+    for (std::size_t e = 0; e < 2 * m; ++e) indices[fill[edges[e]]++] = edges[e ^ 1];
+    // Rows hold six neighbours on average: insertion sort beats a second counting pass, which
+    // would scatter over all of memory again.
+    for (std::size_t v = 0; v < n; ++v) {
+        Index* row = indices.data() + indptr[v];
+        const std::ptrdiff_t size = indptr[v + 1] - indptr[v];
+        for (std::ptrdiff_t i = 1; i < size; ++i)
+            for (std::ptrdiff_t j = i; j > 0 && row[j - 1] > row[j]; --j) std::swap(row[j - 1], row[j]);
     }
+}
+
+void triangle_edges(const Index* simplices, const Index* neighbors, std::size_t m,
+                    std::vector<Index>& edges) {
+    edges.clear();
+    edges.reserve(3 * m + 6);
+    for (std::size_t j = 0; j < m; ++j)
+        for (std::size_t i = 0; i < 3; ++i) {
+            // Each edge once: from the higher-numbered of its two triangles, or its only one.
+            if (neighbors[3 * j + i] >= static_cast<Index>(j)) continue;
+            const Index a = simplices[3 * j + (i + 1) % 3], b = simplices[3 * j + (i + 2) % 3];
+            edges.push_back(std::min(a, b));
+            edges.push_back(std::max(a, b));
+        }
+}
+
+void nearest_by_edges(const double* xy, const Index* edges, std::size_t m, std::size_t n, Index* nearest,
+                      double* distance) {
+    std::fill(nearest, nearest + n, -1);
+    std::fill(distance, distance + n, kInf);
+    auto offer = [&](Index v, Index w, double d) {
+        if (d < distance[v] || (d == distance[v] && w < nearest[v])) distance[v] = d, nearest[v] = w;
+    };
+    for (std::size_t e = 0; e < m; ++e) {
+        const Index a = edges[2 * e], b = edges[2 * e + 1];
+        const double d = squared_distance(xy, a, b);
+        offer(a, b, d);
+        offer(b, a, d);
+    }
+    for (std::size_t v = 0; v < n; ++v) distance[v] = std::sqrt(distance[v]);
+}
+
+void spatial_order(const double* xy, std::size_t n, std::vector<Index>& order) {
+    // Morton (Z-order) keys of 16 bits per axis over the bounding box; two stable 16-bit
+    // counting passes sort them.
+    double lo[2] = {kInf, kInf}, hi[2] = {-kInf, -kInf};
+    for (std::size_t i = 0; i < n; ++i)
+        for (int c = 0; c < 2; ++c)
+            lo[c] = std::min(lo[c], xy[2 * i + c]), hi[c] = std::max(hi[c], xy[2 * i + c]);
+    auto spread = [](std::uint32_t x) {
+        x = (x | (x << 8)) & 0x00FF00FFu;
+        x = (x | (x << 4)) & 0x0F0F0F0Fu;
+        x = (x | (x << 2)) & 0x33333333u;
+        return (x | (x << 1)) & 0x55555555u;
+    };
+    std::vector<std::uint32_t> key(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        std::uint32_t cell[2];
+        for (int c = 0; c < 2; ++c) {
+            const double span = hi[c] - lo[c];
+            const double t = span > 0 ? (xy[2 * i + c] - lo[c]) / span : 0.0;
+            cell[c] = static_cast<std::uint32_t>(std::min(65535.0, std::max(0.0, t * 65536.0)));
+        }
+        key[i] = spread(cell[0]) | (spread(cell[1]) << 1);
+    }
+    std::vector<Index> from(n), to(n);
+    std::iota(from.begin(), from.end(), 0);
+    for (int shift = 0; shift < 32; shift += 16) {
+        std::vector<std::size_t> count(65537, 0);
+        for (const Index i : from) ++count[((key[i] >> shift) & 0xFFFFu) + 1];
+        std::partial_sum(count.begin(), count.end(), count.begin());
+        for (const Index i : from) to[count[(key[i] >> shift) & 0xFFFFu]++] = i;
+        std::swap(from, to);
+    }
+    order = std::move(from);
 }
 
 void knn(const double* xy, std::size_t n, Csr graph, Csr groups, const KnnQuery& query, std::size_t k,
@@ -123,9 +188,11 @@ void knn(const double* xy, std::size_t n, Csr graph, Csr groups, const KnnQuery&
     threads = std::max(1u, std::min<unsigned>(threads, static_cast<unsigned>((q + 1023) / 1024)));
     auto work = [&](std::size_t lo, std::size_t hi) {
         KnnSearch search(xy, graph, groups, n, k);
-        for (std::size_t i = lo; i < hi; ++i)
+        for (std::size_t j = lo; j < hi; ++j) {
+            const std::size_t i = query.order ? static_cast<std::size_t>(query.order[j]) : j;
             search.run(query.xy + 2 * i, query.start[i], query.exclude ? query.exclude[i] : -1,
                        out_index + i * k, out_distance + i * k);
+        }
     };
     std::vector<std::thread> pool;
     const std::size_t chunk = (q + threads - 1) / threads;
@@ -202,6 +269,22 @@ void relative_neighborhood(const double* xy, Csr graph, const Index* edges, std:
             }
         }
         keep[e] = empty;
+    }
+}
+
+void circumcircles(const double* xy, const Index* simplices, std::size_t m, double* center, double* radius) {
+    for (std::size_t j = 0; j < m; ++j) {
+        const double* a = xy + 2 * static_cast<std::size_t>(simplices[3 * j]);
+        const double* b = xy + 2 * static_cast<std::size_t>(simplices[3 * j + 1]);
+        const double* c = xy + 2 * static_cast<std::size_t>(simplices[3 * j + 2]);
+        // Relative to a, so that far offsets cancel before anything is squared.
+        const double bx = b[0] - a[0], by = b[1] - a[1], cx = c[0] - a[0], cy = c[1] - a[1];
+        const double det = 2.0 * (bx * cy - by * cx);
+        const double nb = bx * bx + by * by, nc = cx * cx + cy * cy;
+        const double ux = (cy * nb - by * nc) / det, uy = (bx * nc - cx * nb) / det;
+        center[2 * j] = a[0] + ux;
+        center[2 * j + 1] = a[1] + uy;
+        radius[j] = std::sqrt(ux * ux + uy * uy);
     }
 }
 

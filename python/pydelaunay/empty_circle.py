@@ -152,10 +152,11 @@ def _at_voronoi_vertex(
 
     Only the largest few need a point location: they are checked in growing batches.
     """
-    cc = tri.circumcenters
-    d = cc - tri.points[tri.simplices[:, 0]]
-    r = np.hypot(d[:, 0], d[:, 1])
-    left = np.flatnonzero(r > radius)
+    factor, pts = scaled(tri)
+    cc, r = _core.circumcircles(pts, tri.simplices)
+    cc /= factor
+    r /= factor
+    left = np.flatnonzero((r > radius) & np.isfinite(r))  # a rounded sliver may give inf
     batch = BATCH
     while len(left):
         if len(left) > batch:

@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 from . import _core
 from ._proximity import duplicate_groups, scaled, triangulation
 from ._validation import as_points
-from .delaunay import Delaunay, IndexArray
+from .delaunay import Delaunay, IndexArray, _frozen
 
 __all__ = ["knn", "nearest_neighbors"]
 
@@ -46,8 +46,19 @@ def nearest_neighbors(points: Any) -> tuple[IndexArray, NDArray[np.float64]]:
     >>> index.tolist(), distance.tolist()
     ([1, 0, 3, 2], [1.0, 1.0, 0.0, 0.0])
     """
-    index, distance = _self_search(triangulation(points), 1)
-    return index[:, 0], distance[:, 0]
+    tri = triangulation(points)
+    factor, pts = scaled(tri)
+    index, distance = _core.nearest_by_edges(pts, tri.edges)
+    if factor != 1.0:
+        distance /= factor
+    # Duplicates are not in the Delaunay graph: a twin's nearest point is the one kept in its
+    # place (the group's lowest index), and the kept one's nearest is its lowest twin.
+    twins = np.flatnonzero(tri.vertex_of_point != np.arange(tri.npoints))
+    kept = tri.vertex_of_point[twins]
+    index[twins], distance[twins] = kept, 0.0
+    groups, first_twin = np.unique(kept, return_index=True)
+    index[groups], distance[groups] = twins[first_twin], 0.0
+    return index, distance
 
 
 def knn(points: Any, k: int, queries: Any = None) -> tuple[IndexArray, NDArray[np.float64]]:
@@ -88,7 +99,8 @@ def knn(points: Any, k: int, queries: Any = None) -> tuple[IndexArray, NDArray[n
     xi = as_points(queries, "queries")
     factor, pts = scaled(tri, xi)
     start = tri._core.nearest_vertex(xi)
-    return _search(tri, pts, factor, np.ascontiguousarray(xi * factor), start, None, k)
+    order = _core.spatial_order(xi)
+    return _search(tri, pts, factor, np.ascontiguousarray(xi * factor), start, None, k, order)
 
 
 def _checked_k(k: Any, tri: Delaunay) -> int:
@@ -108,7 +120,8 @@ def _checked_k(k: Any, tri: Delaunay) -> int:
 def _self_search(tri: Delaunay, k: int) -> tuple[IndexArray, NDArray[np.float64]]:
     factor, pts = scaled(tri)
     self_index = np.arange(tri.npoints, dtype=np.int32)
-    return _search(tri, pts, factor, pts, tri.vertex_of_point, self_index, k)
+    order = tri._cached("spatial_order", lambda: _frozen(_core.spatial_order(tri.points)))
+    return _search(tri, pts, factor, pts, tri.vertex_of_point, self_index, k, order)
 
 
 def _search(
@@ -119,11 +132,13 @@ def _search(
     start: IndexArray,
     exclude: IndexArray | None,
     k: int,
+    order: IndexArray | None = None,
 ) -> tuple[IndexArray, NDArray[np.float64]]:
+    """The k nearest points of the (scaled) queries, answered in ``order``; distances unscaled."""
     indptr, indices = tri.vertex_neighbor_vertices
     group_indptr, group_indices = duplicate_groups(tri)
     index, distance = _core.knn(
-        pts, indptr, indices, group_indptr, group_indices, queries, start, exclude, k
+        pts, indptr, indices, group_indptr, group_indices, queries, start, exclude, order, k
     )
     if factor != 1.0:
         distance /= factor

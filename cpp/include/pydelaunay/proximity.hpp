@@ -25,10 +25,27 @@ struct Csr {
 void adjacency(const Index* edges, std::size_t m, std::size_t n, std::vector<Index>& indptr,
                std::vector<Index>& indices);
 
+// The edges of a triangulation in scipy's layout (neighbors[3j + i] opposite simplices[3j + i],
+// -1 on the hull), each once, lower index first, in the order they are met row by row.
+void triangle_edges(const Index* simplices, const Index* neighbors, std::size_t m, std::vector<Index>& edges);
+
+// For each of n vertices, its nearest neighbour along the m edges (ties: lower index) and the
+// distance to it; -1 and +inf without edges.
+void nearest_by_edges(const double* xy, const Index* edges, std::size_t m, std::size_t n, Index* nearest,
+                      double* distance);
+
+// A permutation of n points that keeps near points near in the sequence (Morton order), so
+// consecutive searches reuse what the previous ones brought into cache.
+void spatial_order(const double* xy, std::size_t n, std::vector<Index>& order);
+
+// Centre and radius of each triangle's circumcircle.
+void circumcircles(const double* xy, const Index* simplices, std::size_t m, double* center, double* radius);
+
 struct KnnQuery {
     const double* xy;      // q query points
     const Index* start;    // a Delaunay vertex nearest to each query
     const Index* exclude;  // per query, a point index never to report (-1: none); may be null
+    const Index* order;    // the order to answer the queries in; may be null
     std::size_t count;
 };
 
