@@ -41,7 +41,7 @@ class Visited {
     std::uint64_t current_ = 0;
 };
 
-using Entry = std::pair<double, Index>;  // (squared distance, index): ties go to lower indices
+using Entry = std::pair<double, Index>;  // (distance, index): ties go to lower indices
 
 class KnnSearch {
   public:
@@ -70,14 +70,16 @@ class KnnSearch {
         std::partial_sort(found_.begin(), found_.begin() + static_cast<std::ptrdiff_t>(take), found_.end());
         for (std::size_t i = 0; i < k_; ++i) {
             out_index[i] = i < take ? found_[i].second : -1;
-            out_distance[i] = i < take ? std::sqrt(found_[i].first) : kInf;
+            out_distance[i] = i < take ? found_[i].first : kInf;
         }
     }
 
   private:
     void push(const double* q, Index v) {
         if (!visited_.first(v)) return;
-        heap_.emplace_back(squared_distance(q, xy_ + 2 * static_cast<std::size_t>(v)), v);
+        // Ordered by the distance reported, not its square: squares an ulp apart can have one
+        // square root, and then the tie must go to the lower index.
+        heap_.emplace_back(std::sqrt(squared_distance(q, xy_ + 2 * static_cast<std::size_t>(v))), v);
         std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
     }
 
@@ -139,11 +141,10 @@ void nearest_by_edges(const double* xy, const Index* edges, std::size_t m, std::
     };
     for (std::size_t e = 0; e < m; ++e) {
         const Index a = edges[2 * e], b = edges[2 * e + 1];
-        const double d = squared_distance(xy, a, b);
+        const double d = std::sqrt(squared_distance(xy, a, b));  // ties as reported: see KnnSearch
         offer(a, b, d);
         offer(b, a, d);
     }
-    for (std::size_t v = 0; v < n; ++v) distance[v] = std::sqrt(distance[v]);
 }
 
 void spatial_order(const double* xy, std::size_t n, std::vector<Index>& order) {

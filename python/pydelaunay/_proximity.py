@@ -55,7 +55,8 @@ def scale_factor(*arrays: NDArray[np.float64]) -> float:
     extent = float(np.max(0.5 * hi - 0.5 * lo))
     if extent == 0.0:
         return 1.0
-    return math.ldexp(1.0, -math.frexp(extent)[1])
+    # Bounded so that the factor itself stays finite for subnormal extents.
+    return math.ldexp(1.0, -min(max(math.frexp(extent)[1], -1020), 1020))
 
 
 def scaled(tri: Delaunay, *others: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:

@@ -36,6 +36,12 @@ def nearest_neighbors(points: Any) -> tuple[IndexArray, NDArray[np.float64]]:
     index : ndarray of int32, shape (n,)
         The nearest other point; on ties the lowest index. A duplicate's nearest point is its
         twin, at distance 0. -1 when there is no other point.
+
+        Found among the Delaunay neighbours (and twins), which include every exactly nearest
+        point; ties are decided on the computed distances. A farther point whose distance
+        merely rounds to the same double (1 + 1e-17 against 1) is not a tie unless it is a
+        Delaunay neighbour too. :func:`knn` with ``k=1`` looks at those as well, and is
+        several times slower.
     distance : ndarray of float64, shape (n,)
         The Euclidean distance to it (``inf`` where ``index`` is -1).
 
