@@ -58,12 +58,17 @@ def nearest_neighbors(points: Any) -> tuple[IndexArray, NDArray[np.float64]]:
     if factor != 1.0:
         distance /= factor
     # Duplicates are not in the Delaunay graph: a twin's nearest point is the one kept in its
-    # place (the group's lowest index), and the kept one's nearest is its lowest twin.
-    twins = np.flatnonzero(tri.vertex_of_point != np.arange(tri.npoints))
+    # place (the group's lowest index), and the kept one's nearest is its lowest twin, unless
+    # a Delaunay neighbour with a lower index is at distance 0 too (a subnormal difference
+    # whose square underflows).
+    twins = np.flatnonzero(tri.vertex_of_point != np.arange(tri.npoints)).astype(np.int32)
     kept = tri.vertex_of_point[twins]
-    index[twins], distance[twins] = kept, 0.0
     groups, first_twin = np.unique(kept, return_index=True)
-    index[groups], distance[groups] = twins[first_twin], 0.0
+    for points_at, twin in ((twins, kept), (groups, twins[first_twin])):
+        v = tri.vertex_of_point[points_at]
+        better = (distance[v] > 0) | (index[v] > twin)
+        index[points_at] = np.where(better, twin, index[v])
+        distance[points_at] = np.where(better, 0.0, distance[v])
     return index, distance
 
 
