@@ -130,17 +130,21 @@ py::tuple tree_arrays(const PointArray& points, const IndexArray& edges) {
                           to_numpy(std::move(tree.lengths), {ssize(t)}));
 }
 
-py::array_t<std::uint8_t> rng_mask(const PointArray& points, const IndexArray& indptr,
-                                   const IndexArray& indices, const IndexArray& edges) {
+// Returns (keep, doubtful (d, 2) pairs of edge and point); see relative_neighborhood.
+py::tuple rng_mask(const PointArray& points, const IndexArray& indptr, const IndexArray& indices,
+                   const IndexArray& edges) {
     require_points(points, "points");
     const std::size_t m = pairs(edges, "edges");
     std::vector<std::uint8_t> keep(m);
+    std::vector<Index> doubtful;
     {
         py::gil_scoped_release release;
-        relative_neighborhood(points.data(), rows(indptr, indices), edges.data(), m,
-                              static_cast<std::size_t>(points.shape(0)), keep.data());
+        doubtful = relative_neighborhood(points.data(), rows(indptr, indices), edges.data(), m,
+                                         static_cast<std::size_t>(points.shape(0)), keep.data());
     }
-    return to_numpy(std::move(keep), {ssize(m)});
+    const std::size_t d = doubtful.size() / 2;
+    return py::make_tuple(to_numpy(std::move(keep), {ssize(m)}),
+                          to_numpy(std::move(doubtful), {ssize(d), 2}));
 }
 
 py::tuple crossing_arrays(const PointArray& points, const IndexArray& indptr, const IndexArray& indices,

@@ -90,6 +90,35 @@ class KnnSearch {
     std::vector<Entry> heap_, found_;
 };
 
+// Knuth's two-sum: whether s = a + b was computed without rounding.
+inline bool exact_sum(double a, double b, double s) {
+    const double bb = s - a;
+    return (a - (s - bb)) + (b - bb) == 0.0;
+}
+
+// Whether squared_distance(p, q) carried no rounding error (as on integer grids).
+inline bool exact_squared_distance(const double* p, const double* q) {
+    const double dx = p[0] - q[0], dy = p[1] - q[1];
+    const double sx = dx * dx, sy = dy * dy;
+    return exact_sum(p[0], -q[0], dx) && exact_sum(p[1], -q[1], dy) && std::fma(dx, dx, -sx) == 0.0 &&
+           std::fma(dy, dy, -sy) == 0.0 && exact_sum(sx, sy, sx + sy);
+}
+
+enum class Side { nearer, farther, doubtful };
+
+// Whether |ab| < |cd|, from the squared distances ab2 and cd2 in double precision. Each carries
+// a relative error below 4.5e-16 (without underflow), so only closer calls can go wrong: those
+// are decided exactly when both squares are exact, and left doubtful otherwise.
+Side compare(const double* a, const double* b, double ab2, const double* c, const double* d, double cd2) {
+    constexpr double kRounding = 1e-15, kUnderflow = 1e-280;
+    const double big = std::max(ab2, cd2);
+    if (std::min(ab2, cd2) > kUnderflow && std::abs(ab2 - cd2) > kRounding * big)
+        return ab2 < cd2 ? Side::nearer : Side::farther;
+    if (exact_squared_distance(a, b) && exact_squared_distance(c, d))
+        return ab2 < cd2 ? Side::nearer : Side::farther;
+    return Side::doubtful;
+}
+
 Index find_root(std::vector<Index>& parent, Index v) {
     while (parent[v] != v) {
         parent[v] = parent[parent[v]];  // path halving
@@ -248,29 +277,39 @@ Tree minimum_spanning_tree(const double* xy, const Index* edges, std::size_t m, 
     return tree;
 }
 
-void relative_neighborhood(const double* xy, Csr graph, const Index* edges, std::size_t m, std::size_t n,
-                           std::uint8_t* keep) {
+std::vector<Index> relative_neighborhood(const double* xy, Csr graph, const Index* edges, std::size_t m,
+                                         std::size_t n, std::uint8_t* keep) {
     Visited visited(n);
-    std::vector<Index> stack;
+    std::vector<Index> stack, doubtful;
+    auto at = [xy](Index v) { return xy + 2 * static_cast<std::size_t>(v); };
     for (std::size_t e = 0; e < m; ++e) {
         const Index p = edges[2 * e], q = edges[2 * e + 1];
-        const double pq = squared_distance(xy, p, q);
+        const double pq = squared_distance(at(p), at(q));
+        const std::size_t first_doubt = doubtful.size();
         visited.next();
         visited.first(p);
         stack.assign(1, p);
-        bool empty = true;
-        while (empty && !stack.empty()) {
+        bool excluded = false;
+        while (!excluded && !stack.empty()) {
             const Index u = stack.back();
             stack.pop_back();
-            for (Index i = graph.indptr[u]; i < graph.indptr[u + 1] && empty; ++i) {
+            for (Index i = graph.indptr[u]; i < graph.indptr[u + 1] && !excluded; ++i) {
                 const Index r = graph.indices[i];
-                if (squared_distance(xy, p, r) >= pq || !visited.first(r)) continue;
-                empty = squared_distance(xy, q, r) >= pq;
+                // Every point that may be nearer to p than q is searched: a superset of the
+                // nearer ones, which are connected around p.
+                const Side pr = compare(at(p), at(r), squared_distance(at(p), at(r)), at(p), at(q), pq);
+                if (pr == Side::farther || !visited.first(r)) continue;
                 stack.push_back(r);
+                const Side qr = compare(at(q), at(r), squared_distance(at(q), at(r)), at(p), at(q), pq);
+                if (qr == Side::farther) continue;
+                excluded = pr == Side::nearer && qr == Side::nearer;
+                if (!excluded) doubtful.insert(doubtful.end(), {static_cast<Index>(e), r});
             }
         }
-        keep[e] = empty;
+        keep[e] = !excluded;
+        if (excluded) doubtful.resize(first_doubt);
     }
+    return doubtful;
 }
 
 void circumcircles(const double* xy, const Index* simplices, std::size_t m, double* center, double* radius) {

@@ -41,10 +41,12 @@ def _compute_groups(vertex_of_point: IndexArray) -> tuple[IndexArray, IndexArray
 
 
 def scale_factor(*arrays: NDArray[np.float64]) -> float:
-    """A power of two that brings the common extent of ``arrays`` near 1.
+    """A power of two that brings the common extent of ``arrays`` near 1, or 1 if it is safe.
 
     Multiplying by a power of two is exact, so distances keep their order; in those units
-    squared distances neither overflow (coordinates near 1e300) nor underflow (1e-300).
+    squared distances neither overflow (coordinates near 1e300) nor underflow (1e-300). Within
+    2**-100 to 2**100 no scaling is needed, and none is done: a factor below 1 would round
+    subnormal coordinates.
     """
     filled = [a for a in arrays if len(a)]
     if not filled:
@@ -53,7 +55,7 @@ def scale_factor(*arrays: NDArray[np.float64]) -> float:
     hi = np.max([a.max(axis=0) for a in filled], axis=0)
     # Half the difference: it cannot overflow even between -1.8e308 and 1.8e308.
     extent = float(np.max(0.5 * hi - 0.5 * lo))
-    if extent == 0.0:
+    if extent == 0.0 or (2.0**-100 < extent < 2.0**100 and max(-lo.min(), hi.max()) < 2.0**150):
         return 1.0
     # Bounded so that the factor itself stays finite for subnormal extents.
     return math.ldexp(1.0, -min(max(math.frexp(extent)[1], -1020), 1020))

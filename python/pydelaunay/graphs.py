@@ -8,6 +8,7 @@ all pairs: EMST ⊆ RNG ⊆ Gabriel ⊆ Delaunay.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from fractions import Fraction
 from typing import Any
 
 import numpy as np
@@ -159,9 +160,9 @@ def relative_neighborhood_graph(points: Any) -> Graph:
 
     Found among the Gabriel edges (RNG ⊆ Gabriel): the points within |pq| of p form a
     connected subgraph of the Delaunay graph around p, so a search from p bounded by |pq|
-    meets every r that could exclude pq. Distances are compared in double precision (as
-    squared distances, in units where they neither overflow nor underflow); on integer
-    coordinates below 2**26 that is exact. For collinear points it is the chain along the line.
+    meets every r that could exclude pq. Decided exactly: distances are compared in double
+    precision where rounding cannot change the answer, and the few near ties in rational
+    arithmetic. For collinear points it is the chain along the line.
 
     Parameters
     ----------
@@ -182,8 +183,20 @@ def relative_neighborhood_graph(points: Any) -> Graph:
     gabriel = gabriel_graph(tri)
     _, pts = scaled(tri)
     indptr, indices = tri.vertex_neighbor_vertices
-    keep = _core.relative_neighborhood(pts, indptr, indices, gabriel.edges).view(bool)
+    keep, doubtful = _core.relative_neighborhood(pts, indptr, indices, gabriel.edges)
+    keep = keep.view(bool)
+    for e, r in doubtful.tolist():  # near ties that rounding could decide either way: rare
+        p, q = gabriel.edges[e]
+        pq = _exact_squared_distance(tri.points[p], tri.points[q])
+        if all(_exact_squared_distance(tri.points[r], tri.points[s]) < pq for s in (p, q)):
+            keep[e] = False
     return Graph(_frozen(gabriel.edges[keep]), _frozen(gabriel.lengths[keep]), tri.npoints)
+
+
+def _exact_squared_distance(a: NDArray[np.float64], b: NDArray[np.float64]) -> Fraction:
+    dx = Fraction(float(a[0])) - Fraction(float(b[0]))
+    dy = Fraction(float(a[1])) - Fraction(float(b[1]))
+    return dx * dx + dy * dy
 
 
 def euclidean_mst(points: Any) -> SpanningTree:

@@ -70,8 +70,11 @@ Tree minimum_spanning_tree(const double* xy, const Index* edges, std::size_t m, 
 // keep[e] = whether edge e (a Gabriel edge) is a relative-neighbourhood edge: no point r with
 // max(|pr|, |qr|) < |pq|. Such an r is within |pq| of p, and those points form a connected
 // subgraph of the Delaunay graph around p, so a search bounded by |pq| finds every candidate.
-void relative_neighborhood(const double* xy, Csr graph, const Index* edges, std::size_t m, std::size_t n,
-                           std::uint8_t* keep);
+// Distances are compared in double precision where rounding cannot change the answer (and on
+// exact squares, as on grids); the rest come back as (edge, r) pairs, kept[edge] = 1, for the
+// caller to decide exactly: r excludes the edge when both its distances are smaller.
+std::vector<Index> relative_neighborhood(const double* xy, Csr graph, const Index* edges, std::size_t m,
+                                         std::size_t n, std::uint8_t* keep);
 
 // Where segments cross Voronoi edges: walking each segment from a to b through the cells of the
 // Delaunay vertices, starting in the cell of its given nearest vertex. Each crossing, and each
