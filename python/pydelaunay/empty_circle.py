@@ -69,8 +69,8 @@ def largest_empty_circle(points: Any, within: Any = None) -> LargestEmptyCircle:
     -------
     LargestEmptyCircle
         ``center``, ``radius`` and the ``sites`` on the circle. Among equal radii one circle
-        is chosen. The circle's interior holds no input point; the radius is exact up to the
-        rounding of the centre.
+        is chosen. The radius is the distance from the centre as rounded to its nearest point,
+        so the circle's interior holds no input point.
 
     Examples
     --------
@@ -87,7 +87,7 @@ def largest_empty_circle(points: Any, within: Any = None) -> LargestEmptyCircle:
         raise ValueError("points must have at least one point")
     if within is None:
         if tri.dimension == 0:
-            return _circle(tri, tri.points[0], 0.0)
+            return _circle(tri, tri.points[0])
         segments, corners = tri.convex_hull, tri.points
         start = segments[:, 0]
         contains: Callable[[NDArray[np.float64]], NDArray[np.bool_]] = _in(tri)
@@ -99,7 +99,7 @@ def largest_empty_circle(points: Any, within: Any = None) -> LargestEmptyCircle:
     center, radius = _on_boundary(tri, corners[segments[:, 0]], corners[segments[:, 1]], start)
     if tri.dimension == 2:
         center, radius = _at_voronoi_vertex(tri, contains, center, radius)
-    return _circle(tri, center, radius)
+    return _circle(tri, center)
 
 
 def _in(domain: Delaunay | ConstrainedDelaunay) -> Callable[[NDArray[np.float64]], NDArray[Any]]:
@@ -138,8 +138,14 @@ def _on_boundary(
         np.ascontiguousarray(b * factor),
         np.ascontiguousarray(start, dtype=np.int32),
     )
+    # Segments may run either way round a corner: a corner that starts none is an end.
+    ends = np.ascontiguousarray(b)
+    nearest = tri.nearest_vertex(ends)
+    gap = (ends - tri.points[nearest]) * factor
+    xy = np.concatenate([xy / factor, ends])
+    radius = np.concatenate([radius, np.hypot(gap[:, 0], gap[:, 1])]) / factor
     best = int(np.argmax(radius))
-    return xy[best] / factor, float(radius[best]) / factor
+    return xy[best], float(radius[best])
 
 
 def _at_voronoi_vertex(
@@ -172,11 +178,16 @@ def _at_voronoi_vertex(
     return center, radius
 
 
-def _circle(tri: Delaunay, center: NDArray[np.float64], radius: float) -> LargestEmptyCircle:
-    """The circle with the input points on it, found by a nearest-neighbour search."""
+def _circle(tri: Delaunay, center: NDArray[np.float64]) -> LargestEmptyCircle:
+    """The circle about ``center`` through the nearest input points, found by a search.
+
+    The radius is measured from the centre as rounded, so that the circle is empty.
+    """
     xi = as_points(np.reshape(center, (1, 2)), "center")
     factor, pts = scaled(tri, xi)
     start = tri._core.nearest_vertex(xi)
+    gap = xi[0] * factor - pts[start[0]]
+    radius = float(np.hypot(gap[0], gap[1])) / factor
     k = 8
     while True:
         k = min(k, tri.npoints)
