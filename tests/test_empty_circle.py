@@ -34,11 +34,13 @@ def circumcentres(points: np.ndarray) -> np.ndarray:
         det = 2 * (bx * cy - by * cx)
         if det != 0:
             nb, nc = bx * bx + by * by, cx * cx + cy * cy
-            out.append(a + [(cy * nb - by * nc) / det, (bx * nc - cx * nb) / det])
+            out.append(a + np.array([(cy * nb - by * nc) / det, (bx * nc - cx * nb) / det]))
     return np.array(out).reshape(-1, 2)
 
 
-def bisector_crossings(points: np.ndarray, segments: list[tuple[np.ndarray, np.ndarray]]) -> np.ndarray:
+def bisector_crossings(
+    points: np.ndarray, segments: list[tuple[np.ndarray, np.ndarray]]
+) -> np.ndarray:
     out = []
     for p, q in itertools.combinations(points, 2):
         for a, b in segments:
@@ -68,7 +70,9 @@ def brute_radius(points: np.ndarray, domain: shapely.Geometry, corners: np.ndarr
     return float(nearest_distance(points, candidates[inside]).max())
 
 
-def assert_circle(points: np.ndarray, circle: pdl.LargestEmptyCircle, domain: shapely.Geometry) -> None:
+def assert_circle(
+    points: np.ndarray, circle: pdl.LargestEmptyCircle, domain: shapely.Geometry
+) -> None:
     """Empty, centred in the domain, with the right sites."""
     d = np.hypot(*(points - circle.center).T)
     assert d.min() == pytest.approx(circle.radius, rel=1e-9, abs=1e-12)
@@ -133,7 +137,9 @@ def test_a_boundary_crossing_can_win() -> None:
     assert circle.radius == pytest.approx(brute_radius(pts, hull, pts), rel=1e-9)
 
 
-def test_a_triangulation_is_reused(rng: np.random.Generator, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_a_triangulation_is_reused(
+    rng: np.random.Generator, monkeypatch: pytest.MonkeyPatch
+) -> None:
     pts = rng.random((200, 2))
     tri = pdl.Delaunay(pts)
     expected = pdl.largest_empty_circle(pts)
@@ -278,7 +284,10 @@ def test_a_hole_crossing_the_exterior_is_an_error() -> None:
     ("within", "message"),
     [
         ([[0, 0], [1, 1]], r"within is not a valid polygon: exterior must have at least 3"),
-        ([[0, 0], [1, np.inf], [2, 0]], r"within is not a valid polygon: exterior has a non-finite"),
+        (
+            [[0, 0], [1, np.inf], [2, 0]],
+            r"within is not a valid polygon: exterior has a non-finite",
+        ),
         ([C_SHAPE, [[0, 0], [1, 0]]], r"within is not a valid polygon: holes\[0\] must have"),
         ("square", r"within is not a valid polygon"),
     ],

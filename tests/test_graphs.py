@@ -22,8 +22,9 @@ def kept_points(points: np.ndarray) -> list[int]:
 
 
 def squared(p: np.ndarray, q: np.ndarray) -> Fraction:
-    dx, dy = Fraction(float(p[0])) - Fraction(float(q[0])), Fraction(float(p[1])) - Fraction(
-        float(q[1])
+    dx, dy = (
+        Fraction(float(p[0])) - Fraction(float(q[0])),
+        Fraction(float(p[1])) - Fraction(float(q[1])),
     )
     return dx * dx + dy * dy
 
@@ -36,7 +37,9 @@ def brute_gabriel(points: np.ndarray) -> set[tuple[int, int]]:
         for j in kept[a + 1 :]:
             p, q = points[i], points[j]
             pq = squared(p, q)
-            if all(squared(p, points[r]) + squared(q, points[r]) > pq for r in kept if r not in (i, j)):
+            if all(
+                squared(p, points[r]) + squared(q, points[r]) > pq for r in kept if r not in (i, j)
+            ):
                 out.add((i, j))
     return out
 
@@ -210,7 +213,11 @@ def test_emst_on_the_degenerate_corpus(degenerate_points: np.ndarray) -> None:
     pts = degenerate_points
     tree = pdl.euclidean_mst(pts)
     assert_spanning_tree(tree, pts)
-    if len(pts) <= 500 and np.abs(pts).max(initial=0) < 1e100 and np.abs(pts).max(initial=1) > 1e-100:
+    if (
+        len(pts) <= 500
+        and np.abs(pts).max(initial=0) < 1e100
+        and np.abs(pts).max(initial=1) > 1e-100
+    ):
         assert tree.total_length == pytest.approx(prim_total(pts), rel=1e-9)
 
 
@@ -276,3 +283,12 @@ def test_bad_points_are_an_error(function: object) -> None:
         function([[0, 0], [np.nan, 1]])  # type: ignore[operator]
     with pytest.raises(ValueError, match=r"points must be a real-valued array .* at row 0"):
         function([["x", 0], [1, 1]])  # type: ignore[operator]
+
+
+@pytest.mark.parametrize("module", ["neighbors", "graphs", "empty_circle"])
+def test_docstring_examples_run(module: str) -> None:
+    import doctest
+    import importlib
+
+    result = doctest.testmod(importlib.import_module(f"pydelaunay.{module}"))
+    assert result.attempted > 0 and result.failed == 0

@@ -148,7 +148,7 @@ def test_a_duplicate_is_its_twins_nearest_neighbour() -> None:
     index, distance = pdl.nearest_neighbors(pts)
     assert index.tolist() == [2, 3, 0, 0, 0]
     assert distance.tolist()[0::2] == [0.0, 0.0, 0.0]
-    indices, distances = pdl.knn(pts, 2)
+    indices, _ = pdl.knn(pts, 2)
     assert indices[0].tolist() == [2, 4]  # duplicates count as separate points, as in cKDTree
     assert indices[3].tolist() == [0, 2]
 
@@ -164,7 +164,7 @@ def test_rows_end_in_minus_one_when_duplicates_leave_fewer_than_k_others() -> No
     # k < 2 distinct points, but point 2 (single) has just one other distinct point and the
     # twins 0 and 1 have each other: all have 2 others, so every row is full here...
     pts = np.array([[0.0, 0.0], [0.0, 0.0], [1.0, 0.0]])
-    indices, distances = pdl.knn(pts, 1)
+    indices, _ = pdl.knn(pts, 1)
     assert indices[:, 0].tolist() == [1, 0, 0]
 
 

@@ -31,7 +31,6 @@ def orient2d(
 def incircle(
     a: NDArray[np.float64], b: NDArray[np.float64], c: NDArray[np.float64], d: NDArray[np.float64]
 ) -> NDArray[np.int8]: ...
-
 def in_diametral_circle(
     a: NDArray[np.float64], b: NDArray[np.float64], c: NDArray[np.float64]
 ) -> NDArray[np.int8]: ...
@@ -39,6 +38,7 @@ def in_diametral_circle(
 # Proximity over the Delaunay graph in compressed rows (cpp/src/proximity.cpp).
 def adjacency(edges: NDArray[np.int32], n: int) -> tuple[NDArray[np.int32], NDArray[np.int32]]:
     """Returns (indptr, indices), each row ascending."""
+
 def knn(
     points: NDArray[np.float64],
     indptr: NDArray[np.int32],
@@ -48,19 +48,38 @@ def knn(
     queries: NDArray[np.float64],
     start: NDArray[np.int32],
     exclude: NDArray[np.int32] | None,
+    order: NDArray[np.int32] | None,
     k: int,
 ) -> tuple[NDArray[np.int32], NDArray[np.float64]]:
     """Returns (indices, distances), each (q, k); -1 and inf where fewer than k points."""
+
+def triangle_edges(simplices: NDArray[np.int32], neighbors: NDArray[np.int32]) -> NDArray[np.int32]:
+    """Each edge once, lower index first, in the order met row by row."""
+
+def nearest_by_edges(
+    points: NDArray[np.float64], edges: NDArray[np.int32]
+) -> tuple[NDArray[np.int32], NDArray[np.float64]]: ...
+def spatial_order(points: NDArray[np.float64]) -> NDArray[np.int32]:
+    """A Morton-order permutation of the points."""
+
+def circumcircles(
+    points: NDArray[np.float64], simplices: NDArray[np.int32]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Returns (centres (m, 2), radii (m,))."""
+
 def minimum_spanning_tree(
     points: NDArray[np.float64], edges: NDArray[np.int32]
 ) -> tuple[NDArray[np.int32], NDArray[np.float64]]:
     """Returns (edges, lengths), shortest first."""
+
 def relative_neighborhood(
     points: NDArray[np.float64],
     indptr: NDArray[np.int32],
     indices: NDArray[np.int32],
     edges: NDArray[np.int32],
-) -> NDArray[np.uint8]: ...
+) -> tuple[NDArray[np.uint8], NDArray[np.int32]]:
+    """Returns (keep, doubtful (d, 2) pairs of edge and point to decide exactly)."""
+
 def voronoi_crossings(
     points: NDArray[np.float64],
     indptr: NDArray[np.int32],

@@ -66,7 +66,9 @@ def scaled(tri: Delaunay, *others: NDArray[np.float64]) -> tuple[float, NDArray[
 
     The points' own scaling is cached on the triangulation.
     """
-    own: tuple[float, NDArray[np.float64]] = tri._cached("scaled_points", lambda: _scale(tri.points))
+    own: tuple[float, NDArray[np.float64]] = tri._cached(
+        "scaled_points", lambda: _scale(tri.points)
+    )
     factor = scale_factor(tri.points, *others) if others else own[0]
     return (factor, own[1]) if factor == own[0] else (factor, tri.points * factor)
 

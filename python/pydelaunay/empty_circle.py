@@ -108,14 +108,15 @@ def _in(domain: Delaunay | ConstrainedDelaunay) -> Callable[[NDArray[np.float64]
 
 def _domain(within: Any) -> ConstrainedDelaunay:
     """The polygon ``within`` as a triangulated domain (its odd nesting levels)."""
+    holes: list[Any] = []
     if hasattr(within, "exterior") or hasattr(within, "geoms"):
-        exterior, holes = within, []
+        exterior = within
     else:
         try:
             one_ring = np.ndim(within) == 2
         except ValueError:  # rings of different lengths
             one_ring = False
-        exterior, holes = (within, []) if one_ring else (within[0], list(within[1:]))
+        exterior, holes = (within, holes) if one_ring else (within[0], list(within[1:]))
     try:
         return triangulate_polygon(exterior, holes, on_intersection="raise")
     except IntersectingConstraintsError as exc:

@@ -59,7 +59,7 @@ class Graph:
         >>> pdl.gabriel_graph([[0, 0], [1, 0], [1, 1]]).to_scipy_sparse().toarray().tolist()
         [[0.0, 1.0, 0.0], [1.0, 0.0, 1.0], [0.0, 1.0, 0.0]]
         """
-        import scipy.sparse
+        import scipy.sparse  # type: ignore[import-untyped]
 
         i, j = self.edges[:, 0], self.edges[:, 1]
         rows, cols = np.concatenate([i, j]), np.concatenate([j, i])
