@@ -233,46 +233,66 @@ void knn(const double* xy, std::size_t n, Csr graph, Csr groups, const KnnQuery&
 }
 
 Tree minimum_spanning_tree(const double* xy, const Index* edges, std::size_t m, std::size_t n) {
-    std::vector<double> d2(m);
-    for (std::size_t e = 0; e < m; ++e) d2[e] = squared_distance(xy, edges[2 * e], edges[2 * e + 1]);
-    // Ordering edges by (length, index) makes all lengths distinct, so each round's choices
-    // form no cycle.
-    auto lighter = [&](Index e, Index f) { return f < 0 || d2[e] < d2[f] || (d2[e] == d2[f] && e < f); };
-    std::vector<Index> parent(n), best(n, -1), live(m), chosen;
+    // Edges are ordered by (squared length, input position), which makes all weights distinct:
+    // then the lightest edge out of each component, all taken at once, form no cycle.
+    struct Edge {
+        double d2;
+        Index id, a, b;
+        bool operator<(const Edge& o) const { return d2 < o.d2 || (d2 == o.d2 && id < o.id); }
+    };
+    // Vertices renumbered in the order the edges first meet them: the Delaunay edges come
+    // from triangles stored in insertion (spatial) order, so the per-vertex arrays below are
+    // then read near where they were last read, not all over memory.
+    std::vector<Index> rank(n, -1), vertex;
+    vertex.reserve(n);
+    auto renumbered = [&](Index v) {
+        if (rank[v] < 0) rank[v] = static_cast<Index>(vertex.size()), vertex.push_back(v);
+        return rank[v];
+    };
+    std::vector<Edge> live(m);
+    for (std::size_t e = 0; e < m; ++e) {
+        const Index a = edges[2 * e], b = edges[2 * e + 1];
+        live[e] = {squared_distance(xy, a, b), static_cast<Index>(e), renumbered(a), renumbered(b)};
+    }
+    n = vertex.size();
+    constexpr Edge kNone{kInf, std::numeric_limits<Index>::max(), -1, -1};
+    std::vector<Index> parent(n);
     std::iota(parent.begin(), parent.end(), 0);
-    std::iota(live.begin(), live.end(), 0);
+    std::vector<Edge> best(n, kNone), chosen;
+    chosen.reserve(n);
     while (!live.empty()) {
         std::size_t kept = 0;
-        for (const Index e : live) {
-            const Index ra = find_root(parent, edges[2 * e]), rb = find_root(parent, edges[2 * e + 1]);
+        for (const Edge& e : live) {
+            const Index ra = find_root(parent, e.a), rb = find_root(parent, e.b);
             if (ra == rb) continue;  // inside a component for good
             live[kept++] = e;
-            if (lighter(e, best[ra])) best[ra] = e;
-            if (lighter(e, best[rb])) best[rb] = e;
+            if (e < best[ra]) best[ra] = e;
+            if (e < best[rb]) best[rb] = e;
         }
         live.resize(kept);
         for (std::size_t v = 0; v < n; ++v) {
-            const Index e = best[v];
-            if (e < 0) continue;
-            best[v] = -1;
-            const Index ra = find_root(parent, edges[2 * e]), rb = find_root(parent, edges[2 * e + 1]);
+            if (best[v].a < 0) continue;
+            const Edge e = best[v];
+            best[v] = kNone;
+            const Index ra = find_root(parent, e.a), rb = find_root(parent, e.b);
             if (ra == rb) continue;  // both components chose the same edge
             parent[ra] = rb;
             chosen.push_back(e);
         }
     }
-    auto key = [&](Index e) {
-        const Index a = edges[2 * e], b = edges[2 * e + 1];
-        return std::make_tuple(d2[e], std::min(a, b), std::max(a, b));
-    };
-    std::sort(chosen.begin(), chosen.end(), [&](Index e, Index f) { return key(e) < key(f); });
+    for (Edge& e : chosen) {
+        const Index a = vertex[e.a], b = vertex[e.b];
+        e.a = std::min(a, b), e.b = std::max(a, b);
+    }
+    std::sort(chosen.begin(), chosen.end(), [](const Edge& e, const Edge& f) {
+        return std::tie(e.d2, e.a, e.b) < std::tie(f.d2, f.a, f.b);
+    });
     Tree tree;
     tree.edges.reserve(2 * chosen.size());
     tree.lengths.reserve(chosen.size());
-    for (const Index e : chosen) {
-        tree.edges.push_back(std::min(edges[2 * e], edges[2 * e + 1]));
-        tree.edges.push_back(std::max(edges[2 * e], edges[2 * e + 1]));
-        tree.lengths.push_back(std::sqrt(d2[e]));
+    for (const Edge& e : chosen) {
+        tree.edges.insert(tree.edges.end(), {e.a, e.b});
+        tree.lengths.push_back(std::sqrt(e.d2));
     }
     return tree;
 }

@@ -252,7 +252,8 @@ class Delaunay:
     def _compute_edges(self) -> IndexArray:
         if self._dimension == 2:
             # Each edge from the higher-numbered of its two triangles (a hull edge, whose
-            # neighbour is -1, from its only one): one pass in the core, 15x numpy's masks.
+            # neighbour is -1, from its only one), in one pass in the core: numpy's masks and
+            # fancy indexing took several times longer.
             return _frozen(_core.triangle_edges(self._simplices, self._neighbors))
         if self._dimension == 1:
             chain = self._line_order()
@@ -302,7 +303,7 @@ class Delaunay:
         return self._cached("vertex_neighbor_vertices", self._compute_vertex_neighbor_vertices)
 
     def _compute_vertex_neighbor_vertices(self) -> tuple[IndexArray, IndexArray]:
-        # Two counting sorts in the core: linear, where numpy's lexsort takes 5x longer.
+        # A counting sort in the core: linear time, where numpy would lexsort all 2e pairs.
         indptr, indices = _core.adjacency(self.edges, self.npoints)
         return _frozen(indptr), _frozen(indices)
 

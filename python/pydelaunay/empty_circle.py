@@ -34,7 +34,7 @@ ON_CIRCLE = 1e-10
 BATCH = 64
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class LargestEmptyCircle:
     """A largest empty circle.
 

@@ -28,7 +28,7 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Graph:
     """An undirected graph on the input points, with edge lengths.
 
@@ -68,7 +68,7 @@ class Graph:
         return scipy.sparse.csr_array((data, (rows, cols)), shape=shape)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class SpanningTree(Graph):
     """A Euclidean minimum spanning tree: a :class:`Graph` whose edges are ordered shortest
     first (equal lengths by indices), the order Kruskal's algorithm adds them in, so the
