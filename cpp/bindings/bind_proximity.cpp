@@ -147,18 +147,26 @@ py::tuple rng_mask(const PointArray& points, const IndexArray& indptr, const Ind
                           to_numpy(std::move(doubtful), {ssize(d), 2}));
 }
 
-py::tuple crossing_arrays(const PointArray& points, const IndexArray& indptr, const IndexArray& indices,
-                          const PointArray& a, const PointArray& b, const IndexArray& start) {
+// The walk turns around vertices in the triangles when there are any, else (collinear points)
+// follows the compressed rows.
+py::tuple crossing_arrays(const PointArray& points, const IndexArray& simplices, const IndexArray& neighbors,
+                          const IndexArray& indptr, const IndexArray& indices, const PointArray& a,
+                          const PointArray& b, const IndexArray& start) {
     require_points(points, "points");
     require_points(a, "a");
     require_points(b, "b");
-    const std::size_t s = static_cast<std::size_t>(a.shape(0));
-    if (static_cast<std::size_t>(b.shape(0)) != s || static_cast<std::size_t>(start.size()) != s)
-        throw std::invalid_argument("voronoi_crossings: inconsistent array lengths");
+    const std::size_t s = static_cast<std::size_t>(a.shape(0)),
+                      m = static_cast<std::size_t>(simplices.shape(0));
+    if (static_cast<std::size_t>(b.shape(0)) != s || static_cast<std::size_t>(start.size()) != s ||
+        simplices.ndim() != 2 || simplices.shape(1) != 3 || neighbors.size() != simplices.size())
+        throw std::invalid_argument("voronoi_crossings: inconsistent array shapes");
     Crossings out;
     {
         py::gil_scoped_release release;
-        out = voronoi_crossings(points.data(), rows(indptr, indices), a.data(), b.data(), start.data(), s);
+        const Stars stars =
+            m ? Stars(simplices.data(), neighbors.data(), m, static_cast<std::size_t>(points.shape(0)))
+              : Stars(rows(indptr, indices));
+        out = voronoi_crossings(points.data(), stars, a.data(), b.data(), start.data(), s);
     }
     const std::size_t c = out.radius.size();
     return py::make_tuple(to_numpy(std::move(out.xy), {ssize(c), 2}),
@@ -183,7 +191,8 @@ void bind_proximity(py::module_& m) {
     m.def("minimum_spanning_tree", &tree_arrays, py::arg("points").noconvert(), py::arg("edges").noconvert());
     m.def("relative_neighborhood", &rng_mask, py::arg("points").noconvert(), py::arg("indptr").noconvert(),
           py::arg("indices").noconvert(), py::arg("edges").noconvert());
-    m.def("voronoi_crossings", &crossing_arrays, py::arg("points").noconvert(), py::arg("indptr").noconvert(),
+    m.def("voronoi_crossings", &crossing_arrays, py::arg("points").noconvert(),
+          py::arg("simplices").noconvert(), py::arg("neighbors").noconvert(), py::arg("indptr").noconvert(),
           py::arg("indices").noconvert(), py::arg("a").noconvert(), py::arg("b").noconvert(),
           py::arg("start").noconvert());
 }

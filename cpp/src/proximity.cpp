@@ -348,8 +348,40 @@ void circumcircles(const double* xy, const Index* simplices, std::size_t m, doub
     }
 }
 
-Crossings voronoi_crossings(const double* xy, Csr graph, const double* a, const double* b, const Index* start,
-                            std::size_t segments) {
+Stars::Stars(Csr graph) : graph_(graph) {}
+
+Stars::Stars(const Index* simplices, const Index* neighbors, std::size_t m, std::size_t n)
+    : simplices_(simplices), neighbors_(neighbors), corner_(n, -1) {
+    for (std::size_t c = 0; c < 3 * m; ++c) corner_[simplices[c]] = static_cast<Index>(c);
+}
+
+template <class F>
+void Stars::for_each(Index v, F&& visit) const {
+    if (!simplices_) {
+        for (Index i = graph_.indptr[v]; i < graph_.indptr[v + 1]; ++i) visit(graph_.indices[i]);
+        return;
+    }
+    // Turn around v across the edges it shares with each triangle: one way until back at the
+    // start, or, for a hull vertex, both ways until the hull. Neighbours come twice; no harm.
+    const Index first = corner_[v];
+    if (first < 0) return;
+    auto turn = [&](int side) {  // across the edge opposite corner i + side, always
+        Index t = first / 3;
+        for (;;) {
+            const Index* corners = simplices_ + 3 * t;
+            const int i = corners[0] == v ? 0 : corners[1] == v ? 1 : 2;
+            visit(corners[(i + 1) % 3]);
+            visit(corners[(i + 2) % 3]);
+            t = neighbors_[3 * t + (i + side) % 3];
+            if (t < 0) return false;
+            if (t == first / 3) return true;
+        }
+    };
+    if (!turn(1)) turn(2);
+}
+
+Crossings voronoi_crossings(const double* xy, const Stars& stars, const double* a, const double* b,
+                            const Index* start, std::size_t segments) {
     Crossings out;
     auto emit = [&](double x, double y, Index v, Index w) {
         const double p[2] = {x, y};
@@ -371,15 +403,14 @@ Crossings voronoi_crossings(const double* xy, Csr graph, const double* a, const 
             const double vx = xy[2 * v], vy = xy[2 * v + 1];
             double exit = kInf;
             Index next = -1;
-            for (Index i = graph.indptr[v]; i < graph.indptr[v + 1]; ++i) {
-                const Index w = graph.indices[i];
+            stars.for_each(v, [&](Index w) {
                 const double wx = xy[2 * w] - vx, wy = xy[2 * w + 1] - vy;
                 const double toward = 2.0 * (dx * wx + dy * wy);
-                if (!(toward > 0.0)) continue;
+                if (!(toward > 0.0)) return;
                 const double gap = wx * (xy[2 * w] + vx - 2.0 * x0) + wy * (xy[2 * w + 1] + vy - 2.0 * y0);
                 const double tw = t + std::max(gap, 0.0) / toward;
-                if (tw < exit) exit = tw, next = w;
-            }
+                if (tw < exit || (tw == exit && w < next)) exit = tw, next = w;
+            });
             if (next < 0 || exit >= 1.0) break;
             t = exit;
             emit(ax + t * dx, ay + t * dy, v, next);

@@ -82,13 +82,17 @@ def relative_neighborhood(
 
 def voronoi_crossings(
     points: NDArray[np.float64],
+    simplices: NDArray[np.int32],
+    neighbors: NDArray[np.int32],
     indptr: NDArray[np.int32],
     indices: NDArray[np.int32],
     a: NDArray[np.float64],
     b: NDArray[np.float64],
     start: NDArray[np.int32],
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.int32]]:
-    """Returns (centres, radii, sites (c, 2)) of each segment start and Voronoi-edge crossing."""
+    """Returns (centres, radii, sites (c, 2)) of each segment start and Voronoi-edge crossing.
+
+    Walks the triangles when there are any, else the compressed rows."""
 
 class ConstrainedCore:
     def __init__(self) -> None: ...

@@ -11,7 +11,7 @@ from numpy.typing import NDArray
 
 from .delaunay import Delaunay, IndexArray, _frozen
 
-__all__ = ["duplicate_groups", "scale_factor", "scaled", "triangulation"]
+__all__ = ["bounds", "duplicate_groups", "point_bounds", "scale_factor", "scaled", "triangulation"]
 
 
 def triangulation(points: Any) -> Delaunay:
@@ -40,19 +40,32 @@ def _compute_groups(vertex_of_point: IndexArray) -> tuple[IndexArray, IndexArray
     return _frozen(indptr), _frozen(order)
 
 
-def scale_factor(*arrays: NDArray[np.float64]) -> float:
-    """A power of two that brings the common extent of ``arrays`` near 1, or 1 if it is safe.
+Box = tuple[NDArray[np.float64], NDArray[np.float64]]  # (lowest x, y), (highest x, y)
+
+
+def bounds(points: NDArray[np.float64]) -> Box | None:
+    """The bounding box of ``points``, None for no points."""
+    return (points.min(axis=0), points.max(axis=0)) if len(points) else None
+
+
+def point_bounds(tri: Delaunay) -> Box | None:
+    """The bounding box of the triangulation's points, cached."""
+    return tri._cached("bounds", lambda: bounds(tri.points))
+
+
+def scale_factor(*boxes: Box | None) -> float:
+    """A power of two that brings the common extent of ``boxes`` near 1, or 1 if it is safe.
 
     Multiplying by a power of two is exact, so distances keep their order; in those units
     squared distances neither overflow (coordinates near 1e300) nor underflow (1e-300). Within
     2**-100 to 2**100 no scaling is needed, and none is done: a factor below 1 would round
     subnormal coordinates.
     """
-    filled = [a for a in arrays if len(a)]
+    filled = [box for box in boxes if box is not None]
     if not filled:
         return 1.0
-    lo = np.min([a.min(axis=0) for a in filled], axis=0)
-    hi = np.max([a.max(axis=0) for a in filled], axis=0)
+    lo = np.min([box[0] for box in filled], axis=0)
+    hi = np.max([box[1] for box in filled], axis=0)
     # Half the difference: it cannot overflow even between -1.8e308 and 1.8e308.
     extent = float(np.max(0.5 * hi - 0.5 * lo))
     if extent == 0.0 or (2.0**-100 < extent < 2.0**100 and max(-lo.min(), hi.max()) < 2.0**150):
@@ -64,15 +77,15 @@ def scale_factor(*arrays: NDArray[np.float64]) -> float:
 def scaled(tri: Delaunay, *others: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
     """A factor from :func:`scale_factor` for the points and ``others``, and the points times it.
 
-    The points' own scaling is cached on the triangulation.
+    The points' own scaling is cached on the triangulation (the points themselves for 1).
     """
-    own: tuple[float, NDArray[np.float64]] = tri._cached(
-        "scaled_points", lambda: _scale(tri.points)
-    )
-    factor = scale_factor(tri.points, *others) if others else own[0]
+    own: tuple[float, NDArray[np.float64]] = tri._cached("scaled_points", lambda: _scale(tri))
+    if not others:
+        return own
+    factor = scale_factor(point_bounds(tri), *(bounds(o) for o in others))
     return (factor, own[1]) if factor == own[0] else (factor, tri.points * factor)
 
 
-def _scale(points: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
-    factor = scale_factor(points)
-    return factor, _frozen(points * factor)
+def _scale(tri: Delaunay) -> tuple[float, NDArray[np.float64]]:
+    factor = scale_factor(point_bounds(tri))
+    return factor, tri.points if factor == 1.0 else _frozen(tri.points * factor)

@@ -18,11 +18,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _core
-from ._proximity import scaled, triangulation
-from ._validation import as_points
+from ._proximity import Box, bounds, point_bounds, scaled, triangulation
 from .constrained import ConstrainedDelaunay, IntersectingConstraintsError, triangulate_polygon
 from .delaunay import Delaunay, IndexArray, _frozen
-from .neighbors import _search
 
 __all__ = ["LargestEmptyCircle", "largest_empty_circle"]
 
@@ -98,7 +96,8 @@ def largest_empty_circle(points: Any, within: Any = None) -> LargestEmptyCircle:
         contains = _in(domain)
     center, radius = _on_boundary(tri, corners[segments[:, 0]], corners[segments[:, 1]], start)
     if tri.dimension == 2:
-        center, radius = _at_voronoi_vertex(tri, contains, center, radius)
+        box = point_bounds(tri) if within is None else bounds(corners)
+        center, radius = _at_voronoi_vertex(tri, box, contains, center, radius)
     return _circle(tri, center)
 
 
@@ -130,9 +129,14 @@ def _on_boundary(
 ) -> tuple[NDArray[np.float64], float]:
     """The best centre on the boundary segments a-b: a corner or a crossing of a Voronoi edge."""
     factor, pts = scaled(tri, a, b)
-    indptr, indices = tri.vertex_neighbor_vertices
+    if tri.dimension == 2:  # the core turns around vertices in the triangles
+        indptr = indices = np.zeros(1, dtype=np.int32)
+    else:
+        indptr, indices = tri.vertex_neighbor_vertices
     xy, radius, _ = _core.voronoi_crossings(
         pts,
+        tri.simplices,
+        tri.neighbors,
         indptr,
         indices,
         np.ascontiguousarray(a * factor),
@@ -151,6 +155,7 @@ def _on_boundary(
 
 def _at_voronoi_vertex(
     tri: Delaunay,
+    box: Box | None,
     contains: Callable[[NDArray[np.float64]], NDArray[np.bool_]],
     center: NDArray[np.float64],
     radius: float,
@@ -159,11 +164,18 @@ def _at_voronoi_vertex(
 
     Only the largest few need a point location: they are checked in growing batches.
     """
+    if box is None:
+        return center, radius
     factor, pts = scaled(tri)
     cc, r = _core.circumcircles(pts, tri.simplices)
-    cc /= factor
-    r /= factor
-    left = np.flatnonzero((r > radius) & np.isfinite(r))  # a rounded sliver may give inf
+    if factor != 1.0:
+        cc /= factor
+        r /= factor
+    # Outside the domain's box is outside the domain: that rules out the huge circles of the
+    # slivers along the hull without a point location (and a rounded sliver's inf).
+    lo, hi = box
+    in_box = (cc[:, 0] >= lo[0]) & (cc[:, 0] <= hi[0]) & (cc[:, 1] >= lo[1]) & (cc[:, 1] <= hi[1])
+    left = np.flatnonzero(in_box & (r > radius))
     batch = BATCH
     while len(left):
         if len(left) > batch:
@@ -180,21 +192,15 @@ def _at_voronoi_vertex(
 
 
 def _circle(tri: Delaunay, center: NDArray[np.float64]) -> LargestEmptyCircle:
-    """The circle about ``center`` through the nearest input points, found by a search.
+    """The circle about ``center`` through its nearest input points.
 
-    The radius is measured from the centre as rounded, so that the circle is empty.
+    The radius is measured from the centre as rounded, so that the circle is empty. One pass
+    over the points: cheaper than the adjacency a graph search would need.
     """
-    xi = as_points(np.reshape(center, (1, 2)), "center")
-    factor, pts = scaled(tri, xi)
-    start = tri._core.nearest_vertex(xi)
-    gap = xi[0] * factor - pts[start[0]]
-    radius = float(np.hypot(gap[0], gap[1])) / factor
-    k = 8
-    while True:
-        k = min(k, tri.npoints)
-        index, distance = _search(tri, pts, factor, xi * factor, start, None, k)
-        near = index[0][distance[0] <= radius * (1 + ON_CIRCLE)]
-        if len(near) < k or k == tri.npoints:
-            break
-        k *= 4
-    return LargestEmptyCircle(_frozen(np.array(center, dtype=np.float64)), radius, np.sort(near))
+    xy = np.asarray(center, dtype=np.float64).reshape(1, 2)
+    factor, pts = scaled(tri, xy)
+    gap = pts - xy * factor
+    distance = np.hypot(gap[:, 0], gap[:, 1])
+    radius = float(distance.min())
+    sites = np.flatnonzero(distance <= radius * (1 + ON_CIRCLE)).astype(np.int32)
+    return LargestEmptyCircle(_frozen(xy[0].copy()), radius / factor, _frozen(sites))

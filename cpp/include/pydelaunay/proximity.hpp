@@ -76,6 +76,22 @@ Tree minimum_spanning_tree(const double* xy, const Index* edges, std::size_t m, 
 std::vector<Index> relative_neighborhood(const double* xy, Csr graph, const Index* edges, std::size_t m,
                                          std::size_t n, std::uint8_t* keep);
 
+// The neighbours of each vertex: from compressed rows, or by turning around the vertex in a
+// triangulation in scipy's layout (which needs no adjacency built first).
+class Stars {
+  public:
+    explicit Stars(Csr graph);
+    Stars(const Index* simplices, const Index* neighbors, std::size_t m, std::size_t n);
+    template <class F>
+    void for_each(Index v, F&& visit) const;  // may visit a neighbour twice
+
+  private:
+    Csr graph_{nullptr, nullptr};
+    const Index* simplices_ = nullptr;
+    const Index* neighbors_ = nullptr;
+    std::vector<Index> corner_;  // per vertex, 3 * triangle + position of one corner at it
+};
+
 // Where segments cross Voronoi edges: walking each segment from a to b through the cells of the
 // Delaunay vertices, starting in the cell of its given nearest vertex. Each crossing, and each
 // segment's start, is a candidate centre for a largest empty circle.
@@ -84,7 +100,7 @@ struct Crossings {
     std::vector<double> radius;  // distance to the nearest point(s)
     std::vector<Index> sites;    // c x 2: the two points equidistant there (-1 for a start)
 };
-Crossings voronoi_crossings(const double* xy, Csr graph, const double* a, const double* b, const Index* start,
-                            std::size_t segments);
+Crossings voronoi_crossings(const double* xy, const Stars& stars, const double* a, const double* b,
+                            const Index* start, std::size_t segments);
 
 }  // namespace pydelaunay
