@@ -38,15 +38,16 @@ py::tuple adjacency_arrays(const IndexArray& edges, std::size_t n) {
 }
 
 py::tuple knn_arrays(const PointArray& points, const IndexArray& indptr, const IndexArray& indices,
-                     const IndexArray& group_indptr, const IndexArray& group_indices,
-                     const PointArray& queries, const IndexArray& start,
-                     const std::optional<IndexArray>& exclude, const std::optional<IndexArray>& order,
-                     std::size_t k) {
+                     const std::optional<IndexArray>& group_indptr,
+                     const std::optional<IndexArray>& group_indices, const PointArray& queries,
+                     const IndexArray& start, const std::optional<IndexArray>& exclude,
+                     const std::optional<IndexArray>& order, std::size_t k) {
     require_points(points, "points");
     require_points(queries, "queries");
     const std::size_t n = static_cast<std::size_t>(points.shape(0)),
                       q = static_cast<std::size_t>(queries.shape(0));
-    if (static_cast<std::size_t>(group_indptr.size()) != n + 1 ||
+    if (static_cast<bool>(group_indptr) != static_cast<bool>(group_indices) ||
+        (group_indptr && static_cast<std::size_t>(group_indptr->size()) != n + 1) ||
         static_cast<std::size_t>(start.size()) != q ||
         (exclude && static_cast<std::size_t>(exclude->size()) != q) ||
         (order && static_cast<std::size_t>(order->size()) != q))
@@ -55,7 +56,8 @@ py::tuple knn_arrays(const PointArray& points, const IndexArray& indptr, const I
     std::vector<double> distance(q * k);
     {
         py::gil_scoped_release release;
-        knn(points.data(), n, rows(indptr, indices), rows(group_indptr, group_indices),
+        knn(points.data(), n, rows(indptr, indices),
+            group_indptr ? rows(*group_indptr, *group_indices) : Csr{nullptr, nullptr},
             {queries.data(), start.data(), exclude ? exclude->data() : nullptr,
              order ? order->data() : nullptr, q},
             k, std::thread::hardware_concurrency(), index.data(), distance.data());

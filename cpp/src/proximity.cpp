@@ -37,8 +37,8 @@ class Visited {
     }
 
   private:
-    std::vector<std::uint64_t> stamp_;
-    std::uint64_t current_ = 0;
+    std::vector<std::uint32_t> stamp_;  // half the cache lines of 64-bit stamps
+    std::uint32_t current_ = 0;
 };
 
 using Entry = std::pair<double, Index>;  // (distance, index): ties go to lower indices
@@ -52,7 +52,7 @@ class KnnSearch {
         visited_.next();
         heap_.clear();
         found_.clear();
-        push(q, start);
+        push(q, start, kInf);
         // Pops come nearest first, and the next nearest point is always a neighbour of a popped
         // one; once k points are found, only ties with the k-th can still join.
         double kth = kInf;
@@ -61,10 +61,14 @@ class KnnSearch {
             const auto [d, v] = heap_.back();
             heap_.pop_back();
             if (d > kth) break;
-            for (Index g = groups_.indptr[v]; g < groups_.indptr[v + 1]; ++g)
-                if (groups_.indices[g] != exclude) found_.emplace_back(d, groups_.indices[g]);
+            if (!groups_.indptr) {  // no duplicates: each vertex is its one point
+                if (v != exclude) found_.emplace_back(d, v);
+            } else {
+                for (Index g = groups_.indptr[v]; g < groups_.indptr[v + 1]; ++g)
+                    if (groups_.indices[g] != exclude) found_.emplace_back(d, groups_.indices[g]);
+            }
             if (found_.size() >= k_) kth = d;
-            for (Index e = graph_.indptr[v]; e < graph_.indptr[v + 1]; ++e) push(q, graph_.indices[e]);
+            for (Index e = graph_.indptr[v]; e < graph_.indptr[v + 1]; ++e) push(q, graph_.indices[e], kth);
         }
         const std::size_t take = std::min(k_, found_.size());
         std::partial_sort(found_.begin(), found_.begin() + static_cast<std::ptrdiff_t>(take), found_.end());
@@ -75,11 +79,14 @@ class KnnSearch {
     }
 
   private:
-    void push(const double* q, Index v) {
+    // Points beyond `bound` (the k-th distance, once k are found) can never be reported.
+    void push(const double* q, Index v, double bound) {
         if (!visited_.first(v)) return;
         // Ordered by the distance reported, not its square: squares an ulp apart can have one
         // square root, and then the tie must go to the lower index.
-        heap_.emplace_back(std::sqrt(squared_distance(q, xy_ + 2 * static_cast<std::size_t>(v))), v);
+        const double d = std::sqrt(squared_distance(q, xy_ + 2 * static_cast<std::size_t>(v)));
+        if (d > bound) return;
+        heap_.emplace_back(d, v);
         std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
     }
 

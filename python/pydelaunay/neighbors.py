@@ -147,7 +147,10 @@ def _search(
 ) -> tuple[IndexArray, NDArray[np.float64]]:
     """The k nearest points of the (scaled) queries, answered in ``order``; distances unscaled."""
     indptr, indices = tri.vertex_neighbor_vertices
-    group_indptr, group_indices = duplicate_groups(tri)
+    group_indptr: IndexArray | None = None
+    group_indices: IndexArray | None = None
+    if tri.npoints > len(tri.vertices):  # duplicates: each kept vertex stands for its group
+        group_indptr, group_indices = duplicate_groups(tri)
     index, distance = _core.knn(
         pts, indptr, indices, group_indptr, group_indices, queries, start, exclude, order, k
     )
