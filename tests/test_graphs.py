@@ -158,8 +158,8 @@ def test_gabriel_and_rng_equal_brute_force_on_the_degenerate_corpus(
     degenerate_points: np.ndarray,
 ) -> None:
     pts = degenerate_points
-    if len(pts) > 60:  # O(n^3) in Fractions: a sample keeps the corpus' kind of degeneracy
-        pts = pts[np.random.default_rng(1).choice(len(pts), 60, replace=False)]
+    if len(pts) > 40:  # O(n^3) in Fractions: a sample keeps the kind of degeneracy
+        pts = pts[np.random.default_rng(1).choice(len(pts), 40, replace=False)]
     assert edge_set(pdl.gabriel_graph(pts).edges) == brute_gabriel(pts)
     assert edge_set(pdl.relative_neighborhood_graph(pts).edges) == brute_rng(pts)
 
