@@ -80,6 +80,21 @@ py::array_t<Index> edges_of_triangles(const IndexArray& simplices, const IndexAr
     return to_numpy(std::move(edges), {ssize(e), 2});
 }
 
+py::array_t<Index> tree_candidate_edges(const PointArray& points, const IndexArray& simplices,
+                                        const IndexArray& neighbors) {
+    require_points(points, "points");
+    if (simplices.ndim() != 2 || simplices.shape(1) != 3 || neighbors.size() != simplices.size())
+        throw std::invalid_argument("simplices and neighbors must have equal shapes (m, 3)");
+    std::vector<Index> edges;
+    {
+        py::gil_scoped_release release;
+        tree_candidates(points.data(), simplices.data(), neighbors.data(),
+                        static_cast<std::size_t>(simplices.shape(0)), edges);
+    }
+    const std::size_t e = edges.size() / 2;
+    return to_numpy(std::move(edges), {ssize(e), 2});
+}
+
 py::tuple nearest_arrays(const PointArray& points, const IndexArray& edges) {
     require_points(points, "points");
     const std::size_t m = pairs(edges, "edges"), n = static_cast<std::size_t>(points.shape(0));
@@ -186,6 +201,8 @@ void bind_proximity(py::module_& m) {
           py::arg("exclude").noconvert(), py::arg("order").noconvert(), py::arg("k"));
     m.def("triangle_edges", &edges_of_triangles, py::arg("simplices").noconvert(),
           py::arg("neighbors").noconvert());
+    m.def("tree_candidates", &tree_candidate_edges, py::arg("points").noconvert(),
+          py::arg("simplices").noconvert(), py::arg("neighbors").noconvert());
     m.def("nearest_by_edges", &nearest_arrays, py::arg("points").noconvert(), py::arg("edges").noconvert());
     m.def("spatial_order", &order_array, py::arg("points").noconvert());
     m.def("circumcircles", &circumcircle_arrays, py::arg("points").noconvert(),

@@ -168,6 +168,38 @@ void triangle_edges(const Index* simplices, const Index* neighbors, std::size_t 
         }
 }
 
+void tree_candidates(const double* xy, const Index* simplices, const Index* neighbors, std::size_t m,
+                     std::vector<Index>& edges) {
+    // The longest edge of a cycle is in no minimum spanning tree: so no edge that is strictly
+    // the longest of one of its triangles is, which leaves about half of the Delaunay edges.
+    // Triangles are stored in insertion (spatial) order, so their corners are mostly in cache.
+    std::vector<std::int8_t> longest(m, -1);
+    for (std::size_t j = 0; j < m; ++j) {
+        const Index* c = simplices + 3 * j;
+        double d[3];
+        for (int i = 0; i < 3; ++i)
+            d[i] = squared_distance(xy + 2 * static_cast<std::size_t>(c[(i + 1) % 3]),
+                                    xy + 2 * static_cast<std::size_t>(c[(i + 2) % 3]));
+        for (int i = 0; i < 3; ++i)
+            if (d[i] > d[(i + 1) % 3] && d[i] > d[(i + 2) % 3]) longest[j] = static_cast<std::int8_t>(i);
+    }
+    edges.clear();
+    for (std::size_t j = 0; j < m; ++j)
+        for (int i = 0; i < 3; ++i) {
+            const Index k = neighbors[3 * j + i];
+            if (k >= static_cast<Index>(j) || longest[j] == i) continue;  // each edge once
+            if (k >= 0) {
+                const Index* back = neighbors + 3 * static_cast<std::size_t>(k);
+                const int i2 = back[0] == static_cast<Index>(j)   ? 0
+                               : back[1] == static_cast<Index>(j) ? 1
+                                                                  : 2;
+                if (longest[k] == i2) continue;
+            }
+            const Index a = simplices[3 * j + (i + 1) % 3], b = simplices[3 * j + (i + 2) % 3];
+            edges.insert(edges.end(), {std::min(a, b), std::max(a, b)});
+        }
+}
+
 void nearest_by_edges(const double* xy, const Index* edges, std::size_t m, std::size_t n, Index* nearest,
                       double* distance) {
     std::fill(nearest, nearest + n, -1);

@@ -56,6 +56,10 @@ def knn(
 def triangle_edges(simplices: NDArray[np.int32], neighbors: NDArray[np.int32]) -> NDArray[np.int32]:
     """Each edge once, lower index first, in the order met row by row."""
 
+def tree_candidates(
+    points: NDArray[np.float64], simplices: NDArray[np.int32], neighbors: NDArray[np.int32]
+) -> NDArray[np.int32]:
+    """The Delaunay edges not strictly longest in a triangle: the candidates for an MST."""
 def nearest_by_edges(
     points: NDArray[np.float64], edges: NDArray[np.int32]
 ) -> tuple[NDArray[np.int32], NDArray[np.float64]]: ...

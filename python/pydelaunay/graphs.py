@@ -228,7 +228,11 @@ def euclidean_mst(points: Any) -> SpanningTree:
     factor, pts = scaled(tri)
     twins = np.flatnonzero(tri.vertex_of_point != np.arange(tri.npoints)).astype(np.int32)
     joins = np.stack([tri.vertex_of_point[twins], twins], axis=1)
-    candidates = np.ascontiguousarray(np.concatenate([joins, tri.edges]), dtype=np.int32)
+    if tri.dimension == 2:  # without the edges that are longest in a triangle: half as many
+        edges = _core.tree_candidates(pts, tri.simplices, tri.neighbors)
+    else:
+        edges = tri.edges
+    candidates = np.ascontiguousarray(np.concatenate([joins, edges]), dtype=np.int32)
     edges, lengths = _core.minimum_spanning_tree(pts, candidates)
     if factor != 1.0:
         lengths /= factor

@@ -29,6 +29,11 @@ void adjacency(const Index* edges, std::size_t m, std::size_t n, std::vector<Ind
 // -1 on the hull), each once, lower index first, in the order they are met row by row.
 void triangle_edges(const Index* simplices, const Index* neighbors, std::size_t m, std::vector<Index>& edges);
 
+// The Delaunay edges that may be in a minimum spanning tree: all but those strictly longest in
+// one of their triangles. Same layout and order as triangle_edges.
+void tree_candidates(const double* xy, const Index* simplices, const Index* neighbors, std::size_t m,
+                     std::vector<Index>& edges);
+
 // For each of n vertices, its nearest neighbour along the m edges (ties: lower index) and the
 // distance to it; -1 and +inf without edges.
 void nearest_by_edges(const double* xy, const Index* edges, std::size_t m, std::size_t n, Index* nearest,
