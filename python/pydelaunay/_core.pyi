@@ -60,6 +60,7 @@ def tree_candidates(
     points: NDArray[np.float64], simplices: NDArray[np.int32], neighbors: NDArray[np.int32]
 ) -> NDArray[np.int32]:
     """The Delaunay edges not strictly longest in a triangle: the candidates for an MST."""
+
 def nearest_by_edges(
     points: NDArray[np.float64], edges: NDArray[np.int32]
 ) -> tuple[NDArray[np.int32], NDArray[np.float64]]: ...

@@ -1,10 +1,10 @@
 // Proximity structures over a Delaunay graph: k nearest neighbours, the Euclidean minimum
 // spanning tree, the relative neighbourhood graph and walks through Voronoi cells.
 //
-// Plain arrays only (no CGAL): every function works on the Delaunay graph in compressed rows, as
-// scipy's vertex_neighbor_vertices, and on (x, y) interleaved coordinates. Distances are
-// compared as squared distances in double precision; callers scale the coordinates by a power
-// of two first, so that squares neither overflow nor underflow.
+// Plain arrays only (no CGAL): the functions work on the Delaunay triangles in scipy's layout or
+// its graph in compressed rows (scipy's vertex_neighbor_vertices), and on (x, y) interleaved
+// coordinates. Distances are computed in double precision; callers scale extreme coordinates
+// by a power of two first, so that squares neither overflow nor underflow.
 #pragma once
 
 #include <cstddef>
@@ -56,7 +56,8 @@ struct KnnQuery {
 
 // The k nearest points of each query, nearest first, ties by lower index, by best-first search
 // from its nearest vertex over the Delaunay graph `graph` of the kept points; `groups` lists
-// the points at each kept vertex's position (duplicates included), so they count separately.
+// the points at each kept vertex's position (duplicates included), so they count separately
+// (null rows: no duplicates). Ties are decided on the distances reported, square roots.
 // n is the number of points. Missing neighbours (fewer than k points) are -1 at distance +inf. Runs on
 // `threads` threads.
 void knn(const double* xy, std::size_t n, Csr graph, Csr groups, const KnnQuery& query, std::size_t k,
