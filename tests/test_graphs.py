@@ -4,6 +4,7 @@ of the complete graph and of the Delaunay graph (scipy's csgraph and Prim's algo
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from fractions import Fraction
 
 import numpy as np
@@ -29,36 +30,29 @@ def squared(p: np.ndarray, q: np.ndarray) -> Fraction:
     return dx * dx + dy * dy
 
 
-def brute_gabriel(points: np.ndarray) -> set[tuple[int, int]]:
-    """pq such that no other distinct point r has (p - r).(q - r) <= 0 (closed diametral disk)."""
+def brute_graph(points: np.ndarray, blocks: Callable[[Fraction, Fraction, Fraction], bool]) -> set:
+    """The pairs pq of distinct points that no other distinct point r blocks, as decided by
+    ``blocks(|pr|^2, |qr|^2, |pq|^2)`` in rational arithmetic."""
     kept = kept_points(points)
     out = set()
     for a, i in enumerate(kept):
         for j in kept[a + 1 :]:
             p, q = points[i], points[j]
             pq = squared(p, q)
-            if all(
-                squared(p, points[r]) + squared(q, points[r]) > pq for r in kept if r not in (i, j)
-            ):
+            others = (r for r in kept if r not in (i, j))
+            if not any(blocks(squared(p, points[r]), squared(q, points[r]), pq) for r in others):
                 out.add((i, j))
     return out
 
 
-def brute_rng(points: np.ndarray) -> set[tuple[int, int]]:
-    """pq such that no other distinct point r has max(|pr|, |qr|) < |pq|."""
-    kept = kept_points(points)
-    out = set()
-    for a, i in enumerate(kept):
-        for j in kept[a + 1 :]:
-            p, q = points[i], points[j]
-            pq = squared(p, q)
-            if not any(
-                squared(p, points[r]) < pq and squared(q, points[r]) < pq
-                for r in kept
-                if r not in (i, j)
-            ):
-                out.add((i, j))
-    return out
+def brute_gabriel(points: np.ndarray) -> set:
+    """r blocks pq inside or on the diametral circle: |pr|^2 + |qr|^2 <= |pq|^2 (Thales)."""
+    return brute_graph(points, lambda pr, qr, pq: pr + qr <= pq)
+
+
+def brute_rng(points: np.ndarray) -> set:
+    """r blocks pq when max(|pr|, |qr|) < |pq|."""
+    return brute_graph(points, lambda pr, qr, pq: pr < pq and qr < pq)
 
 
 def prim_total(points: np.ndarray) -> float:
