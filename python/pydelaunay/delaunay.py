@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import threading
-from typing import Any, Callable, TypeVar
+from typing import TYPE_CHECKING, Any, Callable, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -11,6 +11,9 @@ from numpy.typing import NDArray
 from . import _core
 from ._progress import Progress, ProgressArg, on_main_thread
 from ._validation import as_points
+
+if TYPE_CHECKING:
+    from .graphs import Graph
 
 __all__ = ["Delaunay"]
 
@@ -248,12 +251,11 @@ class Delaunay:
 
     def _compute_edges(self) -> IndexArray:
         if self._dimension == 2:
-            s, nb = self._simplices, self._neighbors
-            # An edge is seen from both of its triangles; keep it in the higher-numbered one
-            # (a hull edge, whose neighbour is -1, in its only triangle).
-            keep = nb < np.arange(len(s), dtype=np.int32)[:, None]
-            a, b = s[:, [1, 2, 0]][keep], s[:, [2, 0, 1]][keep]
-        elif self._dimension == 1:
+            # Each edge from the higher-numbered of its two triangles (a hull edge, whose
+            # neighbour is -1, from its only one), in one pass in the core: numpy's masks and
+            # fancy indexing took several times longer.
+            return _frozen(_core.triangle_edges(self._simplices, self._neighbors))
+        if self._dimension == 1:
             chain = self._line_order()
             a, b = chain[:-1], chain[1:]
         else:
@@ -301,12 +303,8 @@ class Delaunay:
         return self._cached("vertex_neighbor_vertices", self._compute_vertex_neighbor_vertices)
 
     def _compute_vertex_neighbor_vertices(self) -> tuple[IndexArray, IndexArray]:
-        e = self.edges
-        src = np.concatenate([e[:, 0], e[:, 1]])
-        dst = np.concatenate([e[:, 1], e[:, 0]])
-        indices = dst[np.lexsort((dst, src))].astype(np.int32)
-        indptr = np.zeros(self.npoints + 1, dtype=np.int32)
-        np.cumsum(np.bincount(src, minlength=self.npoints), out=indptr[1:])
+        # A counting sort in the core: linear time, where numpy would lexsort all 2e pairs.
+        indptr, indices = _core.adjacency(self.edges, self.npoints)
         return _frozen(indptr), _frozen(indices)
 
     @property
@@ -338,6 +336,21 @@ class Delaunay:
         ux = (d2[:, 1] * n1 - d1[:, 1] * n2) / det
         uy = (d1[:, 0] * n2 - d2[:, 0] * n1) / det
         return _frozen(2.0 * (a + scale * np.stack([ux, uy], axis=1)))
+
+    def graph(self) -> Graph:
+        """The Delaunay graph: every edge once, sorted, with its length.
+
+        See :class:`pydelaunay.Graph`. Duplicates that are not kept have no edges.
+
+        Examples
+        --------
+        >>> import pydelaunay as pdl
+        >>> pdl.Delaunay([[0, 0], [1, 0], [0, 1]]).graph().edges.tolist()
+        [[0, 1], [0, 2], [1, 2]]
+        """
+        from .graphs import delaunay_graph
+
+        return delaunay_graph(self)
 
     # -- queries --------------------------------------------------------------------------
 
