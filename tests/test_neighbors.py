@@ -21,16 +21,27 @@ def brute_knn(
 ) -> tuple[np.ndarray, np.ndarray]:
     """All distances, sorted by (distance, index); self excluded without queries.
 
-    Computed in units of a power of two, so that squares neither overflow nor underflow; that
-    scaling is exact, so the order and the ties are those of the plain formula.
+    Differences in units of a power of two only where they would overflow, and each pair's
+    squares in units of a power of two near its larger difference, so that they neither
+    overflow nor underflow; such scaling is exact, so the order and the ties are those of the
+    plain formula.
     """
     own = queries is None
     q = points if own else queries
     both = np.concatenate([points, q])
     big = float(np.abs(both).max()) if len(both) else 1.0
     f = math.ldexp(1.0, -min(max(math.frexp(big)[1], -1020), 1020))
-    d = q[:, None, :] * f - points[None, :, :] * f
-    dist = np.sqrt(d[..., 0] * d[..., 0] + d[..., 1] * d[..., 1]) / f
+    with np.errstate(over="ignore", invalid="ignore"):
+        d = q[:, None, :] - points[None, :, :]
+    if np.isfinite(d).all():
+        f = 1.0  # unscaled where nothing overflows: scaling would round subnormal coordinates
+    else:
+        d = q[:, None, :] * f - points[None, :, :] * f
+    # Each pair in units of a power of two near its larger difference (exact), where its
+    # squares cannot underflow: the formula pydelaunay reports, with its rounding.
+    _, e = np.frexp(np.abs(d).max(axis=-1))
+    s = np.ldexp(d, -e[..., None])
+    dist = np.ldexp(np.sqrt(s[..., 0] * s[..., 0] + s[..., 1] * s[..., 1]), e) / f
     if own:
         np.fill_diagonal(dist, np.inf)
     idx = np.broadcast_to(np.arange(len(points)), dist.shape)

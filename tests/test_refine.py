@@ -360,9 +360,11 @@ def test_random_polygons_with_holes(rings, min_angle: float, max_area: float, ll
     assert mesh.refinement_complete
     if lloyd == 0:
         assert mesh.areas.max() <= max_area * (1 + SLACK)
-        # CGAL's guarantee assumes no input angle below 60 degrees: near a sharper corner,
-        # skinny triangles may stay (the hole's corners face the domain with 300 degrees).
-        if corner_angles(outer).min() >= 60:
+        # CGAL's guarantee assumes no angle below 60 degrees between constraints that meet,
+        # on either side: its mesher leaves skinny triangles near a sharper corner, a hole's
+        # corners among them (the domain sees them at 300 degrees, the mesher at 60).
+        corners = np.concatenate([corner_angles(outer), corner_angles(hole)])
+        if np.minimum(corners, 360 - corners).min() >= 60:
             assert mesh.smallest_angle >= min_angle - SLACK
     xi = np.random.default_rng(0).uniform(-1, 1, (200, 2))
     polygon = shapely.Polygon(outer, [hole])

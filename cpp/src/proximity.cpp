@@ -23,6 +23,23 @@ inline double squared_distance(const double* xy, Index i, Index j) {
     return squared_distance(xy + 2 * static_cast<std::size_t>(i), xy + 2 * static_cast<std::size_t>(j));
 }
 
+// The distance reported: sqrt(dx² + dy²), in units of a power of two near the larger
+// difference where the squares could underflow or overflow (scaling by it is exact), so
+// that a distance of 1e-158 keeps its precision among points a unit apart.
+inline double pair_distance(const double* p, const double* q) {
+    const double dx = p[0] - q[0], dy = p[1] - q[1];
+    const double m = std::max(std::abs(dx), std::abs(dy));
+    if ((m >= 0x1p-400 && m <= 0x1p400) || m == 0) return std::sqrt(dx * dx + dy * dy);
+    int e;
+    std::frexp(m, &e);
+    const double sx = std::ldexp(dx, -e), sy = std::ldexp(dy, -e);
+    return std::ldexp(std::sqrt(sx * sx + sy * sy), e);
+}
+
+inline double pair_distance(const double* xy, Index i, Index j) {
+    return pair_distance(xy + 2 * static_cast<std::size_t>(i), xy + 2 * static_cast<std::size_t>(j));
+}
+
 // Marks vertices as seen by one search, without clearing between searches.
 class Visited {
   public:
@@ -84,7 +101,7 @@ class KnnSearch {
         if (!visited_.first(v)) return;
         // Ordered by the distance reported, not its square: squares an ulp apart can have one
         // square root, and then the tie must go to the lower index.
-        const double d = std::sqrt(squared_distance(q, xy_ + 2 * static_cast<std::size_t>(v)));
+        const double d = pair_distance(q, xy_ + 2 * static_cast<std::size_t>(v));
         if (d > bound) return;
         heap_.emplace_back(d, v);
         std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
@@ -209,7 +226,7 @@ void nearest_by_edges(const double* xy, const Index* edges, std::size_t m, std::
     };
     for (std::size_t e = 0; e < m; ++e) {
         const Index a = edges[2 * e], b = edges[2 * e + 1];
-        const double d = std::sqrt(squared_distance(xy, a, b));  // ties as reported: see KnnSearch
+        const double d = pair_distance(xy, a, b);  // ties as reported: see KnnSearch
         offer(a, b, d);
         offer(b, a, d);
     }
@@ -425,7 +442,7 @@ Crossings voronoi_crossings(const double* xy, const Stars& stars, const double* 
     auto emit = [&](double x, double y, Index v, Index w) {
         const double p[2] = {x, y};
         out.xy.insert(out.xy.end(), {x, y});
-        out.radius.push_back(std::sqrt(squared_distance(p, xy + 2 * static_cast<std::size_t>(v))));
+        out.radius.push_back(pair_distance(p, xy + 2 * static_cast<std::size_t>(v)));
         out.sites.insert(out.sites.end(), {v, w});
     };
     for (std::size_t s = 0; s < segments; ++s) {
