@@ -27,7 +27,8 @@ add_library(pydelaunay_core STATIC
   cpp/src/insertion.cpp
   cpp/src/predicates.cpp
   cpp/src/refine.cpp
-  cpp/src/spatial_sort.cpp)
+  cpp/src/spatial_sort.cpp
+  cpp/src/voronoi.cpp)
 target_include_directories(pydelaunay_core PUBLIC cpp/include)
 target_link_libraries(pydelaunay_core PUBLIC CGAL::CGAL Threads::Threads)
 target_compile_options(pydelaunay_core PRIVATE -Wall -Wextra)
@@ -42,7 +43,8 @@ pybind11_add_module(_core
   cpp/bindings/module.cpp
   cpp/bindings/bind_constrained.cpp
   cpp/bindings/bind_delaunay.cpp
-  cpp/bindings/bind_predicates.cpp)
+  cpp/bindings/bind_predicates.cpp
+  cpp/bindings/bind_voronoi.cpp)
 target_link_libraries(_core PRIVATE pydelaunay_core)
 target_compile_options(_core PRIVATE -Wall -Wextra)
 install(TARGETS _core DESTINATION pydelaunay)

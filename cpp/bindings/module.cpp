@@ -8,6 +8,7 @@ namespace pydelaunay {
 void bind_constrained(py::module_& m);
 void bind_delaunay(py::module_& m);
 void bind_predicates(py::module_& m);
+void bind_voronoi(py::module_& m);
 }  // namespace pydelaunay
 
 PYBIND11_MODULE(_core, m) {
@@ -17,4 +18,5 @@ PYBIND11_MODULE(_core, m) {
     pydelaunay::bind_delaunay(m);
     pydelaunay::bind_constrained(m);
     pydelaunay::bind_predicates(m);
+    pydelaunay::bind_voronoi(m);
 }

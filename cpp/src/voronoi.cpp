@@ -1,0 +1,486 @@
+#include "pydelaunay/voronoi.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "pydelaunay/predicates.hpp"
+
+namespace pydelaunay {
+namespace {
+
+// -- topology --------------------------------------------------------------------------------
+
+Index find_root(std::vector<Index>& parent, Index x) {
+    while (parent[x] != x) {
+        parent[x] = parent[parent[x]];  // path halving keeps the trees flat
+        x = parent[x];
+    }
+    return x;
+}
+
+Index corner_of(const Index* simplices, Index j, Index v) {
+    const Index* t = simplices + 3 * j;
+    return t[0] == v ? 0 : t[1] == v ? 1 : 2;
+}
+
+// Exactly cocircular neighbours share a circumcentre, so they are one Voronoi vertex.
+void merge_cocircular(const TriangulationView& tri, VoronoiTopology& out) {
+    const auto m = static_cast<Index>(tri.m);
+    std::vector<Index> parent(tri.m);
+    for (Index j = 0; j < m; ++j) parent[j] = j;
+    const double* p = tri.xy;
+    for (Index j = 0; j < m; ++j) {
+        const Index* t = tri.simplices + 3 * j;
+        for (int i = 0; i < 3; ++i) {
+            const Index k = tri.neighbors[3 * j + i];
+            if (k <= j) continue;  // each interior edge once; hull edges never
+            const Index* u = tri.simplices + 3 * k;
+            const Index opposite = u[0] != t[(i + 1) % 3] && u[0] != t[(i + 2) % 3]   ? u[0]
+                                   : u[1] != t[(i + 1) % 3] && u[1] != t[(i + 2) % 3] ? u[1]
+                                                                                      : u[2];
+            std::int8_t side;
+            incircle(p + 2 * t[0], p + 2 * t[1], p + 2 * t[2], p + 2 * opposite, 1, &side);
+            if (side == 0) parent[find_root(parent, j)] = find_root(parent, k);
+        }
+    }
+    out.triangle_vertex.assign(tri.m, -1);
+    std::vector<Index> vertex_of_root(tri.m, -1);
+    for (Index j = 0; j < m; ++j) {
+        Index& v = vertex_of_root[find_root(parent, j)];
+        if (v < 0) {
+            v = static_cast<Index>(out.vertex_triangle.size());
+            out.vertex_triangle.push_back(j);
+        }
+        out.triangle_vertex[j] = v;
+    }
+}
+
+void collect_ridges(const TriangulationView& tri, VoronoiTopology& out) {
+    const auto m = static_cast<Index>(tri.m);
+    const auto& vertex = out.triangle_vertex;
+    for (Index j = 0; j < m; ++j) {
+        for (int i = 0; i < 3; ++i) {
+            const Index k = tri.neighbors[3 * j + i];
+            if (k > j || (k >= 0 && vertex[k] == vertex[j])) continue;  // seen, or zero length
+            out.ridge_points.push_back(tri.simplices[3 * j + (i + 1) % 3]);
+            out.ridge_points.push_back(tri.simplices[3 * j + (i + 2) % 3]);
+            out.ridge_vertices.push_back(k < 0 ? -1 : vertex[k]);
+            out.ridge_vertices.push_back(vertex[j]);
+        }
+    }
+}
+
+// Walks the triangles around every kept point counter-clockwise, from the hull for hull points.
+void walk_regions(const TriangulationView& tri, VoronoiTopology& out) {
+    // start[v] = 3j + i for a corner of v; for a hull point, the corner whose clockwise
+    // neighbour is outside, so that the walk covers its fan in one sweep.
+    std::vector<Index> start(tri.n, -1);
+    for (std::size_t c = 0; c < 3 * tri.m; ++c) {
+        const Index v = tri.simplices[c];
+        const std::size_t j = c / 3, i = c % 3;
+        if (start[v] < 0 || tri.neighbors[3 * j + (i + 2) % 3] < 0) start[v] = static_cast<Index>(c);
+    }
+    const auto& vertex = out.triangle_vertex;
+    for (std::size_t v = 0; v < tri.n; ++v) {
+        auto& region = out.regions.values;
+        auto& around = out.neighbors.values;
+        if (start[v] >= 0) {
+            const Index first = start[v] / 3;
+            const bool unbounded = tri.neighbors[3 * first + (start[v] % 3 + 2) % 3] < 0;
+            if (unbounded) region.push_back(-1);
+            const std::size_t region_start = region.size();
+            Index j = first, i = start[v] % 3;
+            while (true) {
+                if (region.size() == region_start || region.back() != vertex[j]) region.push_back(vertex[j]);
+                around.push_back(tri.simplices[3 * j + (i + 1) % 3]);
+                const Index k = tri.neighbors[3 * j + (i + 1) % 3];
+                if (k < 0) {
+                    around.push_back(tri.simplices[3 * j + (i + 2) % 3]);
+                    break;
+                }
+                if (k == first) break;
+                j = k;
+                i = corner_of(tri.simplices, k, static_cast<Index>(v));
+            }
+            if (!unbounded && region.size() - region_start > 1 && region.back() == region[region_start])
+                region.pop_back();
+        }
+        out.regions.offsets.push_back(static_cast<Index>(out.regions.values.size()));
+        out.neighbors.offsets.push_back(static_cast<Index>(out.neighbors.values.size()));
+    }
+}
+
+// -- convex cells ----------------------------------------------------------------------------
+
+struct Vec {
+    double x, y;
+};
+
+Vec operator-(Vec a, Vec b) { return {a.x - b.x, a.y - b.y}; }
+Vec operator+(Vec a, Vec b) { return {a.x + b.x, a.y + b.y}; }
+Vec operator*(double s, Vec a) { return {s * a.x, s * a.y}; }
+double cross(Vec a, Vec b) { return a.x * b.y - a.y * b.x; }
+double dot(Vec a, Vec b) { return a.x * b.x + a.y * b.y; }
+
+Vec at(const double* xy, std::size_t i) { return {xy[2 * i], xy[2 * i + 1]}; }
+
+using Ring = std::vector<Vec>;
+
+// Keeps the part of `ring` on p's side of the bisector of p and q (Sutherland-Hodgman step).
+void clip_by_bisector(const Ring& ring, Vec p, Vec q, Ring& out) {
+    out.clear();
+    const Vec d = q - p;
+    // Only the direction matters: scaled to at most 1, coordinates near 1e300 do not overflow.
+    const double scale = std::max(std::abs(d.x), std::abs(d.y));
+    const Vec u = (1.0 / scale) * d;
+    const Vec mid = 0.5 * p + 0.5 * q;
+    const std::size_t k = ring.size();
+    for (std::size_t i = 0; i < k; ++i) {
+        const Vec a = ring[i], b = ring[(i + 1) % k];
+        const double fa = dot(a - mid, u), fb = dot(b - mid, u);
+        if (fa <= 0) out.push_back(a);
+        if ((fa < 0 && fb > 0) || (fa > 0 && fb < 0)) out.push_back(a + (fa / (fa - fb)) * (b - a));
+    }
+}
+
+bool strictly_inside(const Ring& convex, Vec x) {
+    const std::size_t k = convex.size();
+    for (std::size_t i = 0; i < k; ++i)
+        if (cross(convex[(i + 1) % k] - convex[i], x - convex[i]) <= 0) return false;
+    return true;
+}
+
+// The cell of site s: its Voronoi vertices when they all lie inside the clip polygon (then
+// so does the cell), else the clip polygon cut by the bisectors with each neighbour.
+void convex_cell(const CellInput& in, const Ring& clip, std::size_t s, Ring& cell, Ring& scratch) {
+    cell.clear();
+    const Index r0 = in.regions.offsets[s], r1 = in.regions.offsets[s + 1];
+    if (r0 == r1) return;  // a duplicate: its point's cell is elsewhere
+    const Index* region = in.regions.values;
+    bool inside = region[r0] >= 0;
+    for (Index r = r0; inside && r < r1; ++r) inside = strictly_inside(clip, at(in.vertices, region[r]));
+    if (inside) {
+        for (Index r = r0; r < r1; ++r) cell.push_back(at(in.vertices, region[r]));
+        return;
+    }
+    cell = clip;
+    const Vec p = at(in.xy, s);
+    const Index* around = in.neighbors.values;
+    for (Index t = in.neighbors.offsets[s]; t < in.neighbors.offsets[s + 1] && !cell.empty(); ++t) {
+        clip_by_bisector(cell, p, at(in.xy, around[t]), scratch);
+        cell.swap(scratch);
+    }
+    if (cell.size() < 3) cell.clear();
+}
+
+void append_ring(const Ring& ring, std::vector<double>& coords) {
+    for (const Vec& v : ring) {
+        coords.push_back(v.x);
+        coords.push_back(v.y);
+    }
+}
+
+// -- clipping to a domain --------------------------------------------------------------------
+
+// Boundary edges bucketed on a uniform grid over their bounding box.
+class EdgeGrid {
+  public:
+    explicit EdgeGrid(const Domain& d) : d_(d) {
+        lo_ = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+        Vec hi = {-lo_.x, -lo_.y};
+        for (std::size_t k = 0; k < 2 * d.e; ++k) {
+            const Vec v = at(d.xy, d.edges[k]);
+            lo_ = {std::min(lo_.x, v.x), std::min(lo_.y, v.y)};
+            hi = {std::max(hi.x, v.x), std::max(hi.y, v.y)};
+        }
+        side_ = std::clamp<Index>(static_cast<Index>(std::sqrt(static_cast<double>(d.e))), 1, 1024);
+        cell_ = {(hi.x - lo_.x) / side_, (hi.y - lo_.y) / side_};
+        std::vector<Index> count(static_cast<std::size_t>(side_) * side_ + 1, 0);
+        for_each_edge_bucket([&](Index b, Index) { ++count[b + 1]; });
+        for (std::size_t b = 1; b < count.size(); ++b) count[b] += count[b - 1];
+        offsets_ = count;
+        edges_.resize(count.back());
+        for_each_edge_bucket([&](Index b, Index edge) { edges_[count[b]++] = edge; });
+    }
+
+    // Calls visit(edge) for every edge in a bucket that the box [lo, hi] overlaps (repeats
+    // possible).
+    template <class Visit>
+    void query(Vec lo, Vec hi, Visit visit) const {
+        const auto [x0, y0] = bucket(lo);
+        const auto [x1, y1] = bucket(hi);
+        for (Index y = y0; y <= y1; ++y)
+            for (Index x = x0; x <= x1; ++x)
+                for (Index t = offsets_[y * side_ + x]; t < offsets_[y * side_ + x + 1]; ++t)
+                    visit(edges_[t]);
+    }
+
+  private:
+    std::pair<Index, Index> bucket(Vec v) const {
+        auto clamp = [this](double t) {
+            return std::isfinite(t) ? static_cast<Index>(std::clamp(t, 0.0, side_ - 1.0)) : 0;
+        };
+        return {clamp((v.x - lo_.x) / cell_.x), clamp((v.y - lo_.y) / cell_.y)};
+    }
+
+    template <class Visit>
+    void for_each_edge_bucket(Visit visit) const {
+        for (std::size_t k = 0; k < d_.e; ++k) {
+            const Vec a = at(d_.xy, d_.edges[2 * k]), b = at(d_.xy, d_.edges[2 * k + 1]);
+            const auto [x0, y0] = bucket({std::min(a.x, b.x), std::min(a.y, b.y)});
+            const auto [x1, y1] = bucket({std::max(a.x, b.x), std::max(a.y, b.y)});
+            for (Index y = y0; y <= y1; ++y)
+                for (Index x = x0; x <= x1; ++x) visit(y * side_ + x, static_cast<Index>(k));
+        }
+    }
+
+    const Domain& d_;
+    Vec lo_{}, cell_{};
+    Index side_ = 1;
+    std::vector<Index> offsets_, edges_;
+};
+
+// A domain edge's piece inside a convex cell. `enter` / `leave` are the cell sides it crosses,
+// -1 where the piece starts or ends at the edge's own endpoint.
+struct Piece {
+    Index from, to;  // the edge's endpoints (domain vertex indices)
+    Vec a, b;
+    Index enter, leave;
+};
+
+// The piece of edge a -> b inside the convex counter-clockwise `cell` (Cyrus-Beck), if any.
+bool clip_segment(const Ring& cell, Vec a, Vec b, Piece& piece) {
+    double t0 = 0, t1 = 1;
+    piece.enter = piece.leave = -1;
+    const std::size_t k = cell.size();
+    for (std::size_t q = 0; q < k; ++q) {
+        const Vec side = cell[(q + 1) % k] - cell[q];
+        const double g0 = cross(side, a - cell[q]), gd = cross(side, b - a);
+        if (gd == 0) {
+            if (g0 < 0) return false;
+        } else if (gd > 0) {
+            if (-g0 / gd > t0) t0 = -g0 / gd, piece.enter = static_cast<Index>(q);
+        } else if (-g0 / gd < t1) {
+            t1 = -g0 / gd, piece.leave = static_cast<Index>(q);
+        }
+        if (t0 >= t1) return false;
+    }
+    piece.a = piece.enter < 0 ? a : a + t0 * (b - a);
+    piece.b = piece.leave < 0 ? b : a + t1 * (b - a);
+    return true;
+}
+
+// Position of x along the boundary of `cell`: side q plus the fraction along it. For points
+// found off the boundary by rounding, the nearest side.
+double boundary_position(const Ring& cell, Vec x, Index side) {
+    const std::size_t k = cell.size();
+    double best = std::numeric_limits<double>::infinity(), pos = 0;
+    for (std::size_t q = 0; q < k; ++q) {
+        if (side >= 0 && static_cast<Index>(q) != side) continue;
+        const Vec e = cell[(q + 1) % k] - cell[q];
+        const double len2 = dot(e, e);
+        const double t = len2 > 0 ? std::clamp(dot(x - cell[q], e) / len2, 0.0, 1.0) : 0.0;
+        const Vec off = x - (cell[q] + t * e);
+        if (dot(off, off) < best) best = dot(off, off), pos = static_cast<double>(q) + t;
+    }
+    return pos;
+}
+
+double signed_area(const Ring& ring) {
+    double twice = 0;
+    for (std::size_t i = 0; i < ring.size(); ++i) twice += cross(ring[i], ring[(i + 1) % ring.size()]);
+    return 0.5 * twice;
+}
+
+bool contains(const Ring& ring, Vec x) {  // even-odd rule
+    bool in = false;
+    for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
+        const Vec a = ring[i], b = ring[j];
+        if ((a.y > x.y) != (b.y > x.y) && x.x < a.x + (x.y - a.y) / (b.y - a.y) * (b.x - a.x)) in = !in;
+    }
+    return in;
+}
+
+struct Chain {
+    Ring points;
+    double enter = 0, leave = 0;  // boundary positions (open chains)
+};
+
+// Links pieces that meet at a domain vertex into chains; closed loops go to `loops`.
+void link_pieces(const Ring& cell, const std::vector<Piece>& pieces, std::vector<Chain>& open,
+                 std::vector<Ring>& loops) {
+    const std::size_t n = pieces.size();
+    std::vector<Index> next(n, -1);
+    std::vector<bool> has_prev(n, false), used(n, false);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (pieces[i].leave >= 0) continue;
+        for (std::size_t j = 0; j < n; ++j)
+            if (!has_prev[j] && pieces[j].enter < 0 && pieces[j].from == pieces[i].to) {
+                next[i] = static_cast<Index>(j);
+                has_prev[j] = true;
+                break;
+            }
+    }
+    auto follow = [&](std::size_t first, Ring& points) {
+        points.push_back(pieces[first].a);
+        std::size_t last = first;
+        for (Index i = static_cast<Index>(first); i >= 0 && !used[i]; i = next[i]) {
+            used[i] = true;
+            points.push_back(pieces[i].b);
+            last = static_cast<std::size_t>(i);
+        }
+        return last;
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+        if (has_prev[i]) continue;
+        Chain chain;
+        const std::size_t last = follow(i, chain.points);
+        chain.enter = boundary_position(cell, chain.points.front(), pieces[i].enter);
+        chain.leave = boundary_position(cell, chain.points.back(), pieces[last].leave);
+        open.push_back(std::move(chain));
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        if (used[i]) continue;
+        Ring loop;
+        follow(i, loop);
+        loop.pop_back();  // the loop's first point again
+        if (loop.size() >= 3) loops.push_back(std::move(loop));
+    }
+}
+
+// Joins open chains by the cell boundary between one's exit and the next entry (CCW).
+std::vector<Ring> stitch(const Ring& cell, const std::vector<Chain>& open) {
+    const double k = static_cast<double>(cell.size());
+    auto ahead = [k](double from, double to) { return std::fmod(to - from + k, k); };
+    std::vector<bool> done(open.size(), false);
+    std::vector<Ring> rings;
+    for (std::size_t c0 = 0; c0 < open.size(); ++c0) {
+        if (done[c0]) continue;
+        Ring ring;
+        for (std::size_t c = c0;;) {
+            done[c] = true;
+            ring.insert(ring.end(), open[c].points.begin(), open[c].points.end());
+            std::size_t next = c0;
+            double gap = std::numeric_limits<double>::infinity();
+            for (std::size_t d = 0; d < open.size(); ++d) {
+                if (done[d] && d != c0) continue;
+                const double g = ahead(open[c].leave, open[d].enter);
+                if (g < gap) gap = g, next = d;
+            }
+            const auto from = static_cast<std::size_t>(std::floor(open[c].leave));
+            for (std::size_t step = 1; step <= cell.size(); ++step) {
+                const std::size_t j = (from + step) % cell.size();
+                if (ahead(open[c].leave, static_cast<double>(j)) >= gap) break;
+                ring.push_back(cell[j]);
+            }
+            if (next == c0) break;
+            c = next;
+        }
+        if (ring.size() >= 3) rings.push_back(std::move(ring));
+    }
+    return rings;
+}
+
+Vec centroid(const Ring& ring) {
+    Vec sum{0, 0};
+    for (const Vec& v : ring) sum = sum + v;
+    return (1.0 / static_cast<double>(ring.size())) * sum;
+}
+
+// Exterior rings with their holes: each hole goes to the smallest exterior containing it.
+void emit_parts(std::vector<Ring>& exteriors, const std::vector<Ring>& holes, MultiPolygons& out) {
+    std::vector<std::vector<const Ring*>> holes_of(exteriors.size());
+    for (const Ring& hole : holes) {
+        Index best = -1;
+        for (std::size_t o = 0; o < exteriors.size(); ++o)
+            if (contains(exteriors[o], hole[0]) &&
+                (best < 0 || std::abs(signed_area(exteriors[o])) < std::abs(signed_area(exteriors[best]))))
+                best = static_cast<Index>(o);
+        if (best >= 0) holes_of[best].push_back(&hole);
+    }
+    for (std::size_t o = 0; o < exteriors.size(); ++o) {
+        append_ring(exteriors[o], out.coords);
+        out.ring_coords.push_back(static_cast<Index>(out.coords.size() / 2));
+        for (const Ring* hole : holes_of[o]) {
+            append_ring(*hole, out.coords);
+            out.ring_coords.push_back(static_cast<Index>(out.coords.size() / 2));
+        }
+        out.part_rings.push_back(static_cast<Index>(out.ring_coords.size() - 1));
+    }
+}
+
+void clip_cell_to_domain(const Ring& cell, const std::vector<Piece>& pieces, bool probe_inside,
+                         MultiPolygons& out) {
+    std::vector<Chain> open;
+    std::vector<Ring> loops, exteriors, holes;
+    link_pieces(cell, pieces, open, loops);
+    exteriors = stitch(cell, open);
+    if (open.empty()) {
+        // No domain edge crosses the cell's boundary: the boundary is in the domain when the
+        // centroid is, unless an odd number of loops inside the cell separates them.
+        bool boundary_inside = probe_inside;
+        const Vec g = centroid(cell);
+        for (const Ring& loop : loops) boundary_inside ^= contains(loop, g);
+        if (boundary_inside) exteriors.push_back(cell);
+    }
+    for (Ring& loop : loops) (signed_area(loop) > 0 ? exteriors : holes).push_back(std::move(loop));
+    emit_parts(exteriors, holes, out);
+}
+
+}  // namespace
+
+VoronoiTopology voronoi_topology(const TriangulationView& tri) {
+    VoronoiTopology out;
+    merge_cocircular(tri, out);
+    collect_ridges(tri, out);
+    walk_regions(tri, out);
+    return out;
+}
+
+Ragged<double> convex_cells(const CellInput& in, const double* clip, std::size_t k) {
+    Ring clip_ring(k), cell, scratch;
+    for (std::size_t i = 0; i < k; ++i) clip_ring[i] = at(clip, i);
+    Ragged<double> out;
+    for (std::size_t s = 0; s < in.n; ++s) {
+        convex_cell(in, clip_ring, s, cell, scratch);
+        append_ring(cell, out.values);
+        out.offsets.push_back(static_cast<Index>(out.values.size() / 2));
+    }
+    return out;
+}
+
+MultiPolygons clip_cells_to_domain(RaggedView<double> cells, std::size_t n, const Domain& domain,
+                                   const std::uint8_t* probe_inside) {
+    const EdgeGrid grid(domain);
+    MultiPolygons out;
+    std::vector<Index> stamp(domain.e, -1);
+    std::vector<Piece> pieces;
+    Ring cell;
+    for (std::size_t c = 0; c < n; ++c) {
+        cell.clear();
+        for (Index i = cells.offsets[c]; i < cells.offsets[c + 1]; ++i) cell.push_back(at(cells.values, i));
+        if (cell.size() >= 3) {
+            Vec lo = cell[0], hi = cell[0];
+            for (const Vec& v : cell) {
+                lo = {std::min(lo.x, v.x), std::min(lo.y, v.y)};
+                hi = {std::max(hi.x, v.x), std::max(hi.y, v.y)};
+            }
+            pieces.clear();
+            grid.query(lo, hi, [&](Index edge) {
+                if (stamp[edge] == static_cast<Index>(c)) return;
+                stamp[edge] = static_cast<Index>(c);
+                Piece piece;
+                piece.from = domain.edges[2 * edge];
+                piece.to = domain.edges[2 * edge + 1];
+                if (clip_segment(cell, at(domain.xy, piece.from), at(domain.xy, piece.to), piece))
+                    pieces.push_back(piece);
+            });
+            clip_cell_to_domain(cell, pieces, probe_inside[c] != 0, out);
+        }
+        out.cell_parts.push_back(static_cast<Index>(out.part_rings.size() - 1));
+    }
+    return out;
+}
+
+}  // namespace pydelaunay
