@@ -10,6 +10,7 @@ from ._core import CGALError
 from .constrained import ConstrainedDelaunay, IntersectingConstraintsError, triangulate_polygon
 from .delaunay import Delaunay
 from .predicates import incircle, orient2d
+from .voronoi import Voronoi, VoronoiCells
 
 __version__ = "0.1.0"
 
@@ -18,6 +19,8 @@ __all__ = [
     "ConstrainedDelaunay",
     "Delaunay",
     "IntersectingConstraintsError",
+    "Voronoi",
+    "VoronoiCells",
     "__version__",
     "incircle",
     "orient2d",

@@ -61,3 +61,32 @@ class ConstrainedCore:
         """Refines in place; returns whether every criterion was met within max_points."""
     @property
     def number_of_points(self) -> int: ...
+
+def voronoi_topology(
+    points: NDArray[np.float64],
+    simplices: NDArray[np.int32],
+    neighbors: NDArray[np.int32],
+    vertex_of_point: NDArray[np.int32],
+) -> dict[str, NDArray[np.int32]]:
+    """triangle_vertex, vertex_triangle, ridge_points, ridge_vertices, region_offsets,
+    region_vertices, neighbor_offsets, neighbor_indices."""
+
+def convex_cells(
+    points: NDArray[np.float64],
+    neighbor_offsets: NDArray[np.int32],
+    neighbor_indices: NDArray[np.int32],
+    region_offsets: NDArray[np.int32],
+    region_vertices: NDArray[np.int32],
+    vertices: NDArray[np.float64],
+    clip: NDArray[np.float64],
+) -> tuple[NDArray[np.int32], NDArray[np.float64]]:
+    """(offsets, coords): each site's cell within the convex CCW ring clip."""
+
+def clip_cells_to_domain(
+    offsets: NDArray[np.int32],
+    coords: NDArray[np.float64],
+    domain_points: NDArray[np.float64],
+    edges: NDArray[np.int32],
+    probe_inside: NDArray[np.uint8],
+) -> tuple[NDArray[np.int32], NDArray[np.int32], NDArray[np.int32], NDArray[np.float64]]:
+    """(cell_offsets, part_offsets, ring_offsets, coords) of the cells within the domain."""

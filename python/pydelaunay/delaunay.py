@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import threading
-from typing import Any, Callable, TypeVar
+from typing import TYPE_CHECKING, Any, Callable, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -11,6 +11,9 @@ from numpy.typing import NDArray
 from . import _core
 from ._progress import Progress, ProgressArg, on_main_thread
 from ._validation import as_points
+
+if TYPE_CHECKING:
+    from .voronoi import Voronoi
 
 __all__ = ["Delaunay"]
 
@@ -374,6 +377,19 @@ class Delaunay:
         ndarray of int32, shape (...)
         """
         return self._query(self._core.nearest_vertex, xi)
+
+    def voronoi(self) -> Voronoi:
+        """The Voronoi diagram of the points, built on this triangulation (no new one).
+
+        Examples
+        --------
+        >>> import pydelaunay as pdl
+        >>> pdl.Delaunay([[0, 0], [1, 0], [0, 1]]).voronoi().vertices.tolist()
+        [[0.5, 0.5]]
+        """
+        from .voronoi import Voronoi
+
+        return Voronoi(self)
 
     # -- pictures -------------------------------------------------------------------------
 

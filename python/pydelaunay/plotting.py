@@ -9,8 +9,9 @@ import numpy as np
 if TYPE_CHECKING:
     from .constrained import ConstrainedDelaunay
     from .delaunay import Delaunay
+    from .voronoi import Voronoi, VoronoiCells
 
-__all__ = ["plot_constrained", "plot_delaunay"]
+__all__ = ["plot_cells", "plot_constrained", "plot_delaunay", "plot_voronoi"]
 
 
 def _pyplot() -> Any:
@@ -107,3 +108,77 @@ def plot_constrained(
         )
     )
     return _frame(ax, pts)
+
+
+def _ridge_segments(vor: Voronoi) -> np.ndarray:
+    """Every ridge as a segment: rays and whole lines cut at a length past the sites' extent."""
+    pts, rv = vor.points, vor.ridge_vertices
+    if len(pts) == 0:
+        return np.empty((0, 2, 2))
+    reach = 2.0 * max(float(np.ptp(pts, axis=0).max()), 1e-300)
+    ends = np.empty((len(rv), 2, 2))
+    finite = rv[:, 0] >= 0
+    ends[finite] = vor.vertices[rv[finite]]
+    ray = ~finite & (rv[:, 1] >= 0)
+    start = vor.vertices[rv[ray, 1]]
+    ends[ray] = np.stack([start, start + reach * vor.ridge_directions[ray]], axis=1)
+    line = rv[:, 1] < 0
+    mid = pts[vor.ridge_points[line]].mean(axis=1)
+    d = reach * vor.ridge_directions[line]
+    ends[line] = np.stack([mid - d, mid + d], axis=1)
+    return ends
+
+
+def plot_voronoi(
+    vor: Voronoi,
+    ax: Any = None,
+    *,
+    show_points: bool = True,
+    show_vertices: bool = False,
+    ridge_color: str = "#d0542c",
+) -> Any:
+    """Draw the ridges of ``vor`` (rays drawn past the view) and return the Axes."""
+    from matplotlib.collections import LineCollection
+
+    if ax is None:
+        _, ax = _pyplot().subplots(figsize=(7, 7))
+    ax.add_collection(
+        LineCollection(_segments(_ridge_segments(vor)), colors=ridge_color, linewidths=0.6)
+    )
+    pts = vor.points
+    if show_points and len(pts):
+        ax.plot(pts[:, 0], pts[:, 1], ".", color="black", markersize=2)
+    if show_vertices and len(vor.vertices):
+        ax.plot(vor.vertices[:, 0], vor.vertices[:, 1], ".", color=ridge_color, markersize=2)
+    return _frame(ax, pts)
+
+
+def plot_cells(
+    cells: VoronoiCells,
+    ax: Any = None,
+    *,
+    cmap: str = "Pastel1",
+    edge_color: str = "#444444",
+) -> Any:
+    """Fill each clipped cell (holes left open), coloured by its index, and return the Axes."""
+    from matplotlib.collections import PathCollection
+    from matplotlib.path import Path
+
+    if ax is None:
+        _, ax = _pyplot().subplots(figsize=(7, 7))
+    paths, colors = [], []
+    palette = _pyplot().get_cmap(cmap)
+    for i in range(len(cells)):
+        first, last = cells.cell_offsets[i], cells.cell_offsets[i + 1]
+        rings = cells.part_offsets[first], cells.part_offsets[last]
+        loops = [
+            cells.coords[cells.ring_offsets[k] : cells.ring_offsets[k + 1]]
+            for k in range(*rings)
+        ]
+        if loops:
+            paths.append(Path.make_compound_path(*(Path(loop, closed=True) for loop in loops)))
+            colors.append(palette(i % palette.N))
+    collection = PathCollection(paths, facecolors=colors, edgecolors=edge_color, linewidths=0.4)
+    collection.set_transform(ax.transData)
+    ax.add_collection(collection)
+    return _frame(ax, cells.coords)

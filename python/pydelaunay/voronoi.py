@@ -1,0 +1,396 @@
+"""`Voronoi`: the Voronoi diagram of a point set, from its Delaunay triangulation, and its cells
+clipped to a box or to a polygon with holes."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import _core
+from .constrained import ConstrainedDelaunay, IntersectingConstraintsError, triangulate_polygon
+from .delaunay import Delaunay, _frozen
+
+__all__ = ["Voronoi", "VoronoiCells"]
+
+IndexArray = NDArray[np.int32]
+FloatArray = NDArray[np.float64]
+
+
+def _unit(v: FloatArray) -> FloatArray:
+    """Rows of ``v`` scaled to length 1 (scaled by their largest entry first: no overflow)."""
+    v = v / np.abs(v).max(axis=1, keepdims=True)
+    unit: FloatArray = v / np.hypot(v[:, 0], v[:, 1])[:, None]
+    return unit
+
+
+def _segment_ids(offsets: IndexArray) -> IndexArray:
+    """For ragged rows given by ``offsets``, the row of every value."""
+    rows = np.arange(len(offsets) - 1, dtype=np.int32)
+    return np.repeat(rows, np.diff(offsets))
+
+
+class Voronoi:
+    """Voronoi diagram of points in the plane, in the layout of :class:`scipy.spatial.Voronoi`.
+
+    Built from the exact Delaunay triangulation: the Voronoi vertices are the circumcentres of
+    the triangles, each ridge is the bisector of a Delaunay edge, and its two vertices are the
+    circumcentres of the triangles beside that edge.
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 2), or Delaunay
+        The sites. A :class:`pydelaunay.Delaunay` is used as it is, without triangulating again.
+
+    Attributes
+    ----------
+    points : ndarray of float64, shape (n, 2)
+        The sites, in input order.
+    vertices : ndarray of float64, shape (v, 2)
+        The Voronoi vertices. Triangles whose four points are exactly cocircular (exact
+        in-circle test), as the two halves of every square of a grid, have one circumcentre:
+        they make one vertex, and the zero-length ridge between them is dropped, as in Qhull.
+    ridge_points : ndarray of int32, shape (r, 2)
+        The two sites on either side of each ridge (a Delaunay edge).
+    ridge_vertices : ndarray of int32, shape (r, 2)
+        The two Voronoi vertices of each ridge; -1 (listed first) for a ray to infinity.
+    ridge_directions : ndarray of float64, shape (r, 2)
+        For each ray (a ridge with a -1), the unit direction in which it runs from its vertex to
+        infinity, away from the points. NaN rows for finite ridges. For collinear sites every
+        ridge is a whole line, ``[-1, -1]``, through the midpoint of its two sites in this
+        direction (and the opposite one).
+    regions : list of list of int
+        The Voronoi vertices around each region, counter-clockwise; an unbounded region starts
+        with -1, which stands for the part at infinity between its last and first vertex.
+    point_region : ndarray of int32, shape (n,)
+        The region of each site. An exact duplicate of an earlier site shares its region.
+    delaunay : Delaunay
+        The triangulation the diagram was built from.
+
+    Notes
+    -----
+    For collinear sites (``delaunay.dimension == 1``) there are no vertices: the ridges are
+    parallel lines between consecutive sites, and every region is ``[-1]``. A single distinct
+    site has one region ``[-1]``, the whole plane, and no ridges.
+
+    Examples
+    --------
+    >>> import pydelaunay as pdl
+    >>> vor = pdl.Voronoi([[0, 0], [1, 0], [0, 1], [1, 1], [0.5, 0.5]])
+    >>> vor.vertices.tolist()
+    [[0.5, 0.0], [1.0, 0.5], [0.0, 0.5], [0.5, 1.0]]
+    >>> len(vor.ridge_points), vor.regions[vor.point_region[4]]
+    (8, [0, 1, 3, 2])
+    >>> cells = vor.cells(clip=(0, 0, 1, 1))
+    >>> cells.areas.tolist()
+    [0.125, 0.125, 0.125, 0.125, 0.5]
+    """
+
+    def __init__(self, points: Any) -> None:
+        tri = points if isinstance(points, Delaunay) else Delaunay(points)
+        self.delaunay = tri
+        kept = tri.vertex_of_point == np.arange(tri.npoints)
+        region_of_kept = np.cumsum(kept, dtype=np.int32) - 1
+        self.point_region: IndexArray = _frozen(region_of_kept[tri.vertex_of_point])
+        if tri.dimension == 2:
+            self._init_planar(tri)
+        else:
+            self._init_linear(tri, kept)
+        self._regions: list[list[int]] | None = None
+
+    def _init_planar(self, tri: Delaunay) -> None:
+        topo = _core.voronoi_topology(
+            tri.points, tri.simplices, tri.neighbors, tri.vertex_of_point
+        )
+        self.vertices: FloatArray = _frozen(tri.circumcenters[topo["vertex_triangle"]])
+        self.ridge_points: IndexArray = _frozen(topo["ridge_points"])
+        self.ridge_vertices: IndexArray = _frozen(topo["ridge_vertices"])
+        directions = np.full((len(self.ridge_points), 2), np.nan)
+        ray = self.ridge_vertices[:, 0] < 0
+        # The hull edge of a ray runs counter-clockwise around the hull: the outside is on
+        # its right.
+        a, b = (tri.points[self.ridge_points[ray, i]] for i in (0, 1))
+        if ray.any():
+            directions[ray] = _unit(np.stack([b[:, 1] - a[:, 1], a[:, 0] - b[:, 0]], axis=1))
+        self.ridge_directions: FloatArray = _frozen(directions)
+        self._region_offsets, self._region_vertices = (
+            topo["region_offsets"],
+            topo["region_vertices"],
+        )
+        self._neighbor_offsets, self._neighbor_indices = (
+            topo["neighbor_offsets"],
+            topo["neighbor_indices"],
+        )
+
+    def _init_linear(self, tri: Delaunay, kept: NDArray[np.bool_]) -> None:
+        """Collinear sites, one site or none: parallel ridges, no vertices."""
+        self.vertices = _frozen(np.empty((0, 2)))
+        chain = tri.hull_vertices if tri.dimension == 1 else np.empty(0, dtype=np.int32)
+        self.ridge_points = _frozen(np.stack([chain[:-1], chain[1:]], axis=1).astype(np.int32))
+        self.ridge_vertices = _frozen(np.full((len(self.ridge_points), 2), -1, dtype=np.int32))
+        d = tri.points[self.ridge_points[:, 1]] - tri.points[self.ridge_points[:, 0]]
+        self.ridge_directions = _frozen(
+            _unit(np.stack([-d[:, 1], d[:, 0]], axis=1)) if len(d) else np.empty((0, 2))
+        )
+        self._region_offsets = np.concatenate([[0], np.cumsum(kept)]).astype(np.int32)
+        self._region_vertices = np.full(int(kept.sum()), -1, dtype=np.int32)
+        self._neighbor_offsets, self._neighbor_indices = tri.vertex_neighbor_vertices
+
+    def __repr__(self) -> str:
+        return (
+            f"Voronoi(npoints={len(self.points)}, nvertices={len(self.vertices)}, "
+            f"nridges={len(self.ridge_points)})"
+        )
+
+    @property
+    def points(self) -> FloatArray:
+        return self.delaunay.points
+
+    @property
+    def regions(self) -> list[list[int]]:
+        if self._regions is None:
+            kept = self.delaunay.vertices
+            flat = self._region_vertices.tolist()
+            bounds = self._region_offsets.tolist()
+            self._regions = [flat[bounds[k] : bounds[k + 1]] for k in kept.tolist()]
+        return self._regions
+
+    def cells(self, clip: Any) -> VoronoiCells:
+        """Each site's Voronoi cell intersected with a box or a polygon: finite polygons.
+
+        Parameters
+        ----------
+        clip : (xmin, ymin, xmax, ymax), ring, sequence of rings, or shapely (Multi)Polygon
+            The region to clip to. A box; a ring of shape (k, 2); a sequence of rings, the
+            first the exterior and the rest holes (odd nesting levels are inside, as in
+            :func:`pydelaunay.triangulate_polygon`); or a shapely Polygon or MultiPolygon.
+            Rings must not cross themselves or each other (decided exactly).
+
+        Returns
+        -------
+        VoronoiCells
+            One (possibly empty, possibly multi-part) polygon per site, in input order. An
+            exact duplicate of an earlier site gets an empty cell: its area is counted once,
+            in the cell of the first site at that place, so the areas sum to the area of
+            ``clip``.
+
+        Notes
+        -----
+        Unbounded cells are clipped exactly: every cell is the clip region cut by the
+        bisectors with the site's Delaunay neighbours, with no far-away stand-in for
+        infinity. For a polygon, only the cells that its boundary crosses are clipped
+        against it; the others are kept whole or dropped by one point-in-domain test.
+
+        Examples
+        --------
+        >>> import pydelaunay as pdl
+        >>> vor = pdl.Voronoi([[1, 1], [3, 1]])
+        >>> vor.cells(clip=(0, 0, 4, 2)).areas.tolist()
+        [4.0, 4.0]
+        >>> square = [[0, 0], [4, 0], [4, 2], [0, 2]]
+        >>> hole = [[0.5, 0.5], [1.5, 0.5], [1.5, 1.5], [0.5, 1.5]]
+        >>> vor.cells(clip=[square, hole]).areas.tolist()
+        [3.0, 4.0]
+        """
+        rings, box = _parse_clip(clip)
+        if box is not None:
+            offsets, coords = self._convex_cells(box)
+            return VoronoiCells.from_rings(offsets, coords)
+        return self._domain_cells(_clip_domain(rings))
+
+    def _convex_cells(self, ring: FloatArray) -> tuple[IndexArray, FloatArray]:
+        offsets, coords = _core.convex_cells(
+            self.points,
+            self._neighbor_offsets,
+            self._neighbor_indices,
+            self._region_offsets,
+            self._region_vertices,
+            np.ascontiguousarray(self.vertices),
+            ring,
+        )
+        return offsets, coords
+
+    def _domain_cells(self, cdt: ConstrainedDelaunay) -> VoronoiCells:
+        j, i = np.nonzero(cdt.neighbors < 0)
+        s = cdt.simplices
+        # A domain triangle is counter-clockwise, so its boundary edges have the domain on the
+        # left.
+        edges = np.ascontiguousarray(np.stack([s[j, (i + 1) % 3], s[j, (i + 2) % 3]], axis=1))
+        ends = cdt.points[edges.ravel()]
+        lo, hi = ends.min(axis=0), ends.max(axis=0)
+        offsets, coords = self._convex_cells(_box_ring(lo[0], lo[1], hi[0], hi[1]))
+        counts = np.diff(offsets)
+        sums = np.stack(
+            [np.bincount(_segment_ids(offsets), coords[:, k], len(counts)) for k in (0, 1)],
+            axis=1,
+        )
+        centroids = sums / np.maximum(counts, 1)[:, None]
+        probe = (cdt.find_simplex(centroids) >= 0).astype(np.uint8)
+        parts = _core.clip_cells_to_domain(
+            offsets, coords, np.ascontiguousarray(cdt.points), edges, probe
+        )
+        return VoronoiCells(*parts)
+
+    def plot(self, ax: Any = None, **kwargs: Any) -> Any:
+        """Draw the ridges (rays to the edge of the view) and the sites with matplotlib.
+
+        Returns the matplotlib Axes. See :func:`pydelaunay.plotting.plot_voronoi`.
+        """
+        from .plotting import plot_voronoi
+
+        return plot_voronoi(self, ax=ax, **kwargs)
+
+
+def _box_ring(xmin: float, ymin: float, xmax: float, ymax: float) -> FloatArray:
+    return np.array([[xmin, ymin], [xmax, ymin], [xmax, ymax], [xmin, ymax]], dtype=np.float64)
+
+
+_CLIP_FORMS = (
+    "clip must be a box (xmin, ymin, xmax, ymax), a ring of shape (k, 2), a sequence of "
+    "rings or a shapely (Multi)Polygon"
+)
+
+
+def _parse_clip(clip: Any) -> tuple[Any, FloatArray | None]:
+    """(rings, None) for a polygon, (None, box ring) for a box; ValueErrors name ``clip``."""
+    if hasattr(clip, "geom_type"):
+        if clip.geom_type not in ("Polygon", "MultiPolygon"):
+            raise ValueError(f"{_CLIP_FORMS}, not a shapely {clip.geom_type}")
+        return clip, None
+    try:
+        raw = np.asarray(clip, dtype=np.float64)
+    except (TypeError, ValueError):
+        raw = None  # ragged: a sequence of rings
+    if raw is not None and raw.shape == (4,):
+        if not np.isfinite(raw).all():
+            raise ValueError(f"clip has a non-finite bound: {raw.tolist()}")
+        xmin, ymin, xmax, ymax = raw.tolist()
+        if not (xmin < xmax and ymin < ymax):
+            raise ValueError(f"clip must have xmin < xmax and ymin < ymax, got {raw.tolist()}")
+        return None, _box_ring(xmin, ymin, xmax, ymax)
+    if raw is not None and raw.ndim == 2:
+        return [raw], None
+    if raw is not None and raw.ndim == 3 or raw is None and isinstance(clip, (list, tuple)):
+        return list(clip), None
+    raise ValueError(f"{_CLIP_FORMS}, got {type(clip).__name__} of shape {np.shape(clip)}")
+
+
+def _clip_domain(rings: Any) -> ConstrainedDelaunay:
+    """The clip polygon's constrained triangulation; crossing rings are an error."""
+    exterior, holes = (rings, []) if hasattr(rings, "geom_type") else (rings[0], rings[1:])
+    try:
+        return triangulate_polygon(exterior, holes, on_intersection="raise")
+    except IntersectingConstraintsError as exc:
+        raise IntersectingConstraintsError(f"clip: the rings cross themselves: {exc}") from None
+    except ValueError as exc:
+        raise ValueError(f"clip: {exc}") from None
+
+
+class VoronoiCells:
+    """Voronoi cells clipped to a region: one polygon (possibly empty or in parts) per site.
+
+    A cell is a list of parts, each an exterior ring (counter-clockwise) followed by its holes
+    (clockwise); rings are not closed (the first point is not repeated). Most cells are one
+    ring, and ``offsets`` and ``coords`` are all they need; the nesting below describes the
+    rest, in the layout of GeoArrow and ``shapely.from_ragged_array``.
+
+    Attributes
+    ----------
+    coords : ndarray of float64, shape (total, 2)
+        The points of every ring, cell after cell.
+    offsets : ndarray of int32, shape (n + 1,)
+        Cell ``i``'s points (all its rings) are ``coords[offsets[i]:offsets[i + 1]]``.
+    areas : ndarray of float64, shape (n,)
+        The area of each cell (holes subtracted).
+    ring_offsets : ndarray of int32, shape (r + 1,)
+        Ring ``k`` is ``coords[ring_offsets[k]:ring_offsets[k + 1]]``.
+    part_offsets : ndarray of int32, shape (p + 1,)
+        Part ``q`` is rings ``part_offsets[q]`` (its exterior) to ``part_offsets[q + 1] - 1``.
+    cell_offsets : ndarray of int32, shape (n + 1,)
+        Cell ``i`` is parts ``cell_offsets[i]`` to ``cell_offsets[i + 1] - 1``; none if empty.
+
+    Examples
+    --------
+    >>> import pydelaunay as pdl
+    >>> cells = pdl.Voronoi([[1, 1], [3, 1]]).cells(clip=(0, 0, 4, 2))
+    >>> cells.polygon(1).tolist()
+    [[2.0, 0.0], [4.0, 0.0], [4.0, 2.0], [2.0, 2.0]]
+    """
+
+    def __init__(
+        self,
+        cell_offsets: IndexArray,
+        part_offsets: IndexArray,
+        ring_offsets: IndexArray,
+        coords: FloatArray,
+    ) -> None:
+        self.cell_offsets = _frozen(cell_offsets)
+        self.part_offsets = _frozen(part_offsets)
+        self.ring_offsets = _frozen(ring_offsets)
+        self.coords = _frozen(coords)
+        self.offsets = _frozen(ring_offsets[part_offsets[cell_offsets]])
+
+    @classmethod
+    def from_rings(cls, offsets: IndexArray, coords: FloatArray) -> VoronoiCells:
+        """Cells of one ring each (or none, for an empty one), from ring offsets per cell."""
+        nonempty = np.diff(offsets) > 0
+        cell_offsets = np.concatenate([[0], np.cumsum(nonempty)]).astype(np.int32)
+        ring_offsets = np.concatenate([[0], offsets[1:][nonempty]]).astype(np.int32)
+        part_offsets = np.arange(len(ring_offsets), dtype=np.int32)
+        return cls(cell_offsets, part_offsets, ring_offsets, coords)
+
+    def __len__(self) -> int:
+        return len(self.cell_offsets) - 1
+
+    def __repr__(self) -> str:
+        return f"VoronoiCells(ncells={len(self)}, nrings={len(self.ring_offsets) - 1})"
+
+    @property
+    def areas(self) -> FloatArray:
+        if not hasattr(self, "_areas"):
+            ring = _segment_ids(self.ring_offsets)
+            starts = self.ring_offsets[:-1]
+            # Relative to its ring's first point, a ring's shoelace sum does not cancel
+            # catastrophically far from the origin.
+            local = self.coords - self.coords[starts[ring]] if len(ring) else self.coords
+            nxt = np.arange(1, len(local) + 1)
+            nxt[self.ring_offsets[1:] - 1] = starts
+            twice = local[:, 0] * local[nxt, 1] - local[nxt, 0] * local[:, 1]
+            ring_area = 0.5 * np.bincount(ring, twice, len(starts))
+            part = _segment_ids(self.part_offsets)
+            cell = _segment_ids(self.cell_offsets)
+            part_area = np.bincount(part, ring_area, len(self.part_offsets) - 1)
+            self._areas = _frozen(np.bincount(cell, part_area, len(self)))
+        return self._areas
+
+    def polygon(self, i: int) -> FloatArray:
+        """Cell ``i``'s points, all its rings one after the other (see ``ring_offsets``)."""
+        return self.coords[self.offsets[i] : self.offsets[i + 1]]
+
+    def to_shapely(self) -> NDArray[np.object_]:
+        """The cells as shapely geometries (needs shapely 2): an object array of shape (n,).
+
+        A cell of one part is a Polygon, any other a MultiPolygon (empty for an empty cell).
+        """
+        import shapely
+
+        starts, ends = self.ring_offsets[:-1], self.ring_offsets[1:]
+        # shapely wants closed rings: each ring's first point again after its last.
+        closed_index = np.insert(np.arange(len(self.coords)), ends, starts)
+        closed_offsets = (self.ring_offsets + np.arange(len(self.ring_offsets))).astype(np.int64)
+        geoms = shapely.from_ragged_array(
+            shapely.GeometryType.MULTIPOLYGON,
+            self.coords[closed_index],
+            (closed_offsets, self.part_offsets, self.cell_offsets),
+        )
+        single = np.diff(self.cell_offsets) == 1
+        geoms[single] = shapely.get_geometry(geoms[single], 0)
+        result: NDArray[np.object_] = geoms
+        return result
+
+    def plot(self, ax: Any = None, **kwargs: Any) -> Any:
+        """Fill each cell with matplotlib. See :func:`pydelaunay.plotting.plot_cells`."""
+        from .plotting import plot_cells
+
+        return plot_cells(self, ax=ax, **kwargs)
