@@ -172,8 +172,7 @@ def plot_cells(
         first, last = cells.cell_offsets[i], cells.cell_offsets[i + 1]
         rings = cells.part_offsets[first], cells.part_offsets[last]
         loops = [
-            cells.coords[cells.ring_offsets[k] : cells.ring_offsets[k + 1]]
-            for k in range(*rings)
+            cells.coords[cells.ring_offsets[k] : cells.ring_offsets[k + 1]] for k in range(*rings)
         ]
         if loops:
             paths.append(Path.make_compound_path(*(Path(loop, closed=True) for loop in loops)))

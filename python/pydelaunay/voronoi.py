@@ -78,10 +78,10 @@ class Voronoi:
     --------
     >>> import pydelaunay as pdl
     >>> vor = pdl.Voronoi([[0, 0], [1, 0], [0, 1], [1, 1], [0.5, 0.5]])
-    >>> vor.vertices.tolist()
-    [[0.5, 0.0], [1.0, 0.5], [0.0, 0.5], [0.5, 1.0]]
-    >>> len(vor.ridge_points), vor.regions[vor.point_region[4]]
-    (8, [0, 1, 3, 2])
+    >>> sorted(map(tuple, vor.vertices.tolist()))
+    [(0.0, 0.5), (0.5, 0.0), (0.5, 1.0), (1.0, 0.5)]
+    >>> len(vor.ridge_points), sorted(vor.regions[vor.point_region[4]])
+    (8, [0, 1, 2, 3])
     >>> cells = vor.cells(clip=(0, 0, 1, 1))
     >>> cells.areas.tolist()
     [0.125, 0.125, 0.125, 0.125, 0.5]
@@ -100,9 +100,7 @@ class Voronoi:
         self._regions: list[list[int]] | None = None
 
     def _init_planar(self, tri: Delaunay) -> None:
-        topo = _core.voronoi_topology(
-            tri.points, tri.simplices, tri.neighbors, tri.vertex_of_point
-        )
+        topo = _core.voronoi_topology(tri.points, tri.simplices, tri.neighbors, tri.vertex_of_point)
         self.vertices: FloatArray = _frozen(tri.circumcenters[topo["vertex_triangle"]])
         self.ridge_points: IndexArray = _frozen(topo["ridge_points"])
         self.ridge_vertices: IndexArray = _frozen(topo["ridge_vertices"])
@@ -260,20 +258,22 @@ def _parse_clip(clip: Any) -> tuple[Any, FloatArray | None]:
         return clip, None
     try:
         raw = np.asarray(clip, dtype=np.float64)
-    except (TypeError, ValueError):
-        raw = None  # ragged: a sequence of rings
-    if raw is not None and raw.shape == (4,):
+    except (TypeError, ValueError):  # ragged: rings of different lengths
+        if isinstance(clip, (list, tuple)) and len(clip) > 0:
+            return list(clip), None
+        raise ValueError(f"{_CLIP_FORMS}, got {type(clip).__name__}") from None
+    if raw.shape == (4,):
         if not np.isfinite(raw).all():
             raise ValueError(f"clip has a non-finite bound: {raw.tolist()}")
         xmin, ymin, xmax, ymax = raw.tolist()
         if not (xmin < xmax and ymin < ymax):
             raise ValueError(f"clip must have xmin < xmax and ymin < ymax, got {raw.tolist()}")
         return None, _box_ring(xmin, ymin, xmax, ymax)
-    if raw is not None and raw.ndim == 2:
-        return [raw], None
-    if raw is not None and raw.ndim == 3 or raw is None and isinstance(clip, (list, tuple)):
+    if raw.ndim == 2 and raw.shape[1] == 2:
+        return [clip], None
+    if raw.ndim == 3 and raw.shape[0] > 0 and raw.shape[2] == 2:
         return list(clip), None
-    raise ValueError(f"{_CLIP_FORMS}, got {type(clip).__name__} of shape {np.shape(clip)}")
+    raise ValueError(f"{_CLIP_FORMS}, got {type(clip).__name__} of shape {raw.shape}")
 
 
 def _clip_domain(rings: Any) -> ConstrainedDelaunay:
