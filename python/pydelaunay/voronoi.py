@@ -3,6 +3,8 @@ clipped to a box or to a polygon with holes."""
 
 from __future__ import annotations
 
+import math
+from fractions import Fraction
 from typing import Any
 
 import numpy as np
@@ -101,7 +103,10 @@ class Voronoi:
 
     def _init_planar(self, tri: Delaunay) -> None:
         topo = _core.voronoi_topology(tri.points, tri.simplices, tri.neighbors, tri.vertex_of_point)
-        self.vertices: FloatArray = _frozen(tri.circumcenters[topo["vertex_triangle"]])
+        corners = tri.points[tri.simplices[topo["vertex_triangle"]]]
+        self.vertices: FloatArray = _frozen(
+            _exact_where_overflowed(tri.circumcenters[topo["vertex_triangle"]], corners)
+        )
         self.ridge_points: IndexArray = _frozen(topo["ridge_points"])
         self.ridge_vertices: IndexArray = _frozen(topo["ridge_vertices"])
         directions = np.full((len(self.ridge_points), 2), np.nan)
@@ -238,6 +243,28 @@ class Voronoi:
         from .plotting import plot_voronoi
 
         return plot_voronoi(self, ax=ax, **kwargs)
+
+
+def _exact_circumcenter(corners: FloatArray) -> tuple[float, float]:
+    """The circumcentre of a triangle in rational arithmetic, rounded once."""
+    (ax, ay), (bx, by), (cx, cy) = ([Fraction(float(v)) for v in row] for row in corners)
+    bx, by, cx, cy = bx - ax, by - ay, cx - ax, cy - ay
+    det = 2 * (bx * cy - by * cx)
+    b2, c2 = bx * bx + by * by, cx * cx + cy * cy
+    try:
+        return float(ax + (cy * b2 - by * c2) / det), float(ay + (bx * c2 - cx * b2) / det)
+    except OverflowError:  # beyond the doubles: it stays at infinity
+        return math.inf, math.inf
+
+
+def _exact_where_overflowed(centers: FloatArray, corners: FloatArray) -> FloatArray:
+    """Circumcentres of triangles too flat for float arithmetic (the determinant rounded to
+    zero), computed again exactly. They are few: slivers one ulp off a line."""
+    bad = np.flatnonzero(~np.isfinite(centers).all(axis=1))
+    if len(bad):
+        centers = centers.copy()
+        centers[bad] = [_exact_circumcenter(corners[k]) for k in bad]
+    return centers
 
 
 def _box_ring(xmin: float, ymin: float, xmax: float, ymax: float) -> FloatArray:
