@@ -29,6 +29,7 @@ py::dict topology(const PointArray& points, const IndexArray& simplices, const I
     py::dict out;
     out["triangle_vertex"] = ragged_values(std::move(t.triangle_vertex), 1);
     out["vertex_triangle"] = ragged_values(std::move(t.vertex_triangle), 1);
+    out["vertices"] = ragged_values(std::move(t.vertices), 2);
     out["ridge_points"] = ragged_values(std::move(t.ridge_points), 2);
     out["ridge_vertices"] = ragged_values(std::move(t.ridge_vertices), 2);
     out["region_offsets"] = ragged_values(std::move(t.regions.offsets), 1);

@@ -3,11 +3,25 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <thread>
 
 #include "pydelaunay/predicates.hpp"
 
 namespace pydelaunay {
 namespace {
+
+// Calls work(begin, end) on slices of [0, n), one per hardware thread, when n is large enough
+// to be worth the threads.
+template <class Work>
+void parallel_for(std::size_t n, Work work) {
+    constexpr std::size_t kMinPerThread = 100000;
+    const std::size_t threads =
+        std::clamp<std::size_t>(n / kMinPerThread, 1, std::max(1u, std::thread::hardware_concurrency()));
+    std::vector<std::thread> pool;
+    for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, n * t / threads, n * (t + 1) / threads);
+    work(std::size_t{0}, n / threads);
+    for (std::thread& thread : pool) thread.join();
+}
 
 // -- topology --------------------------------------------------------------------------------
 
@@ -24,26 +38,54 @@ Index corner_of(const Index* simplices, Index j, Index v) {
     return t[0] == v ? 0 : t[1] == v ? 1 : 2;
 }
 
+// Whether d lies exactly on the circle through a, b, c. Shewchuk's static error bound settles
+// almost every case in floating point; the rest (and anything near underflow or overflow, where
+// the bound does not hold) goes to the exact predicate.
+bool cocircular(const double* a, const double* b, const double* c, const double* d) {
+    const double adx = a[0] - d[0], ady = a[1] - d[1], bdx = b[0] - d[0], bdy = b[1] - d[1];
+    const double cdx = c[0] - d[0], cdy = c[1] - d[1];
+    const double alift = adx * adx + ady * ady, blift = bdx * bdx + bdy * bdy;
+    const double clift = cdx * cdx + cdy * cdy;
+    const double det =
+        alift * (bdx * cdy - cdx * bdy) + blift * (cdx * ady - adx * cdy) + clift * (adx * bdy - bdx * ady);
+    const double permanent = (std::abs(bdx * cdy) + std::abs(cdx * bdy)) * alift +
+                             (std::abs(cdx * ady) + std::abs(adx * cdy)) * blift +
+                             (std::abs(adx * bdy) + std::abs(bdx * ady)) * clift;
+    constexpr double kEpsilon = 0x1p-53;
+    constexpr double kBound = (10.0 + 96.0 * kEpsilon) * kEpsilon;
+    constexpr double kSafeMin = 1e-250, kSafeMax = 1e250;
+    if (permanent > kSafeMin && permanent < kSafeMax && std::abs(det) > kBound * permanent) return false;
+    std::int8_t side;
+    incircle(a, b, c, d, 1, &side);
+    return side == 0;
+}
+
 // Exactly cocircular neighbours share a circumcentre, so they are one Voronoi vertex.
 void merge_cocircular(const TriangulationView& tri, VoronoiTopology& out) {
     const auto m = static_cast<Index>(tri.m);
+    const double* p = tri.xy;
+    // Cocircular pairs are rare (but for grids): found in parallel, merged afterwards.
+    const std::size_t threads = std::max(1u, std::thread::hardware_concurrency());
+    std::vector<std::vector<std::pair<Index, Index>>> pairs(threads);
+    parallel_for(tri.m, [&](std::size_t begin, std::size_t end) {
+        auto& found = pairs[begin * threads / tri.m];
+        for (auto j = static_cast<Index>(begin); j < static_cast<Index>(end); ++j) {
+            const Index* t = tri.simplices + 3 * j;
+            for (int i = 0; i < 3; ++i) {
+                const Index k = tri.neighbors[3 * j + i];
+                if (k <= j) continue;  // each interior edge once; hull edges never
+                const Index* u = tri.simplices + 3 * k;
+                const Index a = t[(i + 1) % 3], b = t[(i + 2) % 3];
+                const Index opposite = u[0] != a && u[0] != b ? u[0] : u[1] != a && u[1] != b ? u[1] : u[2];
+                if (cocircular(p + 2 * t[0], p + 2 * t[1], p + 2 * t[2], p + 2 * opposite))
+                    found.emplace_back(j, k);
+            }
+        }
+    });
     std::vector<Index> parent(tri.m);
     for (Index j = 0; j < m; ++j) parent[j] = j;
-    const double* p = tri.xy;
-    for (Index j = 0; j < m; ++j) {
-        const Index* t = tri.simplices + 3 * j;
-        for (int i = 0; i < 3; ++i) {
-            const Index k = tri.neighbors[3 * j + i];
-            if (k <= j) continue;  // each interior edge once; hull edges never
-            const Index* u = tri.simplices + 3 * k;
-            const Index opposite = u[0] != t[(i + 1) % 3] && u[0] != t[(i + 2) % 3]   ? u[0]
-                                   : u[1] != t[(i + 1) % 3] && u[1] != t[(i + 2) % 3] ? u[1]
-                                                                                      : u[2];
-            std::int8_t side;
-            incircle(p + 2 * t[0], p + 2 * t[1], p + 2 * t[2], p + 2 * opposite, 1, &side);
-            if (side == 0) parent[find_root(parent, j)] = find_root(parent, k);
-        }
-    }
+    for (const auto& found : pairs)
+        for (const auto& [j, k] : found) parent[find_root(parent, j)] = find_root(parent, k);
     out.triangle_vertex.assign(tri.m, -1);
     std::vector<Index> vertex_of_root(tri.m, -1);
     for (Index j = 0; j < m; ++j) {
@@ -56,8 +98,30 @@ void merge_cocircular(const TriangulationView& tri, VoronoiTopology& out) {
     }
 }
 
+// As Delaunay.circumcenters computes them: in half coordinates no difference overflows, and in
+// units of the triangle's size squares neither underflow nor overflow.
+void circumcenters(const TriangulationView& tri, VoronoiTopology& out) {
+    out.vertices.resize(2 * out.vertex_triangle.size());
+    parallel_for(out.vertex_triangle.size(), [&](std::size_t begin, std::size_t end) {
+        for (std::size_t v = begin; v < end; ++v) {
+            const Index* t = tri.simplices + 3 * out.vertex_triangle[v];
+            const double ax = 0.5 * tri.xy[2 * t[0]], ay = 0.5 * tri.xy[2 * t[0] + 1];
+            double d1x = 0.5 * tri.xy[2 * t[1]] - ax, d1y = 0.5 * tri.xy[2 * t[1] + 1] - ay;
+            double d2x = 0.5 * tri.xy[2 * t[2]] - ax, d2y = 0.5 * tri.xy[2 * t[2] + 1] - ay;
+            const double scale = std::max({std::abs(d1x), std::abs(d1y), std::abs(d2x), std::abs(d2y)});
+            d1x /= scale, d1y /= scale, d2x /= scale, d2y /= scale;
+            const double det = 2.0 * (d1x * d2y - d1y * d2x);
+            const double n1 = d1x * d1x + d1y * d1y, n2 = d2x * d2x + d2y * d2y;
+            out.vertices[2 * v] = 2.0 * (ax + scale * ((d2y * n1 - d1y * n2) / det));
+            out.vertices[2 * v + 1] = 2.0 * (ay + scale * ((d1x * n2 - d2x * n1) / det));
+        }
+    });
+}
+
 void collect_ridges(const TriangulationView& tri, VoronoiTopology& out) {
     const auto m = static_cast<Index>(tri.m);
+    out.ridge_points.reserve(3 * tri.m + 3);
+    out.ridge_vertices.reserve(3 * tri.m + 3);
     const auto& vertex = out.triangle_vertex;
     for (Index j = 0; j < m; ++j) {
         for (int i = 0; i < 3; ++i) {
@@ -71,44 +135,68 @@ void collect_ridges(const TriangulationView& tri, VoronoiTopology& out) {
     }
 }
 
+// Rows sized from counts: offsets[v + 1] - offsets[v] = count[v].
+std::vector<Index> prefix_sum(const std::vector<Index>& count) {
+    std::vector<Index> offsets(count.size() + 1, 0);
+    for (std::size_t v = 0; v < count.size(); ++v) offsets[v + 1] = offsets[v] + count[v];
+    return offsets;
+}
+
 // Walks the triangles around every kept point counter-clockwise, from the hull for hull points.
+// The walks run in triangle order, not point order: neighbouring triangles are near each other
+// in memory, points in input order are not, and cache misses would dominate.
 void walk_regions(const TriangulationView& tri, VoronoiTopology& out) {
     // start[v] = 3j + i for a corner of v; for a hull point, the corner whose clockwise
     // neighbour is outside, so that the walk covers its fan in one sweep.
-    std::vector<Index> start(tri.n, -1);
+    std::vector<Index> start(tri.n, -1), degree(tri.n, 0);
     for (std::size_t c = 0; c < 3 * tri.m; ++c) {
         const Index v = tri.simplices[c];
         const std::size_t j = c / 3, i = c % 3;
-        if (start[v] < 0 || tri.neighbors[3 * j + (i + 2) % 3] < 0) start[v] = static_cast<Index>(c);
+        const bool hull = tri.neighbors[3 * j + (i + 2) % 3] < 0;
+        ++degree[v];
+        if (start[v] < 0 || hull) start[v] = static_cast<Index>(c);
+        if (hull) ++degree[v];  // the -1 of its region; the last neighbour of its fan
     }
+    // A point has as many neighbours as triangles, one more on the hull; its region at most as
+    // many vertices (fewer once cocircular triangles merge), written into these slots first.
+    out.neighbors.offsets = prefix_sum(degree);
+    out.neighbors.values.resize(out.neighbors.offsets.back());
+    std::vector<Index> length(tri.n, 0);
+    std::vector<Index> slots(out.neighbors.offsets.back());
     const auto& vertex = out.triangle_vertex;
-    for (std::size_t v = 0; v < tri.n; ++v) {
-        auto& region = out.regions.values;
-        auto& around = out.neighbors.values;
-        if (start[v] >= 0) {
-            const Index first = start[v] / 3;
-            const bool unbounded = tri.neighbors[3 * first + (start[v] % 3 + 2) % 3] < 0;
-            if (unbounded) region.push_back(-1);
-            const std::size_t region_start = region.size();
-            Index j = first, i = start[v] % 3;
+    parallel_for(3 * tri.m, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t c = begin; c < end; ++c) {
+            const Index v = tri.simplices[c];
+            if (start[v] != static_cast<Index>(c)) continue;
+            Index* region = slots.data() + out.neighbors.offsets[v];
+            Index* around = out.neighbors.values.data() + out.neighbors.offsets[v];
+            const Index first = static_cast<Index>(c / 3);
+            const bool unbounded = tri.neighbors[3 * first + (c % 3 + 2) % 3] < 0;
+            Index r = 0;
+            if (unbounded) region[r++] = -1;
+            const Index region_start = r;
+            Index j = first, i = static_cast<Index>(c % 3);
             while (true) {
-                if (region.size() == region_start || region.back() != vertex[j]) region.push_back(vertex[j]);
-                around.push_back(tri.simplices[3 * j + (i + 1) % 3]);
+                if (r == region_start || region[r - 1] != vertex[j]) region[r++] = vertex[j];
+                *around++ = tri.simplices[3 * j + (i + 1) % 3];
                 const Index k = tri.neighbors[3 * j + (i + 1) % 3];
                 if (k < 0) {
-                    around.push_back(tri.simplices[3 * j + (i + 2) % 3]);
+                    *around++ = tri.simplices[3 * j + (i + 2) % 3];
                     break;
                 }
                 if (k == first) break;
                 j = k;
-                i = corner_of(tri.simplices, k, static_cast<Index>(v));
+                i = corner_of(tri.simplices, k, v);
             }
-            if (!unbounded && region.size() - region_start > 1 && region.back() == region[region_start])
-                region.pop_back();
+            if (!unbounded && r - region_start > 1 && region[r - 1] == region[region_start]) --r;
+            length[v] = r;
         }
-        out.regions.offsets.push_back(static_cast<Index>(out.regions.values.size()));
-        out.neighbors.offsets.push_back(static_cast<Index>(out.neighbors.values.size()));
-    }
+    });
+    out.regions.offsets = prefix_sum(length);
+    out.regions.values.resize(out.regions.offsets.back());
+    for (std::size_t v = 0; v < tri.n; ++v)
+        std::copy_n(slots.data() + out.neighbors.offsets[v], length[v],
+                    out.regions.values.data() + out.regions.offsets[v]);
 }
 
 // -- convex cells ----------------------------------------------------------------------------
@@ -433,6 +521,7 @@ void clip_cell_to_domain(const Ring& cell, const std::vector<Piece>& pieces, boo
 VoronoiTopology voronoi_topology(const TriangulationView& tri) {
     VoronoiTopology out;
     merge_cocircular(tri, out);
+    circumcenters(tri, out);
     collect_ridges(tri, out);
     walk_regions(tri, out);
     return out;

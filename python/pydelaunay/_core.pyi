@@ -67,8 +67,8 @@ def voronoi_topology(
     simplices: NDArray[np.int32],
     neighbors: NDArray[np.int32],
     vertex_of_point: NDArray[np.int32],
-) -> dict[str, NDArray[np.int32]]:
-    """triangle_vertex, vertex_triangle, ridge_points, ridge_vertices, region_offsets,
+) -> dict[str, NDArray[Any]]:
+    """triangle_vertex, vertex_triangle, vertices, ridge_points, ridge_vertices, region_offsets,
     region_vertices, neighbor_offsets, neighbor_indices."""
 
 def convex_cells(

@@ -103,9 +103,8 @@ class Voronoi:
 
     def _init_planar(self, tri: Delaunay) -> None:
         topo = _core.voronoi_topology(tri.points, tri.simplices, tri.neighbors, tri.vertex_of_point)
-        corners = tri.points[tri.simplices[topo["vertex_triangle"]]]
         self.vertices: FloatArray = _frozen(
-            _exact_where_overflowed(tri.circumcenters[topo["vertex_triangle"]], corners)
+            _exact_where_overflowed(topo["vertices"], tri, topo["vertex_triangle"])
         )
         self.ridge_points: IndexArray = _frozen(topo["ridge_points"])
         self.ridge_vertices: IndexArray = _frozen(topo["ridge_vertices"])
@@ -257,13 +256,12 @@ def _exact_circumcenter(corners: FloatArray) -> tuple[float, float]:
         return math.inf, math.inf
 
 
-def _exact_where_overflowed(centers: FloatArray, corners: FloatArray) -> FloatArray:
+def _exact_where_overflowed(centers: FloatArray, tri: Delaunay, triangle: IndexArray) -> FloatArray:
     """Circumcentres of triangles too flat for float arithmetic (the determinant rounded to
-    zero), computed again exactly. They are few: slivers one ulp off a line."""
-    bad = np.flatnonzero(~np.isfinite(centers).all(axis=1))
-    if len(bad):
-        centers = centers.copy()
-        centers[bad] = [_exact_circumcenter(corners[k]) for k in bad]
+    zero), computed again exactly. They are few: slivers one ulp off a line. ``triangle`` is
+    the triangle of each centre."""
+    for k in np.flatnonzero(~np.isfinite(centers).all(axis=1)):
+        centers[k] = _exact_circumcenter(tri.points[tri.simplices[triangle[k]]])
     return centers
 
 

@@ -32,6 +32,7 @@ struct VoronoiTopology {
     // cocircular neighbours) share one. Vertices are numbered by their lowest triangle.
     std::vector<Index> triangle_vertex;
     std::vector<Index> vertex_triangle;  // the lowest triangle of each Voronoi vertex
+    std::vector<double> vertices;        // its circumcentre (x, y interleaved)
     // One ridge per Delaunay edge whose two Voronoi vertices differ: the two points, the two
     // vertices (-1 first for the ray of a hull edge).
     std::vector<Index> ridge_points;
