@@ -215,6 +215,29 @@ Vec at(const double* xy, std::size_t i) { return {xy[2 * i], xy[2 * i + 1]}; }
 
 using Ring = std::vector<Vec>;
 
+double signed_area(const Ring& ring) {
+    double twice = 0;
+    for (std::size_t i = 0; i < ring.size(); ++i) twice += cross(ring[i], ring[(i + 1) % ring.size()]);
+    return 0.5 * twice;
+}
+
+// Drops points that repeat their predecessor to within two ulps (a corner computed twice, from
+// either side of it), then a ring left without area: GEOS counts such spikes and slivers as
+// self-intersections. Returns whether the ring is left.
+bool tidy(Ring& ring) {
+    double scale = 0;
+    for (const Vec& v : ring) scale = std::max({scale, std::abs(v.x), std::abs(v.y)});
+    const double tol = 2 * std::numeric_limits<double>::epsilon() * scale;
+    auto near = [tol](Vec a, Vec b) { return std::abs(a.x - b.x) <= tol && std::abs(a.y - b.y) <= tol; };
+    std::size_t kept = 0;
+    for (const Vec& v : ring)
+        if (kept == 0 || !near(v, ring[kept - 1])) ring[kept++] = v;
+    while (kept > 1 && near(ring[kept - 1], ring[0])) --kept;
+    ring.resize(kept);
+    if (ring.size() < 3 || signed_area(ring) == 0) ring.clear();
+    return !ring.empty();
+}
+
 // Keeps the part of `ring` on p's side of the bisector of p and q (Sutherland-Hodgman step).
 void clip_by_bisector(const Ring& ring, Vec p, Vec q, Ring& out) {
     out.clear();
@@ -259,7 +282,7 @@ void convex_cell(const CellInput& in, const Ring& clip, std::size_t s, Ring& cel
         clip_by_bisector(cell, p, at(in.xy, around[t]), scratch);
         cell.swap(scratch);
     }
-    if (cell.size() < 3) cell.clear();
+    tidy(cell);
 }
 
 void append_ring(const Ring& ring, std::vector<double>& coords) {
@@ -372,13 +395,9 @@ double boundary_position(const Ring& cell, Vec x, Index side) {
         const Vec off = x - (cell[q] + t * e);
         if (dot(off, off) < best) best = dot(off, off), pos = static_cast<double>(q) + t;
     }
-    return pos;
-}
-
-double signed_area(const Ring& ring) {
-    double twice = 0;
-    for (std::size_t i = 0; i < ring.size(); ++i) twice += cross(ring[i], ring[(i + 1) % ring.size()]);
-    return 0.5 * twice;
+    // The end of the last side is the start of the first: one number for one place, so that
+    // the stitching compares them alike.
+    return pos < static_cast<double>(k) ? pos : 0.0;
 }
 
 bool contains(const Ring& ring, Vec x) {  // even-odd rule
@@ -433,7 +452,7 @@ void link_pieces(const Ring& cell, const std::vector<Piece>& pieces, std::vector
         Ring loop;
         follow(i, loop);
         loop.pop_back();  // the loop's first point again
-        if (loop.size() >= 3) loops.push_back(std::move(loop));
+        if (tidy(loop)) loops.push_back(std::move(loop));
     }
 }
 
@@ -465,7 +484,7 @@ std::vector<Ring> stitch(const Ring& cell, const std::vector<Chain>& open) {
             if (next == c0) break;
             c = next;
         }
-        if (ring.size() >= 3) rings.push_back(std::move(ring));
+        if (tidy(ring)) rings.push_back(std::move(ring));
     }
     return rings;
 }
