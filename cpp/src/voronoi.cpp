@@ -358,6 +358,7 @@ struct Piece {
     Index from, to;  // the edge's endpoints (domain vertex indices)
     Vec a, b;
     Index enter, leave;
+    bool ends_on_boundary;  // b is the edge's endpoint and lies on the cell's boundary
 };
 
 // The piece of edge a -> b inside the convex counter-clockwise `cell` (Cyrus-Beck), if any.
@@ -369,7 +370,9 @@ bool clip_segment(const Ring& cell, Vec a, Vec b, Piece& piece) {
         const Vec side = cell[(q + 1) % k] - cell[q];
         const double g0 = cross(side, a - cell[q]), gd = cross(side, b - a);
         if (gd == 0) {
-            if (g0 < 0) return false;
+            // Outside, or along the cell's side against its direction: the domain lies outside
+            // the cell there, and the piece would bound nothing.
+            if (g0 < 0 || (g0 == 0 && dot(side, b - a) < 0)) return false;
         } else if (gd > 0) {
             if (-g0 / gd > t0) t0 = -g0 / gd, piece.enter = static_cast<Index>(q);
         } else if (-g0 / gd < t1) {
@@ -379,6 +382,9 @@ bool clip_segment(const Ring& cell, Vec a, Vec b, Piece& piece) {
     }
     piece.a = piece.enter < 0 ? a : a + t0 * (b - a);
     piece.b = piece.leave < 0 ? b : a + t1 * (b - a);
+    piece.ends_on_boundary = false;
+    for (std::size_t q = 0; q < k && piece.leave < 0; ++q)
+        piece.ends_on_boundary |= cross(cell[(q + 1) % k] - cell[q], b - cell[q]) == 0;
     return true;
 }
 
@@ -421,7 +427,9 @@ void link_pieces(const Ring& cell, const std::vector<Piece>& pieces, std::vector
     std::vector<Index> next(n, -1);
     std::vector<bool> has_prev(n, false), used(n, false);
     for (std::size_t i = 0; i < n; ++i) {
-        if (pieces[i].leave >= 0) continue;
+        // A domain vertex on the cell's boundary ends one chain and starts the next: the
+        // stitching decides there whether the region's boundary follows the domain or the cell.
+        if (pieces[i].leave >= 0 || pieces[i].ends_on_boundary) continue;
         for (std::size_t j = 0; j < n; ++j)
             if (!has_prev[j] && pieces[j].enter < 0 && pieces[j].from == pieces[i].to) {
                 next[i] = static_cast<Index>(j);
@@ -456,6 +464,42 @@ void link_pieces(const Ring& cell, const std::vector<Piece>& pieces, std::vector
     }
 }
 
+// Clockwise angle from direction u to direction v, in (0, 2 pi]: turning back comes last.
+double clockwise_angle(Vec u, Vec v) {
+    const double turn = -std::atan2(cross(u, v), dot(u, v));
+    constexpr double kTwoPi = 6.283185307179586;
+    return turn > 0 ? turn : turn + kTwoPi;
+}
+
+// Index of the chain to continue with after chain c leaves the cell at `leave`, and the gap to
+// it along the boundary. Where chains start at that very point, the region's boundary turns to
+// whichever of them or the cell's boundary comes first clockwise from where it came (the
+// region stays on the left): else a region pinched at a domain vertex would trace itself twice.
+std::pair<std::size_t, double> next_chain(const Ring& cell, const std::vector<Chain>& open,
+                                          const std::vector<bool>& done, std::size_t c0, std::size_t c) {
+    const double k = static_cast<double>(cell.size());
+    auto ahead = [k](double from, double to) { return std::fmod(to - from + k, k); };
+    const Chain& from = open[c];
+    const Vec back = from.points[from.points.size() - 2] - from.points.back();
+    const auto side = static_cast<std::size_t>(from.leave);
+    const double along_cell = clockwise_angle(back, cell[(side + 1) % cell.size()] - cell[side]);
+    std::size_t best = c0, touching = open.size();
+    double gap = std::numeric_limits<double>::infinity(), turn = along_cell;
+    for (std::size_t d = 0; d < open.size(); ++d) {
+        if (done[d] && d != c0) continue;
+        const double g = ahead(from.leave, open[d].enter);
+        if (g == 0 && open[d].points.size() > 1) {
+            const double t = clockwise_angle(back, open[d].points[1] - open[d].points[0]);
+            if (t <= turn) turn = t, touching = d;
+        } else if (g > 0 && g < gap) {
+            gap = g, best = d;
+        }
+    }
+    if (touching < open.size()) return {touching, 0.0};
+    if (gap == std::numeric_limits<double>::infinity()) return {c0, k};  // all the way round
+    return {best, gap};
+}
+
 // Joins open chains by the cell boundary between one's exit and the next entry (CCW).
 std::vector<Ring> stitch(const Ring& cell, const std::vector<Chain>& open) {
     const double k = static_cast<double>(cell.size());
@@ -468,13 +512,7 @@ std::vector<Ring> stitch(const Ring& cell, const std::vector<Chain>& open) {
         for (std::size_t c = c0;;) {
             done[c] = true;
             ring.insert(ring.end(), open[c].points.begin(), open[c].points.end());
-            std::size_t next = c0;
-            double gap = std::numeric_limits<double>::infinity();
-            for (std::size_t d = 0; d < open.size(); ++d) {
-                if (done[d] && d != c0) continue;
-                const double g = ahead(open[c].leave, open[d].enter);
-                if (g < gap) gap = g, next = d;
-            }
+            const auto [next, gap] = next_chain(cell, open, done, c0, c);
             const auto from = static_cast<std::size_t>(std::floor(open[c].leave));
             for (std::size_t step = 1; step <= cell.size(); ++step) {
                 const std::size_t j = (from + step) % cell.size();
@@ -495,16 +533,28 @@ Vec centroid(const Ring& ring) {
     return (1.0 / static_cast<double>(ring.size())) * sum;
 }
 
-// Exterior rings with their holes: each hole goes to the smallest exterior containing it.
+// The exterior a hole lies in: the one holding most of its vertices (a vertex may touch an
+// exterior's boundary and test either way), the smaller on ties; -1 if none holds any.
+Index exterior_of(const std::vector<Ring>& exteriors, const Ring& hole) {
+    if (exteriors.size() == 1) return 0;
+    Index best = -1;
+    std::size_t most = 0;
+    for (std::size_t o = 0; o < exteriors.size(); ++o) {
+        std::size_t inside = 0;
+        for (const Vec& v : hole) inside += contains(exteriors[o], v);
+        if (inside > most || (inside == most && inside > 0 &&
+                              std::abs(signed_area(exteriors[o])) < std::abs(signed_area(exteriors[best]))))
+            most = inside, best = static_cast<Index>(o);
+    }
+    return best;
+}
+
+// Exterior rings with their holes.
 void emit_parts(std::vector<Ring>& exteriors, const std::vector<Ring>& holes, MultiPolygons& out) {
     std::vector<std::vector<const Ring*>> holes_of(exteriors.size());
     for (const Ring& hole : holes) {
-        Index best = -1;
-        for (std::size_t o = 0; o < exteriors.size(); ++o)
-            if (contains(exteriors[o], hole[0]) &&
-                (best < 0 || std::abs(signed_area(exteriors[o])) < std::abs(signed_area(exteriors[best]))))
-                best = static_cast<Index>(o);
-        if (best >= 0) holes_of[best].push_back(&hole);
+        const Index o = exterior_of(exteriors, hole);
+        if (o >= 0) holes_of[o].push_back(&hole);
     }
     for (std::size_t o = 0; o < exteriors.size(); ++o) {
         append_ring(exteriors[o], out.coords);

@@ -220,8 +220,11 @@ class Voronoi:
         # left.
         edges = np.ascontiguousarray(np.stack([s[j, (i + 1) % 3], s[j, (i + 2) % 3]], axis=1))
         ends = cdt.points[edges.ravel()]
+        # Cells are cut to a box around the domain first; a margin keeps the domain's own
+        # extreme edges and corners off the cells' sides, where they would run along them.
         lo, hi = ends.min(axis=0), ends.max(axis=0)
-        offsets, coords = self._convex_cells(_box_ring(lo[0], lo[1], hi[0], hi[1]))
+        pad = 0.125 * (hi - lo)
+        offsets, coords = self._convex_cells(_box_ring(*(lo - pad), *(hi + pad)))
         counts = np.diff(offsets)
         sums = np.stack(
             [np.bincount(_segment_ids(offsets), coords[:, k], len(counts)) for k in (0, 1)],
