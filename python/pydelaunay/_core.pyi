@@ -79,8 +79,8 @@ def convex_cells(
     region_vertices: NDArray[np.int32],
     vertices: NDArray[np.float64],
     clip: NDArray[np.float64],
-) -> tuple[NDArray[np.int32], NDArray[np.float64]]:
-    """(offsets, coords): each site's cell within the convex CCW ring clip."""
+) -> tuple[NDArray[np.int32], NDArray[np.float64], NDArray[np.float64]]:
+    """(offsets, coords, areas): each site's cell within the convex CCW ring clip."""
 
 def clip_cells_to_domain(
     offsets: NDArray[np.int32],
@@ -88,5 +88,11 @@ def clip_cells_to_domain(
     domain_points: NDArray[np.float64],
     edges: NDArray[np.int32],
     probe_inside: NDArray[np.uint8],
-) -> tuple[NDArray[np.int32], NDArray[np.int32], NDArray[np.int32], NDArray[np.float64]]:
-    """(cell_offsets, part_offsets, ring_offsets, coords) of the cells within the domain."""
+) -> tuple[
+    NDArray[np.int32],
+    NDArray[np.int32],
+    NDArray[np.int32],
+    NDArray[np.float64],
+    NDArray[np.float64],
+]:
+    """(cell_offsets, part_offsets, ring_offsets, coords, areas) of the cells in the domain."""

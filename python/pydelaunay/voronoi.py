@@ -22,6 +22,8 @@ FloatArray = NDArray[np.float64]
 
 def _unit(v: FloatArray) -> FloatArray:
     """Rows of ``v`` scaled to length 1 (scaled by their largest entry first: no overflow)."""
+    if len(v) == 0:
+        return v
     v = v / np.abs(v).max(axis=1, keepdims=True)
     unit: FloatArray = v / np.hypot(v[:, 0], v[:, 1])[:, None]
     return unit
@@ -100,6 +102,7 @@ class Voronoi:
         else:
             self._init_linear(tri, kept)
         self._regions: list[list[int]] | None = None
+        self._ridge_directions: FloatArray | None = None
 
     def _init_planar(self, tri: Delaunay) -> None:
         topo = _core.voronoi_topology(tri.points, tri.simplices, tri.neighbors, tri.vertex_of_point)
@@ -108,14 +111,6 @@ class Voronoi:
         )
         self.ridge_points: IndexArray = _frozen(topo["ridge_points"])
         self.ridge_vertices: IndexArray = _frozen(topo["ridge_vertices"])
-        directions = np.full((len(self.ridge_points), 2), np.nan)
-        ray = self.ridge_vertices[:, 0] < 0
-        # The hull edge of a ray runs counter-clockwise around the hull: the outside is on
-        # its right.
-        a, b = (tri.points[self.ridge_points[ray, i]] for i in (0, 1))
-        if ray.any():
-            directions[ray] = _unit(np.stack([b[:, 1] - a[:, 1], a[:, 0] - b[:, 0]], axis=1))
-        self.ridge_directions: FloatArray = _frozen(directions)
         self._region_offsets, self._region_vertices = (
             topo["region_offsets"],
             topo["region_vertices"],
@@ -131,10 +126,6 @@ class Voronoi:
         chain = tri.hull_vertices if tri.dimension == 1 else np.empty(0, dtype=np.int32)
         self.ridge_points = _frozen(np.stack([chain[:-1], chain[1:]], axis=1).astype(np.int32))
         self.ridge_vertices = _frozen(np.full((len(self.ridge_points), 2), -1, dtype=np.int32))
-        d = tri.points[self.ridge_points[:, 1]] - tri.points[self.ridge_points[:, 0]]
-        self.ridge_directions = _frozen(
-            _unit(np.stack([-d[:, 1], d[:, 0]], axis=1)) if len(d) else np.empty((0, 2))
-        )
         self._region_offsets = np.concatenate([[0], np.cumsum(kept)]).astype(np.int32)
         self._region_vertices = np.full(int(kept.sum()), -1, dtype=np.int32)
         self._neighbor_offsets, self._neighbor_indices = tri.vertex_neighbor_vertices
@@ -148,6 +139,25 @@ class Voronoi:
     @property
     def points(self) -> FloatArray:
         return self.delaunay.points
+
+    @property
+    def ridge_directions(self) -> FloatArray:
+        if self._ridge_directions is None:
+            self._ridge_directions = _frozen(self._compute_ridge_directions())
+        return self._ridge_directions
+
+    def _compute_ridge_directions(self) -> FloatArray:
+        """Unit normals of the rays' Delaunay edges: the rays run perpendicular to them."""
+        a, b = (self.points[self.ridge_points[:, i]] for i in (0, 1))
+        if self.delaunay.dimension < 2:  # a whole line, either way: the left normal
+            return _unit(np.stack([a[:, 1] - b[:, 1], b[:, 0] - a[:, 0]], axis=1))
+        directions = np.full((len(self.ridge_points), 2), np.nan)
+        ray = self.ridge_vertices[:, 0] < 0
+        # The hull edge of a ray runs counter-clockwise around the hull: the outside is on
+        # its right.
+        a, b = a[ray], b[ray]
+        directions[ray] = _unit(np.stack([b[:, 1] - a[:, 1], a[:, 0] - b[:, 0]], axis=1))
+        return directions
 
     @property
     def regions(self) -> list[list[int]]:
@@ -184,6 +194,12 @@ class Voronoi:
         infinity. For a polygon, only the cells that its boundary crosses are clipped
         against it; the others are kept whole or dropped by one point-in-domain test.
 
+        Coordinates of clipped corners are rounded once or twice; the exact predicates end
+        with the triangulations. Where the polygon's vertices lie exactly on Voronoi edges
+        (sites and polygon on one integer lattice, say), a cell can come out as a ring that
+        touches itself, which shapely reports as invalid, and rarely with a wrong area;
+        general-position input is not affected.
+
         Examples
         --------
         >>> import pydelaunay as pdl
@@ -197,12 +213,12 @@ class Voronoi:
         """
         rings, box = _parse_clip(clip)
         if box is not None:
-            offsets, coords = self._convex_cells(box)
-            return VoronoiCells.from_rings(offsets, coords)
+            return VoronoiCells.from_rings(*self._convex_cells(box))
         return self._domain_cells(_clip_domain(rings))
 
-    def _convex_cells(self, ring: FloatArray) -> tuple[IndexArray, FloatArray]:
-        offsets, coords = _core.convex_cells(
+    def _convex_cells(self, ring: FloatArray) -> tuple[IndexArray, FloatArray, FloatArray]:
+        """(offsets, coords, areas) of each site's cell within a convex ring."""
+        return _core.convex_cells(
             self.points,
             self._neighbor_offsets,
             self._neighbor_indices,
@@ -211,7 +227,6 @@ class Voronoi:
             np.ascontiguousarray(self.vertices),
             ring,
         )
-        return offsets, coords
 
     def _domain_cells(self, cdt: ConstrainedDelaunay) -> VoronoiCells:
         j, i = np.nonzero(cdt.neighbors < 0)
@@ -224,7 +239,7 @@ class Voronoi:
         # extreme edges and corners off the cells' sides, where they would run along them.
         lo, hi = ends.min(axis=0), ends.max(axis=0)
         pad = 0.125 * (hi - lo)
-        offsets, coords = self._convex_cells(_box_ring(*(lo - pad), *(hi + pad)))
+        offsets, coords, _ = self._convex_cells(_box_ring(*(lo - pad), *(hi + pad)))
         counts = np.diff(offsets)
         sums = np.stack(
             [np.bincount(_segment_ids(offsets), coords[:, k], len(counts)) for k in (0, 1)],
@@ -352,21 +367,25 @@ class VoronoiCells:
         part_offsets: IndexArray,
         ring_offsets: IndexArray,
         coords: FloatArray,
+        areas: FloatArray | None = None,
     ) -> None:
         self.cell_offsets = _frozen(cell_offsets)
         self.part_offsets = _frozen(part_offsets)
         self.ring_offsets = _frozen(ring_offsets)
         self.coords = _frozen(coords)
         self.offsets = _frozen(ring_offsets[part_offsets[cell_offsets]])
+        self._areas = None if areas is None else _frozen(areas)
 
     @classmethod
-    def from_rings(cls, offsets: IndexArray, coords: FloatArray) -> VoronoiCells:
+    def from_rings(
+        cls, offsets: IndexArray, coords: FloatArray, areas: FloatArray | None = None
+    ) -> VoronoiCells:
         """Cells of one ring each (or none, for an empty one), from ring offsets per cell."""
         nonempty = np.diff(offsets) > 0
         cell_offsets = np.concatenate([[0], np.cumsum(nonempty)]).astype(np.int32)
         ring_offsets = np.concatenate([[0], offsets[1:][nonempty]]).astype(np.int32)
         part_offsets = np.arange(len(ring_offsets), dtype=np.int32)
-        return cls(cell_offsets, part_offsets, ring_offsets, coords)
+        return cls(cell_offsets, part_offsets, ring_offsets, coords, areas)
 
     def __len__(self) -> int:
         return len(self.cell_offsets) - 1
@@ -376,7 +395,7 @@ class VoronoiCells:
 
     @property
     def areas(self) -> FloatArray:
-        if not hasattr(self, "_areas"):
+        if self._areas is None:
             ring = _segment_ids(self.ring_offsets)
             starts = self.ring_offsets[:-1]
             # Relative to its ring's first point, a ring's shoelace sum does not cancel
