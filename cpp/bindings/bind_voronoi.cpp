@@ -39,7 +39,7 @@ py::dict topology(const PointArray& points, const IndexArray& simplices, const I
     return out;
 }
 
-// Returns (offsets, coords): one ring per site.
+// Returns (offsets, coords, areas): one ring per site.
 py::tuple cells(const PointArray& points, const IndexArray& neighbor_offsets,
                 const IndexArray& neighbor_indices, const IndexArray& region_offsets,
                 const IndexArray& region_vertices, const PointArray& vertices, const PointArray& clip) {
@@ -51,14 +51,16 @@ py::tuple cells(const PointArray& points, const IndexArray& neighbor_offsets,
                        {region_offsets.data(), region_vertices.data()},
                        vertices.data()};
     Ragged<double> out;
+    std::vector<double> areas;
     {
         py::gil_scoped_release release;
-        out = convex_cells(in, clip.data(), static_cast<std::size_t>(rows(clip)));
+        out = convex_cells(in, clip.data(), static_cast<std::size_t>(rows(clip)), areas);
     }
-    return py::make_tuple(ragged_values(std::move(out.offsets), 1), ragged_values(std::move(out.values), 2));
+    return py::make_tuple(ragged_values(std::move(out.offsets), 1), ragged_values(std::move(out.values), 2),
+                          ragged_values(std::move(areas), 1));
 }
 
-// Returns (cell_parts, part_rings, ring_coords, coords), nested as in MultiPolygons.
+// Returns (cell_parts, part_rings, ring_coords, coords, areas), nested as in MultiPolygons.
 py::tuple clip_to_domain(const IndexArray& offsets, const PointArray& coords, const PointArray& domain_points,
                          const IndexArray& edges,
                          const py::array_t<std::uint8_t, py::array::c_style>& probe) {
@@ -69,9 +71,10 @@ py::tuple clip_to_domain(const IndexArray& offsets, const PointArray& coords, co
         out = clip_cells_to_domain({offsets.data(), coords.data()},
                                    static_cast<std::size_t>(rows(offsets) - 1), domain, probe.data());
     }
-    return py::make_tuple(
-        ragged_values(std::move(out.cell_parts), 1), ragged_values(std::move(out.part_rings), 1),
-        ragged_values(std::move(out.ring_coords), 1), ragged_values(std::move(out.coords), 2));
+    return py::make_tuple(ragged_values(std::move(out.cell_parts), 1),
+                          ragged_values(std::move(out.part_rings), 1),
+                          ragged_values(std::move(out.ring_coords), 1),
+                          ragged_values(std::move(out.coords), 2), ragged_values(std::move(out.areas), 1));
 }
 
 }  // namespace

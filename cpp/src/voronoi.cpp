@@ -162,13 +162,14 @@ void walk_regions(const TriangulationView& tri, VoronoiTopology& out) {
     out.neighbors.offsets = prefix_sum(degree);
     out.neighbors.values.resize(out.neighbors.offsets.back());
     std::vector<Index> length(tri.n, 0);
-    std::vector<Index> slots(out.neighbors.offsets.back());
+    // Regions are written into the neighbours' slots first, then moved down in place.
+    out.regions.values.resize(out.neighbors.offsets.back());
     const auto& vertex = out.triangle_vertex;
     parallel_for(3 * tri.m, [&](std::size_t begin, std::size_t end) {
         for (std::size_t c = begin; c < end; ++c) {
             const Index v = tri.simplices[c];
             if (start[v] != static_cast<Index>(c)) continue;
-            Index* region = slots.data() + out.neighbors.offsets[v];
+            Index* region = out.regions.values.data() + out.neighbors.offsets[v];
             Index* around = out.neighbors.values.data() + out.neighbors.offsets[v];
             const Index first = static_cast<Index>(c / 3);
             const bool unbounded = tri.neighbors[3 * first + (c % 3 + 2) % 3] < 0;
@@ -193,10 +194,11 @@ void walk_regions(const TriangulationView& tri, VoronoiTopology& out) {
         }
     });
     out.regions.offsets = prefix_sum(length);
+    Index* values = out.regions.values.data();
+    for (std::size_t v = 0; v < tri.n; ++v)  // rows only move down: in place is safe
+        std::copy(values + out.neighbors.offsets[v], values + out.neighbors.offsets[v] + length[v],
+                  values + out.regions.offsets[v]);
     out.regions.values.resize(out.regions.offsets.back());
-    for (std::size_t v = 0; v < tri.n; ++v)
-        std::copy_n(slots.data() + out.neighbors.offsets[v], length[v],
-                    out.regions.values.data() + out.regions.offsets[v]);
 }
 
 // -- convex cells ----------------------------------------------------------------------------
@@ -215,9 +217,11 @@ Vec at(const double* xy, std::size_t i) { return {xy[2 * i], xy[2 * i + 1]}; }
 
 using Ring = std::vector<Vec>;
 
+// Relative to its first point: far from the origin (offsets of 1e15) the sum does not cancel.
 double signed_area(const Ring& ring) {
     double twice = 0;
-    for (std::size_t i = 0; i < ring.size(); ++i) twice += cross(ring[i], ring[(i + 1) % ring.size()]);
+    for (std::size_t i = 1; i + 1 < ring.size(); ++i)
+        twice += cross(ring[i] - ring[0], ring[i + 1] - ring[0]);
     return 0.5 * twice;
 }
 
@@ -556,7 +560,10 @@ void emit_parts(std::vector<Ring>& exteriors, const std::vector<Ring>& holes, Mu
         const Index o = exterior_of(exteriors, hole);
         if (o >= 0) holes_of[o].push_back(&hole);
     }
+    double area = 0;
     for (std::size_t o = 0; o < exteriors.size(); ++o) {
+        area += signed_area(exteriors[o]);
+        for (const Ring* hole : holes_of[o]) area += signed_area(*hole);
         append_ring(exteriors[o], out.coords);
         out.ring_coords.push_back(static_cast<Index>(out.coords.size() / 2));
         for (const Ring* hole : holes_of[o]) {
@@ -565,6 +572,7 @@ void emit_parts(std::vector<Ring>& exteriors, const std::vector<Ring>& holes, Mu
         }
         out.part_rings.push_back(static_cast<Index>(out.ring_coords.size() - 1));
     }
+    out.areas.back() += area;
 }
 
 void clip_cell_to_domain(const Ring& cell, const std::vector<Piece>& pieces, bool probe_inside,
@@ -596,12 +604,16 @@ VoronoiTopology voronoi_topology(const TriangulationView& tri) {
     return out;
 }
 
-Ragged<double> convex_cells(const CellInput& in, const double* clip, std::size_t k) {
+Ragged<double> convex_cells(const CellInput& in, const double* clip, std::size_t k,
+                            std::vector<double>& areas) {
     Ring clip_ring(k), cell, scratch;
     for (std::size_t i = 0; i < k; ++i) clip_ring[i] = at(clip, i);
     Ragged<double> out;
+    out.offsets.reserve(in.n + 1);
+    areas.resize(in.n);
     for (std::size_t s = 0; s < in.n; ++s) {
         convex_cell(in, clip_ring, s, cell, scratch);
+        areas[s] = cell.empty() ? 0.0 : signed_area(cell);
         append_ring(cell, out.values);
         out.offsets.push_back(static_cast<Index>(out.values.size() / 2));
     }
@@ -616,6 +628,7 @@ MultiPolygons clip_cells_to_domain(RaggedView<double> cells, std::size_t n, cons
     std::vector<Piece> pieces;
     Ring cell;
     for (std::size_t c = 0; c < n; ++c) {
+        out.areas.push_back(0.0);
         cell.clear();
         for (Index i = cells.offsets[c]; i < cells.offsets[c + 1]; ++i) cell.push_back(at(cells.values, i));
         if (cell.size() >= 3) {

@@ -63,8 +63,10 @@ struct CellInput {
 };
 
 // Each site's Voronoi cell intersected with the convex counter-clockwise polygon `clip` (k
-// vertices): one counter-clockwise ring per site, empty where the intersection is.
-Ragged<double> convex_cells(const CellInput& cells, const double* clip, std::size_t k);
+// vertices): one counter-clockwise ring per site, empty where the intersection is; `areas`
+// receives their areas.
+Ragged<double> convex_cells(const CellInput& cells, const double* clip, std::size_t k,
+                            std::vector<double>& areas);
 
 // Polygons with holes, nested as in GeoArrow: cell -> parts -> rings -> coordinates. Each part
 // is its exterior ring (counter-clockwise) then its holes (clockwise); rings are not closed.
@@ -73,6 +75,7 @@ struct MultiPolygons {
     std::vector<Index> part_rings{0};
     std::vector<Index> ring_coords{0};
     std::vector<double> coords;
+    std::vector<double> areas;  // of each cell, holes subtracted
 };
 
 // A polygonal domain by its boundary edges, each directed with the domain on its left.
