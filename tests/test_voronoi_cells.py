@@ -335,3 +335,21 @@ def test_plot_fills_every_nonempty_cell() -> None:
     (collection,) = ax.collections
     assert len(collection.get_paths()) == int(np.count_nonzero(np.diff(cells.cell_offsets)))
     plt.close(ax.figure)
+
+
+def test_large_input_split_across_threads() -> None:
+    """Large enough (and odd) for the core to split the work across threads: the slices join
+    in input order."""
+    spatial = pytest.importorskip("scipy.spatial")
+    points = np.random.default_rng(9).random((200_001, 2))
+    vor = pdl.Voronoi(points)
+    assert len(vor.vertices) == vor.delaunay.nsimplex
+    assert len(vor.ridge_points) == len(vor.delaunay.edges)
+    cells = vor.cells(clip=(0, 0, 1, 1))
+    assert_tiles(cells, 1.0)
+    assert np.all(cells.areas > 0)
+    # The centroid of a convex cell's corners lies inside it, so its nearest site is its own.
+    counts = np.diff(cells.offsets)
+    centroids = np.add.reduceat(cells.coords, cells.offsets[:-1], axis=0) / counts[:, None]
+    _, nearest = spatial.cKDTree(points).query(centroids)
+    np.testing.assert_array_equal(nearest, np.arange(len(points)))

@@ -10,16 +10,18 @@
 namespace pydelaunay {
 namespace {
 
-// Calls work(begin, end) on slices of [0, n), one per hardware thread, when n is large enough
-// to be worth the threads.
+// Calls work(t, begin, end) on slices t of [0, n), one per hardware thread (at most
+// max_threads()), when n is large enough to be worth the threads.
+std::size_t max_threads() { return std::max(1u, std::thread::hardware_concurrency()); }
+
 template <class Work>
 void parallel_for(std::size_t n, Work work) {
     constexpr std::size_t kMinPerThread = 100000;
-    const std::size_t threads =
-        std::clamp<std::size_t>(n / kMinPerThread, 1, std::max(1u, std::thread::hardware_concurrency()));
+    const std::size_t threads = std::clamp<std::size_t>(n / kMinPerThread, 1, max_threads());
     std::vector<std::thread> pool;
-    for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, n * t / threads, n * (t + 1) / threads);
-    work(std::size_t{0}, n / threads);
+    for (std::size_t t = 1; t < threads; ++t)
+        pool.emplace_back(work, t, n * t / threads, n * (t + 1) / threads);
+    work(std::size_t{0}, std::size_t{0}, n / threads);
     for (std::thread& thread : pool) thread.join();
 }
 
@@ -65,10 +67,9 @@ void merge_cocircular(const TriangulationView& tri, VoronoiTopology& out) {
     const auto m = static_cast<Index>(tri.m);
     const double* p = tri.xy;
     // Cocircular pairs are rare (but for grids): found in parallel, merged afterwards.
-    const std::size_t threads = std::max(1u, std::thread::hardware_concurrency());
-    std::vector<std::vector<std::pair<Index, Index>>> pairs(threads);
-    parallel_for(tri.m, [&](std::size_t begin, std::size_t end) {
-        auto& found = pairs[begin * threads / tri.m];
+    std::vector<std::vector<std::pair<Index, Index>>> pairs(max_threads());
+    parallel_for(tri.m, [&](std::size_t t, std::size_t begin, std::size_t end) {
+        auto& found = pairs[t];
         for (auto j = static_cast<Index>(begin); j < static_cast<Index>(end); ++j) {
             const Index* t = tri.simplices + 3 * j;
             for (int i = 0; i < 3; ++i) {
@@ -102,7 +103,7 @@ void merge_cocircular(const TriangulationView& tri, VoronoiTopology& out) {
 // units of the triangle's size squares neither underflow nor overflow.
 void circumcenters(const TriangulationView& tri, VoronoiTopology& out) {
     out.vertices.resize(2 * out.vertex_triangle.size());
-    parallel_for(out.vertex_triangle.size(), [&](std::size_t begin, std::size_t end) {
+    parallel_for(out.vertex_triangle.size(), [&](std::size_t, std::size_t begin, std::size_t end) {
         for (std::size_t v = begin; v < end; ++v) {
             const Index* t = tri.simplices + 3 * out.vertex_triangle[v];
             const double ax = 0.5 * tri.xy[2 * t[0]], ay = 0.5 * tri.xy[2 * t[0] + 1];
@@ -165,7 +166,7 @@ void walk_regions(const TriangulationView& tri, VoronoiTopology& out) {
     // Regions are written into the neighbours' slots first, then moved down in place.
     out.regions.values.resize(out.neighbors.offsets.back());
     const auto& vertex = out.triangle_vertex;
-    parallel_for(3 * tri.m, [&](std::size_t begin, std::size_t end) {
+    parallel_for(3 * tri.m, [&](std::size_t, std::size_t begin, std::size_t end) {
         for (std::size_t c = begin; c < end; ++c) {
             const Index v = tri.simplices[c];
             if (start[v] != static_cast<Index>(c)) continue;
@@ -606,16 +607,28 @@ VoronoiTopology voronoi_topology(const TriangulationView& tri) {
 
 Ragged<double> convex_cells(const CellInput& in, const double* clip, std::size_t k,
                             std::vector<double>& areas) {
-    Ring clip_ring(k), cell, scratch;
+    Ring clip_ring(k);
     for (std::size_t i = 0; i < k; ++i) clip_ring[i] = at(clip, i);
+    areas.resize(in.n);
+    // Each thread clips a slice of the sites into rows of its own; the slices are joined after.
+    std::vector<Ragged<double>> slices(max_threads());
+    parallel_for(in.n, [&](std::size_t t, std::size_t begin, std::size_t end) {
+        Ragged<double>& out = slices[t];
+        Ring cell, scratch;
+        for (std::size_t s = begin; s < end; ++s) {
+            convex_cell(in, clip_ring, s, cell, scratch);
+            areas[s] = cell.empty() ? 0.0 : signed_area(cell);
+            append_ring(cell, out.values);
+            out.offsets.push_back(static_cast<Index>(out.values.size() / 2));
+        }
+    });
+    if (slices[0].offsets.size() == in.n + 1) return std::move(slices[0]);
     Ragged<double> out;
     out.offsets.reserve(in.n + 1);
-    areas.resize(in.n);
-    for (std::size_t s = 0; s < in.n; ++s) {
-        convex_cell(in, clip_ring, s, cell, scratch);
-        areas[s] = cell.empty() ? 0.0 : signed_area(cell);
-        append_ring(cell, out.values);
-        out.offsets.push_back(static_cast<Index>(out.values.size() / 2));
+    for (const Ragged<double>& slice : slices) {
+        const Index base = out.offsets.back();
+        for (std::size_t r = 1; r < slice.offsets.size(); ++r) out.offsets.push_back(base + slice.offsets[r]);
+        out.values.insert(out.values.end(), slice.values.begin(), slice.values.end());
     }
     return out;
 }
