@@ -34,8 +34,6 @@ py::dict topology(const PointArray& points, const IndexArray& simplices, const I
     out["ridge_vertices"] = ragged_values(std::move(t.ridge_vertices), 2);
     out["region_offsets"] = ragged_values(std::move(t.regions.offsets), 1);
     out["region_vertices"] = ragged_values(std::move(t.regions.values), 1);
-    out["neighbor_offsets"] = ragged_values(std::move(t.neighbors.offsets), 1);
-    out["neighbor_indices"] = ragged_values(std::move(t.neighbors.values), 1);
     return out;
 }
 
@@ -55,6 +53,23 @@ py::tuple cells(const PointArray& points, const IndexArray& neighbor_offsets,
     {
         py::gil_scoped_release release;
         out = convex_cells(in, clip.data(), static_cast<std::size_t>(rows(clip)), areas);
+    }
+    return py::make_tuple(ragged_values(std::move(out.offsets), 1), ragged_values(std::move(out.values), 2),
+                          ragged_values(std::move(areas), 1));
+}
+
+// Returns (offsets, coords, areas): one ring per point, straight from the triangulation.
+py::tuple fan_cells(const PointArray& points, const IndexArray& simplices, const IndexArray& neighbors,
+                    const PointArray& clip) {
+    require_points(points, "points");
+    require_points(clip, "clip");
+    const TriangulationView tri{points.data(),    static_cast<std::size_t>(rows(points)),    simplices.data(),
+                                neighbors.data(), static_cast<std::size_t>(rows(simplices)), nullptr};
+    Ragged<double> out;
+    std::vector<double> areas;
+    {
+        py::gil_scoped_release release;
+        out = triangulation_cells(tri, clip.data(), static_cast<std::size_t>(rows(clip)), areas);
     }
     return py::make_tuple(ragged_values(std::move(out.offsets), 1), ragged_values(std::move(out.values), 2),
                           ragged_values(std::move(areas), 1));
@@ -86,6 +101,8 @@ void bind_voronoi(py::module_& m) {
           py::arg("neighbor_indices").noconvert(), py::arg("region_offsets").noconvert(),
           py::arg("region_vertices").noconvert(), py::arg("vertices").noconvert(),
           py::arg("clip").noconvert());
+    m.def("triangulation_cells", &fan_cells, py::arg("points").noconvert(), py::arg("simplices").noconvert(),
+          py::arg("neighbors").noconvert(), py::arg("clip").noconvert());
     m.def("clip_cells_to_domain", &clip_to_domain, py::arg("offsets").noconvert(),
           py::arg("coords").noconvert(), py::arg("domain_points").noconvert(), py::arg("edges").noconvert(),
           py::arg("probe_inside").noconvert());

@@ -25,6 +25,18 @@ void parallel_for(std::size_t n, Work work) {
     for (std::thread& thread : pool) thread.join();
 }
 
+struct Vec {
+    double x, y;
+};
+
+Vec operator-(Vec a, Vec b) { return {a.x - b.x, a.y - b.y}; }
+Vec operator+(Vec a, Vec b) { return {a.x + b.x, a.y + b.y}; }
+Vec operator*(double s, Vec a) { return {s * a.x, s * a.y}; }
+double cross(Vec a, Vec b) { return a.x * b.y - a.y * b.x; }
+double dot(Vec a, Vec b) { return a.x * b.x + a.y * b.y; }
+
+Vec at(const double* xy, std::size_t i) { return {xy[2 * i], xy[2 * i + 1]}; }
+
 // -- topology --------------------------------------------------------------------------------
 
 Index find_root(std::vector<Index>& parent, Index x) {
@@ -101,20 +113,26 @@ void merge_cocircular(const TriangulationView& tri, VoronoiTopology& out) {
 
 // As Delaunay.circumcenters computes them: in half coordinates no difference overflows, and in
 // units of the triangle's size squares neither underflow nor overflow.
+Vec circumcenter(const TriangulationView& tri, Index j) {
+    const Index* t = tri.simplices + 3 * j;
+    const double ax = 0.5 * tri.xy[2 * t[0]], ay = 0.5 * tri.xy[2 * t[0] + 1];
+    double d1x = 0.5 * tri.xy[2 * t[1]] - ax, d1y = 0.5 * tri.xy[2 * t[1] + 1] - ay;
+    double d2x = 0.5 * tri.xy[2 * t[2]] - ax, d2y = 0.5 * tri.xy[2 * t[2] + 1] - ay;
+    const double scale = std::max({std::abs(d1x), std::abs(d1y), std::abs(d2x), std::abs(d2y)});
+    d1x /= scale, d1y /= scale, d2x /= scale, d2y /= scale;
+    const double det = 2.0 * (d1x * d2y - d1y * d2x);
+    const double n1 = d1x * d1x + d1y * d1y, n2 = d2x * d2x + d2y * d2y;
+    return {2.0 * (ax + scale * ((d2y * n1 - d1y * n2) / det)),
+            2.0 * (ay + scale * ((d1x * n2 - d2x * n1) / det))};
+}
+
 void circumcenters(const TriangulationView& tri, VoronoiTopology& out) {
     out.vertices.resize(2 * out.vertex_triangle.size());
     parallel_for(out.vertex_triangle.size(), [&](std::size_t, std::size_t begin, std::size_t end) {
         for (std::size_t v = begin; v < end; ++v) {
-            const Index* t = tri.simplices + 3 * out.vertex_triangle[v];
-            const double ax = 0.5 * tri.xy[2 * t[0]], ay = 0.5 * tri.xy[2 * t[0] + 1];
-            double d1x = 0.5 * tri.xy[2 * t[1]] - ax, d1y = 0.5 * tri.xy[2 * t[1] + 1] - ay;
-            double d2x = 0.5 * tri.xy[2 * t[2]] - ax, d2y = 0.5 * tri.xy[2 * t[2] + 1] - ay;
-            const double scale = std::max({std::abs(d1x), std::abs(d1y), std::abs(d2x), std::abs(d2y)});
-            d1x /= scale, d1y /= scale, d2x /= scale, d2y /= scale;
-            const double det = 2.0 * (d1x * d2y - d1y * d2x);
-            const double n1 = d1x * d1x + d1y * d1y, n2 = d2x * d2x + d2y * d2y;
-            out.vertices[2 * v] = 2.0 * (ax + scale * ((d2y * n1 - d1y * n2) / det));
-            out.vertices[2 * v + 1] = 2.0 * (ay + scale * ((d1x * n2 - d2x * n1) / det));
+            const Vec c = circumcenter(tri, out.vertex_triangle[v]);
+            out.vertices[2 * v] = c.x;
+            out.vertices[2 * v + 1] = c.y;
         }
     });
 }
@@ -143,78 +161,87 @@ std::vector<Index> prefix_sum(const std::vector<Index>& count) {
     return offsets;
 }
 
-// Walks the triangles around every kept point counter-clockwise, from the hull for hull points.
-// The walks run in triangle order, not point order: neighbouring triangles are near each other
-// in memory, points in input order are not, and cache misses would dominate.
-void walk_regions(const TriangulationView& tri, VoronoiTopology& out) {
-    // start[v] = 3j + i for a corner of v; for a hull point, the corner whose clockwise
-    // neighbour is outside, so that the walk covers its fan in one sweep.
-    std::vector<Index> start(tri.n, -1), degree(tri.n, 0);
+// start[v] = 3j + i for a corner of v; for a hull point, the corner whose clockwise
+// neighbour is outside, so that a walk from it covers the point's fan in one sweep. `degree`
+// (if given) receives each point's number of neighbours.
+std::vector<Index> fan_starts(const TriangulationView& tri, std::vector<Index>* degree) {
+    std::vector<Index> start(tri.n, -1);
+    if (degree) degree->assign(tri.n, 0);
     for (std::size_t c = 0; c < 3 * tri.m; ++c) {
         const Index v = tri.simplices[c];
-        const std::size_t j = c / 3, i = c % 3;
-        const bool hull = tri.neighbors[3 * j + (i + 2) % 3] < 0;
-        ++degree[v];
+        const bool hull = tri.neighbors[c - c % 3 + (c % 3 + 2) % 3] < 0;
         if (start[v] < 0 || hull) start[v] = static_cast<Index>(c);
-        if (hull) ++degree[v];  // the -1 of its region; the last neighbour of its fan
+        if (degree) (*degree)[v] += hull ? 2 : 1;  // a hull fan has one more neighbour
     }
-    // A point has as many neighbours as triangles, one more on the hull; its region at most as
-    // many vertices (fewer once cocircular triangles merge), written into these slots first.
-    out.neighbors.offsets = prefix_sum(degree);
-    out.neighbors.values.resize(out.neighbors.offsets.back());
-    std::vector<Index> length(tri.n, 0);
-    // Regions are written into the neighbours' slots first, then moved down in place.
-    out.regions.values.resize(out.neighbors.offsets.back());
-    const auto& vertex = out.triangle_vertex;
-    parallel_for(3 * tri.m, [&](std::size_t, std::size_t begin, std::size_t end) {
-        for (std::size_t c = begin; c < end; ++c) {
-            const Index v = tri.simplices[c];
-            if (start[v] != static_cast<Index>(c)) continue;
-            Index* region = out.regions.values.data() + out.neighbors.offsets[v];
-            Index* around = out.neighbors.values.data() + out.neighbors.offsets[v];
-            const Index first = static_cast<Index>(c / 3);
-            const bool unbounded = tri.neighbors[3 * first + (c % 3 + 2) % 3] < 0;
-            Index r = 0;
-            if (unbounded) region[r++] = -1;
-            const Index region_start = r;
-            Index j = first, i = static_cast<Index>(c % 3);
-            while (true) {
-                if (r == region_start || region[r - 1] != vertex[j]) region[r++] = vertex[j];
-                *around++ = tri.simplices[3 * j + (i + 1) % 3];
-                const Index k = tri.neighbors[3 * j + (i + 1) % 3];
-                if (k < 0) {
-                    *around++ = tri.simplices[3 * j + (i + 2) % 3];
-                    break;
-                }
-                if (k == first) break;
-                j = k;
-                i = corner_of(tri.simplices, k, v);
-            }
-            if (!unbounded && r - region_start > 1 && region[r - 1] == region[region_start]) --r;
-            length[v] = r;
+    return start;
+}
+
+// Walks the fan of the point at corner c counter-clockwise from there: on_triangle(j) for each
+// triangle, on_neighbour(u) for each neighbouring point. Returns whether the fan is open (a
+// hull point: its region is unbounded).
+template <class OnTriangle, class OnNeighbour>
+bool walk_fan(const TriangulationView& tri, std::size_t c, OnTriangle on_triangle, OnNeighbour on_neighbour) {
+    const Index v = tri.simplices[c];
+    const auto first = static_cast<Index>(c / 3);
+    Index j = first, i = static_cast<Index>(c % 3);
+    while (true) {
+        on_triangle(j);
+        on_neighbour(tri.simplices[3 * j + (i + 1) % 3]);
+        const Index k = tri.neighbors[3 * j + (i + 1) % 3];
+        if (k < 0) {
+            on_neighbour(tri.simplices[3 * j + (i + 2) % 3]);
+            return true;
         }
+        if (k == first) return false;
+        j = k;
+        i = corner_of(tri.simplices, k, v);
+    }
+}
+
+// Runs visit(t, c) for the corner c that starts each point's fan, on all threads, in triangle
+// order: neighbouring triangles are near each other in memory, points in input order are not,
+// and cache misses would dominate.
+template <class Visit>
+void for_each_fan(const TriangulationView& tri, const std::vector<Index>& start, Visit visit) {
+    parallel_for(3 * tri.m, [&](std::size_t t, std::size_t begin, std::size_t end) {
+        for (std::size_t c = begin; c < end; ++c)
+            if (start[tri.simplices[c]] == static_cast<Index>(c)) visit(t, c);
+    });
+}
+
+void walk_regions(const TriangulationView& tri, VoronoiTopology& out) {
+    std::vector<Index> degree;
+    const std::vector<Index> start = fan_starts(tri, &degree);
+    // A region has at most as many vertices as its point has neighbours (fewer once cocircular
+    // triangles merge): regions are written into slots of that size first, then moved down.
+    const std::vector<Index> slots = prefix_sum(degree);
+    out.regions.values.resize(slots.back());
+    std::vector<Index> length(tri.n, 0);
+    const auto& vertex = out.triangle_vertex;
+    for_each_fan(tri, start, [&](std::size_t, std::size_t c) {
+        const Index v = tri.simplices[c];
+        Index* region = out.regions.values.data() + slots[v];
+        const bool unbounded = tri.neighbors[c - c % 3 + (c % 3 + 2) % 3] < 0;
+        Index r = unbounded ? 1 : 0;
+        const Index region_start = r;
+        if (unbounded) region[0] = -1;
+        walk_fan(
+            tri, c,
+            [&](Index j) {
+                if (r == region_start || region[r - 1] != vertex[j]) region[r++] = vertex[j];
+            },
+            [](Index) {});
+        if (!unbounded && r - region_start > 1 && region[r - 1] == region[region_start]) --r;
+        length[v] = r;
     });
     out.regions.offsets = prefix_sum(length);
     Index* values = out.regions.values.data();
     for (std::size_t v = 0; v < tri.n; ++v)  // rows only move down: in place is safe
-        std::copy(values + out.neighbors.offsets[v], values + out.neighbors.offsets[v] + length[v],
-                  values + out.regions.offsets[v]);
+        std::copy(values + slots[v], values + slots[v] + length[v], values + out.regions.offsets[v]);
     out.regions.values.resize(out.regions.offsets.back());
 }
 
 // -- convex cells ----------------------------------------------------------------------------
-
-struct Vec {
-    double x, y;
-};
-
-Vec operator-(Vec a, Vec b) { return {a.x - b.x, a.y - b.y}; }
-Vec operator+(Vec a, Vec b) { return {a.x + b.x, a.y + b.y}; }
-Vec operator*(double s, Vec a) { return {s * a.x, s * a.y}; }
-double cross(Vec a, Vec b) { return a.x * b.y - a.y * b.x; }
-double dot(Vec a, Vec b) { return a.x * b.x + a.y * b.y; }
-
-Vec at(const double* xy, std::size_t i) { return {xy[2 * i], xy[2 * i + 1]}; }
 
 using Ring = std::vector<Vec>;
 
@@ -267,27 +294,40 @@ bool strictly_inside(const Ring& convex, Vec x) {
     return true;
 }
 
-// The cell of site s: its Voronoi vertices when they all lie inside the clip polygon (then
-// so does the cell), else the clip polygon cut by the bisectors with each neighbour.
-void convex_cell(const CellInput& in, const Ring& clip, std::size_t s, Ring& cell, Ring& scratch) {
+// The cell of site p: the corners of its Voronoi region when the region is bounded and they
+// all lie inside the clip polygon (then so does the cell), else the clip polygon cut by the
+// bisectors with each of its `count` neighbours, neighbour(t).
+template <class Neighbour>
+void clip_cell(Vec p, const Ring& corners, bool bounded, std::size_t count, Neighbour neighbour,
+               const Ring& clip, Ring& cell, Ring& scratch) {
+    bool inside = bounded;
+    for (std::size_t r = 0; inside && r < corners.size(); ++r) inside = strictly_inside(clip, corners[r]);
+    if (inside) {
+        cell = corners;
+        return;
+    }
+    cell = clip;
+    for (std::size_t t = 0; t < count && !cell.empty(); ++t) {
+        clip_by_bisector(cell, p, neighbour(t), scratch);
+        cell.swap(scratch);
+    }
+    tidy(cell);
+}
+
+// The cell of site s from its rows in `in`; `corners` is scratch space.
+void convex_cell(const CellInput& in, const Ring& clip, std::size_t s, Ring& cell, Ring& scratch,
+                 Ring& corners) {
     cell.clear();
     const Index r0 = in.regions.offsets[s], r1 = in.regions.offsets[s + 1];
     if (r0 == r1) return;  // a duplicate: its point's cell is elsewhere
     const Index* region = in.regions.values;
-    bool inside = region[r0] >= 0;
-    for (Index r = r0; inside && r < r1; ++r) inside = strictly_inside(clip, at(in.vertices, region[r]));
-    if (inside) {
-        for (Index r = r0; r < r1; ++r) cell.push_back(at(in.vertices, region[r]));
-        return;
-    }
-    cell = clip;
-    const Vec p = at(in.xy, s);
-    const Index* around = in.neighbors.values;
-    for (Index t = in.neighbors.offsets[s]; t < in.neighbors.offsets[s + 1] && !cell.empty(); ++t) {
-        clip_by_bisector(cell, p, at(in.xy, around[t]), scratch);
-        cell.swap(scratch);
-    }
-    tidy(cell);
+    corners.clear();
+    for (Index r = r0; r < r1; ++r)
+        if (region[r] >= 0) corners.push_back(at(in.vertices, region[r]));
+    const Index* around = in.neighbors.values + in.neighbors.offsets[s];
+    clip_cell(
+        at(in.xy, s), corners, region[r0] >= 0, in.neighbors.offsets[s + 1] - in.neighbors.offsets[s],
+        [&](std::size_t t) { return at(in.xy, around[t]); }, clip, cell, scratch);
 }
 
 void append_ring(const Ring& ring, std::vector<double>& coords) {
@@ -614,9 +654,9 @@ Ragged<double> convex_cells(const CellInput& in, const double* clip, std::size_t
     std::vector<Ragged<double>> slices(max_threads());
     parallel_for(in.n, [&](std::size_t t, std::size_t begin, std::size_t end) {
         Ragged<double>& out = slices[t];
-        Ring cell, scratch;
+        Ring cell, scratch, corners;
         for (std::size_t s = begin; s < end; ++s) {
-            convex_cell(in, clip_ring, s, cell, scratch);
+            convex_cell(in, clip_ring, s, cell, scratch, corners);
             areas[s] = cell.empty() ? 0.0 : signed_area(cell);
             append_ring(cell, out.values);
             out.offsets.push_back(static_cast<Index>(out.values.size() / 2));
@@ -630,6 +670,57 @@ Ragged<double> convex_cells(const CellInput& in, const double* clip, std::size_t
         for (std::size_t r = 1; r < slice.offsets.size(); ++r) out.offsets.push_back(base + slice.offsets[r]);
         out.values.insert(out.values.end(), slice.values.begin(), slice.values.end());
     }
+    return out;
+}
+
+Ragged<double> triangulation_cells(const TriangulationView& tri, const double* clip, std::size_t k,
+                                   std::vector<double>& areas) {
+    Ring clip_ring(k);
+    for (std::size_t i = 0; i < k; ++i) clip_ring[i] = at(clip, i);
+    std::vector<Vec> centers(tri.m);
+    parallel_for(tri.m, [&](std::size_t, std::size_t begin, std::size_t end) {
+        for (std::size_t j = begin; j < end; ++j) centers[j] = circumcenter(tri, static_cast<Index>(j));
+    });
+    const std::vector<Index> start = fan_starts(tri, nullptr);
+    // Fans are visited in triangle order: each thread writes its cells to its own buffer, and
+    // they are put in point order after. (One cache line or more per thread's scratch, so that
+    // the threads do not share lines they write.)
+    struct alignas(64) Scratch {
+        Ring corners, cell, spare;
+        std::vector<Index> around;
+        std::vector<double> buffer;
+    };
+    std::vector<Scratch> scratch(max_threads());
+    // About six corners a cell: reserved (not touched) up front, so the buffers never move.
+    for (Scratch& my : scratch) my.buffer.reserve(16 * (tri.n / scratch.size() + 1));
+    std::vector<Index> row_thread(tri.n, 0), row_start(tri.n, 0), row_length(tri.n, 0);
+    areas.assign(tri.n, 0.0);
+    for_each_fan(tri, start, [&](std::size_t t, std::size_t c) {
+        Scratch& my = scratch[t];
+        const Index v = tri.simplices[c];
+        my.corners.clear();
+        my.around.clear();
+        const bool unbounded = walk_fan(
+            tri, c, [&](Index j) { my.corners.push_back(centers[j]); },
+            [&](Index u) { my.around.push_back(u); });
+        // Cocircular triangles give one corner twice (to rounding): tidy drops the repeat.
+        const bool bounded = !unbounded && tidy(my.corners);
+        clip_cell(
+            at(tri.xy, v), my.corners, bounded, my.around.size(),
+            [&](std::size_t u) { return at(tri.xy, my.around[u]); }, clip_ring, my.cell, my.spare);
+        areas[v] = my.cell.empty() ? 0.0 : signed_area(my.cell);
+        row_thread[v] = static_cast<Index>(t);
+        row_start[v] = static_cast<Index>(my.buffer.size());
+        row_length[v] = static_cast<Index>(2 * my.cell.size());
+        append_ring(my.cell, my.buffer);
+    });
+    Ragged<double> out;
+    out.offsets = prefix_sum(row_length);
+    out.values.resize(out.offsets.back());
+    for (std::size_t v = 0; v < tri.n; ++v)
+        std::copy_n(scratch[row_thread[v]].buffer.data() + row_start[v], row_length[v],
+                    out.values.data() + out.offsets[v]);
+    for (Index& offset : out.offsets) offset /= 2;  // in points, not coordinates
     return out;
 }
 

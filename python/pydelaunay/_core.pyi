@@ -69,7 +69,7 @@ def voronoi_topology(
     vertex_of_point: NDArray[np.int32],
 ) -> dict[str, NDArray[Any]]:
     """triangle_vertex, vertex_triangle, vertices, ridge_points, ridge_vertices, region_offsets,
-    region_vertices, neighbor_offsets, neighbor_indices."""
+    region_vertices."""
 
 def convex_cells(
     points: NDArray[np.float64],
@@ -81,6 +81,14 @@ def convex_cells(
     clip: NDArray[np.float64],
 ) -> tuple[NDArray[np.int32], NDArray[np.float64], NDArray[np.float64]]:
     """(offsets, coords, areas): each site's cell within the convex CCW ring clip."""
+
+def triangulation_cells(
+    points: NDArray[np.float64],
+    simplices: NDArray[np.int32],
+    neighbors: NDArray[np.int32],
+    clip: NDArray[np.float64],
+) -> tuple[NDArray[np.int32], NDArray[np.float64], NDArray[np.float64]]:
+    """(offsets, coords, areas): each point's cell within the convex CCW ring clip."""
 
 def clip_cells_to_domain(
     offsets: NDArray[np.int32],

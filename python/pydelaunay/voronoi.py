@@ -97,35 +97,53 @@ class Voronoi:
         kept = tri.vertex_of_point == np.arange(tri.npoints)
         region_of_kept = np.cumsum(kept, dtype=np.int32) - 1
         self.point_region: IndexArray = _frozen(region_of_kept[tri.vertex_of_point])
-        if tri.dimension == 2:
-            self._init_planar(tri)
-        else:
-            self._init_linear(tri, kept)
+        self._built = False
         self._regions: list[list[int]] | None = None
         self._ridge_directions: FloatArray | None = None
 
+    def _build(self) -> None:
+        """The diagram's arrays, on first use: cells do not need them."""
+        if not self._built:
+            tri = self.delaunay
+            if tri.dimension == 2:
+                self._init_planar(tri)
+            else:
+                self._init_linear(tri, tri.vertex_of_point == np.arange(tri.npoints))
+            self._built = True
+
+    @property
+    def vertices(self) -> FloatArray:
+        self._build()
+        return self._vertices
+
+    @property
+    def ridge_points(self) -> IndexArray:
+        self._build()
+        return self._ridge_points
+
+    @property
+    def ridge_vertices(self) -> IndexArray:
+        self._build()
+        return self._ridge_vertices
+
     def _init_planar(self, tri: Delaunay) -> None:
         topo = _core.voronoi_topology(tri.points, tri.simplices, tri.neighbors, tri.vertex_of_point)
-        self.vertices: FloatArray = _frozen(
+        self._vertices = _frozen(
             _exact_where_overflowed(topo["vertices"], tri, topo["vertex_triangle"])
         )
-        self.ridge_points: IndexArray = _frozen(topo["ridge_points"])
-        self.ridge_vertices: IndexArray = _frozen(topo["ridge_vertices"])
+        self._ridge_points: IndexArray = _frozen(topo["ridge_points"])
+        self._ridge_vertices: IndexArray = _frozen(topo["ridge_vertices"])
         self._region_offsets, self._region_vertices = (
             topo["region_offsets"],
             topo["region_vertices"],
         )
-        self._neighbor_offsets, self._neighbor_indices = (
-            topo["neighbor_offsets"],
-            topo["neighbor_indices"],
-        )
 
     def _init_linear(self, tri: Delaunay, kept: NDArray[np.bool_]) -> None:
         """Collinear sites, one site or none: parallel ridges, no vertices."""
-        self.vertices = _frozen(np.empty((0, 2)))
+        self._vertices = _frozen(np.empty((0, 2)))
         chain = tri.hull_vertices if tri.dimension == 1 else np.empty(0, dtype=np.int32)
-        self.ridge_points = _frozen(np.stack([chain[:-1], chain[1:]], axis=1).astype(np.int32))
-        self.ridge_vertices = _frozen(np.full((len(self.ridge_points), 2), -1, dtype=np.int32))
+        self._ridge_points = _frozen(np.stack([chain[:-1], chain[1:]], axis=1).astype(np.int32))
+        self._ridge_vertices = _frozen(np.full((len(chain[1:]), 2), -1, dtype=np.int32))
         self._region_offsets = np.concatenate([[0], np.cumsum(kept)]).astype(np.int32)
         self._region_vertices = np.full(int(kept.sum()), -1, dtype=np.int32)
         self._neighbor_offsets, self._neighbor_indices = tri.vertex_neighbor_vertices
@@ -162,6 +180,7 @@ class Voronoi:
     @property
     def regions(self) -> list[list[int]]:
         if self._regions is None:
+            self._build()
             kept = self.delaunay.vertices
             flat = self._region_vertices.tolist()
             bounds = self._region_offsets.tolist()
@@ -218,6 +237,10 @@ class Voronoi:
 
     def _convex_cells(self, ring: FloatArray) -> tuple[IndexArray, FloatArray, FloatArray]:
         """(offsets, coords, areas) of each site's cell within a convex ring."""
+        tri = self.delaunay
+        if tri.dimension == 2:
+            return _core.triangulation_cells(tri.points, tri.simplices, tri.neighbors, ring)
+        self._build()
         return _core.convex_cells(
             self.points,
             self._neighbor_offsets,

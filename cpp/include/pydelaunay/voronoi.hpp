@@ -40,8 +40,6 @@ struct VoronoiTopology {
     // For every point, its Voronoi vertices counter-clockwise, led by -1 when the region is
     // unbounded; empty for duplicates.
     Ragged<Index> regions;
-    // For every point, its Delaunay neighbours counter-clockwise; empty for duplicates.
-    Ragged<Index> neighbors;
 };
 
 VoronoiTopology voronoi_topology(const TriangulationView& tri);
@@ -67,6 +65,11 @@ struct CellInput {
 // receives their areas.
 Ragged<double> convex_cells(const CellInput& cells, const double* clip, std::size_t k,
                             std::vector<double>& areas);
+
+// The same cells straight from a triangulation (dimension 2), without the Voronoi topology:
+// each fan's circumcentres are its corners. The cells of duplicates are empty.
+Ragged<double> triangulation_cells(const TriangulationView& tri, const double* clip, std::size_t k,
+                                   std::vector<double>& areas);
 
 // Polygons with holes, nested as in GeoArrow: cell -> parts -> rings -> coordinates. Each part
 // is its exterior ring (counter-clockwise) then its holes (clockwise); rings are not closed.
