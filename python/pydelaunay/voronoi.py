@@ -78,6 +78,9 @@ class Voronoi:
     parallel lines between consecutive sites, and every region is ``[-1]``. A single distinct
     site has one region ``[-1]``, the whole plane, and no ridges.
 
+    The arrays are computed on first access (``cells`` works from the triangulation and does
+    not need them) and are read-only.
+
     Examples
     --------
     >>> import pydelaunay as pdl
