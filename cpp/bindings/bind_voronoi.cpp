@@ -37,6 +37,19 @@ py::dict topology(const PointArray& points, const IndexArray& simplices, const I
     return out;
 }
 
+// Runs compute(areas) -> Ragged<double> without the GIL; returns (offsets, coords, areas).
+template <class Compute>
+py::tuple rings_and_areas(Compute compute) {
+    Ragged<double> out;
+    std::vector<double> areas;
+    {
+        py::gil_scoped_release release;
+        out = compute(areas);
+    }
+    return py::make_tuple(ragged_values(std::move(out.offsets), 1), ragged_values(std::move(out.values), 2),
+                          ragged_values(std::move(areas), 1));
+}
+
 // Returns (offsets, coords, areas): one ring per site.
 py::tuple cells(const PointArray& points, const IndexArray& neighbor_offsets,
                 const IndexArray& neighbor_indices, const IndexArray& region_offsets,
@@ -48,14 +61,9 @@ py::tuple cells(const PointArray& points, const IndexArray& neighbor_offsets,
                        {neighbor_offsets.data(), neighbor_indices.data()},
                        {region_offsets.data(), region_vertices.data()},
                        vertices.data()};
-    Ragged<double> out;
-    std::vector<double> areas;
-    {
-        py::gil_scoped_release release;
-        out = convex_cells(in, clip.data(), static_cast<std::size_t>(rows(clip)), areas);
-    }
-    return py::make_tuple(ragged_values(std::move(out.offsets), 1), ragged_values(std::move(out.values), 2),
-                          ragged_values(std::move(areas), 1));
+    return rings_and_areas([&](std::vector<double>& areas) {
+        return convex_cells(in, clip.data(), static_cast<std::size_t>(rows(clip)), areas);
+    });
 }
 
 // Returns (offsets, coords, areas): one ring per point, straight from the triangulation.
@@ -65,14 +73,9 @@ py::tuple fan_cells(const PointArray& points, const IndexArray& simplices, const
     require_points(clip, "clip");
     const TriangulationView tri{points.data(),    static_cast<std::size_t>(rows(points)),    simplices.data(),
                                 neighbors.data(), static_cast<std::size_t>(rows(simplices)), nullptr};
-    Ragged<double> out;
-    std::vector<double> areas;
-    {
-        py::gil_scoped_release release;
-        out = triangulation_cells(tri, clip.data(), static_cast<std::size_t>(rows(clip)), areas);
-    }
-    return py::make_tuple(ragged_values(std::move(out.offsets), 1), ragged_values(std::move(out.values), 2),
-                          ragged_values(std::move(areas), 1));
+    return rings_and_areas([&](std::vector<double>& areas) {
+        return triangulation_cells(tri, clip.data(), static_cast<std::size_t>(rows(clip)), areas);
+    });
 }
 
 // Returns (cell_parts, part_rings, ring_coords, coords, areas), nested as in MultiPolygons.
