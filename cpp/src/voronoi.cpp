@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <thread>
 
 #include "pydelaunay/predicates.hpp"
@@ -616,21 +617,49 @@ void emit_parts(std::vector<Ring>& exteriors, const std::vector<Ring>& holes, Mu
     out.areas.back() += area;
 }
 
+// Sorts the rings into exteriors (counter-clockwise) and holes (clockwise), first cutting each
+// where it passes through one point twice: a region pinched at a domain vertex, or a hole
+// touching its exterior, is one ring for the stitching and two for GEOS.
+void sort_rings(std::vector<Ring>& rings, std::vector<Ring>& exteriors, std::vector<Ring>& holes) {
+    auto keep = [&](Ring&& ring) {
+        if (tidy(ring)) (signed_area(ring) > 0 ? exteriors : holes).push_back(std::move(ring));
+    };
+    for (Ring& ring : rings) {
+        Ring path;
+        std::map<std::pair<double, double>, std::size_t> seen;  // point -> its place in path
+        for (const Vec& v : ring) {
+            const auto found = seen.find({v.x, v.y});
+            if (found == seen.end()) {
+                seen.emplace(std::make_pair(v.x, v.y), path.size());
+                path.push_back(v);
+                continue;
+            }
+            // path[found..] returns to v: a loop of its own.
+            Ring loop(path.begin() + static_cast<std::ptrdiff_t>(found->second), path.end());
+            for (std::size_t i = found->second + 1; i < path.size(); ++i) seen.erase({path[i].x, path[i].y});
+            path.resize(found->second + 1);
+            keep(std::move(loop));
+        }
+        keep(std::move(path));
+    }
+}
+
 void clip_cell_to_domain(const Ring& cell, const std::vector<Piece>& pieces, bool probe_inside,
                          MultiPolygons& out) {
     std::vector<Chain> open;
     std::vector<Ring> loops, exteriors, holes;
     link_pieces(cell, pieces, open, loops);
-    exteriors = stitch(cell, open);
+    std::vector<Ring> rings = stitch(cell, open);
     if (open.empty()) {
         // No domain edge crosses the cell's boundary: the boundary is in the domain when the
         // centroid is, unless an odd number of loops inside the cell separates them.
         bool boundary_inside = probe_inside;
         const Vec g = centroid(cell);
         for (const Ring& loop : loops) boundary_inside ^= contains(loop, g);
-        if (boundary_inside) exteriors.push_back(cell);
+        if (boundary_inside) rings.push_back(cell);
     }
-    for (Ring& loop : loops) (signed_area(loop) > 0 ? exteriors : holes).push_back(std::move(loop));
+    rings.insert(rings.end(), std::make_move_iterator(loops.begin()), std::make_move_iterator(loops.end()));
+    sort_rings(rings, exteriors, holes);
     emit_parts(exteriors, holes, out);
 }
 
