@@ -430,9 +430,9 @@ bool clip_segment(const Ring& cell, Vec a, Vec b, Piece& piece) {
     piece.b = piece.leave < 0 ? b : a + t1 * (b - a);
     // A piece as long as rounding is an edge that only touches the cell (at a corner): kept,
     // its two ends could come out in either order along the boundary.
-    const double ulps =
-        4 * std::numeric_limits<double>::epsilon() *
-        std::max({std::abs(piece.a.x), std::abs(piece.a.y), std::abs(piece.b.x), std::abs(piece.b.y)});
+    double scale = 0;  // of the cell: near the origin, the piece's own coordinates say nothing
+    for (const Vec& v : cell) scale = std::max({scale, std::abs(v.x), std::abs(v.y)});
+    const double ulps = 4 * std::numeric_limits<double>::epsilon() * scale;
     if (std::abs(piece.a.x - piece.b.x) <= ulps && std::abs(piece.a.y - piece.b.y) <= ulps) return false;
     piece.ends_on_boundary = false;
     for (std::size_t q = 0; q < k && piece.leave < 0; ++q)
