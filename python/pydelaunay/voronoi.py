@@ -219,8 +219,8 @@ class Voronoi:
         Coordinates of clipped corners are rounded once or twice; the exact predicates end
         with the triangulations. Where the polygon's vertices lie exactly on Voronoi edges
         (sites and polygon on one integer lattice, say), a cell can come out as a ring that
-        touches itself, which shapely reports as invalid, and rarely with a wrong area;
-        general-position input is not affected.
+        touches or crosses itself by rounding, which shapely reports as invalid (``areas``
+        stay right); input in general position is not affected.
 
         Examples
         --------
