@@ -19,6 +19,7 @@ from .graphs import (
 )
 from .neighbors import knn, nearest_neighbors
 from .predicates import incircle, orient2d
+from .voronoi import Voronoi, VoronoiCells
 
 __version__ = "0.1.0"
 
@@ -30,6 +31,8 @@ __all__ = [
     "IntersectingConstraintsError",
     "LargestEmptyCircle",
     "SpanningTree",
+    "Voronoi",
+    "VoronoiCells",
     "__version__",
     "euclidean_mst",
     "gabriel_graph",

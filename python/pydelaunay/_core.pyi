@@ -136,3 +136,46 @@ class ConstrainedCore:
         which that failure left the triangulation invalid and cleared (else -1)."""
     @property
     def number_of_points(self) -> int: ...
+
+def voronoi_topology(
+    points: NDArray[np.float64],
+    simplices: NDArray[np.int32],
+    neighbors: NDArray[np.int32],
+    vertex_of_point: NDArray[np.int32],
+) -> dict[str, NDArray[Any]]:
+    """triangle_vertex, vertex_triangle, vertices, ridge_points, ridge_vertices, region_offsets,
+    region_vertices."""
+
+def convex_cells(
+    points: NDArray[np.float64],
+    neighbor_offsets: NDArray[np.int32],
+    neighbor_indices: NDArray[np.int32],
+    region_offsets: NDArray[np.int32],
+    region_vertices: NDArray[np.int32],
+    vertices: NDArray[np.float64],
+    clip: NDArray[np.float64],
+) -> tuple[NDArray[np.int32], NDArray[np.float64], NDArray[np.float64]]:
+    """(offsets, coords, areas): each site's cell within the convex CCW ring clip."""
+
+def triangulation_cells(
+    points: NDArray[np.float64],
+    simplices: NDArray[np.int32],
+    neighbors: NDArray[np.int32],
+    clip: NDArray[np.float64],
+) -> tuple[NDArray[np.int32], NDArray[np.float64], NDArray[np.float64]]:
+    """(offsets, coords, areas): each point's cell within the convex CCW ring clip."""
+
+def clip_cells_to_domain(
+    offsets: NDArray[np.int32],
+    coords: NDArray[np.float64],
+    domain_points: NDArray[np.float64],
+    edges: NDArray[np.int32],
+    probe_inside: NDArray[np.uint8],
+) -> tuple[
+    NDArray[np.int32],
+    NDArray[np.int32],
+    NDArray[np.int32],
+    NDArray[np.float64],
+    NDArray[np.float64],
+]:
+    """(cell_offsets, part_offsets, ring_offsets, coords, areas) of the cells in the domain."""

@@ -14,6 +14,7 @@ from ._validation import as_points
 
 if TYPE_CHECKING:
     from .graphs import Graph
+    from .voronoi import Voronoi
 
 __all__ = ["Delaunay"]
 
@@ -387,6 +388,19 @@ class Delaunay:
         ndarray of int32, shape (...)
         """
         return self._query(self._core.nearest_vertex, xi)
+
+    def voronoi(self) -> Voronoi:
+        """The Voronoi diagram of the points, built on this triangulation (no new one).
+
+        Examples
+        --------
+        >>> import pydelaunay as pdl
+        >>> pdl.Delaunay([[0, 0], [1, 0], [0, 1]]).voronoi().vertices.tolist()
+        [[0.5, 0.5]]
+        """
+        from .voronoi import Voronoi
+
+        return Voronoi(self)
 
     # -- pictures -------------------------------------------------------------------------
 
