@@ -28,4 +28,11 @@ py::array_t<T> to_numpy(std::vector<T>&& values, std::vector<py::ssize_t> shape)
     return py::array_t<T>(std::move(shape), owner->data(), capsule);
 }
 
+// Runs f with the GIL released; what it returns is plain C++, handed back with the GIL held.
+template <class F>
+auto without_gil(F&& f) {
+    py::gil_scoped_release release;
+    return f();
+}
+
 }  // namespace pydelaunay

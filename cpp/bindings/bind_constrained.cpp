@@ -46,11 +46,7 @@ py::array_t<Index> build(ConstrainedCore& self, const PointArray& points, const 
 }
 
 py::list crossings(const ConstrainedCore& self) {
-    std::vector<Crossing> found;
-    {
-        py::gil_scoped_release release;
-        found = self.crossings();
-    }
+    const std::vector<Crossing> found = without_gil([&] { return self.crossings(); });
     py::list out;
     for (const Crossing& c : found) out.append(py::make_tuple(c.first, c.second, c.x, c.y));
     return out;
@@ -64,11 +60,7 @@ std::vector<Index> mark_domain(ConstrainedCore& self, const std::string& rule, c
 }
 
 py::dict arrays(ConstrainedCore& self) {
-    CdtArrays a;
-    {
-        py::gil_scoped_release release;
-        a = self.arrays();
-    }
+    CdtArrays a = without_gil([&] { return self.arrays(); });
     py::dict out;
     out["added_points"] = column(std::move(a.added_points), 2);
     out["simplices"] = column(std::move(a.simplices), 3);
@@ -77,11 +69,7 @@ py::dict arrays(ConstrainedCore& self) {
 }
 
 py::dict face_arrays(const ConstrainedCore& self) {
-    CdtFaceArrays a;
-    {
-        py::gil_scoped_release release;
-        a = self.face_arrays();
-    }
+    CdtFaceArrays a = without_gil([&] { return self.face_arrays(); });
     py::dict out;
     out["neighbors"] = column(std::move(a.neighbors), 3);
     out["is_constrained"] = column(std::move(a.is_constrained), 3);
@@ -90,11 +78,7 @@ py::dict face_arrays(const ConstrainedCore& self) {
 }
 
 py::dict constraint_pieces(const ConstrainedCore& self) {
-    CdtPieces a;
-    {
-        py::gil_scoped_release release;
-        a = self.constraint_pieces();
-    }
+    CdtPieces a = without_gil([&] { return self.constraint_pieces(); });
     py::dict out;
     out["constraint_edges"] = column(std::move(a.edges), 2);
     out["constraint_source"] = column(std::move(a.source), 1);

@@ -204,9 +204,13 @@ bool walk_fan(const TriangulationView& tri, std::size_t c, OnTriangle on_triangl
 // and cache misses would dominate.
 template <class Visit>
 void for_each_fan(const TriangulationView& tri, const std::vector<Index>& start, Visit visit) {
+    // Marked by corner first: reading start[] by vertex for every corner missed the cache.
+    std::vector<std::uint8_t> starts_fan(3 * tri.m, 0);
+    for (const Index c : start)
+        if (c >= 0) starts_fan[c] = 1;
     parallel_for(3 * tri.m, [&](std::size_t t, std::size_t begin, std::size_t end) {
         for (std::size_t c = begin; c < end; ++c)
-            if (start[tri.simplices[c]] == static_cast<Index>(c)) visit(t, c);
+            if (starts_fan[c]) visit(t, c);
     });
 }
 
@@ -281,7 +285,7 @@ void clip_by_bisector(const Ring& ring, Vec p, Vec q, Ring& out) {
     const Vec mid = 0.5 * p + 0.5 * q;
     const std::size_t k = ring.size();
     for (std::size_t i = 0; i < k; ++i) {
-        const Vec a = ring[i], b = ring[(i + 1) % k];
+        const Vec a = ring[i], b = ring[i + 1 < k ? i + 1 : 0];  // no division in this hot loop
         const double fa = dot(a - mid, u), fb = dot(b - mid, u);
         if (fa <= 0) out.push_back(a);
         if ((fa < 0 && fb > 0) || (fa > 0 && fb < 0)) out.push_back(a + (fa / (fa - fb)) * (b - a));
@@ -289,17 +293,17 @@ void clip_by_bisector(const Ring& ring, Vec p, Vec q, Ring& out) {
 }
 
 bool strictly_inside(const Ring& convex, Vec x) {
-    const std::size_t k = convex.size();
-    for (std::size_t i = 0; i < k; ++i)
-        if (cross(convex[(i + 1) % k] - convex[i], x - convex[i]) <= 0) return false;
+    for (std::size_t i = 0, k = convex.size(); i < k; ++i)
+        if (cross(convex[i + 1 < k ? i + 1 : 0] - convex[i], x - convex[i]) <= 0) return false;
     return true;
 }
 
 // The cell of site p: the corners of its Voronoi region when the region is bounded and they
 // all lie inside the clip polygon (then so does the cell), else the clip polygon cut by the
 // bisectors with each of its `count` neighbours, neighbour(t).
-template <class Neighbour>
-void clip_cell(Vec p, const Ring& corners, bool bounded, std::size_t count, Neighbour neighbour,
+// The site comes from site(), only when it is needed (its coordinates are a cache miss).
+template <class Site, class Neighbour>
+void clip_cell(Site site, const Ring& corners, bool bounded, std::size_t count, Neighbour neighbour,
                const Ring& clip, Ring& cell, Ring& scratch) {
     bool inside = bounded;
     for (std::size_t r = 0; inside && r < corners.size(); ++r) inside = strictly_inside(clip, corners[r]);
@@ -308,6 +312,7 @@ void clip_cell(Vec p, const Ring& corners, bool bounded, std::size_t count, Neig
         return;
     }
     cell = clip;
+    const Vec p = site();
     for (std::size_t t = 0; t < count && !cell.empty(); ++t) {
         clip_by_bisector(cell, p, neighbour(t), scratch);
         cell.swap(scratch);
@@ -326,9 +331,9 @@ void convex_cell(const CellInput& in, const Ring& clip, std::size_t s, Ring& cel
     for (Index r = r0; r < r1; ++r)
         if (region[r] >= 0) corners.push_back(at(in.vertices, region[r]));
     const Index* around = in.neighbors.values + in.neighbors.offsets[s];
-    clip_cell(
-        at(in.xy, s), corners, region[r0] >= 0, in.neighbors.offsets[s + 1] - in.neighbors.offsets[s],
-        [&](std::size_t t) { return at(in.xy, around[t]); }, clip, cell, scratch);
+    clip_cell([&] { return at(in.xy, s); }, corners, region[r0] >= 0,
+              in.neighbors.offsets[s + 1] - in.neighbors.offsets[s],
+              [&](std::size_t t) { return at(in.xy, around[t]); }, clip, cell, scratch);
 }
 
 void append_ring(const Ring& ring, std::vector<double>& coords) {
@@ -740,9 +745,8 @@ Ragged<double> triangulation_cells(const TriangulationView& tri, const double* c
             [&](Index u) { my.around.push_back(u); });
         // Cocircular triangles give one corner twice (to rounding): tidy drops the repeat.
         const bool bounded = !unbounded && tidy(my.corners);
-        clip_cell(
-            at(tri.xy, v), my.corners, bounded, my.around.size(),
-            [&](std::size_t u) { return at(tri.xy, my.around[u]); }, clip_ring, my.cell, my.spare);
+        clip_cell([&] { return at(tri.xy, v); }, my.corners, bounded, my.around.size(),
+                  [&](std::size_t u) { return at(tri.xy, my.around[u]); }, clip_ring, my.cell, my.spare);
         areas[v] = my.cell.empty() ? 0.0 : signed_area(my.cell);
         row_thread[v] = static_cast<Index>(t);
         row_start[v] = static_cast<Index>(my.buffer.size());
@@ -752,9 +756,12 @@ Ragged<double> triangulation_cells(const TriangulationView& tri, const double* c
     Ragged<double> out;
     out.offsets = prefix_sum(row_length);
     out.values.resize(out.offsets.back());
-    for (std::size_t v = 0; v < tri.n; ++v)
-        std::copy_n(scratch[row_thread[v]].buffer.data() + row_start[v], row_length[v],
-                    out.values.data() + out.offsets[v]);
+    // Gathering the rows in point order reads the buffers at random: on all cores too.
+    parallel_for(tri.n, [&](std::size_t, std::size_t begin, std::size_t end) {
+        for (std::size_t v = begin; v < end; ++v)
+            std::copy_n(scratch[row_thread[v]].buffer.data() + row_start[v], row_length[v],
+                        out.values.data() + out.offsets[v]);
+    });
     for (Index& offset : out.offsets) offset /= 2;  // in points, not coordinates
     return out;
 }
