@@ -260,6 +260,16 @@ def test_raise_on_crossing_names_both_segments() -> None:
         pdl.ConstrainedDelaunay(points, [[4, 5], [0, 1], [2, 3]], on_intersection="raise")
 
 
+def test_self_crossing_ring_with_a_crossing_halfway_between_doubles() -> None:
+    """One of this ring's crossings lies exactly halfway between two doubles (rounded to the
+    even one); an earlier build crashed there."""
+    ring = [[2, 0], [1, 3], [3, 1], [0, 1], [2, 2], [2, 1], [1, 2]]
+    cdt = pdl.triangulate_polygon(ring)
+    assert cdt.npoints > len(ring)
+    points, segments = pslg([np.array(ring, dtype=float)])
+    assert_valid_cdt(cdt, points, segments, enclosed=True)
+
+
 def test_crossing_resolved_with_a_nearby_input_point() -> None:
     """(0, 0)-(2, 0) and (1, 5e-324)-(1, -1) cross at (1, 0), within an ulp of the input point
     (1, 5e-324): CGAL resolves the crossing with that point, so no point is added and the

@@ -33,7 +33,8 @@ inline double nearest_double(const CGAL::Gmpq& q) {
     if (lo == hi) return lo;
     const CGAL::Comparison_result side = CGAL::compare(q, (CGAL::Gmpq(lo) + CGAL::Gmpq(hi)) / 2);
     if (side != CGAL::EQUAL) return side == CGAL::SMALLER ? lo : hi;
-    return std::fmod(std::ldexp(std::frexp(lo, nullptr), 53), 2.0) == 0 ? lo : hi;
+    int exponent;
+    return std::fmod(std::ldexp(std::frexp(lo, &exponent), 53), 2.0) == 0 ? lo : hi;
 }
 
 }  // namespace pydelaunay
