@@ -22,9 +22,12 @@ find_package(Threads REQUIRED)
 
 # cpp/src: plain C++ over CGAL, no Python; testable and profilable on its own.
 add_library(pydelaunay_core STATIC
+  cpp/src/batch.cpp
+  cpp/src/batch_polygons.cpp
   cpp/src/constrained.cpp
   cpp/src/delaunay.cpp
   cpp/src/insertion.cpp
+  cpp/src/parallel.cpp
   cpp/src/predicates.cpp
   cpp/src/refine.cpp
   cpp/src/spatial_sort.cpp)
@@ -40,6 +43,7 @@ set_source_files_properties(cpp/src/refine.cpp PROPERTIES COMPILE_OPTIONS "-UNDE
 # cpp/bindings: the thin pybind11 layer.
 pybind11_add_module(_core
   cpp/bindings/module.cpp
+  cpp/bindings/bind_batch.cpp
   cpp/bindings/bind_constrained.cpp
   cpp/bindings/bind_delaunay.cpp
   cpp/bindings/bind_predicates.cpp)

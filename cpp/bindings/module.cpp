@@ -5,6 +5,7 @@
 namespace py = pybind11;
 
 namespace pydelaunay {
+void bind_batch(py::module_& m);
 void bind_constrained(py::module_& m);
 void bind_delaunay(py::module_& m);
 void bind_predicates(py::module_& m);
@@ -17,4 +18,5 @@ PYBIND11_MODULE(_core, m) {
     pydelaunay::bind_delaunay(m);
     pydelaunay::bind_constrained(m);
     pydelaunay::bind_predicates(m);
+    pydelaunay::bind_batch(m);
 }

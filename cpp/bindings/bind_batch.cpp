@@ -1,0 +1,167 @@
+#include <pybind11/stl.h>
+
+#include <optional>
+
+#include "arrays.hpp"
+#include "pydelaunay/batch.hpp"
+
+namespace pydelaunay {
+namespace {
+
+using OffsetArray = py::array_t<Offset, py::array::c_style>;
+using IndexArray = py::array_t<Index, py::array::c_style>;
+using MaskArray = py::array_t<std::uint8_t, py::array::c_style>;
+
+// The Python layer has checked the offsets; this only guards against callers that skip it.
+RaggedSets ragged_sets(const PointArray& points, const OffsetArray& offsets,
+                       const std::optional<MaskArray>& skip) {
+    require_points(points, "points");
+    if (offsets.ndim() != 1 || offsets.shape(0) < 1)
+        throw std::invalid_argument("offsets must have shape (s + 1,)");
+    RaggedSets sets{points.data(), offsets.data(), static_cast<std::size_t>(offsets.shape(0) - 1), nullptr};
+    if (offsets.data()[0] != 0 || sets.total() != static_cast<std::size_t>(points.shape(0)))
+        throw std::invalid_argument("offsets must run from 0 to len(points)");
+    for (std::size_t k = 0; k < sets.count; ++k)
+        if (offsets.data()[k + 1] < offsets.data()[k])
+            throw std::invalid_argument("offsets must not decrease");
+    if (skip) {
+        if (skip->ndim() != 1 || static_cast<std::size_t>(skip->shape(0)) != sets.count)
+            throw std::invalid_argument("skip must have one entry per set");
+        sets.skip = skip->data();
+    }
+    return sets;
+}
+
+// As for DelaunayCore.insert: progress(done sets) when not None, and a pending Ctrl-C becomes
+// KeyboardInterrupt when check_interrupts, both from this (the waiting) thread with the GIL.
+BatchPoll batch_poll(const py::object& progress, bool check_interrupts) {
+    if (progress.is_none() && !check_interrupts) return {};
+    return [&progress](std::size_t done) {
+        py::gil_scoped_acquire gil;
+        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+        if (!progress.is_none()) progress(done);
+    };
+}
+
+const char* kind_name(ErrorKind kind) {
+    switch (kind) {
+        case ErrorKind::value:
+            return "value";
+        case ErrorKind::cgal:
+            return "cgal";
+        case ErrorKind::memory:
+            return "memory";
+        case ErrorKind::intersection:
+            return "intersection";
+        case ErrorKind::other:
+            break;
+    }
+    return "other";
+}
+
+py::list error_list(const std::vector<SetError>& errors) {
+    py::list out;
+    for (const SetError& e : errors)
+        out.append(
+            py::make_tuple(e.set, kind_name(e.kind), e.message, e.first, e.second, e.x, e.y, e.crossings));
+    return out;
+}
+
+template <class T>
+py::array_t<T> rows(std::vector<T>&& values, py::ssize_t width) {
+    const auto n = static_cast<py::ssize_t>(values.size()) / width;
+    if (width == 1) return to_numpy(std::move(values), {n});
+    return to_numpy(std::move(values), {n, width});
+}
+
+py::array_t<Offset> offsets_of(std::vector<Offset>&& offsets) {
+    const auto n = static_cast<py::ssize_t>(offsets.size());
+    return to_numpy(std::move(offsets), {n});
+}
+
+py::dict triangulate_many_binding(const PointArray& points, const OffsetArray& offsets,
+                                  const std::optional<MaskArray>& skip, unsigned workers,
+                                  const py::object& progress, bool check_interrupts) {
+    const RaggedSets sets = ragged_sets(points, offsets, skip);
+    const BatchPoll poll = batch_poll(progress, check_interrupts);
+    DelaunayBatch b;
+    {
+        py::gil_scoped_release release;
+        b = triangulate_many(sets, workers, poll);
+    }
+    py::dict out;
+    out["vertex_of_point"] = rows(std::move(b.vertex_of_point), 1);
+    out["dimension"] = rows(std::move(b.dimension), 1);
+    out["simplices"] = rows(std::move(b.simplices.values), 3);
+    out["simplex_offsets"] = offsets_of(std::move(b.simplices.offsets));
+    out["neighbors"] = rows(std::move(b.neighbors), 3);
+    out["hull_vertices"] = rows(std::move(b.hull_vertices.values), 1);
+    out["hull_offsets"] = offsets_of(std::move(b.hull_vertices.offsets));
+    out["errors"] = error_list(b.errors);
+    return out;
+}
+
+py::dict triangulate_polygons_binding(const PointArray& points, const OffsetArray& point_offsets,
+                                      const IndexArray& segments, const OffsetArray& segment_offsets,
+                                      const std::optional<MaskArray>& skip, bool raise_on_intersection,
+                                      const std::optional<py::tuple>& refine, unsigned workers,
+                                      const py::object& progress, bool check_interrupts) {
+    const RaggedSets polygons = ragged_sets(points, point_offsets, skip);
+    if (segments.ndim() != 2 || segments.shape(1) != 2)
+        throw std::invalid_argument("segments must have shape (s, 2)");
+    if (segment_offsets.ndim() != 1 ||
+        static_cast<std::size_t>(segment_offsets.shape(0)) != polygons.count + 1 ||
+        segment_offsets.data()[0] != 0 || segment_offsets.data()[polygons.count] != segments.shape(0))
+        throw std::invalid_argument("segment_offsets must run from 0 to len(segments), one per polygon");
+    for (std::size_t k = 0; k < polygons.count; ++k) {
+        if (segment_offsets.data()[k + 1] < segment_offsets.data()[k])
+            throw std::invalid_argument("segment_offsets must not decrease");
+        for (Offset t = 2 * segment_offsets.data()[k]; t < 2 * segment_offsets.data()[k + 1]; ++t)
+            if (segments.data()[t] < 0 || static_cast<std::size_t>(segments.data()[t]) >= polygons.size(k))
+                throw std::invalid_argument("segments: index out of range in polygon " + std::to_string(k));
+    }
+    PolygonOptions options;
+    options.raise_on_intersection = raise_on_intersection;
+    if (refine) {
+        options.refine = true;
+        options.min_angle = (*refine)[0].cast<double>();
+        options.max_area = (*refine)[1].cast<double>();
+        options.max_edge = (*refine)[2].cast<double>();
+        options.max_added_points = (*refine)[3].cast<std::size_t>();
+        options.lloyd_iterations = (*refine)[4].cast<int>();
+    }
+    const BatchPoll poll = batch_poll(progress, check_interrupts);
+    PolygonBatch b;
+    {
+        py::gil_scoped_release release;
+        b = triangulate_polygons(polygons, segments.data(), segment_offsets.data(), options, workers, poll);
+    }
+    py::dict out;
+    out["vertex_of_point"] = rows(std::move(b.vertex_of_point), 1);
+    out["added_points"] = rows(std::move(b.added_points.values), 2);
+    out["added_offsets"] = offsets_of(std::move(b.added_points.offsets));
+    out["simplices"] = rows(std::move(b.simplices.values), 3);
+    out["simplex_offsets"] = offsets_of(std::move(b.simplices.offsets));
+    out["neighbors"] = rows(std::move(b.neighbors), 3);
+    out["is_constrained"] = rows(std::move(b.is_constrained), 3);
+    out["refinement_complete"] = rows(std::move(b.refinement_done), 1);
+    out["errors"] = error_list(b.errors);
+    return out;
+}
+
+}  // namespace
+
+void bind_batch(py::module_& m) {
+    m.def("triangulate_many", &triangulate_many_binding, py::arg("points").noconvert(),
+          py::arg("offsets").noconvert(), py::arg("skip").noconvert() = py::none(), py::arg("workers") = 0,
+          py::arg("progress") = py::none(), py::arg("check_interrupts") = false);
+    m.def("triangulate_polygons", &triangulate_polygons_binding, py::arg("points").noconvert(),
+          py::arg("point_offsets").noconvert(), py::arg("segments").noconvert(),
+          py::arg("segment_offsets").noconvert(), py::arg("skip").noconvert() = py::none(),
+          py::arg("raise_on_intersection") = false, py::arg("refine") = py::none(), py::arg("workers") = 0,
+          py::arg("progress") = py::none(), py::arg("check_interrupts") = false);
+    m.def("worker_count", &worker_count, py::arg("requested"),
+          "Threads a batch uses for `requested` workers: every core for 0.");
+}
+
+}  // namespace pydelaunay

@@ -1,0 +1,91 @@
+// Batches of independent triangulations on a thread pool: every set is triangulated by the very
+// core a single triangulation uses, and the results are gathered into flat ragged arrays.
+// No CGAL here, so the bindings that include it compile quickly.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pydelaunay/parallel.hpp"
+
+namespace pydelaunay {
+
+using Index = std::int32_t;
+using Offset = std::int64_t;
+
+// Set k is the points [offsets[k], offsets[k + 1]) of xy (x, y interleaved), offsets[0] == 0.
+// A set with skip[k] != 0 (already known to be bad) is left out: no faces, vertex_of_point -1.
+struct RaggedSets {
+    const double* xy = nullptr;
+    const Offset* offsets = nullptr;
+    std::size_t count = 0;
+    const std::uint8_t* skip = nullptr;
+
+    std::size_t size(std::size_t k) const { return static_cast<std::size_t>(offsets[k + 1] - offsets[k]); }
+    std::size_t total() const { return static_cast<std::size_t>(offsets[count]); }
+    const double* set(std::size_t k) const { return xy + 2 * offsets[k]; }
+    bool skipped(std::size_t k) const { return skip != nullptr && skip[k] != 0; }
+};
+
+// Per-set rows of one output, concatenated in set order; set k's rows are
+// values[width * offsets[k] .. width * offsets[k + 1]).
+template <class T>
+struct Ragged {
+    std::vector<T> values;
+    std::vector<Offset> offsets;
+};
+
+enum class ErrorKind : std::uint8_t { value, cgal, memory, intersection, other };
+
+// Why set `set` has no result. For ErrorKind::intersection: the first pair of crossing
+// segments (first, second) at (x, y), and how many pairs cross.
+struct SetError {
+    std::size_t set = 0;
+    ErrorKind kind = ErrorKind::other;
+    std::string message;
+    Index first = -1, second = -1;
+    double x = 0, y = 0;
+    std::size_t crossings = 0;
+};
+
+struct DelaunayBatch {
+    std::vector<Index> vertex_of_point;  // per input point, local to its set
+    std::vector<std::int8_t> dimension;  // per set; -1 for a skipped or failed set
+    Ragged<Index> simplices;             // width 3, local point indices
+    std::vector<Index> neighbors;        // width 3, local rows, with the simplices' offsets
+    Ragged<Index> hull_vertices;         // width 1, the core's hull loop (dimension 2)
+    std::vector<SetError> errors;        // ascending set
+};
+
+// Triangulates every set exactly as DelaunayCore::insert does alone, on `workers` threads (0:
+// every core); poll as for run_blocks, with the number of sets done.
+DelaunayBatch triangulate_many(const RaggedSets& sets, unsigned workers, const BatchPoll& poll);
+
+struct PolygonOptions {
+    bool raise_on_intersection = false;  // crossing segments make the polygon an error
+    bool refine = false;                 // then ConstrainedCore::refine with these
+    double min_angle = 20.0, max_area = 0.0, max_edge = 0.0;
+    std::size_t max_added_points = 10000000;  // per polygon
+    int lloyd_iterations = 0;
+};
+
+struct PolygonBatch {
+    std::vector<Index> vertex_of_point;         // per input point, local to its polygon
+    Ragged<double> added_points;                // width 2: the points CGAL added, per polygon
+    Ragged<Index> simplices;                    // width 3, the domain's triangles, local indices
+    std::vector<Index> neighbors;               // width 3, with the simplices' offsets
+    std::vector<std::uint8_t> is_constrained;   // width 3, with the simplices' offsets
+    std::vector<std::uint8_t> refinement_done;  // per polygon
+    std::vector<SetError> errors;
+};
+
+// Constrained triangulation of each polygon (its points, and its segments
+// segments[2 * segment_offsets[k] ..] as local index pairs), with the domain marked by nesting,
+// as ConstrainedCore does for one polygon.
+PolygonBatch triangulate_polygons(const RaggedSets& polygons, const Index* segments,
+                                  const Offset* segment_offsets, const PolygonOptions& options,
+                                  unsigned workers, const BatchPoll& poll);
+
+}  // namespace pydelaunay
