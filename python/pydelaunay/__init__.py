@@ -7,6 +7,13 @@
 """
 
 from ._core import CGALError
+from .batch import (
+    DelaunayBatch,
+    PolygonBatch,
+    iter_triangulate_many,
+    triangulate_many,
+    triangulate_many_polygons,
+)
 from .constrained import ConstrainedDelaunay, IntersectingConstraintsError, triangulate_polygon
 from .delaunay import Delaunay
 from .predicates import incircle, orient2d
@@ -17,9 +24,14 @@ __all__ = [
     "CGALError",
     "ConstrainedDelaunay",
     "Delaunay",
+    "DelaunayBatch",
     "IntersectingConstraintsError",
+    "PolygonBatch",
     "__version__",
     "incircle",
+    "iter_triangulate_many",
     "orient2d",
+    "triangulate_many",
+    "triangulate_many_polygons",
     "triangulate_polygon",
 ]

@@ -61,3 +61,29 @@ class ConstrainedCore:
         """Refines in place; returns whether every criterion was met within max_points."""
     @property
     def number_of_points(self) -> int: ...
+
+def worker_count(requested: int) -> int: ...
+def triangulate_many(
+    points: NDArray[np.float64],
+    offsets: NDArray[np.int64],
+    skip: NDArray[np.uint8] | None = None,
+    workers: int = 0,
+    progress: Callable[[int], object] | None = None,
+    check_interrupts: bool = False,
+) -> dict[str, Any]:
+    """vertex_of_point, dimension, simplices, simplex_offsets, neighbors, hull_vertices,
+    hull_offsets (arrays) and errors: [(set, kind, message, first, second, x, y, count)]."""
+def triangulate_polygons(
+    points: NDArray[np.float64],
+    point_offsets: NDArray[np.int64],
+    segments: NDArray[np.int32],
+    segment_offsets: NDArray[np.int64],
+    skip: NDArray[np.uint8] | None = None,
+    raise_on_intersection: bool = False,
+    refine: tuple[float, float, float, int, int] | None = None,
+    workers: int = 0,
+    progress: Callable[[int], object] | None = None,
+    check_interrupts: bool = False,
+) -> dict[str, Any]:
+    """vertex_of_point, added_points, added_offsets, simplices, simplex_offsets, neighbors,
+    is_constrained, refinement_complete (arrays) and errors, as for triangulate_many."""

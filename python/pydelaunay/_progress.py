@@ -22,8 +22,8 @@ def on_main_thread() -> bool:
 class Progress:
     """Reports ``done`` of ``total`` items; use as a context manager, call with counts."""
 
-    def __init__(self, progress: ProgressArg, total: int, desc: str) -> None:
-        self.total, self.desc = total, desc
+    def __init__(self, progress: ProgressArg, total: int, desc: str, unit: str = "points") -> None:
+        self.total, self.desc, self.unit = total, desc, unit
         self._callback: Callable[[int, int], Any] | None = None
         self._bar: Any = None
         self._last_line = 0.0
@@ -35,7 +35,9 @@ class Progress:
             except ImportError:
                 self._callback = self._print
             else:
-                self._bar = tqdm(total=total, desc=desc, unit="pt", unit_scale=True)
+                self._bar = tqdm(
+                    total=total, desc=desc, unit="pt" if unit == "points" else unit, unit_scale=True
+                )
 
     @property
     def enabled(self) -> bool:
@@ -53,7 +55,9 @@ class Progress:
             return
         self._last_line = now
         end = "\n" if done >= total else "\r"
-        print(f"{self.desc}: {done:,} / {total:,} points", end=end, file=sys.stderr, flush=True)
+        print(
+            f"{self.desc}: {done:,} / {total:,} {self.unit}", end=end, file=sys.stderr, flush=True
+        )
 
     def __enter__(self) -> Progress:
         return self

@@ -328,22 +328,9 @@ class ConstrainedDelaunay:
         holes and regions are kept. When the domain is the whole hull, its unconstrained hull
         edges are constrained first (as Triangle's ``-c``), with ``constraint_source`` -1.
         """
-        if not 0 < min_angle < 60:
-            raise ValueError(f"min_angle must be in (0, 60) degrees, got {min_angle}")
-        for name, bound in (("max_area", max_area), ("max_edge", max_edge)):
-            if bound is not None and not (math.isfinite(bound) and bound > 0):
-                raise ValueError(f"{name} must be a positive finite number, got {bound}")
-        if lloyd_iterations < 0:
-            raise ValueError(f"lloyd_iterations must be >= 0, got {lloyd_iterations}")
-        if max_points is not None and max_points < 0:
-            raise ValueError(f"max_points must be >= 0, got {max_points}")
+        _check_refine_args(min_angle, max_area, max_edge, lloyd_iterations, max_points)
         budget = self.npoints + 10_000_000 if max_points is None else int(max_points)
-        if min_angle > GUARANTEED_MIN_ANGLE:
-            warnings.warn(
-                f"min_angle={min_angle} is above {GUARANTEED_MIN_ANGLE:.2f} degrees, where CGAL's "
-                f"mesher may not terminate: refinement stops at {budget} points",
-                stacklevel=2,
-            )
+        _warn_above_guarantee(min_angle, f"{budget} points", stacklevel=3)
         core = (self._unconformed or self._core).copy()
         done = core.refine(min_angle, max_area or 0.0, max_edge or 0.0, budget, lloyd_iterations)
         mesh = object.__new__(ConstrainedDelaunay)
@@ -359,6 +346,33 @@ class ConstrainedDelaunay:
         from .plotting import plot_constrained
 
         return plot_constrained(self, ax=ax, **kwargs)
+
+
+def _check_refine_args(
+    min_angle: float,
+    max_area: float | None,
+    max_edge: float | None,
+    lloyd_iterations: int = 0,
+    max_points: int | None = None,
+) -> None:
+    if not 0 < min_angle < 60:
+        raise ValueError(f"min_angle must be in (0, 60) degrees, got {min_angle}")
+    for name, bound in (("max_area", max_area), ("max_edge", max_edge)):
+        if bound is not None and not (math.isfinite(bound) and bound > 0):
+            raise ValueError(f"{name} must be a positive finite number, got {bound}")
+    if lloyd_iterations < 0:
+        raise ValueError(f"lloyd_iterations must be >= 0, got {lloyd_iterations}")
+    if max_points is not None and max_points < 0:
+        raise ValueError(f"max_points must be >= 0, got {max_points}")
+
+
+def _warn_above_guarantee(min_angle: float, budget: str, stacklevel: int) -> None:
+    if min_angle > GUARANTEED_MIN_ANGLE:
+        warnings.warn(
+            f"min_angle={min_angle} is above {GUARANTEED_MIN_ANGLE:.2f} degrees, where CGAL's "
+            f"mesher may not terminate: refinement stops at {budget}",
+            stacklevel=stacklevel,
+        )
 
 
 def _raise_on_crossings(crossings: list[tuple[int, int, float, float]]) -> None:
@@ -411,19 +425,25 @@ def triangulate_polygon(
     >>> round(float(cdt.areas.sum()), 12)
     8.0
     """
+    points, segments = _polygon_input(exterior, holes)
+    return ConstrainedDelaunay(points, segments, domain="nesting", **kwargs)
+
+
+def _polygon_input(
+    exterior: Any, holes: Sequence[Any] = (), prefix: str = ""
+) -> tuple[NDArray[np.float64], NDArray[np.int32]]:
+    """The points and closing ring segments of a polygon; errors name rings after ``prefix``."""
     points, segments = [], []
     start = 0
     for name, ring in _rings_of(exterior, list(holes)):
-        pts = as_points(ring, name)
+        pts = as_points(ring, prefix + name)
         # Repeated consecutive points (a closed ring's last point among them) are one vertex.
         pts = pts[np.any(pts != np.roll(pts, 1, axis=0), axis=1)] if len(pts) > 1 else pts
         if len(np.unique(pts, axis=0)) < 3:
-            raise ValueError(f"{name} must have at least 3 distinct points, got {len(pts)}")
+            raise ValueError(f"{prefix}{name} must have at least 3 distinct points, got {len(pts)}")
         k = len(pts)
-        idx = np.arange(start, start + k)
+        idx = np.arange(start, start + k, dtype=np.int32)
         segments.append(np.stack([idx, np.roll(idx, -1)], axis=1))
         points.append(pts)
         start += k
-    return ConstrainedDelaunay(
-        np.concatenate(points), np.concatenate(segments), domain="nesting", **kwargs
-    )
+    return np.concatenate(points), np.concatenate(segments)
