@@ -568,7 +568,7 @@ def iter_triangulate_many(
             report.chunk_start = start
             yield _run_delaunay(_pack_list(chunk, start, errors), nworkers, report)
             start += len(chunk)
-        report.total = start
+        report.total, report.chunk_start = start, 0  # for the final report
 
 
 # -- polygons -------------------------------------------------------------------------------------
