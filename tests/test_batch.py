@@ -276,7 +276,7 @@ def test_bad_ragged_points_and_inputs() -> None:
         ValueError, match=r"sets must have shape \(s, n, 2\), got shape \(2, 3, 4\)"
     ):
         pdl.triangulate_many(np.zeros((2, 3, 4)))
-    with pytest.raises(ValueError, match="sets must be a sequence of .* not int"):
+    with pytest.raises(ValueError, match=r"sets must be a sequence of .* not int"):
         pdl.triangulate_many(5)
     with pytest.raises(ValueError, match="chunk_size must be at least 1, got 0"):
         pdl.triangulate_many(iter([]), chunk_size=0)
@@ -433,7 +433,7 @@ def polygon_inputs() -> list[object]:
         shapely.MultiPolygon(
             [shapely.Polygon(STAR), shapely.Polygon(np.array(SQUARE) + 10, [np.array(HOLE) + 10])]
         ),
-        STAR + [STAR[0]],  # closed ring
+        [*STAR, STAR[0]],  # closed ring
         [[0, 0], [2, 0], [2, 2], [1, -1], [0, 2]],  # self-crossing: split
     ]
 
