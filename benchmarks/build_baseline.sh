@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Builds benchmarks/bin/NAME from NAME.cpp (NAME: cgal_baseline, the default, or
-# cgal_cdt_baseline) when the binary is missing or older than the source, and prints the binary's
+# Builds benchmarks/bin/NAME from NAME.cpp (NAME: cgal_baseline, the default,
+# cgal_cdt_baseline or cgal_batch_baseline) when the binary is missing or older than the source, and prints the binary's
 # path. Needs g++ and CGAL's headers (libcgal-dev).
 set -euo pipefail
 

@@ -48,6 +48,8 @@ namespace {
 // calls visit(first face, first row, end row) for each run, concurrently.
 template <class Visit>
 void for_each_face_run(const DelaunayTriangulation& dt, std::size_t m, Visit visit) {
+    if (m < 2 * kFacesPerThread) return visit(dt.finite_faces_begin(), Index{0}, static_cast<Index>(m));
+    // Only now: hardware_concurrency() reads a file in /sys, which would dominate small inputs.
     const std::size_t threads =
         std::clamp<std::size_t>(m / kFacesPerThread, 1, std::max(1u, std::thread::hardware_concurrency()));
     std::vector<std::thread> pool;

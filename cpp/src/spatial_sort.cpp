@@ -75,6 +75,13 @@ unsigned brio_level(std::uint32_t i, unsigned max_level) {
 // (room for as many keys).
 void radix_sort(HilbertKey* first, HilbertKey* last, HilbertKey* scratch) {
     const std::size_t n = static_cast<std::size_t>(last - first);
+    // Below this, clearing and scanning the 2048 counts of each pass costs more than comparing
+    // (it dominated batches of small sets). A stable sort gives the very same order.
+    constexpr std::size_t kRadixFrom = 256;
+    if (n < kRadixFrom) {
+        std::stable_sort(first, last, [](const HilbertKey& a, const HilbertKey& b) { return a.key < b.key; });
+        return;
+    }
     HilbertKey* from = first;
     HilbertKey* to = scratch;
     for (unsigned shift = 0; shift < 32; shift += 11) {
