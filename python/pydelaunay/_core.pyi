@@ -73,6 +73,7 @@ def triangulate_many(
 ) -> dict[str, Any]:
     """vertex_of_point, dimension, simplices, simplex_offsets, neighbors, hull_vertices,
     hull_offsets (arrays) and errors: [(set, kind, message, first, second, x, y, count)]."""
+
 def triangulate_polygons(
     points: NDArray[np.float64],
     point_offsets: NDArray[np.int64],
