@@ -212,7 +212,13 @@ class _Batch:
     """What Delaunay and polygon batches share: ragged arrays, errors, indexing, pickling."""
 
     #: The ragged arrays of the batch, by name (pickled as they are: no per-set objects).
-    _arrays: tuple[str, ...] = ()
+    _arrays: tuple[str, ...] = (
+        "points",
+        "point_offsets",
+        "simplices",
+        "simplex_offsets",
+        "neighbors",
+    )
 
     points: NDArray[np.float64]
     point_offsets: OffsetArray
@@ -385,11 +391,7 @@ class DelaunayBatch(_Batch):
     """
 
     _arrays = (
-        "points",
-        "point_offsets",
-        "simplices",
-        "simplex_offsets",
-        "neighbors",
+        *_Batch._arrays,
         "vertex_of_point",
         "dimensions",
         "hull_loops",
@@ -636,11 +638,7 @@ class PolygonBatch(_Batch):
     """
 
     _arrays = (
-        "points",
-        "point_offsets",
-        "simplices",
-        "simplex_offsets",
-        "neighbors",
+        *_Batch._arrays,
         "is_constrained",
         "vertex_of_point",
         "input_offsets",
