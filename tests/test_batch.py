@@ -511,3 +511,51 @@ def test_polygon_batches_pickle() -> None:
     for name in pdl.PolygonBatch._arrays:
         np.testing.assert_array_equal(getattr(back, name), getattr(res, name), err_msg=name)
     assert repr(back[1]).startswith("PolygonMesh(")
+
+
+def test_the_gil_is_released_while_the_batch_runs() -> None:
+    import threading
+
+    ticks = 0
+    done = threading.Event()
+
+    def count() -> None:
+        nonlocal ticks
+        while not done.is_set():
+            ticks += 1
+
+    points, offsets = ragged(random_sets(4000, seed=15, sizes=(50, 100)))
+    counter = threading.Thread(target=count)
+    counter.start()
+    before = ticks
+    try:
+        res = pdl.triangulate_many(points, offsets, workers=1)
+    finally:
+        done.set()
+        counter.join()
+    assert len(res) == 4000
+    assert ticks - before > 1000  # the other thread ran Python code meanwhile
+
+
+@pytest.mark.parametrize(
+    ("kind", "error"),
+    [
+        ("value", ValueError),
+        ("cgal", pdl.CGALError),
+        ("memory", MemoryError),
+        ("intersection", pdl.IntersectingConstraintsError),
+        ("other", RuntimeError),
+    ],
+)
+def test_core_errors_keep_their_type(kind: str, error: type[Exception]) -> None:
+    from pydelaunay.batch import _raise_first
+
+    with pytest.raises(error, match=r"^sets\[12\]: "):
+        _raise_first([(2, kind, "what happened", 0, 1, 0.5, 0.5, 1)], 10, "sets")
+
+
+def test_worker_count() -> None:
+    from pydelaunay import _core
+
+    assert _core.worker_count(3) == 3
+    assert _core.worker_count(0) >= 1  # every core
