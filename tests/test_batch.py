@@ -280,6 +280,8 @@ def test_bad_ragged_points_and_inputs() -> None:
         pdl.triangulate_many(5)
     with pytest.raises(ValueError, match="chunk_size must be at least 1, got 0"):
         pdl.triangulate_many(iter([]), chunk_size=0)
+    with pytest.raises(ValueError, match="chunk_size must be at least 1, got -3"):
+        pdl.iter_triangulate_many(iter([]), chunk_size=-3)  # at the call, not the first chunk
 
 
 # -- streaming -----------------------------------------------------------------------------------

@@ -370,6 +370,9 @@ class DelaunayBatch(_Batch):
         lowest equal index), with ``point_offsets``; -1 in a set that failed.
     dimensions : ndarray of int8, shape (s,)
         Each set's ``dimension`` (2, 1 collinear, 0 one distinct point, -1 none or failed).
+    hull_loops : ndarray of int32
+        Each set's hull loop as the core gives it (dimension 2 only), with ``hull_offsets``;
+        ``batch[k].hull_vertices`` is that loop, started at its lowest index.
     errors : dict of int to str
         For ``errors="collect"``: the message of each set that failed, by set index.
     start : int
@@ -562,13 +565,24 @@ def iter_triangulate_many(
     size = DEFAULT_CHUNK_SIZE if chunk_size is None else operator.index(chunk_size)
     if size < 1:
         raise ValueError(f"chunk_size must be at least 1, got {chunk_size}")
-    iterator = iter(sets)
+    # Arguments are checked now, the chunks are read as the caller asks for them.
+    return _chunks(iter(sets), operator.length_hint(sets), size, nworkers, errors, progress)
+
+
+def _chunks(
+    iterator: Iterator[Any],
+    total: int,
+    size: int,
+    workers: int,
+    errors: Errors,
+    progress: ProgressArg,
+) -> Iterator[DelaunayBatch]:
     start = 0
-    report = _StreamProgress(progress, operator.length_hint(sets), "triangulate_many", "sets")
+    report = _StreamProgress(progress, total, "triangulate_many", "sets")
     with report:
         while chunk := list(islice(iterator, size)):
             report.chunk_start = start
-            yield _run_delaunay(_pack_list(chunk, start, errors), nworkers, report)
+            yield _run_delaunay(_pack_list(chunk, start, errors), workers, report)
             start += len(chunk)
         report.total, report.chunk_start = start, 0  # for the final report
 
