@@ -561,3 +561,9 @@ def test_worker_count() -> None:
 
     assert _core.worker_count(3) == 3
     assert _core.worker_count(0) >= 1  # every core
+
+
+def test_polygon_progress_counts_polygons() -> None:
+    calls: list[tuple[int, int]] = []
+    pdl.triangulate_many_polygons(polygon_inputs(), progress=lambda d, t: calls.append((d, t)))
+    assert calls[-1] == (6, 6) and all(t == 6 for _, t in calls)

@@ -99,6 +99,23 @@ def test_dataframe_grouped_by_set_id(client: distributed.Client) -> None:
         np.testing.assert_array_equal(rows[["n0", "n1", "n2"]].to_numpy(), alone.neighbors)
 
 
+def test_dataframe_with_the_set_id_as_a_column(client: distributed.Client) -> None:
+    frame = pd.DataFrame(
+        {
+            "id": ["b", "a", "b", "a", "b", "a", "b"],
+            "px": [0, 5, 1, 6, 0, 5, 1.0],
+            "py": [0, 5, 0, 5, 1, 6, 1.0],
+        }
+    )
+    out = pdask.triangulate_dataframe(dd.from_pandas(frame, npartitions=1), "id", x="px", y="py")
+    got = out.compute()
+    assert got["id"].tolist() == ["a", "b", "b"]
+    square = pdl.Delaunay(frame[frame["id"] == "b"][["px", "py"]].to_numpy())
+    np.testing.assert_array_equal(
+        got[got["id"] == "b"][["v0", "v1", "v2"]].to_numpy(), square.simplices
+    )
+
+
 def test_batches_travel_between_processes_compactly(client: distributed.Client) -> None:
     sets = point_sets(200, seed=4)
     res = pdl.triangulate_many(sets)
