@@ -94,21 +94,20 @@ class _Packed:
         self.errors[self.start + k] = str(exc)
         self.skip[k] = 1
 
-    def check_finite(self, name: str = "sets") -> None:
+    def check_finite(self) -> None:
         finite = np.isfinite(self.points).all(axis=1)
         if finite.all():
             return
-        for row in np.flatnonzero(~finite):
-            k = int(np.searchsorted(self.offsets, row, side="right")) - 1
+        rows = np.flatnonzero(~finite)
+        for k in np.unique(np.searchsorted(self.offsets, rows, side="right") - 1).tolist():
             if self.skip[k]:
                 continue
             try:  # as_points words the message, row within the set included
-                as_points(self.points[self.offsets[k] : self.offsets[k + 1]], self.name(k, name))
+                as_points(
+                    self.points[self.offsets[k] : self.offsets[k + 1]], f"sets[{self.start + k}]"
+                )
             except ValueError as exc:
                 self.fail(k, exc)
-
-    def name(self, k: int, name: str = "sets") -> str:
-        return f"{name}[{self.start + k}]"
 
     @property
     def skip_mask(self) -> NDArray[np.uint8] | None:
