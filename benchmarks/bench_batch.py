@@ -102,7 +102,7 @@ def bench_workload(sets: int, n: int, repeats: int, binary: Path) -> dict[str, A
     cgal = cgal_baseline(binary, points, offsets, repeats)
     times["CGAL range_info"] = [cgal["range_info"]]
     times["CGAL range_plain"] = [cgal["range_plain"]]
-    loop_repeats = max(1, repeats // 2)
+    loop_repeats = min(3, max(1, repeats // 2))  # the loops take seconds each
     log(f"[{label}] loops over pdl.Delaunay and triangle.triangulate x{loop_repeats} ...")
     times["loop Delaunay"] = timings(
         lambda: [pdl.Delaunay(s).simplices for s in as_list], loop_repeats
