@@ -567,3 +567,10 @@ def test_polygon_progress_counts_polygons() -> None:
     calls: list[tuple[int, int]] = []
     pdl.triangulate_many_polygons(polygon_inputs(), progress=lambda d, t: calls.append((d, t)))
     assert calls[-1] == (6, 6) and all(t == 6 for _, t in calls)
+
+
+def test_huge_finite_coordinates_are_not_mistaken_for_infinite() -> None:
+    # Their sum overflows: the quick finiteness test must fall back to checking each value.
+    huge = [np.array([[1.7e308, 1.7e308], [1.7e308, -1.7e308], [-1.7e308, 0.0], [1e308, 1e308]])]
+    assert_matches_single(pdl.triangulate_many(huge), huge)
+    assert_matches_single(pdl.triangulate_many(huge[0], [0, 4]), huge)

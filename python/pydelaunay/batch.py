@@ -9,6 +9,7 @@ the number of workers. The results are flat ragged arrays (``simplices`` with
 
 from __future__ import annotations
 
+import math
 import operator
 import threading
 from collections.abc import Iterable, Iterator, Sequence
@@ -95,6 +96,10 @@ class _Packed:
         self.skip[k] = 1
 
     def check_finite(self) -> None:
+        # A sum is non-finite if any term is (or if it overflows): a fast test for the common
+        # case, at a fraction of the cost of a per-row check.
+        if math.isfinite(float(self.points.sum())):
+            return
         finite = np.isfinite(self.points).all(axis=1)
         if finite.all():
             return
