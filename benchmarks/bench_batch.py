@@ -92,9 +92,12 @@ def bench_workload(sets: int, n: int, repeats: int, binary: Path) -> dict[str, A
 
     log(f"[{label}] batch w1 / w2, {repeats} pairs ...")
     times["batch w1"], times["batch w2"] = [], []
+    cpu_over_wall = []
     for _ in range(repeats):  # back to back, so each ratio sees the same load
         times["batch w1"] += timings(batch(1), 1)
+        cpu = time.process_time()
         times["batch w2"] += timings(batch(2), 1)
+        cpu_over_wall.append((time.process_time() - cpu) / times["batch w2"][-1])
     log(f"[{label}] batch, every core; batch from a list ...")
     times["batch all cores"] = timings(batch(None), repeats)
     times["batch list w1"] = timings(lambda: pdl.triangulate_many(as_list, workers=1), repeats)
@@ -121,6 +124,8 @@ def bench_workload(sets: int, n: int, repeats: int, binary: Path) -> dict[str, A
         "repeats": repeats,
         "times": times,
         "w1_over_w2": scaling,
+        # Near 2: both threads ran all along, so a w1 / w2 short of 2 is other load on the cores.
+        "w2_cpu_over_wall": cpu_over_wall,
     }
 
 
@@ -172,6 +177,10 @@ def targets_table(results: Sequence[dict[str, Any]]) -> str:
         (
             "w1 / w2 (best, median of pairs)",
             lambda r: f"{max(r['w1_over_w2']):.2f}x, {median(r['w1_over_w2']):.2f}x",
+        ),
+        (
+            "w2 process CPU / wall time (best, median)",
+            lambda r: f"{max(r['w2_cpu_over_wall']):.2f}, {median(r['w2_cpu_over_wall']):.2f}",
         ),
         (
             "batch w1 / CGAL range_info (best)",
