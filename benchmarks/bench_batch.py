@@ -9,6 +9,9 @@ triangles (and neighbors where the peer has them):
 - loop Delaunay: ``[pdl.Delaunay(s) for s in sets]``.
 - loop triangle: ``[triangle.triangulate({"vertices": s}, "Qzn") for s in sets]``.
 
+Polygons with a hole each: ``pdl.triangulate_many_polygons`` against a loop over
+``pdl.triangulate_polygon``.
+
 Python peers report the median (and the best) of R runs. The scaling ratio w1 / w2 is measured
 R times, each pair back to back, and reported as best and median: other processes share the
 cores. With ``--dask``, a bag of sets made inside the workers is triangulated on a
@@ -193,6 +196,45 @@ def targets_table(results: Sequence[dict[str, Any]]) -> str:
     return markdown_table(header, [[name, *(f(r) for r in results)] for name, f in measures])
 
 
+# -- polygons -----------------------------------------------------------------------------------
+
+
+def make_polygons(
+    count: int, k: int, seed: int = SEED
+) -> list[tuple[np.ndarray, list[np.ndarray]]]:
+    """Star-shaped rings of k vertices with a square hole each."""
+    rng = np.random.default_rng(seed)
+    angles = np.linspace(0, 2 * np.pi, k, endpoint=False)
+    hole = [np.array([[-0.2, -0.2], [0.2, -0.2], [0.2, 0.2], [-0.2, 0.2]])]
+    radii = 1 + 0.5 * rng.random((count, k))
+    return [(np.stack([r * np.cos(angles), r * np.sin(angles)], axis=1), hole) for r in radii]
+
+
+def bench_polygons(count: int, k: int, repeats: int) -> dict[str, Any]:
+    polygons = make_polygons(count, k)
+    label = f"{count:,} polygons of {k} + 4 vertices"
+    log(f"[{label}] polygon batch and loop ...")
+    times = {
+        "batch w1": timings(lambda: pdl.triangulate_many_polygons(polygons, workers=1), repeats),
+        "batch all cores": timings(lambda: pdl.triangulate_many_polygons(polygons), repeats),
+        "loop triangulate_polygon": timings(
+            lambda: [pdl.triangulate_polygon(e, h).simplices for e, h in polygons],
+            min(3, repeats),
+        ),
+    }
+    return {"label": label, "times": times}
+
+
+def polygons_table(result: dict[str, Any]) -> str:
+    t = result["times"]
+    loop = median(t["loop triangulate_polygon"])
+    rows = [
+        [peer, f"{1e3 * median(v):,.1f}", f"{1e3 * best(v):,.1f}", f"{loop / median(v):.2f}x"]
+        for peer, v in t.items()
+    ]
+    return markdown_table([result["label"], "median ms", "best ms", "loop / this"], rows)
+
+
 # -- dask ---------------------------------------------------------------------------------------
 
 
@@ -266,7 +308,16 @@ def main(argv: Sequence[str] | None = None) -> None:
         for s, n in WORKLOADS["quick" if args.quick else "full"]
     ]
     env = environment(PACKAGES, baseline_cgal_version(binary))
-    lines = [env, "", times_table(results), "", targets_table(results)]
+    polygons = bench_polygons(500 if args.quick else 5_000, 40, args.repeat)
+    lines = [
+        env,
+        "",
+        times_table(results),
+        "",
+        targets_table(results),
+        "",
+        polygons_table(polygons),
+    ]
     dask_result = None
     if args.dask:
         dask_result = bench_dask(
@@ -294,7 +345,13 @@ def main(argv: Sequence[str] | None = None) -> None:
             ),
         ]
     print("\n".join(lines))
-    payload = {"environment": env, "argv": sys.argv[1:], "results": results, "dask": dask_result}
+    payload = {
+        "environment": env,
+        "argv": sys.argv[1:],
+        "results": results,
+        "polygons": polygons,
+        "dask": dask_result,
+    }
     args.json.write_text(json.dumps(payload, indent=2) + "\n")
     log(f"saved {args.json}")
 

@@ -574,3 +574,31 @@ def test_huge_finite_coordinates_are_not_mistaken_for_infinite() -> None:
     huge = [np.array([[1.7e308, 1.7e308], [1.7e308, -1.7e308], [-1.7e308, 0.0], [1e308, 1e308]])]
     assert_matches_single(pdl.triangulate_many(huge), huge)
     assert_matches_single(pdl.triangulate_many(huge[0], [0, 4]), huge)
+
+
+ring_points = st.lists(
+    st.tuples(st.integers(0, 3), st.integers(0, 3)).map(lambda p: [float(p[0]), float(p[1])]),
+    min_size=0,
+    max_size=7,
+)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.tuples(ring_points, st.lists(ring_points, max_size=2)), max_size=6))
+def test_random_polygons_are_packed_as_triangulate_polygon_does(
+    polygons: list[tuple[list[list[float]], list[list[list[float]]]]],
+) -> None:
+    """Repeated and closing points, short and degenerate rings, crossing rings: the batch
+    accepts exactly what triangulate_polygon accepts, with its points, triangles and errors."""
+    res = pdl.triangulate_many_polygons(polygons, errors="collect")
+    assert len(res) == len(polygons)
+    for k, (exterior, holes) in enumerate(polygons):
+        try:
+            alone = pdl.triangulate_polygon(exterior, holes)
+        except ValueError as exc:
+            assert res.errors[k] == f"polygons[{k}]: {exc}"
+            continue
+        assert k not in res.errors
+        np.testing.assert_array_equal(res[k].points, alone.points)
+        np.testing.assert_array_equal(res[k].simplices, alone.simplices)
+        np.testing.assert_array_equal(res[k].vertex_of_point, alone.vertex_of_point)

@@ -27,6 +27,7 @@ from .constrained import (
     _check_refine_args,
     _polygon_input,
     _raise_on_crossings,
+    _rings_of,
     _warn_above_guarantee,
 )
 from .delaunay import Delaunay
@@ -692,7 +693,7 @@ def _polygon_parts(polygon: Any) -> tuple[Any, Sequence[Any]]:
         return polygon, ()
     if isinstance(polygon, (tuple, list)) and len(polygon) == 2:
         try:
-            is_pair = np.ndim(polygon[0]) == 2
+            is_pair = np.ndim(polygon[0]) == 2 or np.size(polygon[0]) == 0
         except ValueError:  # a ragged exterior: a pair whose holes differ in length, or bad
             is_pair = True
         if is_pair:
@@ -700,34 +701,105 @@ def _polygon_parts(polygon: Any) -> tuple[Any, Sequence[Any]]:
     return polygon, ()
 
 
+def _quick_ring(ring: Any) -> NDArray[Any] | None:
+    """The ring as an array if it plainly is a numeric (k >= 3, 2) array, else None."""
+    try:
+        a = np.asarray(ring)
+    except (TypeError, ValueError):
+        return None
+    return a if a.ndim == 2 and a.shape[1] == 2 and len(a) >= 3 and a.dtype.kind in "biuf" else None
+
+
+def _polygon_error(polygon: Any, k: int) -> ValueError:
+    """The error triangulate_polygon words for a polygon the batch found bad."""
+    exterior, holes = _polygon_parts(polygon)
+    try:
+        _polygon_input(exterior, holes, prefix=f"polygons[{k}]: ")
+    except ValueError as exc:
+        return exc
+    raise AssertionError(f"polygons[{k}] was found bad, but triangulate_polygon accepts it")
+
+
+def _ring_arrays(
+    polygons: Iterable[Any],
+) -> tuple[list[Any], list[NDArray[Any]], list[int], dict[int, ValueError]]:
+    """Every polygon, its rings as arrays (polygon by polygon), each ring's polygon, and the
+    polygons that are plainly bad (worded by the single-polygon path)."""
+    items: list[Any] = []
+    rings: list[NDArray[Any]] = []
+    owner: list[int] = []
+    bad: dict[int, ValueError] = {}
+    for k, polygon in enumerate(polygons):
+        items.append(polygon)
+        try:
+            exterior, holes = _polygon_parts(polygon)
+            parts = [_quick_ring(r) for _, r in _rings_of(exterior, list(holes))]
+        except (TypeError, ValueError):
+            parts = [None]
+        arrays = [a for a in parts if a is not None]
+        if len(arrays) < len(parts):
+            bad[k] = _polygon_error(polygon, k)
+            continue
+        rings += arrays
+        owner += [k] * len(arrays)
+    return items, rings, owner, bad
+
+
 def _pack_polygons(
     polygons: Iterable[Any], errors: Errors
 ) -> tuple[_Packed, NDArray[np.int32], OffsetArray]:
-    points: list[NDArray[np.float64]] = []
-    segments: list[NDArray[np.int32]] = []
-    bad: dict[int, ValueError] = {}
-    for k, polygon in enumerate(polygons):
-        try:
-            exterior, holes = _polygon_parts(polygon)
-            p, s = _polygon_input(exterior, holes, prefix=f"polygons[{k}]: ")
-        except ValueError as exc:
-            bad[k] = exc
-            p, s = np.empty((0, 2)), np.empty((0, 2), dtype=np.int32)
-        points.append(p)
-        segments.append(s)
+    """The rings of every polygon as points and closing segments, as triangulate_polygon makes
+    them (repeated consecutive points dropped, at least 3 distinct points per ring), checked and
+    built for all rings at once."""
+    items, rings, owner, bad = _ring_arrays(polygons)
+    lengths = np.array([len(r) for r in rings], dtype=np.int64)
+    ring_of = np.repeat(np.arange(len(rings)), lengths)
+    points = np.concatenate(rings, dtype=np.float64) if rings else np.empty((0, 2))
+    owners = np.array(owner, dtype=np.int64)
 
-    def offsets_of(parts: Sequence[NDArray[Any]]) -> OffsetArray:
-        out = np.zeros(len(parts) + 1, dtype=np.int64)
-        np.cumsum([len(p) for p in parts], out=out[1:])
-        return out
+    def fail_rings(ring_ids: NDArray[Any]) -> NDArray[np.bool_]:
+        """Marks the polygons of these rings bad; returns which points are still good."""
+        for k in np.unique(owners[ring_ids]).tolist():
+            bad.setdefault(k, _polygon_error(items[k], k))
+        return ~np.isin(owners[ring_of], list(bad))
 
-    packed = _Packed(
-        np.concatenate(points) if points else np.empty((0, 2)), offsets_of(points), 0, errors
-    )
-    for k, error in bad.items():
-        packed.fail(k, error)
-    flat = np.concatenate(segments) if segments else np.empty((0, 2), dtype=np.int32)
-    return packed, np.ascontiguousarray(flat, dtype=np.int32), offsets_of(segments)
+    good = np.ones(len(points), dtype=bool)
+    if not math.isfinite(float(points.sum())):
+        good &= fail_rings(ring_of[~np.isfinite(points).all(axis=1)])
+    # Each point against its predecessor around its ring: equal ones are one vertex.
+    first = np.cumsum(lengths) - lengths
+    prev = np.arange(len(points)) - 1
+    prev[first] = first + lengths - 1
+    good &= (points != points[prev]).any(axis=1)
+    # At least 3 distinct points in each ring.
+    kept, kept_ring = points[good], ring_of[good]
+    order = np.lexsort((kept[:, 1], kept[:, 0], kept_ring))
+    ks, kr = kept[order], kept_ring[order]
+    new = np.ones(len(ks), dtype=bool)
+    new[1:] = (kr[1:] != kr[:-1]) | (ks[1:] != ks[:-1]).any(axis=1)
+    distinct = np.bincount(kr[new], minlength=len(rings))
+    if (distinct < 3).any():
+        good &= fail_rings(np.flatnonzero(distinct < 3))
+
+    kept_ring = ring_of[good]
+    ring_sizes = np.bincount(kept_ring, minlength=len(rings))
+    poly_sizes = np.bincount(owners, weights=ring_sizes, minlength=len(items)).astype(np.int64)
+    offsets = np.zeros(len(items) + 1, dtype=np.int64)
+    np.cumsum(poly_sizes, out=offsets[1:])
+    # Segments: each kept point to the next around its ring, as indices local to its polygon.
+    pos = np.arange(len(kept_ring))
+    ring_first = np.cumsum(ring_sizes) - ring_sizes
+    nxt = pos + 1
+    last = ring_first + ring_sizes - 1
+    nxt[last[ring_sizes > 0]] = ring_first[ring_sizes > 0]
+    base = offsets[owners[kept_ring]]
+    segments = np.stack([pos - base, nxt - base], axis=1).astype(np.int32)
+    seg_offsets = offsets.copy()  # one segment per point
+
+    packed = _Packed(np.ascontiguousarray(points[good]), offsets, 0, errors)
+    for k in sorted(bad):
+        packed.fail(k, bad[k])
+    return packed, segments, seg_offsets
 
 
 def _interleave(
