@@ -745,6 +745,30 @@ def _ring_arrays(
     return items, rings, owner, bad
 
 
+def _rings_with_few_distinct(
+    points: NDArray[np.float64], ring_of: NDArray[np.int64], rings: int
+) -> NDArray[np.int64]:
+    """The rings with fewer than 3 distinct points. Rings whose first three points differ
+    pass at once; only the others are counted exactly."""
+    sizes = np.bincount(ring_of, minlength=rings)
+    start = np.cumsum(sizes) - sizes
+    doubt = np.flatnonzero(sizes < 3)
+    many = np.flatnonzero(sizes >= 3)
+    a, b, c = (points[start[many] + i] for i in range(3))
+    differ = (a != b).any(axis=1) & (a != c).any(axis=1) & (b != c).any(axis=1)
+    doubt = np.concatenate([doubt, many[~differ]])
+    if not len(doubt):
+        return doubt
+    sel = np.isin(ring_of, doubt)
+    pts, rid = points[sel], ring_of[sel]
+    order = np.lexsort((pts[:, 1], pts[:, 0], rid))
+    ps, rs = pts[order], rid[order]
+    new = np.ones(len(ps), dtype=bool)
+    new[1:] = (rs[1:] != rs[:-1]) | (ps[1:] != ps[:-1]).any(axis=1)
+    distinct = np.bincount(rs[new], minlength=rings)
+    return doubt[distinct[doubt] < 3]
+
+
 def _pack_polygons(
     polygons: Iterable[Any], errors: Errors
 ) -> tuple[_Packed, NDArray[np.int32], OffsetArray]:
@@ -772,14 +796,9 @@ def _pack_polygons(
     prev[first] = first + lengths - 1
     good &= (points != points[prev]).any(axis=1)
     # At least 3 distinct points in each ring.
-    kept, kept_ring = points[good], ring_of[good]
-    order = np.lexsort((kept[:, 1], kept[:, 0], kept_ring))
-    ks, kr = kept[order], kept_ring[order]
-    new = np.ones(len(ks), dtype=bool)
-    new[1:] = (kr[1:] != kr[:-1]) | (ks[1:] != ks[:-1]).any(axis=1)
-    distinct = np.bincount(kr[new], minlength=len(rings))
-    if (distinct < 3).any():
-        good &= fail_rings(np.flatnonzero(distinct < 3))
+    short = _rings_with_few_distinct(points[good], ring_of[good], len(rings))
+    if len(short):
+        good &= fail_rings(short)
 
     kept_ring = ring_of[good]
     ring_sizes = np.bincount(kept_ring, minlength=len(rings))
