@@ -384,7 +384,7 @@ def test_an_exception_from_progress_stops_the_batch() -> None:
 CTRL_C = """
 import os, signal, threading, time
 import numpy as np, pydelaunay as pdl
-points = np.random.default_rng(0).random((20_000_000, 2))
+points = np.random.default_rng(0).random((8_000_000, 2))  # seconds of work
 offsets = np.arange(0, len(points) + 1, 100)
 threads = threading.active_count()
 os_threads = len(os.listdir(f"/proc/{os.getpid()}/task"))  # numpy's BLAS may have its own
@@ -410,7 +410,7 @@ def test_ctrl_c_stops_the_batch_and_joins_the_pool() -> None:
     )
     lines = result.stdout.split("\n")
     assert lines[0].startswith("interrupted"), result.stdout + result.stderr
-    # Stopped well within a second of the signal (not after the ~10 s the batch takes).
+    # Stopped well within a second of the signal (not after the seconds the batch takes).
     assert float(lines[0].split()[1]) < 2.0
     assert lines[1] == "threads 0"
     # No worker thread survives.
