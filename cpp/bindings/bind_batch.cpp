@@ -145,6 +145,7 @@ py::dict triangulate_polygons_binding(const PointArray& points, const OffsetArra
     out["neighbors"] = rows(std::move(b.neighbors), 3);
     out["is_constrained"] = rows(std::move(b.is_constrained), 3);
     out["refinement_complete"] = rows(std::move(b.refinement_done), 1);
+    out["refine_failed"] = rows(std::move(b.refine_failed), 1);
     out["errors"] = error_list(b.errors);
     return out;
 }

@@ -72,11 +72,32 @@ py::dict arrays(ConstrainedCore& self) {
     py::dict out;
     out["added_points"] = column(std::move(a.added_points), 2);
     out["simplices"] = column(std::move(a.simplices), 3);
+    out["outside"] = column(std::move(a.outside), 1);
+    return out;
+}
+
+py::dict face_arrays(const ConstrainedCore& self) {
+    CdtFaceArrays a;
+    {
+        py::gil_scoped_release release;
+        a = self.face_arrays();
+    }
+    py::dict out;
     out["neighbors"] = column(std::move(a.neighbors), 3);
     out["is_constrained"] = column(std::move(a.is_constrained), 3);
     out["region"] = column(std::move(a.region), 1);
-    out["constraint_edges"] = column(std::move(a.constraint_edges), 2);
-    out["constraint_source"] = column(std::move(a.constraint_source), 1);
+    return out;
+}
+
+py::dict constraint_pieces(const ConstrainedCore& self) {
+    CdtPieces a;
+    {
+        py::gil_scoped_release release;
+        a = self.constraint_pieces();
+    }
+    py::dict out;
+    out["constraint_edges"] = column(std::move(a.edges), 2);
+    out["constraint_source"] = column(std::move(a.source), 1);
     return out;
 }
 
@@ -106,6 +127,8 @@ void bind_constrained(py::module_& m) {
         .def("crossings", &crossings)
         .def("mark_domain", &mark_domain, py::arg("rule"), py::arg("holes").noconvert())
         .def("arrays", &arrays)
+        .def("face_arrays", &face_arrays)
+        .def("constraint_pieces", &constraint_pieces)
         .def("find_simplex", &find_simplex, py::arg("xi").noconvert())
         .def(
             "make_conforming",
@@ -117,12 +140,17 @@ void bind_constrained(py::module_& m) {
         .def(
             "refine",
             [](ConstrainedCore& self, double min_angle, double max_area, double max_edge,
-               std::size_t max_points, int lloyd_iterations) {
-                py::gil_scoped_release release;
-                return self.refine(min_angle, max_area, max_edge, max_points, lloyd_iterations);
+               std::size_t max_points, int lloyd_iterations, std::size_t max_steps) {
+                RefineResult result;
+                {
+                    py::gil_scoped_release release;
+                    result =
+                        self.refine(min_angle, max_area, max_edge, max_points, lloyd_iterations, max_steps);
+                }
+                return py::make_tuple(result.done, result.failure, result.broken_at);
             },
             py::arg("min_angle"), py::arg("max_area"), py::arg("max_edge"), py::arg("max_points"),
-            py::arg("lloyd_iterations"))
+            py::arg("lloyd_iterations"), py::arg("max_steps") = 0)
         .def_property_readonly("number_of_points", &ConstrainedCore::number_of_points);
 }
 

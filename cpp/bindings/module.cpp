@@ -9,6 +9,7 @@ void bind_batch(py::module_& m);
 void bind_constrained(py::module_& m);
 void bind_delaunay(py::module_& m);
 void bind_predicates(py::module_& m);
+void bind_proximity(py::module_& m);
 }  // namespace pydelaunay
 
 PYBIND11_MODULE(_core, m) {
@@ -18,5 +19,6 @@ PYBIND11_MODULE(_core, m) {
     pydelaunay::bind_delaunay(m);
     pydelaunay::bind_constrained(m);
     pydelaunay::bind_predicates(m);
+    pydelaunay::bind_proximity(m);
     pydelaunay::bind_batch(m);
 }

@@ -1,6 +1,7 @@
 // The polygon batch: its own translation unit, so that the Mesh_2 headers behind
 // ConstrainedCore are compiled once, away from the Delaunay batch.
 #include <algorithm>
+#include <memory>
 
 #include "pydelaunay/batch.hpp"
 #include "pydelaunay/constrained.hpp"
@@ -32,28 +33,51 @@ PolygonBatch triangulate_polygons(const RaggedSets& polygons, const Index* segme
     PolygonBatch out;
     out.vertex_of_point.assign(polygons.total(), -1);
     out.refinement_done.assign(polygons.count, 0);
+    out.refine_failed.assign(polygons.count, 0);
     RaggedBuilder<double> added(polygons.count, block_size, 2);
     RaggedBuilder<Index> simplices(polygons.count, block_size, 3), neighbors(polygons.count, block_size, 3);
     RaggedBuilder<std::uint8_t> constrained(polygons.count, block_size, 3);
 
     out.errors =
         for_each_set(polygons, block_size, workers, poll, [&](std::size_t k, const std::atomic<bool>&) {
-            ConstrainedCore core;
-            const Offset first_segment = segment_offsets[k];
-            core.build(polygons.set(k), polygons.size(k), segments + 2 * first_segment,
-                       static_cast<std::size_t>(segment_offsets[k + 1] - first_segment),
-                       out.vertex_of_point.data() + polygons.offsets[k]);
-            if (options.raise_on_intersection) raise_on_crossings(core);
-            core.mark_domain(DomainRule::nesting, nullptr, 0);
-            out.refinement_done[k] =
-                !options.refine ||
-                core.refine(options.min_angle, options.max_area, options.max_edge,
-                            polygons.size(k) + options.max_added_points, options.lloyd_iterations);
-            CdtArrays arrays = core.arrays();
+            // Built, checked and marked as triangulate_polygon does it, again after a broken refinement.
+            const auto fresh = [&] {
+                auto core = std::make_unique<ConstrainedCore>();
+                const Offset first_segment = segment_offsets[k];
+                core->build(polygons.set(k), polygons.size(k), segments + 2 * first_segment,
+                            static_cast<std::size_t>(segment_offsets[k + 1] - first_segment),
+                            out.vertex_of_point.data() + polygons.offsets[k]);
+                if (options.raise_on_intersection) raise_on_crossings(*core);
+                core->mark_domain(DomainRule::nesting, nullptr, 0);
+                return core;
+            };
+            std::unique_ptr<ConstrainedCore> core = fresh();
+            out.refinement_done[k] = 1;
+            if (options.refine) {
+                const std::size_t budget =
+                    static_cast<std::size_t>(core->number_of_points()) + options.max_added_points;
+                const auto refine = [&](ConstrainedCore& c, int lloyd, std::size_t steps) {
+                    return c.refine(options.min_angle, options.max_area, options.max_edge, budget, lloyd,
+                                    steps);
+                };
+                const RefineResult result = refine(*core, options.lloyd_iterations, 0);
+                out.refinement_done[k] = result.done && result.failure.empty();
+                out.refine_failed[k] = !result.failure.empty();
+                // As ConstrainedDelaunay.refine: where the mesher broke the triangulation, replay
+                // the steps before (it is deterministic), or keep the unrefined triangulation.
+                if (result.broken_at >= 0) {
+                    core = fresh();
+                    if (result.broken_at == 0 ||
+                        refine(*core, 0, static_cast<std::size_t>(result.broken_at)).broken_at >= 0)
+                        core = fresh();
+                }
+            }
+            CdtArrays arrays = core->arrays();
+            CdtFaceArrays faces = core->face_arrays();
             added.add(k, arrays.added_points);
             simplices.add(k, arrays.simplices);
-            neighbors.add(k, arrays.neighbors);
-            constrained.add(k, arrays.is_constrained);
+            neighbors.add(k, faces.neighbors);
+            constrained.add(k, faces.is_constrained);
         });
     clear_failed_sets(polygons, out.errors, out.vertex_of_point);
     out.added_points = added.gather();

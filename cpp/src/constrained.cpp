@@ -31,16 +31,59 @@ void flood(std::deque<Face_handle> queue, Enter enter) {
     }
 }
 
+Vertex_handle other_end(const Cdt::Edge& e, Vertex_handle v) {
+    const Vertex_handle a = e.first->vertex(Cdt::cw(e.second));
+    return a == v ? e.first->vertex(Cdt::ccw(e.second)) : a;
+}
+
+// The next vertex after v on its segment towards b, along a constrained edge: b itself, or the
+// vertex strictly between them on the segment (exactly collinear while no crossing made one).
+Vertex_handle next_on_segment(const Cdt& t, Vertex_handle v, Vertex_handle b) {
+    Vertex_handle next;
+    auto e = t.incident_edges(v), done = e;
+    do {
+        if (t.is_infinite(e) || !e->first->is_constrained(e->second)) continue;
+        const Vertex_handle w = other_end(*e, v);
+        if (w == b) return b;
+        if (next == Vertex_handle() &&
+            CGAL::orientation(v->point(), w->point(), b->point()) == CGAL::COLLINEAR &&
+            CGAL::collinear_are_strictly_ordered_along_line(v->point(), w->point(), b->point()))
+            next = w;
+    } while (++e != done);
+    if (next == Vertex_handle()) throw std::logic_error("a segment's pieces are not on it");
+    return next;
+}
+
+// Inserts the points as into a Delaunay triangulation, then swaps them into `target`.
+void insert_delaunay(Cdt& target, const double* xy, std::size_t n, Index* vertex_of_point,
+                     std::vector<Vertex_handle>& vertex) {
+    CdtDelaunay dt;
+    insert_points(dt, xy, n, 0, vertex_of_point, Progress(),
+                  [&](std::size_t i, Vertex_handle v) { vertex[i] = v; });
+    target.clear();
+    static_cast<CdtBase&>(target).swap(dt);
+}
+
 }  // namespace
 
 ConstrainedCore::ConstrainedCore(const ConstrainedCore& other) {
     std::shared_lock lock(other.mutex_);
+    plain_ = other.plain_;
     ct_ = other.ct_;
+    plus_ = other.plus_;
     input_points_ = other.input_points_;
     rule_ = other.rule_;
     hole_seeds_ = other.hole_seeds_;
     next_index_ = other.next_index_;
-    segment_of_ends_ = other.segment_of_ends_;
+    segments_ = other.segments_;
+    rows_.assign(other.rows_.size(), Face_handle());
+    for (auto f = tri().finite_faces_begin(); f != tri().finite_faces_end(); ++f)
+        if (f->info().row >= 0 && static_cast<std::size_t>(f->info().row) < rows_.size())
+            rows_[f->info().row] = f;
+    if (plus_) return;
+    input_vertex_.assign(static_cast<std::size_t>(input_points_), Vertex_handle());
+    for (auto v = plain_.finite_vertices_begin(); v != plain_.finite_vertices_end(); ++v)
+        input_vertex_[v->info().index] = v;
 }
 
 void ConstrainedCore::build(const double* xy, std::size_t n, const Index* segments, std::size_t s,
@@ -48,23 +91,81 @@ void ConstrainedCore::build(const double* xy, std::size_t n, const Index* segmen
     if (n > static_cast<std::size_t>(std::numeric_limits<Index>::max()))
         throw std::invalid_argument("points: too many points for int32 indices");
     std::unique_lock lock(mutex_);
-    std::vector<Vertex_handle> vertex(n);
-    insert_points(ct_, xy, n, 0, vertex_of_point, Progress(),
-                  [&](std::size_t i, Vertex_handle v) { vertex[i] = v; });
     input_points_ = next_index_ = static_cast<Index>(n);
+    input_vertex_.assign(n, Vertex_handle());
+    insert_delaunay(plain_, xy, n, vertex_of_point, input_vertex_);
+    // A repeated segment is inserted once: again, it would cross the crossings of its first
+    // copy and add a second, slightly different crossing point. Its first copy is the source.
+    // Sorted by end points (packed in one key), then by input order.
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(s);
     for (std::size_t t = 0; t < s; ++t) {
-        const Vertex_handle a = vertex[segments[2 * t]], b = vertex[segments[2 * t + 1]];
-        // A repeated segment is inserted once: again, it would cross the crossings of its
-        // first copy and add a second, slightly different crossing point.
-        if (segment_of_ends_
-                .emplace(ordered(a->info().index, b->info().index), sources ? sources[t] : Index(t))
-                .second)
-            ct_.insert_constraint(a, b);
+        const auto [lo, hi] = ordered(vertex_of_point[segments[2 * t]], vertex_of_point[segments[2 * t + 1]]);
+        keys[t] = {std::uint64_t(lo) << 32 | std::uint32_t(hi), std::uint32_t(t)};
     }
+    std::sort(keys.begin(), keys.end());
+    segments_.clear();
+    std::vector<std::size_t> order;
+    for (std::size_t k = 0; k < s; ++k) {
+        if (k > 0 && keys[k].first == keys[k - 1].first) continue;
+        const std::size_t t = keys[k].second;
+        order.push_back(t);
+        segments_.push_back({Index(keys[k].first >> 32), Index(keys[k].first & 0xffffffffu),
+                             sources ? sources[t] : Index(t)});
+    }
+    std::sort(order.begin(), order.end());
+
+    plus_ = false;
+    plain_.clear_crossed();
+    if (plain_.dimension() == 2) {
+        for (std::size_t t : order) {
+            const Vertex_handle a = input_vertex_[segments[2 * t]], b = input_vertex_[segments[2 * t + 1]];
+            Face_handle f;
+            int i;
+            // Most segments of a fine ring are Delaunay edges already: marking them is 3x
+            // faster than the general insertion.
+            if (plain_.is_edge(a, b, f, i)) {
+                f->set_constraint(i, true);
+                f->neighbor(i)->set_constraint(plain_.mirror_index(f, i), true);
+                continue;
+            }
+            plain_.insert_constraint(a, b);
+            // The pieces of crossing constraints need the hierarchy to be told apart.
+            if (plain_.crossed()) return build_plus(xy, n, segments, order, vertex_of_point);
+        }
+        return;
+    }
+    build_plus(xy, n, segments, order, vertex_of_point);
+}
+
+void ConstrainedCore::build_plus(const double* xy, std::size_t n, const Index* segments,
+                                 const std::vector<std::size_t>& order, Index* vertex_of_point) {
+    plain_.clear();
+    plus_ = true;
+    insert_delaunay(ct_, xy, n, vertex_of_point, input_vertex_);
+    for (std::size_t t : order)
+        ct_.insert_constraint(input_vertex_[segments[2 * t]], input_vertex_[segments[2 * t + 1]]);
+    input_vertex_.clear();
+}
+
+void ConstrainedCore::promote() {
+    if (plus_) return;
+    ct_.clear();
+    static_cast<CdtBase&>(ct_).swap(plain_);
+    plus_ = true;
+    // The edges are constrained already: the hierarchy only records which constraint each is.
+    for (const SegmentEnds& s : segments_) ct_.insert_constraint(input_vertex_[s.lo], input_vertex_[s.hi]);
+    input_vertex_.clear();
 }
 
 Index ConstrainedCore::source_of_constraint(Vertex_handle front, Vertex_handle back) const {
-    return segment_of_ends_.at(ordered(front->info().index, back->info().index));
+    const auto [lo, hi] = ordered(front->info().index, back->info().index);
+    const auto s = std::lower_bound(segments_.begin(), segments_.end(), std::pair{lo, hi},
+                                    [](const SegmentEnds& e, std::pair<Index, Index> key) {
+                                        return std::pair{e.lo, e.hi} < key;
+                                    });
+    if (s == segments_.end() || s->lo != lo || s->hi != hi)
+        throw std::logic_error("constraint of no segment");
+    return s->source;
 }
 
 std::vector<Index> ConstrainedCore::sources_of_edge(Vertex_handle a, Vertex_handle b) const {
@@ -84,26 +185,60 @@ std::vector<Index> ConstrainedCore::sources_of_edge(Vertex_handle a, Vertex_hand
 std::vector<Crossing> ConstrainedCore::crossings() const {
     std::shared_lock lock(mutex_);
     std::vector<Crossing> out;
-    // A vertex that no input point made was made where constraints cross.
-    for (auto it = ct_.finite_vertices_begin(); it != ct_.finite_vertices_end(); ++it) {
-        const Vertex_handle v = it;
-        if (v->info().index >= 0 && v->info().index < input_points_) continue;
-        std::vector<Index> through;
+    if (!plus_) {
+        // No crossing made a vertex; overlapping segments share pieces.
+        std::vector<std::tuple<Index, Index, Index>> all;
+        pieces(all);
+        std::sort(all.begin(), all.end());
+        for (std::size_t k = 1; k < all.size(); ++k) {
+            const auto [lo, hi, source] = all[k];
+            const auto [plo, phi, first] = all[k - 1];
+            if (lo != plo || hi != phi || source == first) continue;
+            if (k >= 2 && std::get<0>(all[k - 2]) == lo && std::get<1>(all[k - 2]) == hi) continue;
+            const Point& at = input_vertex_[lo]->point();
+            out.push_back({first, source, at.x(), at.y()});
+        }
+    }
+    // The input segments whose pieces meet at v.
+    const auto through = [&](Vertex_handle v) {
+        std::vector<Index> sources;
         auto e = ct_.incident_edges(v), done = e;
         do {
-            if (!ct_.is_infinite(e) && ct_.is_constrained(*e)) {
-                const Vertex_handle w = e->first->vertex(CT::ccw(e->second)) == v
-                                            ? e->first->vertex(CT::cw(e->second))
-                                            : e->first->vertex(CT::ccw(e->second));
-                for (Index t : sources_of_edge(v, w)) through.push_back(t);
-            }
+            if (!ct_.is_infinite(e) && ct_.is_constrained(*e))
+                for (Index t : sources_of_edge(v, other_end(*e, v))) sources.push_back(t);
         } while (++e != done);
-        std::sort(through.begin(), through.end());
-        through.erase(std::unique(through.begin(), through.end()), through.end());
-        if (through.size() >= 2) out.push_back({through[0], through[1], v->point().x(), v->point().y()});
+        std::sort(sources.begin(), sources.end());
+        sources.erase(std::unique(sources.begin(), sources.end()), sources.end());
+        return sources;
+    };
+    // A vertex that no input point made was made where constraints cross.
+    for (auto it = ct_.finite_vertices_begin(); plus_ && it != ct_.finite_vertices_end(); ++it) {
+        const Vertex_handle v = it;
+        if (v->info().index >= 0 && v->info().index < input_points_) continue;
+        const std::vector<Index> sources = through(v);
+        if (sources.size() >= 2) out.push_back({sources[0], sources[1], v->point().x(), v->point().y()});
+    }
+    // CGAL resolves a crossing a few ulps from an input point with that point: the constraint
+    // then bends through a vertex off its segment.
+    for (auto c = ct_.constraints_begin(); plus_ && c != ct_.constraints_end(); ++c) {
+        auto v = ct_.vertices_in_constraint_begin(*c), end = ct_.vertices_in_constraint_end(*c);
+        auto last = end;
+        const Point &a = (*v)->point(), &b = (*--last)->point();
+        const Index source = source_of_constraint(*v, *last);
+        for (++v; v != last; ++v) {
+            if ((*v)->info().index >= input_points_ ||
+                CGAL::orientation(a, b, (*v)->point()) == CGAL::COLLINEAR)
+                continue;
+            for (Index other : through(*v))
+                if (other != source) {
+                    out.push_back({std::min(source, other), std::max(source, other), (*v)->point().x(),
+                                   (*v)->point().y()});
+                    break;
+                }
+        }
     }
     // A piece of constraint that two input segments share: they overlap.
-    for (auto e = ct_.finite_edges_begin(); e != ct_.finite_edges_end(); ++e) {
+    for (auto e = ct_.finite_edges_begin(); plus_ && e != ct_.finite_edges_end(); ++e) {
         if (!ct_.is_constrained(*e)) continue;
         const Vertex_handle a = e->first->vertex(CT::cw(e->second)), b = e->first->vertex(CT::ccw(e->second));
         const std::vector<Index> sources = sources_of_edge(a, b);
@@ -124,21 +259,23 @@ std::vector<Index> ConstrainedCore::mark_domain(DomainRule rule, const double* s
 
 std::vector<Index> ConstrainedCore::mark_domain_unlocked(DomainRule rule, const double* seeds,
                                                          std::size_t h) {
+    Cdt& tr = tri();
     std::vector<Index> useless;
-    if (ct_.dimension() < 2) {
+    if (tr.dimension() < 2) {
         for (std::size_t k = 0; k < h; ++k) useless.push_back(static_cast<Index>(k));
         return useless;
     }
-    for (auto f = ct_.all_faces_begin(); f != ct_.all_faces_end(); ++f) f->set_in_domain(false);
-    std::deque<Face_handle> outside{ct_.infinite_face()};
+    std::deque<Face_handle> outside{tr.infinite_face()};
     switch (rule) {
         case DomainRule::hull:
-            for (auto f = ct_.finite_faces_begin(); f != ct_.finite_faces_end(); ++f) f->set_in_domain(true);
+            for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f)
+                f->set_in_domain(!tr.is_infinite(f));
             break;
         case DomainRule::enclosed: {
+            for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f) f->set_in_domain(false);
             // Temporarily "in domain" means "reached from outside"; flipped below.
-            ct_.infinite_face()->set_in_domain(true);
-            auto around = ct_.incident_faces(ct_.infinite_vertex()), done = around;
+            tr.infinite_face()->set_in_domain(true);
+            auto around = tr.incident_faces(tr.infinite_vertex()), done = around;
             do {
                 around->set_in_domain(true);
                 outside.push_back(around);
@@ -148,22 +285,22 @@ std::vector<Index> ConstrainedCore::mark_domain_unlocked(DomainRule rule, const 
                 f->set_in_domain(true);
                 return true;
             });
-            for (auto f = ct_.all_faces_begin(); f != ct_.all_faces_end(); ++f)
-                f->set_in_domain(!f->is_in_domain() && !ct_.is_infinite(f));
+            for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f)
+                f->set_in_domain(!f->is_in_domain() && !tr.is_infinite(f));
             break;
         }
         case DomainRule::nesting: {
-            // Nesting levels by breadth-first search from the outside, in the faces' row slot.
-            for (auto f = ct_.all_faces_begin(); f != ct_.all_faces_end(); ++f) f->info().row = -1;
-            std::deque<Face_handle> level{ct_.infinite_face()};
-            ct_.infinite_face()->info().row = 0;
-            while (!level.empty()) {
-                std::deque<Face_handle> next;
-                const Index depth = level.front()->info().row;
-                std::deque<Face_handle> queue = level;
-                while (!queue.empty()) {
-                    const Face_handle f = queue.front();
-                    queue.pop_front();
+            // Nesting levels, in the faces' row slot: each level is flooded from the faces that
+            // a constrained edge separates from the level before.
+            for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f) f->info().row = -1;
+            std::vector<Face_handle> level{tr.infinite_face()}, next, stack;
+            tr.infinite_face()->info().row = 0;
+            for (Index depth = 0; !level.empty(); ++depth) {
+                stack.swap(level);
+                next.clear();
+                while (!stack.empty()) {
+                    const Face_handle f = stack.back();
+                    stack.pop_back();
                     for (int i = 0; i < 3; ++i) {
                         const Face_handle g = f->neighbor(i);
                         if (g->info().row != -1) continue;
@@ -171,7 +308,7 @@ std::vector<Index> ConstrainedCore::mark_domain_unlocked(DomainRule rule, const 
                             next.push_back(g);
                         } else {
                             g->info().row = depth;
-                            queue.push_back(g);
+                            stack.push_back(g);
                         }
                     }
                 }
@@ -182,7 +319,8 @@ std::vector<Index> ConstrainedCore::mark_domain_unlocked(DomainRule rule, const 
                         level.push_back(g);
                     }
             }
-            for (auto f = ct_.finite_faces_begin(); f != ct_.finite_faces_end(); ++f)
+            // Every face has a level: the infinite ones are at 0, outside.
+            for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f)
                 f->set_in_domain(f->info().row % 2 == 1);
             break;
         }
@@ -190,11 +328,11 @@ std::vector<Index> ConstrainedCore::mark_domain_unlocked(DomainRule rule, const 
     // Seeds are located first: one that lies in a hole another seed removes is not useless.
     std::vector<Face_handle> start(h);
     for (std::size_t k = 0; k < h; ++k) {
-        start[k] = ct_.locate(point_at(seeds, k), start[k > 0 ? k - 1 : 0]);
-        if (ct_.is_infinite(start[k]) || !start[k]->is_in_domain()) useless.push_back(static_cast<Index>(k));
+        start[k] = tr.locate(point_at(seeds, k), start[k > 0 ? k - 1 : 0]);
+        if (tr.is_infinite(start[k]) || !start[k]->is_in_domain()) useless.push_back(static_cast<Index>(k));
     }
     for (const Face_handle f : start) {
-        if (ct_.is_infinite(f) || !f->is_in_domain()) continue;
+        if (tr.is_infinite(f) || !f->is_in_domain()) continue;
         f->set_in_domain(false);
         flood({f}, [](Face_handle g) {
             if (!g->is_in_domain()) return false;
@@ -205,67 +343,116 @@ std::vector<Index> ConstrainedCore::mark_domain_unlocked(DomainRule rule, const 
     return useless;
 }
 
-void ConstrainedCore::number_added_points() {
-    for (auto v = ct_.finite_vertices_begin(); v != ct_.finite_vertices_end(); ++v)
-        if (v->info().index < 0) v->info().index = next_index_++;
-}
-
-CdtArrays ConstrainedCore::arrays() {
-    std::unique_lock lock(mutex_);
-    number_added_points();
-    CdtArrays out;
-    out.added_points.resize(2 * static_cast<std::size_t>(next_index_ - input_points_));
-    for (auto v = ct_.finite_vertices_begin(); v != ct_.finite_vertices_end(); ++v) {
-        const Index k = v->info().index - input_points_;
-        if (k < 0) continue;
-        out.added_points[2 * k] = v->point().x();
-        out.added_points[2 * k + 1] = v->point().y();
+// Pieces of constraint (ends lower first, source): consecutive vertices along each constraint.
+void ConstrainedCore::pieces(std::vector<std::tuple<Index, Index, Index>>& out) const {
+    if (!plus_) {
+        for (const SegmentEnds& s : segments_)
+            for (Vertex_handle v = input_vertex_[s.lo], w; v != input_vertex_[s.hi]; v = w) {
+                w = next_on_segment(plain_, v, input_vertex_[s.hi]);
+                const auto [lo, hi] = ordered(v->info().index, w->info().index);
+                out.emplace_back(lo, hi, s.source);
+            }
+        return;
     }
-    // Pieces of constraint: consecutive vertices along each input constraint, whose source is
-    // found once per constraint; a piece that overlapping constraints share keeps the lowest.
-    std::vector<std::tuple<Index, Index, Index>> pieces;
+    // The source is found once per constraint.
     for (auto c = ct_.constraints_begin(); c != ct_.constraints_end(); ++c) {
         auto v = ct_.vertices_in_constraint_begin(*c), end = ct_.vertices_in_constraint_end(*c);
         auto last = end;
         const Index source = source_of_constraint(*v, *--last);
         for (auto w = std::next(v); w != end; ++v, ++w) {
             const auto [lo, hi] = ordered((*v)->info().index, (*w)->info().index);
-            pieces.emplace_back(lo, hi, source);
+            out.emplace_back(lo, hi, source);
         }
     }
-    std::sort(pieces.begin(), pieces.end());
-    for (std::size_t k = 0; k < pieces.size(); ++k) {
-        const auto [lo, hi, source] = pieces[k];
-        if (k > 0 && std::get<0>(pieces[k - 1]) == lo && std::get<1>(pieces[k - 1]) == hi) continue;
-        out.constraint_edges.push_back(lo);
-        out.constraint_edges.push_back(hi);
-        out.constraint_source.push_back(source);
-    }
-    if (ct_.dimension() < 2) return out;
+}
 
-    Index rows = 0;
-    for (auto f = ct_.all_faces_begin(); f != ct_.all_faces_end(); ++f)
-        f->info().row = !ct_.is_infinite(f) && f->is_in_domain() ? rows++ : -1;
-    out.simplices.resize(3 * static_cast<std::size_t>(rows));
-    out.neighbors.resize(3 * static_cast<std::size_t>(rows));
-    out.is_constrained.resize(3 * static_cast<std::size_t>(rows));
-    for (auto f = ct_.finite_faces_begin(); f != ct_.finite_faces_end(); ++f) {
-        const Index row = f->info().row;
-        if (row < 0) continue;
+void ConstrainedCore::number_added_points() {
+    Cdt& tr = tri();
+    for (auto v = tr.finite_vertices_begin(); v != tr.finite_vertices_end(); ++v)
+        if (v->info().index < 0) v->info().index = next_index_++;
+}
+
+// A piece that overlapping constraints share keeps the lowest source.
+CdtPieces ConstrainedCore::constraint_pieces() const {
+    std::shared_lock lock(mutex_);
+    std::vector<std::tuple<Index, Index, Index>> all;
+    pieces(all);
+    if (!std::is_sorted(all.begin(), all.end())) std::sort(all.begin(), all.end());
+    CdtPieces out;
+    out.edges.reserve(2 * all.size());
+    out.source.reserve(all.size());
+    for (std::size_t k = 0; k < all.size(); ++k) {
+        const auto [lo, hi, source] = all[k];
+        if (k > 0 && std::get<0>(all[k - 1]) == lo && std::get<1>(all[k - 1]) == hi) continue;
+        out.edges.push_back(lo);
+        out.edges.push_back(hi);
+        out.source.push_back(source);
+    }
+    return out;
+}
+
+CdtArrays ConstrainedCore::arrays() {
+    std::unique_lock lock(mutex_);
+    Cdt& tr = tri();
+    CdtArrays out;
+    if (plus_) {  // only the hierarchy's triangulation can have points CGAL added
+        number_added_points();
+        out.added_points.resize(2 * static_cast<std::size_t>(next_index_ - input_points_));
+        for (auto v = tr.finite_vertices_begin(); v != tr.finite_vertices_end(); ++v) {
+            const Index k = v->info().index - input_points_;
+            if (k < 0) continue;
+            out.added_points[2 * k] = v->point().x();
+            out.added_points[2 * k + 1] = v->point().y();
+        }
+    }
+    number_rows();
+    out.simplices.resize(3 * rows_.size());
+    std::vector<std::uint8_t> used(static_cast<std::size_t>(next_index_));
+    for (std::size_t row = 0; row < rows_.size(); ++row)
         for (int i = 0; i < 3; ++i) {
-            out.simplices[3 * row + i] = f->vertex(i)->info().index;
+            const Index v = rows_[row]->vertex(i)->info().index;
+            out.simplices[3 * row + i] = v;
+            used[v] = 1;
+        }
+    for (auto v = tr.finite_vertices_begin(); v != tr.finite_vertices_end(); ++v)
+        if (v->info().index < input_points_ && !used[v->info().index]) out.outside.push_back(v->info().index);
+    std::sort(out.outside.begin(), out.outside.end());
+    return out;
+}
+
+void ConstrainedCore::number_rows() {
+    Cdt& tr = tri();
+    rows_.clear();
+    if (tr.dimension() < 2) return;
+    rows_.reserve(tr.number_of_faces());
+    for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f) {
+        const bool in = !tr.is_infinite(f) && f->is_in_domain();
+        f->info().row = in ? static_cast<Index>(rows_.size()) : -1;
+        if (in) rows_.push_back(f);
+    }
+}
+
+CdtFaceArrays ConstrainedCore::face_arrays() const {
+    std::shared_lock lock(mutex_);
+    const std::size_t rows = rows_.size();
+    CdtFaceArrays out;
+    out.neighbors.resize(3 * rows);
+    out.is_constrained.resize(3 * rows);
+    for (std::size_t row = 0; row < rows; ++row) {
+        const Face_handle f = rows_[row];
+        for (int i = 0; i < 3; ++i) {
             out.neighbors[3 * row + i] = f->neighbor(i)->info().row;
             out.is_constrained[3 * row + i] = f->is_constrained(i);
         }
     }
     // Regions: connected across unconstrained edges, numbered in row order.
-    out.region.assign(static_cast<std::size_t>(rows), -1);
+    out.region.assign(rows, -1);
     Index regions = 0;
     std::vector<Index> stack;
-    for (Index start = 0; start < rows; ++start) {
+    for (std::size_t start = 0; start < rows; ++start) {
         if (out.region[start] >= 0) continue;
         out.region[start] = regions;
-        stack.push_back(start);
+        stack.push_back(static_cast<Index>(start));
         while (!stack.empty()) {
             const Index r = stack.back();
             stack.pop_back();
@@ -284,7 +471,8 @@ CdtArrays ConstrainedCore::arrays() {
 
 void ConstrainedCore::find_simplex(const double* xy, std::size_t n, Index* out) const {
     std::shared_lock lock(mutex_);
-    if (ct_.dimension() < 2) {
+    const Cdt& tr = tri();
+    if (tr.dimension() < 2) {
         std::fill(out, out + n, Index{-1});
         return;
     }
@@ -292,15 +480,15 @@ void ConstrainedCore::find_simplex(const double* xy, std::size_t n, Index* out) 
     for_each_query(xy, n, [&](std::size_t k) {
         CT::Locate_type lt;
         int li;
-        const Face_handle f = ct_.locate(point_at(xy, k), lt, li, hint);
-        Index row = ct_.is_infinite(f) ? -1 : f->info().row;
-        if (!ct_.is_infinite(f)) hint = f;
+        const Face_handle f = tr.locate(point_at(xy, k), lt, li, hint);
+        Index row = tr.is_infinite(f) ? -1 : f->info().row;
+        if (!tr.is_infinite(f)) hint = f;
         // On an edge or a vertex: any domain triangle there will do.
         if (row < 0 && lt == CT::EDGE) row = f->neighbor(li)->info().row;
         if (row < 0 && lt == CT::VERTEX) {
-            auto around = ct_.incident_faces(f->vertex(li)), done = around;
+            auto around = tr.incident_faces(f->vertex(li)), done = around;
             do {
-                if (!ct_.is_infinite(around)) row = std::max(row, around->info().row);
+                if (!tr.is_infinite(around)) row = std::max(row, around->info().row);
             } while (++around != done);
         }
         out[k] = row;

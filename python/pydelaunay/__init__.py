@@ -16,6 +16,15 @@ from .batch import (
 )
 from .constrained import ConstrainedDelaunay, IntersectingConstraintsError, triangulate_polygon
 from .delaunay import Delaunay
+from .empty_circle import LargestEmptyCircle, largest_empty_circle
+from .graphs import (
+    Graph,
+    SpanningTree,
+    euclidean_mst,
+    gabriel_graph,
+    relative_neighborhood_graph,
+)
+from .neighbors import knn, nearest_neighbors
 from .predicates import incircle, orient2d
 
 __version__ = "0.1.0"
@@ -25,12 +34,21 @@ __all__ = [
     "ConstrainedDelaunay",
     "Delaunay",
     "DelaunayBatch",
+    "Graph",
     "IntersectingConstraintsError",
+    "LargestEmptyCircle",
     "PolygonBatch",
+    "SpanningTree",
     "__version__",
+    "euclidean_mst",
+    "gabriel_graph",
     "incircle",
     "iter_triangulate_many",
+    "knn",
+    "largest_empty_circle",
+    "nearest_neighbors",
     "orient2d",
+    "relative_neighborhood_graph",
     "triangulate_many",
     "triangulate_many_polygons",
     "triangulate_polygon",

@@ -31,6 +31,73 @@ def orient2d(
 def incircle(
     a: NDArray[np.float64], b: NDArray[np.float64], c: NDArray[np.float64], d: NDArray[np.float64]
 ) -> NDArray[np.int8]: ...
+def in_diametral_circle(
+    a: NDArray[np.float64], b: NDArray[np.float64], c: NDArray[np.float64]
+) -> NDArray[np.int8]: ...
+
+# Proximity over the Delaunay graph in compressed rows (cpp/src/proximity.cpp).
+def adjacency(edges: NDArray[np.int32], n: int) -> tuple[NDArray[np.int32], NDArray[np.int32]]:
+    """Returns (indptr, indices), each row ascending."""
+
+def knn(
+    points: NDArray[np.float64],
+    indptr: NDArray[np.int32],
+    indices: NDArray[np.int32],
+    group_indptr: NDArray[np.int32] | None,
+    group_indices: NDArray[np.int32] | None,
+    queries: NDArray[np.float64],
+    start: NDArray[np.int32],
+    exclude: NDArray[np.int32] | None,
+    order: NDArray[np.int32] | None,
+    k: int,
+) -> tuple[NDArray[np.int32], NDArray[np.float64]]:
+    """Returns (indices, distances), each (q, k); -1 and inf where fewer than k points."""
+
+def triangle_edges(simplices: NDArray[np.int32], neighbors: NDArray[np.int32]) -> NDArray[np.int32]:
+    """Each edge once, lower index first, in the order met row by row."""
+
+def tree_candidates(
+    points: NDArray[np.float64], simplices: NDArray[np.int32], neighbors: NDArray[np.int32]
+) -> NDArray[np.int32]:
+    """The Delaunay edges not strictly longest in a triangle: the candidates for an MST."""
+
+def nearest_by_edges(
+    points: NDArray[np.float64], edges: NDArray[np.int32]
+) -> tuple[NDArray[np.int32], NDArray[np.float64]]: ...
+def spatial_order(points: NDArray[np.float64]) -> NDArray[np.int32]:
+    """A Morton-order permutation of the points."""
+
+def circumcircles(
+    points: NDArray[np.float64], simplices: NDArray[np.int32]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Returns (centres (m, 2), radii (m,))."""
+
+def minimum_spanning_tree(
+    points: NDArray[np.float64], edges: NDArray[np.int32]
+) -> tuple[NDArray[np.int32], NDArray[np.float64]]:
+    """Returns (edges, lengths), shortest first."""
+
+def relative_neighborhood(
+    points: NDArray[np.float64],
+    indptr: NDArray[np.int32],
+    indices: NDArray[np.int32],
+    edges: NDArray[np.int32],
+) -> tuple[NDArray[np.uint8], NDArray[np.int32]]:
+    """Returns (keep, doubtful (d, 2) pairs of edge and point to decide exactly)."""
+
+def voronoi_crossings(
+    points: NDArray[np.float64],
+    simplices: NDArray[np.int32],
+    neighbors: NDArray[np.int32],
+    indptr: NDArray[np.int32],
+    indices: NDArray[np.int32],
+    a: NDArray[np.float64],
+    b: NDArray[np.float64],
+    start: NDArray[np.int32],
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.int32]]:
+    """Returns (centres, radii, sites (c, 2)) of each segment start and Voronoi-edge crossing.
+
+    Walks the triangles when there are any, else the compressed rows."""
 
 class ConstrainedCore:
     def __init__(self) -> None: ...
@@ -47,7 +114,12 @@ class ConstrainedCore:
     def mark_domain(self, rule: str, holes: NDArray[np.float64]) -> list[int]:
         """Marks the domain by rule ('hull', 'enclosed', 'nesting'); returns useless seeds."""
     def arrays(self) -> dict[str, NDArray[Any]]:
-        """added_points, simplices, neighbors, is_constrained, region, constraint_edges/source."""
+        """Numbers the domain's triangles: added_points, simplices, and the input points that
+        are vertices of none (outside)."""
+    def face_arrays(self) -> dict[str, NDArray[Any]]:
+        """neighbors, is_constrained and region, in the rows of the last arrays()."""
+    def constraint_pieces(self) -> dict[str, NDArray[Any]]:
+        """constraint_edges and constraint_source."""
     def find_simplex(self, xi: NDArray[np.float64]) -> NDArray[np.int32]: ...
     def make_conforming(self, gabriel: bool, max_points: int) -> bool: ...
     def refine(
@@ -57,8 +129,11 @@ class ConstrainedCore:
         max_edge: float,
         max_points: int,
         lloyd_iterations: int,
-    ) -> bool:
-        """Refines in place; returns whether every criterion was met within max_points."""
+        max_steps: int = 0,
+    ) -> tuple[bool, str, int]:
+        """Refines in place; returns whether every criterion was met within the budgets, CGAL's
+        message where its mesher failed an assertion and stopped (else ''), and the step at
+        which that failure left the triangulation invalid and cleared (else -1)."""
     @property
     def number_of_points(self) -> int: ...
 

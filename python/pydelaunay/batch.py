@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 import operator
 import threading
+import warnings
 from collections.abc import Iterable, Iterator, Sequence
 from itertools import islice
 from typing import Any, Literal, TypeVar
@@ -900,6 +901,14 @@ def triangulate_many_polygons(
             nworkers,
             report if report.enabled else None,
             on_main_thread(),
+        )
+    failed = np.flatnonzero(out.pop("refine_failed")).tolist()
+    if failed:
+        warnings.warn(
+            "refinement stopped where CGAL's mesher failed on a near-degenerate triangle, in "
+            f"polygons {failed} (each keeps the valid mesh reached before; lloyd_iterations "
+            "skipped; refinement_complete False)",
+            stacklevel=2,
         )
     batch = object.__new__(PolygonBatch)
     batch.errors = _core_errors(out.pop("errors"), packed, "polygons")

@@ -162,20 +162,29 @@ class ConstrainedDelaunay:
         self._core = core
         self._input_points = input_points
         self._rule, self._seeds = rule, seeds
-        arrays = core.arrays()
+        arrays = core.arrays()  # added_points, simplices, outside
         self._points = _frozen(np.concatenate([input_points, arrays.pop("added_points")]))
         self._vertex_of_point = _frozen(vertex_of_point)
+        # neighbors, is_constrained, region and the constraint pieces come when first asked for.
         self._arrays: dict[str, NDArray[Any]] = {k: _frozen(v) for k, v in arrays.items()}
-        self._arrays["is_constrained"] = _frozen(self._arrays["is_constrained"].view(bool))
         self.refinement_complete = True
-        used = np.zeros(len(self._points), dtype=bool)
-        used[self._arrays["simplices"].ravel()] = True
-        kept = vertex_of_point == np.arange(len(vertex_of_point))
-        self.points_outside_domain = _frozen(
-            np.flatnonzero(~used[: len(vertex_of_point)] & kept).astype(np.int32)
-        )
+        self.points_outside_domain = self._arrays.pop("outside")
 
     # -- arrays ---------------------------------------------------------------------------
+
+    def _array(self, name: str) -> NDArray[Any]:
+        found = self._arrays.get(name)
+        if found is None:
+            fresh = (
+                self._core.face_arrays()
+                if name in ("neighbors", "is_constrained", "region")
+                else self._core.constraint_pieces()
+            )
+            if "is_constrained" in fresh:
+                fresh["is_constrained"] = fresh["is_constrained"].view(bool)
+            self._arrays.update({k: _frozen(v) for k, v in fresh.items()})
+            found = self._arrays[name]
+        return found
 
     @property
     def points(self) -> NDArray[np.float64]:
@@ -187,23 +196,23 @@ class ConstrainedDelaunay:
 
     @property
     def neighbors(self) -> IndexArray:
-        return self._arrays["neighbors"]
+        return self._array("neighbors")
 
     @property
     def is_constrained(self) -> NDArray[np.bool_]:
-        return self._arrays["is_constrained"]
+        return self._array("is_constrained")
 
     @property
     def constraint_edges(self) -> IndexArray:
-        return self._arrays["constraint_edges"]
+        return self._array("constraint_edges")
 
     @property
     def constraint_source(self) -> IndexArray:
-        return self._arrays["constraint_source"]
+        return self._array("constraint_source")
 
     @property
     def region(self) -> IndexArray:
-        return self._arrays["region"]
+        return self._array("region")
 
     @property
     def vertex_of_point(self) -> IndexArray:
@@ -274,6 +283,7 @@ class ConstrainedDelaunay:
     def __copy__(self) -> ConstrainedDelaunay:
         clone = object.__new__(ConstrainedDelaunay)
         clone.__dict__.update(self.__dict__)
+        clone._arrays = dict(self._arrays)
         clone._core = self._core.copy()
         clone._unconformed = self._unconformed and self._unconformed.copy()
         return clone
@@ -324,6 +334,10 @@ class ConstrainedDelaunay:
             Stop once the mesh has this many points (default: 10 million more than now).
             ``refinement_complete`` tells whether the criteria were all met.
 
+        Where CGAL's mesher fails one of its assertions (next to angles of about 1e-200
+        radians), refinement stops with a warning and the valid mesh reached before the
+        failure is returned, ``refinement_complete`` False.
+
         The mesh reports ``smallest_angle``; constrained edges are split, never removed, and
         holes and regions are kept. When the domain is the whole hull, its unconstrained hull
         edges are constrained first (as Triangle's ``-c``), with ``constraint_source`` -1.
@@ -331,13 +345,29 @@ class ConstrainedDelaunay:
         _check_refine_args(min_angle, max_area, max_edge, lloyd_iterations, max_points)
         budget = self.npoints + 10_000_000 if max_points is None else int(max_points)
         _warn_above_guarantee(min_angle, f"{budget} points", stacklevel=3)
-        core = (self._unconformed or self._core).copy()
-        done = core.refine(min_angle, max_area or 0.0, max_edge or 0.0, budget, lloyd_iterations)
+        base = self._unconformed or self._core
+        args = (min_angle, max_area or 0.0, max_edge or 0.0, budget)
+        core = base.copy()
+        done, failure, broken_at = core.refine(*args, lloyd_iterations)
+        if broken_at >= 0:
+            # CGAL's mesher broke the triangulation in that step: replay the steps before it
+            # (the mesher is deterministic), or keep the unrefined triangulation should it
+            # break in the first step or the replay break too.
+            core = base.copy()
+            if broken_at == 0 or core.refine(*args, 0, broken_at)[2] >= 0:
+                core = base.copy()
         mesh = object.__new__(ConstrainedDelaunay)
         mesh._unconformed = None
         mesh._init(core, self._input_points, self._vertex_of_point, self._rule, self._seeds)
         mesh.refinement_complete = done
-        if not done:
+        if failure:
+            mesh.refinement_complete = False
+            warnings.warn(
+                "refinement stopped where CGAL's mesher failed on a near-degenerate triangle "
+                f"(the mesh so far is valid; lloyd_iterations were skipped): {failure}",
+                stacklevel=2,
+            )
+        elif not done:
             warnings.warn(f"refinement stopped at the point budget ({budget})", stacklevel=2)
         return mesh
 

@@ -78,6 +78,7 @@ struct PolygonBatch {
     std::vector<Index> neighbors;               // width 3, with the simplices' offsets
     std::vector<std::uint8_t> is_constrained;   // width 3, with the simplices' offsets
     std::vector<std::uint8_t> refinement_done;  // per polygon
+    std::vector<std::uint8_t> refine_failed;    // per polygon: CGAL's mesher failed (mesh kept)
     std::vector<SetError> errors;
 };
 

@@ -1,5 +1,6 @@
-// The constrained Delaunay triangulation core: CGAL's Constrained_triangulation_plus_2 over a
-// Constrained_Delaunay_triangulation_2, with the face and vertex bases Mesh_2 needs.
+// The constrained Delaunay triangulation core: CGAL's Constrained_Delaunay_triangulation_2 with
+// the face and vertex bases Mesh_2 needs, and its Constrained_triangulation_plus_2 when
+// constraints cross or the mesh is refined.
 #pragma once
 
 // CGAL 5.5's Mesh_2 headers (Constrained_voronoi_diagram_2.h) use its macros without it.
@@ -9,15 +10,64 @@
 #include <CGAL/Constrained_triangulation_plus_2.h>
 #include <CGAL/Delaunay_mesh_face_base_2.h>
 #include <CGAL/Delaunay_mesh_vertex_base_2.h>
+#include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Gmpq.h>
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <map>
 #include <shared_mutex>
+#include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
 #include "pydelaunay/kernel.hpp"
+
+namespace pydelaunay {
+
+// The double nearest to q (ties to even).
+inline double nearest_double(const CGAL::Gmpq& q) {
+    const auto [lo, hi] = CGAL::to_interval(q);  // equal, or neighbouring doubles
+    if (lo == hi) return lo;
+    const CGAL::Comparison_result side = CGAL::compare(q, (CGAL::Gmpq(lo) + CGAL::Gmpq(hi)) / 2);
+    if (side != CGAL::EQUAL) return side == CGAL::SMALLER ? lo : hi;
+    return std::fmod(std::ldexp(std::frexp(lo, nullptr), 53), 2.0) == 0 ? lo : hi;
+}
+
+}  // namespace pydelaunay
+
+namespace CGAL {
+
+// Where constraints cross, CGAL's triangulation with exact predicates computes the crossing in
+// doubles (3.0000000000000004 for 3.0) and snaps it to an end point within 4 ulps. This
+// computes it exactly and rounds it to the nearest double instead: a crossing that is a double
+// is that double, and any other is as close as doubles allow. The snapping is CGAL's.
+template <>
+inline bool intersection<Epick>(const Epick&, const Epick::Point_2& pa, const Epick::Point_2& pb,
+                                const Epick::Point_2& pc, const Epick::Point_2& pd, Epick::Point_2& pi,
+                                Exact_predicates_tag) {
+    using Q = Gmpq;
+    const Q ax(pa.x()), ay(pa.y()), bx(pb.x()), by(pb.y()), cx(pc.x()), cy(pc.y()), dx(pd.x()), dy(pd.y());
+    const Q denominator = (bx - ax) * (dy - cy) - (by - ay) * (dx - cx);
+    if (CGAL::sign(denominator) == ZERO) return false;  // parallel
+    const Q t = ((cx - ax) * (dy - cy) - (cy - ay) * (dx - cx)) / denominator;
+    const Q u = ((cx - ax) * (by - ay) - (cy - ay) * (bx - ax)) / denominator;
+    // Pieces of earlier rounded crossings may cross in the triangulation and not exactly:
+    // then, as with CGAL's own, no point and the nearest end.
+    if (t < 0 || t > 1 || u < 0 || u > 1) return false;
+    pi = Epick::Point_2(pydelaunay::nearest_double(ax + t * (bx - ax)),
+                        pydelaunay::nearest_double(ay + t * (by - ay)));
+    if (pi == pa || pi == pb || pi == pc || pi == pd) return true;
+    auto box = pi.bbox();
+    box.dilate(4);
+    for (const Epick::Point_2* end : {&pa, &pb, &pc, &pd})
+        if (do_overlap(box, end->bbox())) pi = *end;
+    return true;
+}
+
+}  // namespace CGAL
 
 namespace pydelaunay {
 
@@ -30,6 +80,26 @@ using CdtFaceBase = CGAL::Delaunay_mesh_face_base_2<
 using CdtTds = CGAL::Triangulation_data_structure_2<CdtVertexBase, CdtFaceBase>;
 using Cdt = CGAL::Constrained_Delaunay_triangulation_2<Kernel, CdtTds, CGAL::Exact_predicates_tag>;
 using ConstrainedTriangulation = CGAL::Constrained_triangulation_plus_2<Cdt>;
+// A constrained triangulation that notes whether a constraint crossed another: CGAL may
+// resolve a crossing with an existing vertex near it, so counting vertices is not enough.
+class PlainCdt : public Cdt {
+  public:
+    bool crossed() const { return crossed_; }
+    void clear_crossed() { crossed_ = false; }
+
+  protected:
+    Vertex_handle intersect(Face_handle f, int i, Vertex_handle vaa, Vertex_handle vbb) override {
+        crossed_ = true;
+        return Cdt::intersect(f, i, vaa, vbb);
+    }
+
+  private:
+    bool crossed_ = false;
+};
+// Points go in as into a Delaunay triangulation on the same data structure (its insertion is
+// faster than the constrained one's flips), which is then swapped into the constrained one.
+using CdtDelaunay = CGAL::Delaunay_triangulation_2<Kernel, CdtTds>;
+using CdtBase = CGAL::Triangulation_2<Kernel, CdtTds>;
 
 // Which faces make the domain.
 enum class DomainRule {
@@ -40,15 +110,36 @@ enum class DomainRule {
 
 struct CdtArrays {
     std::vector<double> added_points;  // (x, y) of the points CGAL added, in index order
-    std::vector<Index> simplices, neighbors, region;
+    std::vector<Index> simplices;
+    std::vector<Index> outside;  // input points that are vertices of no domain triangle, in order
+};
+
+// Per domain triangle, in the rows of CdtArrays::simplices.
+struct CdtFaceArrays {
+    std::vector<Index> neighbors, region;
     std::vector<std::uint8_t> is_constrained;
-    std::vector<Index> constraint_edges, constraint_source;
+};
+
+struct CdtPieces {
+    std::vector<Index> edges, source;
 };
 
 // Two input segments that cross or overlap; `at` is a crossing point (or one end of the overlap).
 struct Crossing {
     Index first, second;
     double x, y;
+};
+
+struct RefineResult {
+    bool done = true;     // every criterion met (false: a budget ran out, or a failure)
+    std::string failure;  // CGAL's message where the mesher failed an assertion, else empty
+    // The step at which the failure left the triangulation invalid (it is then cleared), or -1.
+    long long broken_at = -1;
+};
+
+// An input segment by its end points (vertex indices, lower first) and the source it reports.
+struct SegmentEnds {
+    Index lo, hi, source;
 };
 
 class ConstrainedCore {
@@ -71,8 +162,13 @@ class ConstrainedCore {
     std::vector<Index> mark_domain(DomainRule rule, const double* seeds, std::size_t h);
     std::vector<Index> mark_domain_unlocked(DomainRule rule, const double* seeds, std::size_t h);
 
-    // Gives the points CGAL added their indices, numbers the domain's faces, writes the arrays.
+    // Gives the points CGAL added their indices, numbers the domain's faces, writes their
+    // vertices. The rest waits until asked for: face_arrays() and constraint_pieces(), both
+    // in the rows of the last arrays().
     CdtArrays arrays();
+    CdtFaceArrays face_arrays() const;
+    // Pieces of constraint: consecutive vertices along each constraint, ends lower first.
+    CdtPieces constraint_pieces() const;
 
     Index number_of_points() const { return next_index_; }
 
@@ -85,29 +181,45 @@ class ConstrainedCore {
 
     // Refines the domain with CGAL's Delaunay_mesher_2: smallest angle at least min_angle
     // degrees, and where bounds are positive, areas and edge lengths below them. Stops after
-    // max_points points in all. Then lloyd_iterations of Lloyd smoothing. Returns whether the
-    // mesher finished (false when the point budget ran out). With a size bound, the domain is
-    // first seeded with a triangular lattice just inside the bound, so the mesher only has
-    // to repair what the lattice leaves near the boundary.
-    bool refine(double min_angle, double max_area, double max_edge, std::size_t max_points,
-                int lloyd_iterations);
+    // max_points points in all. Then lloyd_iterations of Lloyd smoothing. With a size bound,
+    // the domain is first seeded with a triangular lattice just inside the bound, so the
+    // mesher only has to repair what the lattice leaves near the boundary. At most max_steps
+    // mesher steps (0: a bound from max_points).
+    RefineResult refine(double min_angle, double max_area, double max_edge, std::size_t max_points,
+                        int lloyd_iterations, std::size_t max_steps = 0);
 
   private:
+    using Vertex_handle = Cdt::Vertex_handle;
+
+    Cdt& tri() { return plus_ ? static_cast<Cdt&>(ct_) : plain_; }
+    const Cdt& tri() const { return plus_ ? static_cast<const Cdt&>(ct_) : plain_; }
+    // Moves the triangulation into ct_ and registers its constraints in the hierarchy.
+    void promote();
+    void build_plus(const double* xy, std::size_t n, const Index* segments,
+                    const std::vector<std::size_t>& order, Index* vertex_of_point);
+    void pieces(std::vector<std::tuple<Index, Index, Index>>& out) const;
+    void number_rows();
     void number_added_points();
     void seed_lattice(double spacing, std::size_t max_points);
     void constrain_hull();
     std::vector<Point> domain_seeds() const;  // a point inside each region of the domain
-    Index source_of_constraint(ConstrainedTriangulation::Vertex_handle front,
-                               ConstrainedTriangulation::Vertex_handle back) const;
-    std::vector<Index> sources_of_edge(ConstrainedTriangulation::Vertex_handle a,
-                                       ConstrainedTriangulation::Vertex_handle b) const;
+    Index source_of_constraint(Vertex_handle front, Vertex_handle back) const;
+    std::vector<Index> sources_of_edge(Vertex_handle a, Vertex_handle b) const;
 
+    // While no two constraints cross, the plain triangulation serves: a segment's pieces are
+    // then found by walking along its exactly collinear input vertices. Crossings, conforming
+    // and refinement need the constraint hierarchy of ct_, whose bookkeeping triples the time
+    // constraints take to insert.
+    PlainCdt plain_;
     ConstrainedTriangulation ct_;
+    bool plus_ = false;
+    std::vector<Vertex_handle> input_vertex_;  // plain_: the vertex of each input point
     Index input_points_ = 0;
     Index next_index_ = 0;
-    // The lowest input segment with these end points (vertex indices, lower first): the source
-    // of every piece of a constraint, found again after copies and refinement.
-    std::map<std::pair<Index, Index>, Index> segment_of_ends_;
+    // One per distinct pair of end points, sorted, with the lowest input segment's source: the
+    // source of every piece of a constraint, found again after copies and refinement.
+    std::vector<SegmentEnds> segments_;
+    std::vector<Cdt::Face_handle> rows_;  // the domain's faces by row
     // How the domain was marked, to mark it again after points are added.
     DomainRule rule_ = DomainRule::hull;
     std::vector<double> hole_seeds_;
