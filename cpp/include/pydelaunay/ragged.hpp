@@ -28,6 +28,11 @@ class RaggedBuilder {
 
     void add(std::size_t set, const std::vector<T>& values) {
         std::vector<T>& block = block_of(set);
+        // Room for the block's sets, guessed from its first (growing by doubling copies it all),
+        // within bounds: the first set may be far larger than the others.
+        constexpr std::size_t kMostReserved = std::size_t{1} << 20;
+        if (block.empty())
+            block.reserve(std::min(values.size() * (block_size_ + block_size_ / 4), kMostReserved));
         block.insert(block.end(), values.begin(), values.end());
         rows_[set] = static_cast<Offset>(values.size() / width_);
     }
