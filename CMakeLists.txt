@@ -31,14 +31,15 @@ add_library(pydelaunay_core STATIC
   cpp/src/predicates.cpp
   cpp/src/proximity.cpp
   cpp/src/refine.cpp
-  cpp/src/spatial_sort.cpp)
+  cpp/src/spatial_sort.cpp
+  cpp/src/voronoi.cpp)
 target_include_directories(pydelaunay_core PUBLIC cpp/include)
 target_link_libraries(pydelaunay_core PUBLIC CGAL::CGAL Threads::Threads)
 target_compile_options(pydelaunay_core PRIVATE -Wall -Wextra)
 set_target_properties(pydelaunay_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # CGAL's Mesh_2 fails some of its assertions on near-degenerate input (rounded split points,
 # smallest angles beyond its guarantee); compiled out they become crashes. Kept in, they throw
-# CGAL::Failure_exception, which reaches Python as pydelaunay.CGALError.
+# CGAL::Failure_exception, which refine() catches (it returns the valid mesh reached so far).
 set_source_files_properties(cpp/src/refine.cpp PROPERTIES COMPILE_OPTIONS "-UNDEBUG")
 
 # cpp/bindings: the thin pybind11 layer.
@@ -48,7 +49,8 @@ pybind11_add_module(_core
   cpp/bindings/bind_constrained.cpp
   cpp/bindings/bind_delaunay.cpp
   cpp/bindings/bind_predicates.cpp
-  cpp/bindings/bind_proximity.cpp)
+  cpp/bindings/bind_proximity.cpp
+  cpp/bindings/bind_voronoi.cpp)
 target_link_libraries(_core PRIVATE pydelaunay_core)
 target_compile_options(_core PRIVATE -Wall -Wextra)
 install(TARGETS _core DESTINATION pydelaunay)

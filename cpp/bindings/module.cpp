@@ -10,6 +10,7 @@ void bind_constrained(py::module_& m);
 void bind_delaunay(py::module_& m);
 void bind_predicates(py::module_& m);
 void bind_proximity(py::module_& m);
+void bind_voronoi(py::module_& m);
 }  // namespace pydelaunay
 
 PYBIND11_MODULE(_core, m) {
@@ -20,5 +21,6 @@ PYBIND11_MODULE(_core, m) {
     pydelaunay::bind_constrained(m);
     pydelaunay::bind_predicates(m);
     pydelaunay::bind_proximity(m);
+    pydelaunay::bind_voronoi(m);
     pydelaunay::bind_batch(m);
 }

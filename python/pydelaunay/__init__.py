@@ -26,6 +26,7 @@ from .graphs import (
 )
 from .neighbors import knn, nearest_neighbors
 from .predicates import incircle, orient2d
+from .voronoi import Voronoi, VoronoiCells
 
 __version__ = "0.1.0"
 
@@ -39,6 +40,8 @@ __all__ = [
     "LargestEmptyCircle",
     "PolygonBatch",
     "SpanningTree",
+    "Voronoi",
+    "VoronoiCells",
     "__version__",
     "euclidean_mst",
     "gabriel_graph",

@@ -32,7 +32,7 @@ struct RaggedSets {
 // Per-set rows of one output, concatenated in set order; set k's rows are
 // values[width * offsets[k] .. width * offsets[k + 1]).
 template <class T>
-struct Ragged {
+struct RaggedRows {
     std::vector<T> values;
     std::vector<Offset> offsets;
 };
@@ -53,9 +53,9 @@ struct SetError {
 struct DelaunayBatch {
     std::vector<Index> vertex_of_point;  // per input point, local to its set
     std::vector<std::int8_t> dimension;  // per set; -1 for a skipped or failed set
-    Ragged<Index> simplices;             // width 3, local point indices
+    RaggedRows<Index> simplices;         // width 3, local point indices
     std::vector<Index> neighbors;        // width 3, local rows, with the simplices' offsets
-    Ragged<Index> hull_vertices;         // width 1, the core's hull loop (dimension 2)
+    RaggedRows<Index> hull_vertices;     // width 1, the core's hull loop (dimension 2)
     std::vector<SetError> errors;        // ascending set
 };
 
@@ -73,8 +73,8 @@ struct PolygonOptions {
 
 struct PolygonBatch {
     std::vector<Index> vertex_of_point;         // per input point, local to its polygon
-    Ragged<double> added_points;                // width 2: the points CGAL added, per polygon
-    Ragged<Index> simplices;                    // width 3, the domain's triangles, local indices
+    RaggedRows<double> added_points;            // width 2: the points CGAL added, per polygon
+    RaggedRows<Index> simplices;                // width 3, the domain's triangles, local indices
     std::vector<Index> neighbors;               // width 3, with the simplices' offsets
     std::vector<std::uint8_t> is_constrained;   // width 3, with the simplices' offsets
     std::vector<std::uint8_t> refinement_done;  // per polygon

@@ -37,8 +37,8 @@ class RaggedBuilder {
         rows_[set] = static_cast<Offset>(values.size() / width_);
     }
 
-    Ragged<T> gather() {
-        Ragged<T> out;
+    RaggedRows<T> gather() {
+        RaggedRows<T> out;
         out.offsets.resize(rows_.size() + 1);
         out.offsets[0] = 0;
         for (std::size_t k = 0; k < rows_.size(); ++k) out.offsets[k + 1] = out.offsets[k] + rows_[k];
