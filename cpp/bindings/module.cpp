@@ -5,6 +5,7 @@
 namespace py = pybind11;
 
 namespace pydelaunay {
+void bind_batch(py::module_& m);
 void bind_constrained(py::module_& m);
 void bind_delaunay(py::module_& m);
 void bind_predicates(py::module_& m);
@@ -21,4 +22,5 @@ PYBIND11_MODULE(_core, m) {
     pydelaunay::bind_predicates(m);
     pydelaunay::bind_proximity(m);
     pydelaunay::bind_voronoi(m);
+    pydelaunay::bind_batch(m);
 }

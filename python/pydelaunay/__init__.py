@@ -7,6 +7,13 @@
 """
 
 from ._core import CGALError
+from .batch import (
+    DelaunayBatch,
+    PolygonBatch,
+    iter_triangulate_many,
+    triangulate_many,
+    triangulate_many_polygons,
+)
 from .constrained import ConstrainedDelaunay, IntersectingConstraintsError, triangulate_polygon
 from .delaunay import Delaunay
 from .empty_circle import LargestEmptyCircle, largest_empty_circle
@@ -27,9 +34,11 @@ __all__ = [
     "CGALError",
     "ConstrainedDelaunay",
     "Delaunay",
+    "DelaunayBatch",
     "Graph",
     "IntersectingConstraintsError",
     "LargestEmptyCircle",
+    "PolygonBatch",
     "SpanningTree",
     "Voronoi",
     "VoronoiCells",
@@ -37,10 +46,13 @@ __all__ = [
     "euclidean_mst",
     "gabriel_graph",
     "incircle",
+    "iter_triangulate_many",
     "knn",
     "largest_empty_circle",
     "nearest_neighbors",
     "orient2d",
     "relative_neighborhood_graph",
+    "triangulate_many",
+    "triangulate_many_polygons",
     "triangulate_polygon",
 ]
