@@ -587,8 +587,7 @@ def star_ring(radii: list[int], repeats: list[int], scale: float) -> list[list[f
     return ring
 
 
-# Rings never cross each other here: crossing rings can crash the merged ConstrainedCore (see
-# test_crossing_rings_do_not_crash), in triangulate_polygon alike.
+# Rings that do not cross each other (crossing ones: test_crossing_rings_do_not_crash).
 polygon_strategy = st.tuples(
     st.lists(st.integers(2, 4), max_size=8),
     st.lists(st.integers(0, 2), min_size=8, max_size=8),
@@ -622,16 +621,13 @@ def test_random_polygons_are_packed_as_triangulate_polygon_does(
         np.testing.assert_array_equal(res[k].vertex_of_point, alone.vertex_of_point)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="ConstrainedCore.build_plus (from main) segfaults on this self-crossing ring; "
-    "pdl.triangulate_polygon crashes on it alike",
-)
 def test_crossing_rings_do_not_crash() -> None:
-    script = (
-        "import pydelaunay as pdl\n"
-        "pdl.triangulate_many_polygons("
-        "[[[2, 0], [1, 3], [3, 1], [0, 1], [2, 2], [2, 1], [1, 2]]])\n"
-    )
+    """A self-crossing ring (one crossing halfway between doubles crashed an earlier build):
+    run apart, then compared with triangulate_polygon."""
+    ring = [[2, 0], [1, 3], [3, 1], [0, 1], [2, 2], [2, 1], [1, 2]]
+    script = f"import pydelaunay as pdl\npdl.triangulate_many_polygons([{ring}])\n"
     result = subprocess.run([sys.executable, "-c", script], capture_output=True, timeout=120)
-    assert result.returncode == 0
+    assert result.returncode == 0, result.stderr[-2000:]
+    res, alone = pdl.triangulate_many_polygons([ring]), pdl.triangulate_polygon(ring)
+    np.testing.assert_array_equal(res[0].points, alone.points)
+    np.testing.assert_array_equal(res[0].simplices, alone.simplices)
