@@ -5,9 +5,10 @@
 #include <functional>
 #include <limits>
 #include <numeric>
-#include <thread>
 #include <tuple>
 #include <utility>
+
+#include "pydelaunay/parallel.hpp"
 
 namespace pydelaunay {
 namespace {
@@ -270,8 +271,7 @@ void spatial_order(const double* xy, std::size_t n, std::vector<Index>& order) {
 void knn(const double* xy, std::size_t n, Csr graph, Csr groups, const KnnQuery& query, std::size_t k,
          unsigned threads, Index* out_index, double* out_distance) {
     const std::size_t q = query.count;
-    // Below a thousand queries or so, starting a thread costs more than it saves.
-    threads = std::max(1u, std::min<unsigned>(threads, static_cast<unsigned>((q + 1023) / 1024)));
+    // Below a thousand queries or so a slice, starting a thread costs more than it saves.
     auto work = [&](std::size_t lo, std::size_t hi) {
         KnnSearch search(xy, graph, groups, n, k);
         for (std::size_t j = lo; j < hi; ++j) {
@@ -280,12 +280,7 @@ void knn(const double* xy, std::size_t n, Csr graph, Csr groups, const KnnQuery&
                        out_index + i * k, out_distance + i * k);
         }
     };
-    std::vector<std::thread> pool;
-    const std::size_t chunk = (q + threads - 1) / threads;
-    for (unsigned t = 1; t < threads; ++t)
-        pool.emplace_back(work, std::min(q, t * chunk), std::min(q, (t + 1) * chunk));
-    work(0, std::min(q, chunk));
-    for (auto& thread : pool) thread.join();
+    parallel_for(q, 1024, threads, [&](std::size_t, std::size_t lo, std::size_t hi) { work(lo, hi); });
 }
 
 Tree minimum_spanning_tree(const double* xy, const Index* edges, std::size_t m, std::size_t n) {

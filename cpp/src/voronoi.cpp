@@ -4,26 +4,19 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <thread>
 
+#include "pydelaunay/parallel.hpp"
 #include "pydelaunay/predicates.hpp"
 
 namespace pydelaunay {
 namespace {
 
-// Calls work(t, begin, end) on slices t of [0, n), one per hardware thread (at most
-// max_threads()), when n is large enough to be worth the threads.
-std::size_t max_threads() { return std::max(1u, std::thread::hardware_concurrency()); }
+std::size_t max_threads() { return worker_count(0); }
 
+// On every core, in slices of at least 100,000 items.
 template <class Work>
 void parallel_for(std::size_t n, Work work) {
-    constexpr std::size_t kMinPerThread = 100000;
-    const std::size_t threads = std::clamp<std::size_t>(n / kMinPerThread, 1, max_threads());
-    std::vector<std::thread> pool;
-    for (std::size_t t = 1; t < threads; ++t)
-        pool.emplace_back(work, t, n * t / threads, n * (t + 1) / threads);
-    work(std::size_t{0}, std::size_t{0}, n / threads);
-    for (std::thread& thread : pool) thread.join();
+    pydelaunay::parallel_for(n, 100000, worker_count(0), work);
 }
 
 struct Vec {
