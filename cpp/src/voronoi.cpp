@@ -295,12 +295,16 @@ bool strictly_inside(const Ring& convex, Vec x) {
 // all lie inside the clip polygon (then so does the cell), else the clip polygon cut by the
 // bisectors with each of its `count` neighbours, neighbour(t).
 // The site comes from site(), only when it is needed (its coordinates are a cache miss).
+bool region_inside(const Ring& corners, bool bounded, const Ring& clip) {
+    bool inside = bounded;
+    for (std::size_t r = 0; inside && r < corners.size(); ++r) inside = strictly_inside(clip, corners[r]);
+    return inside;
+}
+
 template <class Site, class Neighbour>
 void clip_cell(Site site, const Ring& corners, bool bounded, std::size_t count, Neighbour neighbour,
                const Ring& clip, Ring& cell, Ring& scratch) {
-    bool inside = bounded;
-    for (std::size_t r = 0; inside && r < corners.size(); ++r) inside = strictly_inside(clip, corners[r]);
-    if (inside) {
+    if (region_inside(corners, bounded, clip)) {
         cell = corners;
         return;
     }
@@ -710,9 +714,18 @@ Ragged<double> triangulation_cells(const TriangulationView& tri, const double* c
                                    std::vector<double>& areas) {
     Ring clip_ring(k);
     for (std::size_t i = 0; i < k; ++i) clip_ring[i] = at(clip, i);
+    // With each corner the next one counter-clockwise around its point (-1 across the hull), a
+    // fan walk is one dependent load a step instead of two; these loads are independent.
     std::vector<Vec> centers(tri.m);
+    std::vector<Index> next(3 * tri.m);
     parallel_for(tri.m, [&](std::size_t, std::size_t begin, std::size_t end) {
-        for (std::size_t j = begin; j < end; ++j) centers[j] = circumcenter(tri, static_cast<Index>(j));
+        for (std::size_t j = begin; j < end; ++j) {
+            centers[j] = circumcenter(tri, static_cast<Index>(j));
+            for (std::size_t i = 0; i < 3; ++i) {
+                const Index k = tri.neighbors[3 * j + (i + 1) % 3];
+                next[3 * j + i] = k < 0 ? -1 : 3 * k + corner_of(tri.simplices, k, tri.simplices[3 * j + i]);
+            }
+        }
     });
     const std::vector<Index> start = fan_starts(tri, nullptr);
     // Fans are visited in triangle order: each thread writes its cells to its own buffer, and
@@ -732,14 +745,24 @@ Ragged<double> triangulation_cells(const TriangulationView& tri, const double* c
         Scratch& my = scratch[t];
         const Index v = tri.simplices[c];
         my.corners.clear();
-        my.around.clear();
-        const bool unbounded = walk_fan(
-            tri, c, [&](Index j) { my.corners.push_back(centers[j]); },
-            [&](Index u) { my.around.push_back(u); });
+        bool unbounded = false;
+        for (auto corner = static_cast<Index>(c);;) {
+            my.corners.push_back(centers[corner / 3]);
+            corner = next[corner];
+            if (corner < 0) unbounded = true;
+            if (corner < 0 || corner == static_cast<Index>(c)) break;
+        }
         // Cocircular triangles give one corner twice (to rounding): tidy drops the repeat.
         const bool bounded = !unbounded && tidy(my.corners);
-        clip_cell([&] { return at(tri.xy, v); }, my.corners, bounded, my.around.size(),
-                  [&](std::size_t u) { return at(tri.xy, my.around[u]); }, clip_ring, my.cell, my.spare);
+        if (region_inside(my.corners, bounded, clip_ring)) {
+            my.cell = my.corners;
+        } else {  // the neighbours only for cells that are cut
+            my.around.clear();
+            walk_fan(
+                tri, c, [](Index) {}, [&](Index u) { my.around.push_back(u); });
+            clip_cell([&] { return at(tri.xy, v); }, my.corners, bounded, my.around.size(),
+                      [&](std::size_t u) { return at(tri.xy, my.around[u]); }, clip_ring, my.cell, my.spare);
+        }
         areas[v] = my.cell.empty() ? 0.0 : signed_area(my.cell);
         row_thread[v] = static_cast<Index>(t);
         row_start[v] = static_cast<Index>(my.buffer.size());
