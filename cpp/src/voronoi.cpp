@@ -291,16 +291,17 @@ bool strictly_inside(const Ring& convex, Vec x) {
     return true;
 }
 
-// The cell of site p: the corners of its Voronoi region when the region is bounded and they
-// all lie inside the clip polygon (then so does the cell), else the clip polygon cut by the
-// bisectors with each of its `count` neighbours, neighbour(t).
-// The site comes from site(), only when it is needed (its coordinates are a cache miss).
+// Whether a site's region is bounded and inside the convex clip polygon: then it is its cell.
 bool region_inside(const Ring& corners, bool bounded, const Ring& clip) {
     bool inside = bounded;
     for (std::size_t r = 0; inside && r < corners.size(); ++r) inside = strictly_inside(clip, corners[r]);
     return inside;
 }
 
+// The cell of site p: the corners of its Voronoi region when the region is bounded and they
+// all lie inside the clip polygon (then so does the cell), else the clip polygon cut by the
+// bisectors with each of its `count` neighbours, neighbour(t).
+// The site comes from site(), only when it is needed (its coordinates are a cache miss).
 template <class Site, class Neighbour>
 void clip_cell(Site site, const Ring& corners, bool bounded, std::size_t count, Neighbour neighbour,
                const Ring& clip, Ring& cell, Ring& scratch) {
