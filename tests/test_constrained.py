@@ -471,6 +471,18 @@ def test_conforming(conforming: str) -> None:
     assert cdt.areas.sum() == pytest.approx(16.0)
 
 
+def test_conforming_never_inverts_a_triangle() -> None:
+    """Two segments at 18 degrees: Gabriel splitting runs down to the apex until rounded
+    midpoints would fall beside their edges. An earlier build forced one on anyway and left a
+    clockwise triangle; now conforming stops short there, with a warning."""
+    points = np.array([[3.0, 0.0], [0.0, 1.0], [0.0, 2.0], [2.0, 2.0]])
+    with pytest.warns(UserWarning, match="could not be split further"):
+        cdt = pdl.ConstrainedDelaunay(points, [[0, 1], [0, 2]], conforming="gabriel")
+    p, s = cdt.points, cdt.simplices
+    assert (pdl.orient2d(p[s[:, 0]], p[s[:, 1]], p[s[:, 2]]) > 0).all()
+    assert cdt.areas.sum() == pytest.approx(3.5, rel=1e-12)  # the hull's
+
+
 def test_gabriel_conforming_near_a_tiny_gap_does_not_crash() -> None:
     """A vertex 1e-17 above a segment's end: the diametral circles of the pieces cannot shrink
     below the spacing of doubles near 1, and make_conforming_Gabriel_2 crashed (SIGSEGV)
@@ -661,21 +673,29 @@ def test_random_crossing_soups_agree_with_triangle(soup) -> None:
 
 @pytest.mark.xfail(
     strict=False,
-    reason="known, issue 3: a split point forced onto a constrained edge it is not exactly on "
-    "(rounded midpoints of bent pieces) can leave a vertex inside a circumcircle",
+    reason="known, issue 3: near a small input angle (and through crossings) the midpoints "
+    "forced onto constrained edges are rounded off them, and the result can keep a free edge "
+    "that is not locally Delaunay, e.g. (3,0)-(0,1) and (3,0)-(0,2), Gabriel",
 )
 # No shrinking: the known failure (see the xfail) would be shrunk at length on every run.
-@settings(max_examples=40, deadline=None, phases=[Phase.explicit, Phase.reuse, Phase.generate])
+@settings(max_examples=60, deadline=None, phases=[Phase.explicit, Phase.reuse, Phase.generate])
 @given(segment_soups(grid=True), st.sampled_from(["delaunay", "gabriel"]))
 def test_random_soups_conforming(soup, conforming: str) -> None:
     """On small integer coordinates: float soups with tiny coordinates crash the Gabriel
-    conformer (test_gabriel_conforming_near_a_tiny_gap_does_not_crash)."""
+    conformer (test_gabriel_conforming_near_a_tiny_gap_does_not_crash). A piece bent by a
+    rounded crossing may have no midpoint that splits it into counter-clockwise triangles:
+    then conforming stops short there, with a warning, and the triangulation stays valid; so
+    does it where small angles run out of point budget."""
     points, segments = soup
-    cdt = pdl.ConstrainedDelaunay(points, segments, conforming=conforming)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        cdt = pdl.ConstrainedDelaunay(points, segments, conforming=conforming)
     assert_valid_cdt(cdt, points, segments)
-    assert_conforming_delaunay(cdt)
-    if conforming == "gabriel":
-        assert_conforming_gabriel(cdt)
+    stopped_short = any("could not be split" in str(w.message) for w in caught)
+    if not stopped_short:  # (a crossing's bent piece, or small angles that ran out of budget)
+        assert_conforming_delaunay(cdt)
+        if conforming == "gabriel":
+            assert_conforming_gabriel(cdt)
     hull = pdl.ConstrainedDelaunay(points, segments)
     assert cdt.areas.sum() == pytest.approx(hull.areas.sum(), rel=1e-12, abs=1e-15)
 

@@ -110,6 +110,24 @@ bool ConstrainedCore::make_conforming(bool gabriel, std::size_t max_points) {
         }
         return true;
     };
+    // A rounded midpoint is put on the edge although it may lie a little beside it: only where
+    // the four triangles that makes are all counter-clockwise (and, on the hull, it does not
+    // dent the hull), or a sliver beside the edge would be inverted.
+    const auto splits_cleanly = [&](Face_handle f, int i, const Point& m) {
+        const Point &a = f->vertex(CT::ccw(i))->point(), &b = f->vertex(CT::cw(i))->point();
+        const Face_handle g = f->neighbor(i);
+        const int j = ct_.mirror_index(f, i);
+        const auto left = [](const Point& p, const Point& q, const Point& r) {
+            return CGAL::orientation(p, q, r) == CGAL::LEFT_TURN;
+        };
+        for (const auto& [h, k] : {std::pair{f, i}, std::pair{g, j}}) {
+            const Point* apex = ct_.is_infinite(h->vertex(k)) ? nullptr : &h->vertex(k)->point();
+            const Point &p = h == f ? a : b, &q = h == f ? b : a;  // the edge as h sees it
+            // On the hull, the triangulation lies left of q to p: m must not be there.
+            if (apex ? !(left(*apex, p, m) && left(*apex, m, q)) : left(q, p, m)) return false;
+        }
+        return true;
+    };
     bool complete = true;
     while (!queue.empty()) {
         const auto [a, b] = queue.front();
@@ -123,7 +141,7 @@ bool ConstrainedCore::make_conforming(bool gabriel, std::size_t max_points) {
         CT::Locate_type lt;
         int li;
         ct_.locate(m, lt, li, f);
-        if (ct_.number_of_vertices() >= max_points || lt == CT::VERTEX) {
+        if (ct_.number_of_vertices() >= max_points || lt == CT::VERTEX || !splits_cleanly(f, i, m)) {
             complete = false;
             continue;
         }
