@@ -474,12 +474,14 @@ def test_conforming(conforming: str) -> None:
 def test_conforming_never_inverts_a_triangle() -> None:
     """Two segments at 18 degrees: Gabriel splitting runs down to the apex until rounded
     midpoints would fall beside their edges. An earlier build forced one on anyway and left a
-    clockwise triangle; now conforming stops short there, with a warning."""
+    clockwise triangle, and then a free edge that no flip had reached; now conforming stops
+    short there, with a warning, and the triangulation is constrained-Delaunay."""
     points = np.array([[3.0, 0.0], [0.0, 1.0], [0.0, 2.0], [2.0, 2.0]])
     with pytest.warns(UserWarning, match="could not be split further"):
         cdt = pdl.ConstrainedDelaunay(points, [[0, 1], [0, 2]], conforming="gabriel")
     p, s = cdt.points, cdt.simplices
     assert (pdl.orient2d(p[s[:, 0]], p[s[:, 1]], p[s[:, 2]]) > 0).all()
+    assert_valid_cdt(cdt, points, [[0, 1], [0, 2]])
     assert cdt.areas.sum() == pytest.approx(3.5, rel=1e-12)  # the hull's
 
 
@@ -671,14 +673,7 @@ def test_random_crossing_soups_agree_with_triangle(soup) -> None:
         assert_agrees_with_triangle(points, segments)
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason="known, issue 3: near a small input angle (and through crossings) the midpoints "
-    "forced onto constrained edges are rounded off them, and the result can keep a free edge "
-    "that is not locally Delaunay, e.g. (3,0)-(0,1) and (3,0)-(0,2), Gabriel",
-)
-# No shrinking: the known failure (see the xfail) would be shrunk at length on every run.
-@settings(max_examples=60, deadline=None, phases=[Phase.explicit, Phase.reuse, Phase.generate])
+@settings(max_examples=60, deadline=None)
 @given(segment_soups(grid=True), st.sampled_from(["delaunay", "gabriel"]))
 def test_random_soups_conforming(soup, conforming: str) -> None:
     """On small integer coordinates: float soups with tiny coordinates crash the Gabriel

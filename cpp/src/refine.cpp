@@ -153,6 +153,18 @@ bool ConstrainedCore::make_conforming(bool gabriel, std::size_t max_points) {
                     queue.emplace_back(around->vertex(CT::cw(k)), around->vertex(CT::ccw(k)));
         } while (++around != done);
     }
+    // A split point forced onto its edge a rounding error beside it can leave a free edge that
+    // the flips after its insertion do not reach: a last Lawson pass (flips never remove faces,
+    // so the sweep can go on where it is).
+    for (int sweep = 0, flipped = 1; flipped && sweep < 64; ++sweep) {
+        flipped = 0;
+        for (auto f = ct_.finite_faces_begin(); f != ct_.finite_faces_end(); ++f)
+            for (int i = 0; i < 3; ++i)
+                if (ct_.is_flipable(f, i)) {
+                    ct_.propagating_flip(f, i);
+                    flipped = 1;
+                }
+    }
     return complete;
 }
 
