@@ -122,19 +122,18 @@ void bind_constrained(py::module_& m) {
             },
             py::arg("gabriel"), py::arg("max_points"))
         .def(
-            "refine",
-            [](ConstrainedCore& self, double min_angle, double max_area, double max_edge,
-               std::size_t max_points, int lloyd_iterations, std::size_t max_steps) {
+            "refined",
+            [](const ConstrainedCore& self, double min_angle, double max_area, double max_edge,
+               std::size_t max_points, int lloyd_iterations) {
                 RefineResult result;
-                {
-                    py::gil_scoped_release release;
-                    result =
-                        self.refine(min_angle, max_area, max_edge, max_points, lloyd_iterations, max_steps);
-                }
-                return py::make_tuple(result.done, result.failure, result.broken_at);
+                std::unique_ptr<ConstrainedCore> core = without_gil([&] {
+                    return refined_copy(self, min_angle, max_area, max_edge, max_points, lloyd_iterations,
+                                        result);
+                });
+                return py::make_tuple(py::cast(std::move(core)), result.done, result.failure);
             },
             py::arg("min_angle"), py::arg("max_area"), py::arg("max_edge"), py::arg("max_points"),
-            py::arg("lloyd_iterations"), py::arg("max_steps") = 0)
+            py::arg("lloyd_iterations"))
         .def_property_readonly("number_of_points", &ConstrainedCore::number_of_points);
 }
 

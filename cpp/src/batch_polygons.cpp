@@ -40,37 +40,23 @@ PolygonBatch triangulate_polygons(const RaggedSets& polygons, const Index* segme
 
     out.errors =
         for_each_set(polygons, block_size, workers, poll, [&](std::size_t k, const std::atomic<bool>&) {
-            // Built, checked and marked as triangulate_polygon does it, again after a broken refinement.
-            const auto fresh = [&] {
-                auto core = std::make_unique<ConstrainedCore>();
-                const Offset first_segment = segment_offsets[k];
-                core->build(polygons.set(k), polygons.size(k), segments + 2 * first_segment,
-                            static_cast<std::size_t>(segment_offsets[k + 1] - first_segment),
-                            out.vertex_of_point.data() + polygons.offsets[k]);
-                if (options.raise_on_intersection) raise_on_crossings(*core);
-                core->mark_domain(DomainRule::nesting, nullptr, 0);
-                return core;
-            };
-            std::unique_ptr<ConstrainedCore> core = fresh();
+            // Built, checked, marked and refined as triangulate_polygon and refine() do it.
+            auto core = std::make_unique<ConstrainedCore>();
+            const Offset first_segment = segment_offsets[k];
+            core->build(polygons.set(k), polygons.size(k), segments + 2 * first_segment,
+                        static_cast<std::size_t>(segment_offsets[k + 1] - first_segment),
+                        out.vertex_of_point.data() + polygons.offsets[k]);
+            if (options.raise_on_intersection) raise_on_crossings(*core);
+            core->mark_domain(DomainRule::nesting, nullptr, 0);
             out.refinement_done[k] = 1;
             if (options.refine) {
                 const std::size_t budget =
                     static_cast<std::size_t>(core->number_of_points()) + options.max_added_points;
-                const auto refine = [&](ConstrainedCore& c, int lloyd, std::size_t steps) {
-                    return c.refine(options.min_angle, options.max_area, options.max_edge, budget, lloyd,
-                                    steps);
-                };
-                const RefineResult result = refine(*core, options.lloyd_iterations, 0);
-                out.refinement_done[k] = result.done && result.failure.empty();
+                RefineResult result;
+                core = refined_copy(*core, options.min_angle, options.max_area, options.max_edge, budget,
+                                    options.lloyd_iterations, result);
+                out.refinement_done[k] = result.done;
                 out.refine_failed[k] = !result.failure.empty();
-                // As ConstrainedDelaunay.refine: where the mesher broke the triangulation, replay
-                // the steps before (it is deterministic), or keep the unrefined triangulation.
-                if (result.broken_at >= 0) {
-                    core = fresh();
-                    if (result.broken_at == 0 ||
-                        refine(*core, 0, static_cast<std::size_t>(result.broken_at)).broken_at >= 0)
-                        core = fresh();
-                }
             }
             CdtArrays arrays = core->arrays();
             CdtFaceArrays faces = core->face_arrays();

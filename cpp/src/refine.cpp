@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <vector>
@@ -281,6 +282,20 @@ RefineResult ConstrainedCore::refine(double min_angle, double max_area, double m
                                     CGAL::parameters::seeds_end = seeds.end(), CGAL::parameters::mark = true);
     }
     return {done && step < max_steps, {}};
+}
+
+std::unique_ptr<ConstrainedCore> refined_copy(const ConstrainedCore& base, double min_angle, double max_area,
+                                              double max_edge, std::size_t max_points, int lloyd_iterations,
+                                              RefineResult& result) {
+    auto core = std::make_unique<ConstrainedCore>(base);
+    result = core->refine(min_angle, max_area, max_edge, max_points, lloyd_iterations);
+    if (result.broken_at < 0) return core;
+    result.done = false;
+    core = std::make_unique<ConstrainedCore>(base);
+    const auto steps = static_cast<std::size_t>(result.broken_at);
+    if (steps > 0 && core->refine(min_angle, max_area, max_edge, max_points, 0, steps).broken_at < 0)
+        return core;
+    return std::make_unique<ConstrainedCore>(base);
 }
 
 }  // namespace pydelaunay

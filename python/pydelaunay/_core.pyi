@@ -122,18 +122,16 @@ class ConstrainedCore:
         """constraint_edges and constraint_source."""
     def find_simplex(self, xi: NDArray[np.float64]) -> NDArray[np.int32]: ...
     def make_conforming(self, gabriel: bool, max_points: int) -> bool: ...
-    def refine(
+    def refined(
         self,
         min_angle: float,
         max_area: float,
         max_edge: float,
         max_points: int,
         lloyd_iterations: int,
-        max_steps: int = 0,
-    ) -> tuple[bool, str, int]:
-        """Refines in place; returns whether every criterion was met within the budgets, CGAL's
-        message where its mesher failed an assertion and stopped (else ''), and the step at
-        which that failure left the triangulation invalid and cleared (else -1)."""
+    ) -> tuple[ConstrainedCore, bool, str]:
+        """A refined copy; whether every criterion was met within max_points; CGAL's message
+        where its mesher failed an assertion and refinement stopped (else '')."""
     @property
     def number_of_points(self) -> int: ...
 

@@ -345,23 +345,14 @@ class ConstrainedDelaunay:
         _check_refine_args(min_angle, max_area, max_edge, lloyd_iterations, max_points)
         budget = self.npoints + 10_000_000 if max_points is None else int(max_points)
         _warn_above_guarantee(min_angle, f"{budget} points", stacklevel=3)
-        base = self._unconformed or self._core
-        args = (min_angle, max_area or 0.0, max_edge or 0.0, budget)
-        core = base.copy()
-        done, failure, broken_at = core.refine(*args, lloyd_iterations)
-        if broken_at >= 0:
-            # CGAL's mesher broke the triangulation in that step: replay the steps before it
-            # (the mesher is deterministic), or keep the unrefined triangulation should it
-            # break in the first step or the replay break too.
-            core = base.copy()
-            if broken_at == 0 or core.refine(*args, 0, broken_at)[2] >= 0:
-                core = base.copy()
+        core, done, failure = (self._unconformed or self._core).refined(
+            min_angle, max_area or 0.0, max_edge or 0.0, budget, lloyd_iterations
+        )
         mesh = object.__new__(ConstrainedDelaunay)
         mesh._unconformed = None
         mesh._init(core, self._input_points, self._vertex_of_point, self._rule, self._seeds)
         mesh.refinement_complete = done
         if failure:
-            mesh.refinement_complete = False
             warnings.warn(
                 "refinement stopped where CGAL's mesher failed on a near-degenerate triangle "
                 f"(the mesh so far is valid; lloyd_iterations were skipped): {failure}",

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <shared_mutex>
 #include <string>
 #include <tuple>
@@ -226,5 +227,13 @@ class ConstrainedCore {
     std::vector<double> hole_seeds_;
     mutable std::shared_mutex mutex_;
 };
+
+// A copy of base, refined (ConstrainedCore::refine). CGAL 5.5's mesher sometimes fails an
+// assertion after it has broken the triangulation: then the steps before are replayed on a fresh
+// copy (the mesher is deterministic), or, should that break too, the copy stays unrefined.
+// result.failure then holds CGAL's message and result.done is false.
+std::unique_ptr<ConstrainedCore> refined_copy(const ConstrainedCore& base, double min_angle, double max_area,
+                                              double max_edge, std::size_t max_points, int lloyd_iterations,
+                                              RefineResult& result);
 
 }  // namespace pydelaunay
