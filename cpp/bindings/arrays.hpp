@@ -4,6 +4,8 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <cstddef>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -26,6 +28,19 @@ py::array_t<T> to_numpy(std::vector<T>&& values, std::vector<py::ssize_t> shape)
     auto* owner = new std::vector<T>(std::move(values));
     py::capsule capsule(owner, [](void* p) { delete static_cast<std::vector<T>*>(p); });
     return py::array_t<T>(std::move(shape), owner->data(), capsule);
+}
+
+// Reports progress(done) when `progress` is not None, and turns a pending Ctrl-C into
+// KeyboardInterrupt when `check_interrupts` (signals reach only the main thread), taking the GIL
+// back for that moment. Neither: no report at all, so other threads never wait for the GIL.
+// Serves both Progress (insertions) and BatchPoll (batches, done = sets).
+inline std::function<void(std::size_t)> progress_reporter(const py::object& progress, bool check_interrupts) {
+    if (progress.is_none() && !check_interrupts) return {};
+    return [&progress](std::size_t done) {
+        py::gil_scoped_acquire gil;
+        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+        if (!progress.is_none()) progress(done);
+    };
 }
 
 // Runs f with the GIL released; what it returns is plain C++, handed back with the GIL held.

@@ -32,17 +32,6 @@ RaggedSets ragged_sets(const PointArray& points, const OffsetArray& offsets,
     return sets;
 }
 
-// As for DelaunayCore.insert: progress(done sets) when not None, and a pending Ctrl-C becomes
-// KeyboardInterrupt when check_interrupts, both from this (the waiting) thread with the GIL.
-BatchPoll batch_poll(const py::object& progress, bool check_interrupts) {
-    if (progress.is_none() && !check_interrupts) return {};
-    return [&progress](std::size_t done) {
-        py::gil_scoped_acquire gil;
-        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-        if (!progress.is_none()) progress(done);
-    };
-}
-
 const char* kind_name(ErrorKind kind) {
     switch (kind) {
         case ErrorKind::value:
@@ -83,7 +72,7 @@ py::dict triangulate_many_binding(const PointArray& points, const OffsetArray& o
                                   const std::optional<MaskArray>& skip, unsigned workers,
                                   const py::object& progress, bool check_interrupts) {
     const RaggedSets sets = ragged_sets(points, offsets, skip);
-    const BatchPoll poll = batch_poll(progress, check_interrupts);
+    const BatchPoll poll = progress_reporter(progress, check_interrupts);
     DelaunayBatch b;
     {
         py::gil_scoped_release release;
@@ -130,7 +119,7 @@ py::dict triangulate_polygons_binding(const PointArray& points, const OffsetArra
         options.max_added_points = (*refine)[3].cast<std::size_t>();
         options.lloyd_iterations = (*refine)[4].cast<int>();
     }
-    const BatchPoll poll = batch_poll(progress, check_interrupts);
+    const BatchPoll poll = progress_reporter(progress, check_interrupts);
     PolygonBatch b;
     {
         py::gil_scoped_release release;

@@ -21,18 +21,6 @@ py::array_t<Index> run_query(const DelaunayCore& self, const PointArray& xi) {
     return to_numpy(std::move(out), {static_cast<py::ssize_t>(n)});
 }
 
-// Reports progress to `progress(done)` when it is not None, and turns a pending Ctrl-C into
-// KeyboardInterrupt when `check_interrupts` (signals reach only the main thread), taking the
-// GIL back for that moment. Neither: no report at all, so other threads never wait for the GIL.
-Progress progress_reporter(const py::object& progress, bool check_interrupts) {
-    if (progress.is_none() && !check_interrupts) return {};
-    return [&progress](std::size_t done) {
-        py::gil_scoped_acquire gil;
-        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-        if (!progress.is_none()) progress(done);
-    };
-}
-
 // Returns (vertex_of_point, simplices, neighbors, hull_vertices).
 py::tuple insert(DelaunayCore& self, const PointArray& points, Index first_index, const py::object& progress,
                  bool check_interrupts) {
