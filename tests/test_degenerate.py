@@ -206,6 +206,39 @@ def test_exact_maps_keep_general_position_triangulation(
     assert triangle_set(mapped.simplices) == triangle_set(reference.simplices)
 
 
+# Insertion decides its tests with one error bound per point set (a semi-static filter) inside
+# these extents, and with Epick's per-test filter outside them: the edges of both ranges.
+FILTER_RANGES = {
+    "in_circle_low": 2.0**-240,  # 5.7e-73: both bounds in force
+    "orientation_only_low": 2.0**-248,  # 2.2e-75
+    "orientation_low": 2.0**-480,  # 3.2e-145
+    "unbound_low": 2.0**-490,  # 3.1e-148
+    "in_circle_high": 2.0**245,  # 5.7e73; the grid's extent is about 30 times the scale
+    "orientation_only_high": 2.0**250,
+    "orientation_high": 2.0**500,  # 3.3e150
+    "unbound_high": 2.0**505,
+}
+
+
+@pytest.mark.parametrize("scale", FILTER_RANGES.values(), ids=FILTER_RANGES.keys())
+def test_nearly_cocircular_points_at_the_filter_ranges(
+    rng: np.random.Generator, scale: float
+) -> None:
+    # Rounded points of a circle, and a grid whose points are moved by 0 to 8 units of 2^-48
+    # (the last bits of 30) up to 2^-20: in-circle tests from exactly cocircular through within
+    # rounding error to beyond the set's error bound. Scaling by a power of two is exact, so the
+    # triangulation must not change.
+    t = rng.uniform(0, 2 * np.pi, 200)
+    g = grid(30)
+    g += rng.integers(-8, 9, g.shape) * 2.0 ** -rng.integers(20, 49, g.shape).astype(np.float64)
+    for points in (np.stack([np.cos(t), np.sin(t)], axis=1), g):
+        reference = pdl.Delaunay(points)
+        assert_valid_delaunay(reference)
+        scaled = pdl.Delaunay(points * scale)
+        assert_valid_delaunay(scaled)
+        np.testing.assert_array_equal(scaled.simplices, reference.simplices)
+
+
 def test_exact_cocircular_points() -> None:
     circle = lattice_circle()
     tri = pdl.Delaunay(circle)

@@ -26,6 +26,7 @@ constexpr std::size_t kFacesPerThread = 200000;
 DelaunayCore::DelaunayCore(const DelaunayCore& other) {
     std::shared_lock lock(other.mutex_);
     dt_ = other.dt_;  // copies vertex and face infos with the triangulation
+    extent_ = other.extent_;
     numbered_ = other.numbered_;
     order_line();  // handles into the copied triangulation, not the original's
 }
@@ -35,6 +36,8 @@ FaceArrays DelaunayCore::insert(const double* xy, std::size_t n, Index first_ind
     if (n > static_cast<std::size_t>(std::numeric_limits<Index>::max() - first_index))
         throw std::invalid_argument("points: too many points for int32 indices");
     std::unique_lock lock(mutex_);
+    extent_.add(xy, n);
+    BoundPredicates bound(dt_, extent_);
     // The sorted copy lives only in insert_points, so it is freed before the face arrays are
     // allocated.
     insert_points(dt_, xy, n, first_index, vertex_of_point, progress, [](std::size_t, Vertex_handle) {});

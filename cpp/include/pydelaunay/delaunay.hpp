@@ -48,6 +48,7 @@ class DelaunayCore {
     Index nearest_on_line(const Point& p) const;
 
     DelaunayTriangulation dt_;
+    Extent extent_;  // of every point inserted so far, for the insertion's predicates
     bool numbered_ = false;
     // Vertices of a collinear triangulation (dimension 1) in order along the line, for
     // nearest-vertex queries by binary search; empty otherwise.

@@ -51,6 +51,24 @@ class RoundPipeline {
     std::thread worker_;
 };
 
+// Binds a triangulation's FilteredKernel to an extent for the guard's lifetime (and unbinds it
+// however the scope is left): for an insertion, the extent of every vertex and every point to
+// be inserted.
+template <class Triangulation>
+class BoundPredicates {
+  public:
+    BoundPredicates(const Triangulation& t, const Extent& e)
+        : traits_(const_cast<FilteredKernel&>(t.geom_traits())) {
+        traits_.bound(e);
+    }
+    ~BoundPredicates() { traits_.unbound(); }
+    BoundPredicates(const BoundPredicates&) = delete;
+    BoundPredicates& operator=(const BoundPredicates&) = delete;
+
+  private:
+    FilteredKernel& traits_;  // the triangulation's own copy, which it owns non-const
+};
+
 // Inserts the n points (x, y interleaved) into `t` with indices first_index, ... in BRIO
 // order, each with the previous vertex as its locate hint, and calls on_vertex(i, v) with the
 // vertex of every point i. vertex_of_point[i] receives the index of the point kept at point
