@@ -5,7 +5,8 @@ triangles (and neighbors where the peer has them):
 
 - batch wN: ``pdl.triangulate_many((points, offsets), workers=N)``, N = 1, 2 (and every core).
 - batch list: the same from a list of (n, 2) arrays, workers=1 (the list-input overhead).
-- CGAL range_info, range_plain: ``cgal_batch_baseline.cpp``, one thread (best of R, in process).
+- CGAL range_info, range_plain, range_filtered: ``cgal_batch_baseline.cpp``, one thread (best of
+  R, in process); range_filtered is range_info with pydelaunay's predicates (FilteredKernel).
 - loop Delaunay: ``[pdl.Delaunay(s) for s in sets]``.
 - loop triangle: ``[triangle.triangulate({"vertices": s}, "Qzn") for s in sets]``.
 
@@ -108,6 +109,7 @@ def bench_workload(sets: int, n: int, repeats: int, binary: Path) -> dict[str, A
     cgal = cgal_baseline(binary, points, offsets, repeats)
     times["CGAL range_info"] = [cgal["range_info"]]
     times["CGAL range_plain"] = [cgal["range_plain"]]
+    times["CGAL range_filtered"] = [cgal["range_filtered"]]
     loop_repeats = min(3, max(1, repeats // 2))  # the loops take seconds each
     log(f"[{label}] loops over pdl.Delaunay and triangle.triangulate x{loop_repeats} ...")
     times["loop Delaunay"] = timings(
@@ -169,8 +171,9 @@ def _speedup(peer: str) -> Callable[[dict[str, Any]], str]:
 
 
 def _overhead(peer: str) -> Callable[[dict[str, Any]], str]:
-    """Microseconds per set beyond the C++ loop's (best times: the least-disturbed runs)."""
-    return lambda r: f"{1e6 * (_best(r, peer) - _best(r, 'CGAL range_info')) / r['sets']:.2f}"
+    """Microseconds per set beyond the C++ loop's with the same predicates (best times: the
+    least-disturbed runs)."""
+    return lambda r: f"{1e6 * (_best(r, peer) - _best(r, 'CGAL range_filtered')) / r['sets']:.2f}"
 
 
 def targets_table(results: Sequence[dict[str, Any]]) -> str:
@@ -189,8 +192,13 @@ def targets_table(results: Sequence[dict[str, Any]]) -> str:
             "batch w1 / CGAL range_info (best)",
             lambda r: f"{_best(r, 'batch w1') / _best(r, 'CGAL range_info'):.2f}x",
         ),
-        ("overhead per set, w1 best - CGAL (µs)", _overhead("batch w1")),
-        ("overhead per set, list w1 best - CGAL (µs)", _overhead("batch list w1")),
+        (
+            "batch w1 / CGAL range_filtered (best)",
+            lambda r: f"{_best(r, 'batch w1') / _best(r, 'CGAL range_filtered'):.2f}x",
+        ),
+        ("overhead per set, w1 best - CGAL range_filtered (µs)", _overhead("batch w1")),
+        ("overhead per set, list w1 best - CGAL range_filtered (µs)", _overhead("batch list w1")),
+        ("batch w1 per set, best (µs)", lambda r: f"{1e6 * _best(r, 'batch w1') / r['sets']:.2f}"),
     ]
     header = ["measure", *(r["label"] for r in results)]
     return markdown_table(header, [[name, *(f(r) for r in results)] for name, f in measures])

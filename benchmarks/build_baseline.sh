@@ -13,9 +13,10 @@ if [[ ! -f "$src" ]]; then
   echo "build_baseline.sh: no $src" >&2
   exit 2
 fi
-if [[ ! -x "$bin" || "$src" -nt "$bin" ]]; then
+include="$here/../cpp/include"  # cgal_batch_baseline uses pydelaunay's header-only kernel.hpp
+if [[ ! -x "$bin" || "$src" -nt "$bin" || "$include/pydelaunay/kernel.hpp" -nt "$bin" ]]; then
   mkdir -p "$here/bin"
   echo "building $bin" >&2
-  "${CXX:-g++}" -O3 -DNDEBUG -std=c++17 -Wall -Wextra "$src" -o "$bin" -lgmp -lmpfr
+  "${CXX:-g++}" -O3 -DNDEBUG -std=c++17 -Wall -Wextra -I "$include" "$src" -o "$bin" -lgmp -lmpfr
 fi
 echo "$bin"

@@ -8,6 +8,9 @@
 //                 to two flat std::vector<int>: the work of a batch binding that returns them.
 //   range_plain   per set, a fresh triangulation and range insertion of the plain points, with
 //                 no indices and no output: the least work CGAL does per set.
+//   range_filtered  range_info with pydelaunay's predicates (FilteredKernel in
+//                 cpp/include/pydelaunay/kernel.hpp, bound to the set's extent): the same loop
+//                 with the same arithmetic as the batch, so the batch's overhead is the difference.
 //
 // FILE (little-endian): int64 s, int64 n, then s + 1 int64 offsets (set k is points
 // offsets[k] .. offsets[k + 1]), then n (x, y) float64 pairs. Reading the file is not timed;
@@ -19,6 +22,8 @@
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <CGAL/version.h>
+
+#include "pydelaunay/kernel.hpp"
 
 #include <chrono>
 #include <cstdint>
@@ -41,6 +46,7 @@ using InfoVertexBase = CGAL::Triangulation_vertex_base_with_info_2<unsigned, K>;
 using InfoFaceBase = CGAL::Triangulation_face_base_with_info_2<int, K>;
 using InfoTds = CGAL::Triangulation_data_structure_2<InfoVertexBase, InfoFaceBase>;
 using InfoDelaunay = CGAL::Delaunay_triangulation_2<K, InfoTds>;
+using FilteredDelaunay = CGAL::Delaunay_triangulation_2<pydelaunay::FilteredKernel, InfoTds>;
 using PlainDelaunay = CGAL::Delaunay_triangulation_2<K>;
 
 using Clock = std::chrono::steady_clock;
@@ -71,6 +77,15 @@ struct Run {
     std::size_t faces;  // finite faces, so the work cannot be optimized away and can be checked
 };
 
+// Without a traits to bind (Epick's own), `bound` does nothing.
+void bind(const InfoDelaunay&, const double*, std::size_t) {}
+void bind(FilteredDelaunay& dt, const double* xy, std::size_t n) {
+    pydelaunay::Extent e;
+    e.add(xy, n);
+    const_cast<pydelaunay::FilteredKernel&>(dt.geom_traits()).bound(e);
+}
+
+template <class Delaunay>
 Run range_info(const Batch& b) {
     const Clock::time_point start = Clock::now();
     std::vector<int> simplices, neighbors;
@@ -79,7 +94,8 @@ Run range_info(const Batch& b) {
         pairs.clear();
         for (auto i = b.offsets[k]; i < b.offsets[k + 1]; ++i)
             pairs.emplace_back(Point(b.xy[2 * i], b.xy[2 * i + 1]), unsigned(i - b.offsets[k]));
-        InfoDelaunay dt;
+        Delaunay dt;
+        bind(dt, b.xy.data() + 2 * b.offsets[k], std::size_t(b.offsets[k + 1] - b.offsets[k]));
         dt.insert(pairs.begin(), pairs.end());
         int row = 0;
         for (auto f = dt.all_faces_begin(); f != dt.all_faces_end(); ++f)
@@ -133,11 +149,14 @@ int main(int argc, char** argv) {
     try {
         const int repeats = argc == 3 ? std::max(1, std::atoi(argv[2])) : 3;
         const Batch b = read_batch(argv[1]);
-        const Run info = best_of(repeats, range_info, b);
+        const Run info = best_of(repeats, range_info<InfoDelaunay>, b);
         const Run plain = best_of(repeats, range_plain, b);
-        std::printf("{\"sets\": %zu, \"range_info\": %.6f, \"range_plain\": %.6f, \"faces\": %zu}\n",
-                    b.sets(), info.seconds, plain.seconds, info.faces);
-        return info.faces == plain.faces ? 0 : 1;
+        const Run filtered = best_of(repeats, range_info<FilteredDelaunay>, b);
+        std::printf(
+            "{\"sets\": %zu, \"range_info\": %.6f, \"range_plain\": %.6f, "
+            "\"range_filtered\": %.6f, \"faces\": %zu}\n",
+            b.sets(), info.seconds, plain.seconds, filtered.seconds, info.faces);
+        return info.faces == plain.faces && info.faces == filtered.faces ? 0 : 1;
     } catch (const std::exception& e) {
         std::cerr << argv[0] << ": " << e.what() << "\n";
         return 1;

@@ -54,14 +54,23 @@ Vertex_handle next_on_segment(const Cdt& t, Vertex_handle v, Vertex_handle b) {
     return next;
 }
 
-// Inserts the points as into a Delaunay triangulation, then swaps them into `target`.
+// Inserts the points as into a Delaunay triangulation, then swaps them into `target` (the data
+// structures and their infinite vertices: the two triangulations' traits differ).
 void insert_delaunay(Cdt& target, const double* xy, std::size_t n, Index* vertex_of_point,
                      std::vector<Vertex_handle>& vertex) {
     CdtDelaunay dt;
-    insert_points(dt, xy, n, 0, vertex_of_point, Progress(),
-                  [&](std::size_t i, Vertex_handle v) { vertex[i] = v; });
+    {
+        Extent extent;
+        extent.add(xy, n);
+        BoundPredicates bound(dt, extent);
+        insert_points(dt, xy, n, 0, vertex_of_point, Progress(),
+                      [&](std::size_t i, Vertex_handle v) { vertex[i] = v; });
+    }
     target.clear();
-    static_cast<CdtBase&>(target).swap(dt);
+    const Vertex_handle infinite = target.infinite_vertex();
+    target.tds().swap(dt.tds());
+    target.set_infinite_vertex(dt.infinite_vertex());
+    dt.set_infinite_vertex(infinite);
 }
 
 }  // namespace

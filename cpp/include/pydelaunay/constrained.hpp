@@ -99,8 +99,9 @@ class PlainCdt : public Cdt {
     bool crossed_ = false;
 };
 // Points go in as into a Delaunay triangulation on the same data structure (its insertion is
-// faster than the constrained one's flips), which is then swapped into the constrained one.
-using CdtDelaunay = CGAL::Delaunay_triangulation_2<Kernel, CdtTds>;
+// faster than the constrained one's flips, and its predicates are FilteredKernel's), whose
+// data structure is then swapped into the constrained one.
+using CdtDelaunay = CGAL::Delaunay_triangulation_2<FilteredKernel, CdtTds>;
 using CdtBase = CGAL::Triangulation_2<Kernel, CdtTds>;
 
 // Which faces make the domain.
