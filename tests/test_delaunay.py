@@ -207,6 +207,17 @@ def test_large_input_matches_triangle(rng: np.random.Generator) -> None:
     assert triangle_set(tri.simplices) == triangle_set(reference)
 
 
+def test_neighbouring_triangles_get_nearby_rows(rng: np.random.Generator) -> None:
+    # Rows follow the insertion's Hilbert order, so walks over the arrays stay in cache (in
+    # CGAL's own face order only about 58% of neighbours were within 1,000 rows).
+    tri = pdl.Delaunay(rng.random((100_000, 2)))
+    rows = np.repeat(np.arange(tri.nsimplex), 3)
+    nb = tri.neighbors.ravel()
+    gap = np.abs(rows[nb >= 0] - nb[nb >= 0])
+    assert np.mean(gap <= 1000) > 0.9
+    assert np.median(gap) < 100
+
+
 def test_large_grid_with_duplicates_in_two_batches(rng: np.random.Generator) -> None:
     g = rng.permutation(grid(300))
     tri = pdl.Delaunay(g[:60_000])

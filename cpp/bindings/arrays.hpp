@@ -23,10 +23,10 @@ inline void require_points(const PointArray& a, const char* name) {
 }
 
 // Hands the vector's buffer to numpy without copying; the capsule frees it with the array.
-template <class T>
-py::array_t<T> to_numpy(std::vector<T>&& values, std::vector<py::ssize_t> shape) {
-    auto* owner = new std::vector<T>(std::move(values));
-    py::capsule capsule(owner, [](void* p) { delete static_cast<std::vector<T>*>(p); });
+template <class T, class A>
+py::array_t<T> to_numpy(std::vector<T, A>&& values, std::vector<py::ssize_t> shape) {
+    auto* owner = new std::vector<T, A>(std::move(values));
+    py::capsule capsule(owner, [](void* p) { delete static_cast<std::vector<T, A>*>(p); });
     return py::array_t<T>(std::move(shape), owner->data(), capsule);
 }
 

@@ -8,8 +8,8 @@ using IndexArray = py::array_t<Index, py::array::c_style>;
 
 py::ssize_t rows(const py::array& a) { return static_cast<py::ssize_t>(a.shape(0)); }
 
-template <class T>
-py::array_t<T> ragged_values(std::vector<T>&& values, py::ssize_t width) {
+template <class T, class A>
+py::array_t<T> ragged_values(std::vector<T, A>&& values, py::ssize_t width) {
     const auto r = static_cast<py::ssize_t>(values.size()) / width;
     return width == 1 ? to_numpy(std::move(values), {r}) : to_numpy(std::move(values), {r, width});
 }

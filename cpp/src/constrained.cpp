@@ -64,7 +64,7 @@ void insert_delaunay(Cdt& target, const double* xy, std::size_t n, Index* vertex
         extent.add(xy, n);
         BoundPredicates bound(dt, extent);
         insert_points(dt, xy, n, 0, vertex_of_point, Progress(),
-                      [&](std::size_t i, Vertex_handle v) { vertex[i] = v; });
+                      [&](std::size_t i, Vertex_handle v, bool) { vertex[i] = v; });
     }
     target.clear();
     const Vertex_handle infinite = target.infinite_vertex();

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "pydelaunay/insertion.hpp"
+#include "pydelaunay/parallel.hpp"
 #include "pydelaunay/spatial_sort.hpp"
 
 namespace pydelaunay {
@@ -18,7 +19,7 @@ using Vertex_handle = DelaunayTriangulation::Vertex_handle;
 using Locate_type = DelaunayTriangulation::Locate_type;
 using Finite_faces_iterator = DelaunayTriangulation::Finite_faces_iterator;
 
-// Below this many faces per thread, writing the face arrays is not worth another thread.
+// Below this many faces per thread, writing the neighbour rows is not worth another thread.
 constexpr std::size_t kFacesPerThread = 200000;
 
 }  // namespace
@@ -27,6 +28,7 @@ DelaunayCore::DelaunayCore(const DelaunayCore& other) {
     std::shared_lock lock(other.mutex_);
     dt_ = other.dt_;  // copies vertex and face infos with the triangulation
     extent_ = other.extent_;
+    next_rank_ = other.next_rank_;
     numbered_ = other.numbered_;
     order_line();  // handles into the copied triangulation, not the original's
 }
@@ -40,40 +42,21 @@ FaceArrays DelaunayCore::insert(const double* xy, std::size_t n, Index first_ind
     BoundPredicates bound(dt_, extent_);
     // The sorted copy lives only in insert_points, so it is freed before the face arrays are
     // allocated.
-    insert_points(dt_, xy, n, first_index, vertex_of_point, progress, [](std::size_t, Vertex_handle) {});
+    insert_points(dt_, xy, n, first_index, vertex_of_point, progress,
+                  [this](std::size_t, Vertex_handle v, bool fresh) {
+                      if (fresh) v->info().rank = next_rank_++;
+                  });
     order_line();
     return number_faces();
 }
 
-namespace {
-
-// Splits the m finite faces into one run per thread (runs of at least kFacesPerThread) and
-// calls visit(first face, first row, end row) for each run, concurrently.
-template <class Visit>
-void for_each_face_run(const DelaunayTriangulation& dt, std::size_t m, Visit visit) {
-    if (m < 2 * kFacesPerThread) return visit(dt.finite_faces_begin(), Index{0}, static_cast<Index>(m));
-    // Only now: hardware_concurrency() reads a file in /sys, which would dominate small inputs.
-    const std::size_t threads =
-        std::clamp<std::size_t>(m / kFacesPerThread, 1, std::max(1u, std::thread::hardware_concurrency()));
-    std::vector<std::thread> pool;
-    auto first = dt.finite_faces_begin();
-    for (std::size_t t = 0; t < threads; ++t) {
-        const auto begin = static_cast<Index>(m * t / threads);
-        const auto end = static_cast<Index>(m * (t + 1) / threads);
-        if (t + 1 == threads) {
-            visit(first, begin, end);  // the last run on this thread
-        } else {
-            pool.emplace_back(visit, first, begin, end);
-            std::advance(first, end - begin);
-        }
-    }
-    for (std::thread& worker : pool) worker.join();
-}
-
-}  // namespace
-
-// Numbers the finite faces in iteration order and writes their vertices, then, once every row
-// is known, their neighbours' rows (infinite faces keep row -1).
+// Numbers the finite faces in a spatially coherent order, and writes their vertices and then,
+// once every row is known, their neighbours' rows (infinite faces keep row -1). Faces are
+// ordered by their latest-inserted vertex (in buckets of a few vertices, counting-sorted): most
+// points go in in the last BRIO round, in Hilbert order, and most faces have one of them, so
+// nearby triangles get nearby rows and walks over the arrays stay in cache. (In CGAL's own
+// face order the faces of the early rounds, which the later ones split and flip, lie far from
+// their neighbours.)
 FaceArrays DelaunayCore::number_faces() {
     FaceArrays out;
     if (dt_.dimension() < 2) return out;
@@ -82,19 +65,33 @@ FaceArrays DelaunayCore::number_faces() {
     numbered_ = true;
 
     const std::size_t m = dt_.number_of_faces();
+    constexpr unsigned kBucketShift = 3;  // 8 ranks a bucket
+    const auto bucket_of = [](Face_handle f) {
+        return std::max({f->vertex(0)->info().rank, f->vertex(1)->info().rank, f->vertex(2)->info().rank}) >>
+               kBucketShift;
+    };
+    std::vector<Index> next_row((next_rank_ >> kBucketShift) + 2, 0);
+    for (auto f = dt_.finite_faces_begin(); f != dt_.finite_faces_end(); ++f) ++next_row[bucket_of(f) + 1];
+    for (std::size_t b = 1; b < next_row.size(); ++b) next_row[b] += next_row[b - 1];
+
     out.simplices.resize(3 * m);
     out.neighbors.resize(3 * m);
+    std::vector<Face_handle> face_of_row(m);
     Index* simplices = out.simplices.data();
+    for (auto f = dt_.finite_faces_begin(); f != dt_.finite_faces_end(); ++f) {
+        const Index row = next_row[bucket_of(f)]++;
+        f->info().row = row;
+        face_of_row[row] = f;
+        for (int i = 0; i < 3; ++i) simplices[3 * row + i] = f->vertex(i)->info().index;
+    }
+
     Index* neighbors = out.neighbors.data();
-    for_each_face_run(dt_, m, [simplices](Finite_faces_iterator f, Index row, Index end) {
-        for (; row < end; ++f, ++row) {
-            f->info().row = row;
-            for (int i = 0; i < 3; ++i) simplices[3 * row + i] = f->vertex(i)->info().index;
-        }
-    });
-    for_each_face_run(dt_, m, [neighbors](Finite_faces_iterator f, Index row, Index end) {
-        for (; row < end; ++f, ++row)
-            for (int i = 0; i < 3; ++i) neighbors[3 * row + i] = f->neighbor(i)->info().row;
+    // Only for large inputs: hardware_concurrency() reads a file in /sys, which would dominate
+    // small ones.
+    const unsigned threads = m < 2 * kFacesPerThread ? 1u : worker_count(0);
+    parallel_for(m, kFacesPerThread, threads, [&](std::size_t, std::size_t begin, std::size_t end) {
+        for (std::size_t r = begin; r < end; ++r)
+            for (int i = 0; i < 3; ++i) neighbors[3 * r + i] = face_of_row[r]->neighbor(i)->info().row;
     });
 
     // Around the infinite vertex, counter-clockwise is clockwise along the hull.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <map>
 
@@ -334,7 +335,8 @@ void convex_cell(const CellInput& in, const Ring& clip, std::size_t s, Ring& cel
               [&](std::size_t t) { return at(in.xy, around[t]); }, clip, cell, scratch);
 }
 
-void append_ring(const Ring& ring, std::vector<double>& coords) {
+template <class Coords>
+void append_ring(const Ring& ring, Coords& coords) {
     for (const Vec& v : ring) {
         coords.push_back(v.x);
         coords.push_back(v.y);
@@ -711,14 +713,31 @@ Ragged<double> convex_cells(const CellInput& in, const double* clip, std::size_t
     return out;
 }
 
+// Whether the convex counter-clockwise ring is an axis-aligned rectangle; then `box` is it.
+bool is_box(const Ring& ring, Vec& lo, Vec& hi) {
+    if (ring.size() != 4) return false;
+    lo = hi = ring[0];
+    for (const Vec& v : ring) {
+        lo = {std::min(lo.x, v.x), std::min(lo.y, v.y)};
+        hi = {std::max(hi.x, v.x), std::max(hi.y, v.y)};
+    }
+    for (const Vec& v : ring)
+        if ((v.x != lo.x && v.x != hi.x) || (v.y != lo.y && v.y != hi.y)) return false;
+    return lo.x < hi.x && lo.y < hi.y;
+}
+
 Ragged<double> triangulation_cells(const TriangulationView& tri, const double* clip, std::size_t k,
                                    std::vector<double>& areas) {
     Ring clip_ring(k);
     for (std::size_t i = 0; i < k; ++i) clip_ring[i] = at(clip, i);
+    // For a box, a region is inside when its corners' bounding box is (strictly): the same
+    // verdict as region_inside, for four comparisons instead of four cross products a corner.
+    Vec box_lo{}, box_hi{};
+    const bool box = is_box(clip_ring, box_lo, box_hi);
     // With each corner the next one counter-clockwise around its point (-1 across the hull), a
     // fan walk is one dependent load a step instead of two; these loads are independent.
-    std::vector<Vec> centers(tri.m);
-    std::vector<Index> next(3 * tri.m);
+    Buffer<Vec> centers(tri.m);
+    Buffer<Index> next(3 * tri.m);
     parallel_for(tri.m, [&](std::size_t, std::size_t begin, std::size_t end) {
         for (std::size_t j = begin; j < end; ++j) {
             centers[j] = circumcenter(tri, static_cast<Index>(j));
@@ -735,51 +754,67 @@ Ragged<double> triangulation_cells(const TriangulationView& tri, const double* c
     struct alignas(64) Scratch {
         Ring corners, cell, spare;
         std::vector<Index> around;
-        std::vector<double> buffer;
+        Buffer<Vec> buffer;
     };
     std::vector<Scratch> scratch(max_threads());
-    // About six corners a cell: reserved (not touched) up front, so the buffers never move.
-    for (Scratch& my : scratch) my.buffer.reserve(16 * (tri.n / scratch.size() + 1));
-    std::vector<Index> row_thread(tri.n, 0), row_start(tri.n, 0), row_length(tri.n, 0);
-    areas.assign(tri.n, 0.0);
+    // About six corners a cell: reserved (not touched) up front, so the buffers rarely move.
+    for (Scratch& my : scratch) my.buffer.reserve(8 * (tri.n / scratch.size() + 1));
+    // Where each point's ring went: one record, so one cache line written per point.
+    struct Row {
+        Index thread, start, length;
+    };
+    Buffer<Row> rows(tri.n);
+    Buffer<double> area(tri.n);
+    for (std::size_t v = 0; v < tri.n; ++v)  // the fans write the rest
+        if (start[v] < 0) rows[v] = {0, 0, 0}, area[v] = 0.0;  // a duplicate's: empty
     for_each_fan(tri, start, [&](std::size_t t, std::size_t c) {
         Scratch& my = scratch[t];
         const Index v = tri.simplices[c];
         my.corners.clear();
         bool unbounded = false;
+        Vec lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+        Vec hi{-lo.x, -lo.y};
         for (auto corner = static_cast<Index>(c);;) {
-            my.corners.push_back(centers[corner / 3]);
+            const Vec x = centers[corner / 3];
+            my.corners.push_back(x);
+            lo = {std::min(lo.x, x.x), std::min(lo.y, x.y)};
+            hi = {std::max(hi.x, x.x), std::max(hi.y, x.y)};
             corner = next[corner];
             if (corner < 0) unbounded = true;
             if (corner < 0 || corner == static_cast<Index>(c)) break;
         }
         // Cocircular triangles give one corner twice (to rounding): tidy drops the repeat.
         const bool bounded = !unbounded && tidy(my.corners);
-        if (region_inside(my.corners, bounded, clip_ring)) {
-            my.cell = my.corners;
-        } else {  // the neighbours only for cells that are cut
+        const bool inside =
+            box ? bounded && box_lo.x < lo.x && hi.x < box_hi.x && box_lo.y < lo.y && hi.y < box_hi.y
+                : region_inside(my.corners, bounded, clip_ring);
+        const Ring* cell = &my.corners;
+        if (!inside) {  // the neighbours only for cells that are cut
             my.around.clear();
             walk_fan(
                 tri, c, [](Index) {}, [&](Index u) { my.around.push_back(u); });
             clip_cell([&] { return at(tri.xy, v); }, my.corners, bounded, my.around.size(),
                       [&](std::size_t u) { return at(tri.xy, my.around[u]); }, clip_ring, my.cell, my.spare);
+            cell = &my.cell;
         }
-        areas[v] = my.cell.empty() ? 0.0 : signed_area(my.cell);
-        row_thread[v] = static_cast<Index>(t);
-        row_start[v] = static_cast<Index>(my.buffer.size());
-        row_length[v] = static_cast<Index>(2 * my.cell.size());
-        append_ring(my.cell, my.buffer);
+        area[v] = cell->empty() ? 0.0 : signed_area(*cell);
+        rows[v] = {static_cast<Index>(t), static_cast<Index>(my.buffer.size()),
+                   static_cast<Index>(cell->size())};
+        my.buffer.insert(my.buffer.end(), cell->begin(), cell->end());
     });
     Ragged<double> out;
-    out.offsets = prefix_sum(row_length);
-    out.values.resize(out.offsets.back());
+    out.offsets.assign(tri.n + 1, 0);
+    for (std::size_t v = 0; v < tri.n; ++v) out.offsets[v + 1] = out.offsets[v] + rows[v].length;
+    out.values.resize(2 * static_cast<std::size_t>(out.offsets.back()));
     // Gathering the rows in point order reads the buffers at random: on all cores too.
     parallel_for(tri.n, [&](std::size_t, std::size_t begin, std::size_t end) {
-        for (std::size_t v = begin; v < end; ++v)
-            std::copy_n(scratch[row_thread[v]].buffer.data() + row_start[v], row_length[v],
-                        out.values.data() + out.offsets[v]);
+        for (std::size_t v = begin; v < end; ++v) {
+            const Row& row = rows[v];
+            std::memcpy(out.values.data() + 2 * static_cast<std::size_t>(out.offsets[v]),
+                        scratch[row.thread].buffer.data() + row.start, sizeof(Vec) * row.length);
+        }
     });
-    for (Index& offset : out.offsets) offset /= 2;  // in points, not coordinates
+    areas.assign(area.begin(), area.end());
     return out;
 }
 

@@ -48,7 +48,8 @@ class DelaunayCore {
     Index nearest_on_line(const Point& p) const;
 
     DelaunayTriangulation dt_;
-    Extent extent_;  // of every point inserted so far, for the insertion's predicates
+    Extent extent_;        // of every point inserted so far, for the insertion's predicates
+    Index next_rank_ = 0;  // the insertion rank the next vertex gets (VertexIndex::rank)
     bool numbered_ = false;
     // Vertices of a collinear triangulation (dimension 1) in order along the line, for
     // nearest-vertex queries by binary search; empty otherwise.

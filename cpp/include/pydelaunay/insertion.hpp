@@ -70,8 +70,9 @@ class BoundPredicates {
 };
 
 // Inserts the n points (x, y interleaved) into `t` with indices first_index, ... in BRIO
-// order, each with the previous vertex as its locate hint, and calls on_vertex(i, v) with the
-// vertex of every point i. vertex_of_point[i] receives the index of the point kept at point
+// order, each with the previous vertex as its locate hint, and calls on_vertex(i, v, fresh) with
+// the vertex of every point i (fresh: a new vertex, not an existing one at a duplicate's
+// position), in insertion order. vertex_of_point[i] receives the index of the point kept at point
 // i's position: i itself, or for an exact duplicate the lowest index with the same
 // coordinates, whose index the vertex then carries.
 template <class Triangulation, class OnVertex>
@@ -98,8 +99,9 @@ void insert_points(Triangulation& t, const double* xy, std::size_t n, Index firs
             const std::size_t before = t.number_of_vertices();
             const auto v = t.insert(sorted[k], hint);
             hint = v->face();
-            on_vertex(order[k], v);
-            if (t.number_of_vertices() != before) {
+            const bool fresh = t.number_of_vertices() != before;
+            on_vertex(order[k], v, fresh);
+            if (fresh) {
                 v->info().index = index;
                 continue;
             }

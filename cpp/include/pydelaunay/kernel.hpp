@@ -113,6 +113,7 @@ class FilteredKernel : public Kernel {
 // int info uninitialized.)
 struct VertexIndex {
     Index index = -1;
+    Index rank = 0;  // the order of insertion into a DelaunayCore, which numbers faces by it
 };
 
 // A face's row in `simplices`; -1 until numbered, and always -1 for infinite faces. (CGAL

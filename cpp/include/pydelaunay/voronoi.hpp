@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "pydelaunay/buffer.hpp"
+
 namespace pydelaunay {
 
 using Index = std::int32_t;
@@ -14,7 +16,7 @@ using Index = std::int32_t;
 template <class T>
 struct Ragged {
     std::vector<Index> offsets{0};
-    std::vector<T> values;
+    Buffer<T> values;
 };
 
 // A triangulation's arrays in the layout of scipy.spatial.Delaunay (see delaunay.hpp).
