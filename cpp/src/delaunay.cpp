@@ -76,7 +76,7 @@ FaceArrays DelaunayCore::number_faces() {
 
     out.simplices.resize(3 * m);
     out.neighbors.resize(3 * m);
-    std::vector<Face_handle> face_of_row(m);
+    Buffer<Face_handle> face_of_row(m);
     Index* simplices = out.simplices.data();
     for (auto f = dt_.finite_faces_begin(); f != dt_.finite_faces_end(); ++f) {
         const Index row = next_row[bucket_of(f)]++;

@@ -765,8 +765,12 @@ Ragged<double> triangulation_cells(const TriangulationView& tri, const double* c
     };
     Buffer<Row> rows(tri.n);
     Buffer<double> area(tri.n);
-    for (std::size_t v = 0; v < tri.n; ++v)  // the fans write the rest
-        if (start[v] < 0) rows[v] = {0, 0, 0}, area[v] = 0.0;  // a duplicate's: empty
+    for (std::size_t v = 0; v < tri.n; ++v) {
+        if (start[v] < 0) {  // a duplicate: an empty cell (the fans write every other row)
+            rows[v] = {0, 0, 0};
+            area[v] = 0.0;
+        }
+    }
     for_each_fan(tri, start, [&](std::size_t t, std::size_t c) {
         Scratch& my = scratch[t];
         const Index v = tri.simplices[c];

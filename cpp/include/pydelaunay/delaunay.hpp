@@ -5,6 +5,7 @@
 #include <shared_mutex>
 #include <vector>
 
+#include "pydelaunay/buffer.hpp"
 #include "pydelaunay/insertion.hpp"
 #include "pydelaunay/kernel.hpp"
 
@@ -13,8 +14,8 @@ namespace pydelaunay {
 // Face arrays in the layout of scipy.spatial.Delaunay: counter-clockwise simplices, and
 // neighbors[3j + i] the row of the face opposite simplices[3j + i] (-1 on the hull).
 struct FaceArrays {
-    std::vector<Index> simplices;
-    std::vector<Index> neighbors;
+    Buffer<Index> simplices;
+    Buffer<Index> neighbors;
     std::vector<Index> hull_vertices;  // counter-clockwise loop of every hull vertex (dimension 2)
 };
 

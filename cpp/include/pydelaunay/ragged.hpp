@@ -26,7 +26,8 @@ class RaggedBuilder {
 
     std::vector<T>& block_of(std::size_t set) { return blocks_[set / block_size_]; }
 
-    void add(std::size_t set, const std::vector<T>& values) {
+    template <class Values>
+    void add(std::size_t set, const Values& values) {
         std::vector<T>& block = block_of(set);
         // Room for the block's sets, guessed from its first (growing by doubling copies it all),
         // within bounds: the first set may be far larger than the others.
