@@ -111,8 +111,11 @@ def pdl_cells(vor: pdl.Voronoi, clip: Any) -> tuple[object, Sequence[Any]]:
 
 
 def pdl_cells_from_points(points: Points) -> tuple[object, Sequence[Any]]:
-    cells = pdl.Delaunay(points).voronoi().cells(clip=BOX)
-    return cells, cells.areas
+    # The triangulation is returned with the cells, so that, as for pdl_delaunay, freeing it
+    # falls outside the timing.
+    tri = pdl.Delaunay(points)
+    cells = tri.voronoi().cells(clip=BOX)
+    return (tri, cells), cells.areas
 
 
 def shapely_cells(points: Points, clip: Any) -> tuple[object, Sequence[Any]]:

@@ -4,6 +4,8 @@ grids, collinear points, duplicates and the degenerate corpus."""
 
 from __future__ import annotations
 
+import gc
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -301,3 +303,16 @@ def test_plot_draws_every_ridge() -> None:
         assert len(lines.get_segments()) == len(vor.ridge_points)
         assert np.all(np.isfinite(np.asarray(lines.get_segments())))
         plt.close(ax.figure)
+
+
+@pytest.mark.parametrize("enabled", [True, False])
+def test_regions_leave_the_garbage_collector_as_it_was(enabled: bool) -> None:
+    # Building the lists pauses the collector; it must come back as it was.
+    vor = pdl.Voronoi(np.random.default_rng(5).random((200, 2)))
+    was = gc.isenabled()
+    try:
+        (gc.enable if enabled else gc.disable)()
+        assert len(vor.regions) == 200
+        assert gc.isenabled() == enabled
+    finally:
+        (gc.enable if was else gc.disable)()

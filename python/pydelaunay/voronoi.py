@@ -3,7 +3,10 @@ clipped to a box or to a polygon with holes."""
 
 from __future__ import annotations
 
+import contextlib
+import gc
 import math
+from collections.abc import Iterator
 from fractions import Fraction
 from typing import Any
 
@@ -33,6 +36,19 @@ def _segment_ids(offsets: IndexArray) -> IndexArray:
     """For ragged rows given by ``offsets``, the row of every value."""
     rows = np.arange(len(offsets) - 1, dtype=np.int32)
     return np.repeat(rows, np.diff(offsets))
+
+
+@contextlib.contextmanager
+def _collector_paused() -> Iterator[None]:
+    """Pauses Python's cyclic garbage collector: building a million lists (which hold only ints,
+    so no cycles) would otherwise set it off thousands of times, four times the work."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
 
 
 class Voronoi:
@@ -97,9 +113,7 @@ class Voronoi:
     def __init__(self, points: Any) -> None:
         tri = points if isinstance(points, Delaunay) else Delaunay(points)
         self.delaunay = tri
-        kept = tri.vertex_of_point == np.arange(tri.npoints)
-        region_of_kept = np.cumsum(kept, dtype=np.int32) - 1
-        self.point_region: IndexArray = _frozen(region_of_kept[tri.vertex_of_point])
+        self._point_region: IndexArray | None = None
         self._built = False
         self._regions: list[list[int]] | None = None
         self._ridge_directions: FloatArray | None = None
@@ -113,6 +127,15 @@ class Voronoi:
             else:
                 self._init_linear(tri, tri.vertex_of_point == np.arange(tri.npoints))
             self._built = True
+
+    @property
+    def point_region(self) -> IndexArray:
+        if self._point_region is None:  # on first use: cells do not need it
+            tri = self.delaunay
+            kept = tri.vertex_of_point == np.arange(tri.npoints)
+            region_of_kept = np.cumsum(kept, dtype=np.int32) - 1
+            self._point_region = _frozen(region_of_kept[tri.vertex_of_point])
+        return self._point_region
 
     @property
     def vertices(self) -> FloatArray:
@@ -185,9 +208,10 @@ class Voronoi:
         if self._regions is None:
             self._build()
             kept = self.delaunay.vertices
-            flat = self._region_vertices.tolist()
-            bounds = self._region_offsets.tolist()
-            self._regions = [flat[bounds[k] : bounds[k + 1]] for k in kept.tolist()]
+            with _collector_paused():
+                flat = self._region_vertices.tolist()
+                bounds = self._region_offsets.tolist()
+                self._regions = [flat[bounds[k] : bounds[k + 1]] for k in kept.tolist()]
         return self._regions
 
     def cells(self, clip: Any) -> VoronoiCells:
@@ -394,12 +418,15 @@ class VoronoiCells:
         ring_offsets: IndexArray,
         coords: FloatArray,
         areas: FloatArray | None = None,
+        offsets: IndexArray | None = None,
     ) -> None:
         self.cell_offsets = _frozen(cell_offsets)
         self.part_offsets = _frozen(part_offsets)
         self.ring_offsets = _frozen(ring_offsets)
         self.coords = _frozen(coords)
-        self.offsets = _frozen(ring_offsets[part_offsets[cell_offsets]])
+        if offsets is None:
+            offsets = ring_offsets[part_offsets[cell_offsets]]
+        self.offsets = _frozen(offsets)
         self._areas = None if areas is None else _frozen(areas)
 
     @classmethod
@@ -407,11 +434,15 @@ class VoronoiCells:
         cls, offsets: IndexArray, coords: FloatArray, areas: FloatArray | None = None
     ) -> VoronoiCells:
         """Cells of one ring each (or none, for an empty one), from ring offsets per cell."""
-        nonempty = np.diff(offsets) > 0
-        cell_offsets = np.concatenate([[0], np.cumsum(nonempty)]).astype(np.int32)
-        ring_offsets = np.concatenate([[0], offsets[1:][nonempty]]).astype(np.int32)
-        part_offsets = np.arange(len(ring_offsets), dtype=np.int32)
-        return cls(cell_offsets, part_offsets, ring_offsets, coords, areas)
+        nonempty = offsets[1:] > offsets[:-1]
+        if nonempty.all():  # the usual case: cell i is ring i is part i
+            ring_offsets = offsets.astype(np.int32, copy=False)
+            cell_offsets = part_offsets = np.arange(len(offsets), dtype=np.int32)
+        else:
+            cell_offsets = np.concatenate([[0], np.cumsum(nonempty)]).astype(np.int32)
+            ring_offsets = np.concatenate([[0], offsets[1:][nonempty]]).astype(np.int32)
+            part_offsets = np.arange(len(ring_offsets), dtype=np.int32)
+        return cls(cell_offsets, part_offsets, ring_offsets, coords, areas, offsets)
 
     def __len__(self) -> int:
         return len(self.cell_offsets) - 1
