@@ -324,6 +324,44 @@ def test_concatenated_chunks_equal_one_batch() -> None:
         pdl.DelaunayBatch.concatenate([])
 
 
+@pytest.mark.parametrize("bounds", [(0, 40), (5, 17), (-9, None), (30, 12), (None, None)])
+def test_slices_are_batches_of_their_sets(bounds: tuple[int | None, int | None]) -> None:
+    sets = random_sets(40, seed=15)
+    sets[8] = np.array([[0.0, np.nan]])
+    sets[20] = np.array([[1.0, 2.0, 3.0]])
+    res = pdl.triangulate_many(sets, errors="collect")
+    s = slice(*bounds)
+    part = res[s]
+    a, b, _ = s.indices(len(sets))
+    assert len(part) == max(b - a, 0) and part.start == a
+    assert part.errors == {k: m for k, m in res.errors.items() if a <= k < b}
+    ok = [k for k in range(a, b) if k not in res.errors]
+    b = max(a, b)
+    so, po = res.simplex_offsets, res.point_offsets
+    np.testing.assert_array_equal(part.simplex_offsets, so[a : b + 1] - so[a])
+    np.testing.assert_array_equal(part.point_offsets, po[a : b + 1] - po[a])
+    np.testing.assert_array_equal(part.simplices, res.simplices[so[a] : so[b]])
+    np.testing.assert_array_equal(part.vertex_of_point, res.vertex_of_point[po[a] : po[b]])
+    np.testing.assert_array_equal(part.dimensions, res.dimensions[a:b])
+    for k in ok:
+        assert_same_triangulation(part[k - a], pdl.Delaunay(sets[k]))
+    assert np.shares_memory(part.simplices, res.simplices) or len(part.simplices) == 0
+    assert part.simplices.flags.writeable is False
+    back = pickle.loads(pickle.dumps(part))
+    for name in pdl.DelaunayBatch._arrays:
+        np.testing.assert_array_equal(getattr(back, name), getattr(part, name), err_msg=name)
+
+
+def test_slices_put_back_together_are_the_batch() -> None:
+    sets = random_sets(30, seed=16)
+    res = pdl.triangulate_many(sets)
+    whole = pdl.DelaunayBatch.concatenate([res[:7], res[7:7], res[7:19], res[19:]])
+    for name in pdl.DelaunayBatch._arrays:
+        np.testing.assert_array_equal(getattr(whole, name), getattr(res, name), err_msg=name)
+    with pytest.raises(ValueError, match=r"a batch slice must be contiguous \(step 1, not 2\)"):
+        res[::2]
+
+
 # -- pickling, progress, interruption ------------------------------------------------------------
 
 
@@ -505,6 +543,22 @@ def test_polygon_errors_raise_or_collect() -> None:
 def test_bad_polygon_arguments(kwargs: dict[str, object], message: str) -> None:
     with pytest.raises(ValueError, match=message):
         pdl.triangulate_many_polygons([SQUARE], **kwargs)  # type: ignore[arg-type]
+
+
+def test_polygon_batch_slices() -> None:
+    polygons = polygon_inputs()
+    res = pdl.triangulate_many_polygons(polygons)
+    part = res[2:5]
+    assert len(part) == 3 and part.start == 2
+    for k in range(3):
+        for name in ("points", "simplices", "neighbors", "is_constrained", "vertex_of_point"):
+            np.testing.assert_array_equal(
+                getattr(part[k], name), getattr(res[k + 2], name), err_msg=name
+            )
+        assert part[k].refinement_complete == res[k + 2].refinement_complete
+    whole = pdl.PolygonBatch.concatenate([res[:2], part, res[5:]])
+    for name in pdl.PolygonBatch._arrays:
+        np.testing.assert_array_equal(getattr(whole, name), getattr(res, name), err_msg=name)
 
 
 def test_polygon_batches_pickle() -> None:

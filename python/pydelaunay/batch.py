@@ -15,7 +15,7 @@ import threading
 import warnings
 from collections.abc import Iterable, Iterator, Sequence
 from itertools import islice
-from typing import Any, Literal, TypeVar
+from typing import Any, ClassVar, Literal, TypeVar, overload
 
 import numpy as np
 from numpy.typing import NDArray
@@ -226,6 +226,13 @@ class _Batch:
         "neighbors",
     )
 
+    #: The offsets that each ragged array goes with; the other arrays have one row per set.
+    _offsets_of: ClassVar[dict[str, str]] = {
+        "points": "point_offsets",
+        "simplices": "simplex_offsets",
+        "neighbors": "simplex_offsets",
+    }
+
     points: NDArray[np.float64]
     point_offsets: OffsetArray
     simplices: IndexArray
@@ -266,8 +273,39 @@ class _Batch:
         for k in range(len(self)):
             yield None if self.start + k in self.errors else self[k]
 
-    def __getitem__(self, i: int) -> Any:
+    def __getitem__(self, i: int | slice) -> Any:
+        if isinstance(i, slice):
+            return self._slice(i)
+        return self._item(self._index(i))
+
+    def _item(self, k: int) -> Any:
         raise NotImplementedError
+
+    def _slice(self: B, s: slice) -> B:
+        """Sets ``s`` (a contiguous range) as a batch of their own: views of this one's arrays,
+        with the offsets rebased, ``start`` and ``errors`` keeping their set indices."""
+        a, b, step = s.indices(len(self))
+        if step != 1:
+            raise ValueError(
+                f"a batch slice must be contiguous (step 1, not {step}); for other selections "
+                "use concatenate() of one-set slices"
+            )
+        b = max(a, b)
+        out = object.__new__(type(self))
+        arrays = {}
+        for name in self._arrays:
+            values = getattr(self, name)
+            if name.endswith("_offsets"):
+                arrays[name] = values[a : b + 1] - values[a]
+            elif name in self._offsets_of:
+                offsets = getattr(self, self._offsets_of[name])
+                arrays[name] = values[offsets[a] : offsets[b]]
+            else:
+                arrays[name] = values[a:b]
+        out._set_arrays(arrays)
+        out.start = self.start + a
+        out.errors = {k: m for k, m in self.errors.items() if out.start <= k < self.start + b}
+        return out
 
     def __getstate__(self) -> dict[str, Any]:
         state = {name: getattr(self, name) for name in self._arrays}
@@ -385,7 +423,9 @@ class DelaunayBatch(_Batch):
         The index of the batch's first set (non-zero for chunks of a stream).
 
     ``batch[k]`` is set ``k`` as a :class:`~pydelaunay.Delaunay` (with every property and
-    query of one); iterating gives every set in turn (None for failed ones).
+    query of one); iterating gives every set in turn (None for failed ones). ``batch[a:b]``
+    is sets ``a`` to ``b - 1`` as a batch of their own: views of these arrays with the offsets
+    rebased, and ``start`` and the ``errors`` of those sets keeping their set indices.
 
     Examples
     --------
@@ -406,12 +446,23 @@ class DelaunayBatch(_Batch):
         "hull_loops",
         "hull_offsets",
     )
+    _offsets_of: ClassVar[dict[str, str]] = {
+        **_Batch._offsets_of,
+        "vertex_of_point": "point_offsets",
+        "hull_loops": "hull_offsets",
+    }
     dimensions: NDArray[np.int8]
     hull_loops: IndexArray
     hull_offsets: OffsetArray
 
-    def __getitem__(self, i: int) -> Delaunay:
-        k = self._index(i)
+    @overload
+    def __getitem__(self, i: int) -> Delaunay: ...
+    @overload
+    def __getitem__(self, i: slice) -> DelaunayBatch: ...
+    def __getitem__(self, i: int | slice) -> Delaunay | DelaunayBatch:
+        return super().__getitem__(i)  # type: ignore[no-any-return]
+
+    def _item(self, k: int) -> Delaunay:
         tri = object.__new__(_BatchMember)
         points = self._rows("points", self.point_offsets, k)
         tri.__dict__.update(
@@ -654,7 +705,8 @@ class PolygonBatch(_Batch):
     errors : dict of int to str
         For ``errors="collect"``: each failed polygon's message, by index.
 
-    ``batch[k]`` is polygon ``k`` as a :class:`PolygonMesh`.
+    ``batch[k]`` is polygon ``k`` as a :class:`PolygonMesh`; ``batch[a:b]`` polygons ``a`` to
+    ``b - 1`` as a batch of their own, as for :class:`DelaunayBatch`.
     """
 
     _arrays = (
@@ -664,12 +716,23 @@ class PolygonBatch(_Batch):
         "input_offsets",
         "refinement_complete",
     )
+    _offsets_of: ClassVar[dict[str, str]] = {
+        **_Batch._offsets_of,
+        "is_constrained": "simplex_offsets",
+        "vertex_of_point": "input_offsets",
+    }
     is_constrained: NDArray[np.bool_]
     input_offsets: OffsetArray
     refinement_complete: NDArray[np.bool_]
 
-    def __getitem__(self, i: int) -> PolygonMesh:
-        k = self._index(i)
+    @overload
+    def __getitem__(self, i: int) -> PolygonMesh: ...
+    @overload
+    def __getitem__(self, i: slice) -> PolygonBatch: ...
+    def __getitem__(self, i: int | slice) -> PolygonMesh | PolygonBatch:
+        return super().__getitem__(i)  # type: ignore[no-any-return]
+
+    def _item(self, k: int) -> PolygonMesh:
         rows = {
             name: self._rows(name, self.simplex_offsets, k)
             for name in ("simplices", "neighbors", "is_constrained")
