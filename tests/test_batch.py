@@ -498,6 +498,34 @@ def test_polygon_batch_matches_triangulate_polygon(workers: int) -> None:
         assert mesh.refinement_complete
 
 
+@pytest.mark.parametrize("conforming", ["delaunay", "gabriel"])
+def test_polygon_batch_conforming_matches_triangulate_polygon(conforming: str) -> None:
+    # A thin hole: its long edge is no Delaunay edge (the vertices beside it crowd every
+    # circle through its ends), so both kinds of conforming split it.
+    thin_hole = ([[0, 0], [10, 0], [10, 10], [0, 10]], [[[1, 5], [9, 5], [5, 5.2]]])
+    polygons = [*polygon_inputs(), thin_hole]
+    res = pdl.triangulate_many_polygons(polygons, conforming=conforming, workers=2)  # type: ignore[arg-type]
+    added = 0
+    for k, polygon in enumerate(polygons):
+        alone, mesh = single_polygon(polygon, conforming=conforming), res[k]
+        for name in ("points", "simplices", "neighbors", "is_constrained", "vertex_of_point"):
+            np.testing.assert_array_equal(getattr(mesh, name), getattr(alone, name), err_msg=name)
+        added += len(mesh.points) - len(single_polygon(polygon).points)
+    assert added > 0  # the inputs do need splitting
+
+
+def test_polygon_batch_conforming_warns_naming_the_polygons_cut_short() -> None:
+    # 18 degrees between two edges: Gabriel splitting stops where doubles run out (as for one
+    # ConstrainedDelaunay).
+    square = [[0, 0], [3, 0], [3, 3], [0, 3]]
+    sharp = [[3.0, 0.0], [0.0, 1.0], [0.0, 2.0]]
+    with pytest.warns(UserWarning, match=r"could not be split further .* in polygons \[1, 2\]"):
+        res = pdl.triangulate_many_polygons([square, sharp, sharp], conforming="gabriel")
+    with pytest.warns(UserWarning, match="could not be split further"):
+        alone = pdl.triangulate_polygon(sharp, conforming="gabriel")
+    np.testing.assert_array_equal(res[2].simplices, alone.simplices)
+
+
 def test_polygon_batch_refinement_matches_refine() -> None:
     polygons = polygon_inputs()[:4]
     res = pdl.triangulate_many_polygons(polygons, min_angle=20, max_area=0.3, workers=2)
@@ -535,6 +563,7 @@ def test_polygon_errors_raise_or_collect() -> None:
     ("kwargs", "message"),
     [
         ({"on_intersection": "ignore"}, "on_intersection must be 'split' or 'raise', not 'ignore'"),
+        ({"conforming": "yes"}, "conforming must be None, 'delaunay' or 'gabriel', not 'yes'"),
         ({"min_angle": 70}, r"min_angle must be in \(0, 60\) degrees, got 70"),
         ({"max_area": -1}, "max_area must be a positive finite number, got -1"),
         ({"workers": -2}, "workers must be a positive integer or None, got -2"),

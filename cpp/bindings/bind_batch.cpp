@@ -93,8 +93,8 @@ py::dict triangulate_many_binding(const PointArray& points, const OffsetArray& o
 py::dict triangulate_polygons_binding(const PointArray& points, const OffsetArray& point_offsets,
                                       const IndexArray& segments, const OffsetArray& segment_offsets,
                                       const std::optional<MaskArray>& skip, bool raise_on_intersection,
-                                      const std::optional<py::tuple>& refine, unsigned workers,
-                                      const py::object& progress, bool check_interrupts) {
+                                      int conforming, const std::optional<py::tuple>& refine,
+                                      unsigned workers, const py::object& progress, bool check_interrupts) {
     const RaggedSets polygons = ragged_sets(points, point_offsets, skip);
     if (segments.ndim() != 2 || segments.shape(1) != 2)
         throw std::invalid_argument("segments must have shape (s, 2)");
@@ -111,6 +111,8 @@ py::dict triangulate_polygons_binding(const PointArray& points, const OffsetArra
     }
     PolygonOptions options;
     options.raise_on_intersection = raise_on_intersection;
+    if (conforming < 0 || conforming > 2) throw std::invalid_argument("conforming must be 0, 1 or 2");
+    options.conforming = static_cast<Conforming>(conforming);
     if (refine) {
         options.refine = true;
         options.min_angle = (*refine)[0].cast<double>();
@@ -135,6 +137,7 @@ py::dict triangulate_polygons_binding(const PointArray& points, const OffsetArra
     out["is_constrained"] = rows(std::move(b.is_constrained), 3);
     out["refinement_complete"] = rows(std::move(b.refinement_done), 1);
     out["refine_failed"] = rows(std::move(b.refine_failed), 1);
+    out["conforming_short"] = rows(std::move(b.conforming_short), 1);
     out["errors"] = error_list(b.errors);
     return out;
 }
@@ -148,8 +151,8 @@ void bind_batch(py::module_& m) {
     m.def("triangulate_polygons", &triangulate_polygons_binding, py::arg("points").noconvert(),
           py::arg("point_offsets").noconvert(), py::arg("segments").noconvert(),
           py::arg("segment_offsets").noconvert(), py::arg("skip").noconvert() = py::none(),
-          py::arg("raise_on_intersection") = false, py::arg("refine") = py::none(), py::arg("workers") = 0,
-          py::arg("progress") = py::none(), py::arg("check_interrupts") = false);
+          py::arg("raise_on_intersection") = false, py::arg("conforming") = 0, py::arg("refine") = py::none(),
+          py::arg("workers") = 0, py::arg("progress") = py::none(), py::arg("check_interrupts") = false);
     m.def("worker_count", &worker_count, py::arg("requested"),
           "Threads a batch uses for `requested` workers: every core for 0.");
 }

@@ -34,6 +34,7 @@ PolygonBatch triangulate_polygons(const RaggedSets& polygons, const Index* segme
     out.vertex_of_point.assign(polygons.total(), -1);
     out.refinement_done.assign(polygons.count, 0);
     out.refine_failed.assign(polygons.count, 0);
+    out.conforming_short.assign(polygons.count, 0);
     RaggedBuilder<double> added(polygons.count, block_size, 2);
     RaggedBuilder<Index> simplices(polygons.count, block_size, 3), neighbors(polygons.count, block_size, 3);
     RaggedBuilder<std::uint8_t> constrained(polygons.count, block_size, 3);
@@ -47,6 +48,16 @@ PolygonBatch triangulate_polygons(const RaggedSets& polygons, const Index* segme
                         static_cast<std::size_t>(segment_offsets[k + 1] - first_segment),
                         out.vertex_of_point.data() + polygons.offsets[k]);
             if (options.raise_on_intersection) raise_on_crossings(*core);
+            if (options.conforming != Conforming::none && !options.refine) {
+                // The bound of triangulate_polygon(conforming=...): midpoint splitting cascades
+                // forever at small input angles.
+                const std::size_t budget =
+                    10 * (polygons.size(k) +
+                          static_cast<std::size_t>(segment_offsets[k + 1] - first_segment)) +
+                    1000;
+                out.conforming_short[k] =
+                    !core->make_conforming(options.conforming == Conforming::gabriel, budget);
+            }
             core->mark_domain(DomainRule::nesting, nullptr, 0);
             out.refinement_done[k] = 1;
             if (options.refine) {

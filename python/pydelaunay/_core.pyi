@@ -197,10 +197,12 @@ def triangulate_polygons(
     segment_offsets: NDArray[np.int64],
     skip: NDArray[np.uint8] | None = None,
     raise_on_intersection: bool = False,
+    conforming: int = 0,
     refine: tuple[float, float, float, int, int] | None = None,
     workers: int = 0,
     progress: Callable[[int], object] | None = None,
     check_interrupts: bool = False,
 ) -> dict[str, Any]:
     """vertex_of_point, added_points, added_offsets, simplices, simplex_offsets, neighbors,
-    is_constrained, refinement_complete (arrays) and errors, as for triangulate_many."""
+    is_constrained, refinement_complete, refine_failed, conforming_short (arrays; conforming: 0
+    none, 1 Delaunay, 2 Gabriel) and errors, as for triangulate_many."""

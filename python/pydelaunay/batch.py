@@ -905,6 +905,7 @@ def triangulate_many_polygons(
     polygons: Iterable[Any],
     *,
     on_intersection: Literal["split", "raise"] = "split",
+    conforming: Literal["delaunay", "gabriel"] | None = None,
     min_angle: float | None = None,
     max_area: float | None = None,
     max_edge: float | None = None,
@@ -915,7 +916,8 @@ def triangulate_many_polygons(
     """Constrained triangulations of many polygons with holes at once, on every core.
 
     Each polygon is triangulated as :func:`~pydelaunay.triangulate_polygon` does it (the
-    same core, so the same triangles in the same order), and with refinement parameters as
+    same core, so the same triangles in the same order), with ``conforming`` as
+    ``triangulate_polygon(..., conforming=conforming)``, and with refinement parameters as
     ``triangulate_polygon(...).refine(min_angle, max_area, max_edge)`` does it.
 
     Parameters
@@ -926,6 +928,11 @@ def triangulate_many_polygons(
     on_intersection : {"split", "raise"}
         "raise" makes a polygon whose rings cross an
         :class:`~pydelaunay.IntersectingConstraintsError` (collected with ``errors="collect"``).
+    conforming : {None, "delaunay", "gabriel"}
+        Split the constrained edges until each is a Delaunay (or Gabriel) edge, as
+        :class:`~pydelaunay.ConstrainedDelaunay` does; a warning names the polygons where the
+        splitting had to stop short. Refinement (below) starts from the unconformed
+        triangulation, as ``refine()`` does: its meshes conform anyway.
     min_angle, max_area, max_edge : float, optional
         Refine every mesh (CGAL's Delaunay mesher) when any is given; ``min_angle`` is then
         20 degrees unless given.
@@ -945,6 +952,8 @@ def triangulate_many_polygons(
     nworkers = _workers(workers)
     if on_intersection not in ("split", "raise"):
         raise ValueError(f"on_intersection must be 'split' or 'raise', not {on_intersection!r}")
+    if conforming not in (None, "delaunay", "gabriel"):
+        raise ValueError(f"conforming must be None, 'delaunay' or 'gabriel', not {conforming!r}")
     refine = None
     if (min_angle, max_area, max_edge) != (None, None, None):
         angle = 20.0 if min_angle is None else float(min_angle)
@@ -960,10 +969,18 @@ def triangulate_many_polygons(
             segment_offsets,
             packed.skip_mask,
             on_intersection == "raise",
+            {None: 0, "delaunay": 1, "gabriel": 2}[conforming],
             refine,
             nworkers,
             report if report.enabled else None,
             on_main_thread(),
+        )
+    short = np.flatnonzero(out.pop("conforming_short")).tolist()
+    if short:
+        warnings.warn(
+            f"conforming={conforming!r}: some constrained edges could not be split further "
+            f"(doubles ran out, or the bound on added points was reached), in polygons {short}",
+            stacklevel=2,
         )
     failed = np.flatnonzero(out.pop("refine_failed")).tolist()
     if failed:

@@ -63,28 +63,32 @@ struct DelaunayBatch {
 // every core); poll as for run_blocks, with the number of sets done.
 DelaunayBatch triangulate_many(const RaggedSets& sets, unsigned workers, const BatchPoll& poll);
 
+enum class Conforming : std::uint8_t { none, delaunay, gabriel };
+
 struct PolygonOptions {
-    bool raise_on_intersection = false;  // crossing segments make the polygon an error
-    bool refine = false;                 // then ConstrainedCore::refine with these
+    bool raise_on_intersection = false;        // crossing segments make the polygon an error
+    Conforming conforming = Conforming::none;  // without refinement (a refined mesh conforms)
+    bool refine = false;                       // then ConstrainedCore::refine with these
     double min_angle = 20.0, max_area = 0.0, max_edge = 0.0;
     std::size_t max_added_points = 10000000;  // per polygon
     int lloyd_iterations = 0;
 };
 
 struct PolygonBatch {
-    std::vector<Index> vertex_of_point;         // per input point, local to its polygon
-    RaggedRows<double> added_points;            // width 2: the points CGAL added, per polygon
-    RaggedRows<Index> simplices;                // width 3, the domain's triangles, local indices
-    std::vector<Index> neighbors;               // width 3, with the simplices' offsets
-    std::vector<std::uint8_t> is_constrained;   // width 3, with the simplices' offsets
-    std::vector<std::uint8_t> refinement_done;  // per polygon
-    std::vector<std::uint8_t> refine_failed;    // per polygon: CGAL's mesher failed (mesh kept)
+    std::vector<Index> vertex_of_point;          // per input point, local to its polygon
+    RaggedRows<double> added_points;             // width 2: the points CGAL added, per polygon
+    RaggedRows<Index> simplices;                 // width 3, the domain's triangles, local indices
+    std::vector<Index> neighbors;                // width 3, with the simplices' offsets
+    std::vector<std::uint8_t> is_constrained;    // width 3, with the simplices' offsets
+    std::vector<std::uint8_t> refinement_done;   // per polygon
+    std::vector<std::uint8_t> refine_failed;     // per polygon: CGAL's mesher failed (mesh kept)
+    std::vector<std::uint8_t> conforming_short;  // per polygon: some constrained edges could not be split
     std::vector<SetError> errors;
 };
 
 // Constrained triangulation of each polygon (its points, and its segments
-// segments[2 * segment_offsets[k] ..] as local index pairs), with the domain marked by nesting,
-// as ConstrainedCore does for one polygon.
+// segments[2 * segment_offsets[k] ..] as local index pairs), made conforming or refined, with the
+// domain marked by nesting, as ConstrainedCore does for one polygon.
 PolygonBatch triangulate_polygons(const RaggedSets& polygons, const Index* segments,
                                   const Offset* segment_offsets, const PolygonOptions& options,
                                   unsigned workers, const BatchPoll& poll);
