@@ -255,9 +255,12 @@ def test_grid_sites_on_the_domain_boundary() -> None:
         ((0, 0, np.nan, 1), "clip has a non-finite bound"),
         (
             [[0, 0], [1, 0], [np.nan, 1]],
-            "clip: exterior has a non-finite coordinate (nan) at row 2",
+            "clip is not a valid polygon: exterior has a non-finite coordinate (nan) at row 2",
         ),
-        ([[0, 0], [1, 0], [0, 0]], "clip: exterior must have at least 3 distinct points"),
+        (
+            [[0, 0], [1, 0], [0, 0]],
+            "clip is not a valid polygon: exterior must have at least 3 distinct points",
+        ),
         ("square", "clip must be a box"),
         ([], "clip must be a box"),
     ],
@@ -272,16 +275,29 @@ def test_bad_clip(clip: object, message: str) -> None:
 def test_self_intersecting_clip() -> None:
     vor = pdl.Voronoi(grid(3))
     bowtie = [[0, 0], [2, 2], [2, 0], [0, 2]]
-    with pytest.raises(pdl.IntersectingConstraintsError, match="clip: the rings cross"):
+    with pytest.raises(pdl.IntersectingConstraintsError, match="clip must not intersect itself"):
         vor.cells(clip=bowtie)
     crossing_hole = [[[0, 0], [4, 0], [4, 4], [0, 4]], [[1, 1], [5, 1], [5, 2], [1, 2]]]
-    with pytest.raises(ValueError, match="clip: the rings cross"):
+    with pytest.raises(ValueError, match="clip must not intersect itself"):
         vor.cells(clip=crossing_hole)
 
 
 def test_non_polygon_shapely_clip() -> None:
     with pytest.raises(ValueError, match=r"clip must be a box .*not a shapely LineString"):
         pdl.Voronoi(grid(3)).cells(clip=shapely.LineString([(0, 0), (1, 1)]))
+
+
+def test_a_corner_computed_twice_does_not_cut_the_cell() -> None:
+    # Found by hypothesis: with the duplicates, the cell of (2, 3) has one Voronoi vertex
+    # computed from two cocircular triangles, 10 ulps apart. As a side of the convex cell that
+    # sliver pointed anywhere, cut away every domain edge, and the cell was kept whole.
+    domain = shapely.affinity.translate(shapely.affinity.scale(NOTCHED, 1.1, 1.1), -5.9137, -6.0419)
+    points = np.array(
+        [[-3, 5], [5, -3], [0, 5], [-4, 5], [5, 5], [2, 3], [5, 5], [5, 5], [5, 5]], dtype=float
+    )
+    cells = pdl.Voronoi(points).cells(clip=domain)
+    assert_tiles(cells, domain.area)
+    assert_cells_are_regions(points, cells, domain)
 
 
 # -- hypothesis -------------------------------------------------------------------------------

@@ -450,6 +450,32 @@ def triangulate_polygon(
     return ConstrainedDelaunay(points, segments, domain="nesting", **kwargs)
 
 
+def polygon_domain(polygon: Any, name: str) -> ConstrainedDelaunay:
+    """``polygon`` triangulated as a region, for the functions that take one (Voronoi cells'
+    ``clip``, the largest empty circle's ``within``).
+
+    ``polygon`` is a shapely Polygon or MultiPolygon, one ring (k, 2), or a sequence of rings:
+    the exterior, then holes; the region is their odd nesting levels. Rings that cross raise
+    :class:`IntersectingConstraintsError` (decided exactly), anything else that is no polygon
+    ValueError; both messages name the argument ``name``.
+    """
+    holes: list[Any] = []
+    if hasattr(polygon, "geom_type"):
+        exterior = polygon
+    else:
+        try:
+            one_ring = np.ndim(polygon) == 2
+        except ValueError:  # rings of different lengths
+            one_ring = False
+        exterior, holes = (polygon, holes) if one_ring else (polygon[0], list(polygon[1:]))
+    try:
+        return triangulate_polygon(exterior, holes, on_intersection="raise")
+    except IntersectingConstraintsError as exc:
+        raise IntersectingConstraintsError(f"{name} must not intersect itself: {exc}") from None
+    except (ValueError, TypeError, IndexError) as exc:
+        raise ValueError(f"{name} is not a valid polygon: {exc}") from None
+
+
 def _polygon_input(
     exterior: Any, holes: Sequence[Any] = (), prefix: str = ""
 ) -> tuple[NDArray[np.float64], NDArray[np.int32]]:

@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 
 from . import _core
 from ._proximity import Box, bounds, point_bounds, scaled, triangulation
-from .constrained import ConstrainedDelaunay, IntersectingConstraintsError, triangulate_polygon
+from .constrained import ConstrainedDelaunay, polygon_domain
 from .delaunay import Delaunay, IndexArray, _frozen
 
 __all__ = ["LargestEmptyCircle", "largest_empty_circle"]
@@ -90,7 +90,7 @@ def largest_empty_circle(points: Any, within: Any = None) -> LargestEmptyCircle:
         start = segments[:, 0]
         contains: Callable[[NDArray[np.float64]], NDArray[np.bool_]] = _in(tri)
     else:
-        domain = _domain(within)
+        domain = polygon_domain(within, "within")
         segments, corners = domain.constraint_edges, domain.points
         start = tri.nearest_vertex(corners[segments[:, 0]])
         contains = _in(domain)
@@ -103,25 +103,6 @@ def largest_empty_circle(points: Any, within: Any = None) -> LargestEmptyCircle:
 
 def _in(domain: Delaunay | ConstrainedDelaunay) -> Callable[[NDArray[np.float64]], NDArray[Any]]:
     return lambda xy: domain.find_simplex(xy) >= 0
-
-
-def _domain(within: Any) -> ConstrainedDelaunay:
-    """The polygon ``within`` as a triangulated domain (its odd nesting levels)."""
-    holes: list[Any] = []
-    if hasattr(within, "exterior") or hasattr(within, "geoms"):
-        exterior = within
-    else:
-        try:
-            one_ring = np.ndim(within) == 2
-        except ValueError:  # rings of different lengths
-            one_ring = False
-        exterior, holes = (within, holes) if one_ring else (within[0], list(within[1:]))
-    try:
-        return triangulate_polygon(exterior, holes, on_intersection="raise")
-    except IntersectingConstraintsError as exc:
-        raise ValueError(f"within must not intersect itself: {exc}") from None
-    except (ValueError, TypeError, IndexError) as exc:
-        raise ValueError(f"within is not a valid polygon: {exc}") from None
 
 
 def _on_boundary(

@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _core
-from .constrained import ConstrainedDelaunay, IntersectingConstraintsError, triangulate_polygon
+from .constrained import ConstrainedDelaunay, polygon_domain
 from .delaunay import Delaunay, _frozen
 
 __all__ = ["Voronoi", "VoronoiCells"]
@@ -257,10 +257,10 @@ class Voronoi:
         >>> vor.cells(clip=[square, hole]).areas.tolist()
         [3.0, 4.0]
         """
-        rings, box = _parse_clip(clip)
+        box = _clip_box(clip)
         if box is not None:
             return VoronoiCells.from_rings(*self._convex_cells(box))
-        return self._domain_cells(_clip_domain(rings))
+        return self._domain_cells(polygon_domain(clip, "clip"))
 
     def _convex_cells(self, ring: FloatArray) -> tuple[IndexArray, FloatArray, FloatArray]:
         """(offsets, coords, areas) of each site's cell within a convex ring."""
@@ -343,17 +343,17 @@ _CLIP_FORMS = (
 )
 
 
-def _parse_clip(clip: Any) -> tuple[Any, FloatArray | None]:
-    """(rings, None) for a polygon, (None, box ring) for a box; ValueErrors name ``clip``."""
+def _clip_box(clip: Any) -> FloatArray | None:
+    """The ring of a box ``clip``, None for a polygon; ValueErrors name ``clip``."""
     if hasattr(clip, "geom_type"):
         if clip.geom_type not in ("Polygon", "MultiPolygon"):
             raise ValueError(f"{_CLIP_FORMS}, not a shapely {clip.geom_type}")
-        return clip, None
+        return None
     try:
         raw = np.asarray(clip, dtype=np.float64)
     except (TypeError, ValueError):  # ragged: rings of different lengths
         if isinstance(clip, (list, tuple)) and len(clip) > 0:
-            return list(clip), None
+            return None
         raise ValueError(f"{_CLIP_FORMS}, got {type(clip).__name__}") from None
     if raw.shape == (4,):
         if not np.isfinite(raw).all():
@@ -361,23 +361,12 @@ def _parse_clip(clip: Any) -> tuple[Any, FloatArray | None]:
         xmin, ymin, xmax, ymax = raw.tolist()
         if not (xmin < xmax and ymin < ymax):
             raise ValueError(f"clip must have xmin < xmax and ymin < ymax, got {raw.tolist()}")
-        return None, _box_ring(xmin, ymin, xmax, ymax)
-    if raw.ndim == 2 and raw.shape[1] == 2:
-        return [clip], None
-    if raw.ndim == 3 and raw.shape[0] > 0 and raw.shape[2] == 2:
-        return list(clip), None
+        return _box_ring(xmin, ymin, xmax, ymax)
+    if (raw.ndim == 2 and raw.shape[1] == 2) or (
+        raw.ndim == 3 and raw.shape[0] > 0 and raw.shape[2] == 2
+    ):
+        return None
     raise ValueError(f"{_CLIP_FORMS}, got {type(clip).__name__} of shape {raw.shape}")
-
-
-def _clip_domain(rings: Any) -> ConstrainedDelaunay:
-    """The clip polygon's constrained triangulation; crossing rings are an error."""
-    exterior, holes = (rings, []) if hasattr(rings, "geom_type") else (rings[0], rings[1:])
-    try:
-        return triangulate_polygon(exterior, holes, on_intersection="raise")
-    except IntersectingConstraintsError as exc:
-        raise IntersectingConstraintsError(f"clip: the rings cross themselves: {exc}") from None
-    except ValueError as exc:
-        raise ValueError(f"clip: {exc}") from None
 
 
 class VoronoiCells:
