@@ -65,7 +65,9 @@ class Delaunay:
         already a C-contiguous float64 array (no copy is made, as in scipy.spatial), so do
         not modify the input afterwards.
     simplices : ndarray of int32, shape (m, 3)
-        Triangles as indices into ``points``, each counter-clockwise.
+        Triangles as indices into ``points``, each counter-clockwise. Rows are in a spatially
+        coherent order (neighbouring triangles mostly get nearby rows), deterministic for
+        given input.
     neighbors : ndarray of int32, shape (m, 3)
         ``neighbors[j, i]`` is the triangle opposite ``simplices[j, i]``, -1 on the hull.
     dimension : int
