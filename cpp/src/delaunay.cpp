@@ -50,6 +50,28 @@ FaceArrays DelaunayCore::insert(const double* xy, std::size_t n, Index first_ind
     return number_faces();
 }
 
+namespace {
+
+// Splits the m finite faces into one run per thread (runs of at least kFacesPerThread) and
+// calls visit(first face, number of faces) for each run, concurrently.
+template <class Visit>
+void for_each_face_run(const DelaunayTriangulation& dt, std::size_t m, Visit visit) {
+    if (m < 2 * kFacesPerThread) return visit(dt.finite_faces_begin(), m);
+    // Only now: hardware_concurrency() reads a file in /sys, which would dominate small inputs.
+    const std::size_t threads = std::clamp<std::size_t>(m / kFacesPerThread, 1, worker_count(0));
+    std::vector<std::thread> pool;
+    auto first = dt.finite_faces_begin();
+    for (std::size_t t = 0; t + 1 < threads; ++t) {
+        const std::size_t count = m * (t + 1) / threads - m * t / threads;
+        pool.emplace_back(visit, first, count);
+        std::advance(first, count);
+    }
+    visit(first, m - m * (threads - 1) / threads);  // the last run on this thread
+    for (std::thread& worker : pool) worker.join();
+}
+
+}  // namespace
+
 // Numbers the finite faces in a spatially coherent order, and writes their vertices and then,
 // once every row is known, their neighbours' rows (infinite faces keep row -1). Faces are
 // ordered by their latest-inserted vertex (in buckets of a few vertices, counting-sorted): most
@@ -76,22 +98,20 @@ FaceArrays DelaunayCore::number_faces() {
 
     out.simplices.resize(3 * m);
     out.neighbors.resize(3 * m);
-    Buffer<Face_handle> face_of_row(m);
     Index* simplices = out.simplices.data();
     for (auto f = dt_.finite_faces_begin(); f != dt_.finite_faces_end(); ++f) {
         const Index row = next_row[bucket_of(f)]++;
         f->info().row = row;
-        face_of_row[row] = f;
         for (int i = 0; i < 3; ++i) simplices[3 * row + i] = f->vertex(i)->info().index;
     }
-
+    // Once every row is known; in CGAL's order again, not through a row-to-face table (16 more
+    // bytes a point at the peak).
     Index* neighbors = out.neighbors.data();
-    // Only for large inputs: hardware_concurrency() reads a file in /sys, which would dominate
-    // small ones.
-    const unsigned threads = m < 2 * kFacesPerThread ? 1u : worker_count(0);
-    parallel_for(m, kFacesPerThread, threads, [&](std::size_t, std::size_t begin, std::size_t end) {
-        for (std::size_t r = begin; r < end; ++r)
-            for (int i = 0; i < 3; ++i) neighbors[3 * r + i] = face_of_row[r]->neighbor(i)->info().row;
+    for_each_face_run(dt_, m, [neighbors](Finite_faces_iterator f, std::size_t count) {
+        for (; count > 0; --count, ++f) {
+            const Index row = f->info().row;
+            for (int i = 0; i < 3; ++i) neighbors[3 * row + i] = f->neighbor(i)->info().row;
+        }
     });
 
     // Around the infinite vertex, counter-clockwise is clockwise along the hull.
