@@ -31,6 +31,7 @@ add_library(pydelaunay_core STATIC
   cpp/src/predicates.cpp
   cpp/src/proximity.cpp
   cpp/src/refine.cpp
+  cpp/src/rings.cpp
   cpp/src/spatial_sort.cpp
   cpp/src/voronoi.cpp)
 target_include_directories(pydelaunay_core PUBLIC cpp/include)

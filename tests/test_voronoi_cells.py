@@ -243,6 +243,124 @@ def test_grid_sites_on_the_domain_boundary() -> None:
     assert_cells_are_regions(points, cells, NOTCHED)
 
 
+# Sites and domains on one integer lattice: Voronoi edges run along domain edges and through
+# domain vertices, so a cell can come out with zero-area spikes, pinched at a point, or with a
+# hole touching its exterior; these cases failed shapely's validity once.
+HOLES = shapely.Polygon(
+    [(-5, -5), (5, -5), (5, 5), (-5, 5)],
+    [
+        [(-3, -3), (-3, -1), (-1, -1), (-1, -3)],
+        [(1, 1), (1, 3), (3, 2)],
+        [(0, -4), (2, -2), (4, -4)],
+    ],
+)
+TWO_PARTS = shapely.MultiPolygon(
+    [
+        shapely.Polygon([(-5, -5), (0, -5), (0, 0), (-5, 0)], [[(-4, -4), (-1, -4), (-1, -1)]]),
+        shapely.Polygon([(1, 1), (5, 1), (3, 5)]),
+    ]
+)
+
+
+def sites(text: str) -> np.ndarray:
+    """Points written "x y, x y, ...": rows of float64."""
+    return np.array([pair.split() for pair in text.split(",")], dtype=np.float64)
+
+
+LATTICE_CASES = {
+    # A spike along y = 1: the hole's side runs along a Voronoi edge.
+    "spike": (
+        sites(
+            "-3 -3, -4 5, 2 -2, 2 3, 5 -2, 3 3, 5 3, 5 2, 4 -5, -5 2, -1 -3, 4 0, -5 0, -4 2, "
+            "5 2, 5 -5, 4 -5, 4 -1, -1 5, 2 -1"
+        ),
+        NOTCHED,
+    ),
+    # A ring pinched at the hole's corner (1, 1).
+    "pinched": (
+        sites(
+            "5 1, 0 -3, 2 2, 0 -5, -3 -3, 4 4, -5 0, 2 5, -4 5, -1 -1, 0 4, -3 5, -5 4, 2 0, "
+            "0 5, 2 0, -1 -3, 2 -2"
+        ),
+        NOTCHED,
+    ),
+    # A chain that leaves the cell at one of its corners.
+    "leaves at a corner": (
+        sites(
+            "3 2, 5 -1, 4 -1, 1 5, 4 5, -2 4, -1 1, 5 -4, -4 4, 2 -1, -2 -5, 0 0, 3 4, -3 2, "
+            "1 -1, 4 -3, -1 -2, -4 -1, 2 4, -5 5, -1 1, 4 3, -3 -4, -4 0"
+        ),
+        NOTCHED,
+    ),
+    # A domain vertex on a cell side that rounding moved a little.
+    "vertex beside a side": (
+        sites("5 1, -5 5, 4 5, 5 -4, 1 -4, 1 4, 3 5, -2 3, -2 1, 4 5"),
+        NOTCHED,
+    ),
+    # A domain vertex at a cell corner.
+    "vertex at a corner": (
+        sites("1 0, 1 -4, -2 1, -5 -4, -4 0, 5 -2, -1 -4, -3 2"),
+        shapely.affinity.translate(NOTCHED, -5, -5),
+    ),
+    # A domain edge along a cell side, from a domain vertex on it.
+    "edge along a side": (
+        sites(
+            "0 4, 3 4, 3 -5, 1 -4, -4 5, 4 2, -1 -3, 1 -4, 4 5, 5 -3, 5 -1, -4 -4, -4 4, "
+            "-1 -4, -2 -4, 2 -1, 2 3, -3 -4, 4 -4, 5 0, -5 5"
+        ),
+        TWO_PARTS,
+    ),
+    # A cell corner a few ulps from a domain vertex.
+    "corner beside a vertex": (
+        sites(
+            "-2 3, 3 -4, 3 -5, 0 5, -4 -1, -3 4, 4 -1, -2 -3, -1 -1, -4 -1, 3 2, -3 4, -3 4, "
+            "0 -1, 5 -1, 0 4, -4 4, -4 -2, 1 3, 4 4, -4 -3"
+        ),
+        HOLES,
+    ),
+    # One cell, the whole domain: the centroid of its corners is a domain vertex.
+    "centroid on the boundary": (sites("2 -3"), TWO_PARTS),
+    # Cocircular triangles give one Voronoi vertex twice, a few ulps apart: the box cell must
+    # not turn back there.
+    "repeated corner": (
+        sites("1 0, 5 -3, 5 1, -3 2, -5 -3, 4 -1, -5 1, -4 -4, 0 4, 4 -1, 4 0, -2 -2, -2 0"),
+        shapely.box(-6, -6, 6, 6),
+    ),
+}
+
+
+@pytest.mark.parametrize("case", LATTICE_CASES)
+def test_lattice_cells_are_valid_regions(case: str) -> None:
+    points, domain = LATTICE_CASES[case]
+    clip = domain.bounds if case == "repeated corner" else domain
+    cells = pdl.Voronoi(points).cells(clip=clip)
+    assert_cells_are_regions(points, cells, domain)
+    assert_tiles(cells, domain.area)
+    assert_layout(cells)
+
+
+def test_pinched_cell_is_two_parts() -> None:
+    points, domain = LATTICE_CASES["pinched"]
+    cells = pdl.Voronoi(points).cells(clip=domain)
+    cell = cells.to_shapely()[2]  # the site (2, 2), beside the hole
+    assert cell.geom_type == "MultiPolygon" and shapely.is_valid(cell)
+    # The parts meet at the hole's corners and nowhere else.
+    parts = list(cell.geoms)
+    for i, a in enumerate(parts):
+        for b in parts[i + 1 :]:
+            assert a.intersection(b).area == 0
+
+
+def test_spike_is_dropped() -> None:
+    points, domain = LATTICE_CASES["spike"]
+    cells = pdl.Voronoi(points).cells(clip=domain)
+    cell = cells.to_shapely()[3]  # the site (2, 3)
+    assert shapely.is_valid(cell) and cell.geom_type == "Polygon"
+    # The ring no longer runs out along the hole's side y = 1 to x = 2.25 and back.
+    assert [2.25, 1.0] not in cells.polygon(3).tolist()
+    assert len(cells.polygon(3)) == 6
+
+
 # -- errors -----------------------------------------------------------------------------------
 
 
@@ -305,12 +423,37 @@ def test_box_cells_tile_the_box(points: np.ndarray, box: tuple[int, ...]) -> Non
 @settings(max_examples=30, deadline=None)
 @given(small_points)
 def test_polygon_cells_tile_the_polygon(points: np.ndarray) -> None:
-    # Off the integer lattice: sites on domain vertices are a known weak spot (see voronoi.py).
+    # Off the integer lattice: the domain's corners are rounded, the sites are not.
     domain = shapely.affinity.translate(shapely.affinity.scale(NOTCHED, 1.1, 1.1), -5.9137, -6.0419)
     cells = pdl.Voronoi(points).cells(clip=domain)
     assert_tiles(cells, domain.area)
     assert_layout(cells)
     assert all(shapely.is_valid(cells.to_shapely()))
+
+
+@settings(max_examples=40, deadline=None)
+@given(small_points, st.sampled_from([(0, 0), (-5, -5), (-3, -7)]))
+def test_lattice_polygon_cells_are_regions(points: np.ndarray, shift: tuple[int, int]) -> None:
+    # On the integer lattice, sites and domain alike: Voronoi edges along domain edges and
+    # through domain vertices. Every cell is valid and is its region within the domain.
+    domain = shapely.affinity.translate(NOTCHED, *shift)
+    cells = pdl.Voronoi(points).cells(clip=domain)
+    assert_cells_are_regions(points, cells, domain)
+    assert_tiles(cells, domain.area)
+    assert_layout(cells)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    small_points,
+    st.tuples(st.integers(-6, 0), st.integers(-6, 0), st.integers(1, 6), st.integers(1, 6)),
+)
+def test_lattice_box_cells_are_regions(points: np.ndarray, box: tuple[int, ...]) -> None:
+    cells = pdl.Voronoi(points).cells(clip=box)
+    domain = shapely.box(*box)
+    assert_cells_are_regions(points, cells, domain)
+    assert_tiles(cells, domain.area)
+    assert_layout(cells)
 
 
 @settings(max_examples=15, deadline=None)

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <map>
 
 #include "pydelaunay/parallel.hpp"
 #include "pydelaunay/predicates.hpp"
+#include "pydelaunay/rings.hpp"
 
 namespace pydelaunay {
 namespace {
@@ -19,16 +19,6 @@ template <class Work>
 void parallel_for(std::size_t n, Work work) {
     pydelaunay::parallel_for(n, 100000, worker_count(0), work);
 }
-
-struct Vec {
-    double x, y;
-};
-
-Vec operator-(Vec a, Vec b) { return {a.x - b.x, a.y - b.y}; }
-Vec operator+(Vec a, Vec b) { return {a.x + b.x, a.y + b.y}; }
-Vec operator*(double s, Vec a) { return {s * a.x, s * a.y}; }
-double cross(Vec a, Vec b) { return a.x * b.y - a.y * b.x; }
-double dot(Vec a, Vec b) { return a.x * b.x + a.y * b.y; }
 
 Vec at(const double* xy, std::size_t i) { return {xy[2 * i], xy[2 * i + 1]}; }
 
@@ -242,33 +232,6 @@ void walk_regions(const TriangulationView& tri, VoronoiTopology& out) {
 
 // -- convex cells ----------------------------------------------------------------------------
 
-using Ring = std::vector<Vec>;
-
-// Relative to its first point: far from the origin (offsets of 1e15) the sum does not cancel.
-double signed_area(const Ring& ring) {
-    double twice = 0;
-    for (std::size_t i = 1; i + 1 < ring.size(); ++i)
-        twice += cross(ring[i] - ring[0], ring[i + 1] - ring[0]);
-    return 0.5 * twice;
-}
-
-// Drops points that repeat their predecessor to within two ulps (a corner computed twice, from
-// either side of it), then a ring left without area: GEOS counts such spikes and slivers as
-// self-intersections. Returns whether the ring is left.
-bool tidy(Ring& ring) {
-    double scale = 0;
-    for (const Vec& v : ring) scale = std::max({scale, std::abs(v.x), std::abs(v.y)});
-    const double tol = 2 * std::numeric_limits<double>::epsilon() * scale;
-    auto near = [tol](Vec a, Vec b) { return std::abs(a.x - b.x) <= tol && std::abs(a.y - b.y) <= tol; };
-    std::size_t kept = 0;
-    for (const Vec& v : ring)
-        if (kept == 0 || !near(v, ring[kept - 1])) ring[kept++] = v;
-    while (kept > 1 && near(ring[kept - 1], ring[0])) --kept;
-    ring.resize(kept);
-    if (ring.size() < 3 || signed_area(ring) == 0) ring.clear();
-    return !ring.empty();
-}
-
 // Keeps the part of `ring` on p's side of the bisector of p and q (Sutherland-Hodgman step).
 void clip_by_bisector(const Ring& ring, Vec p, Vec q, Ring& out) {
     out.clear();
@@ -316,7 +279,7 @@ void clip_cell(Site site, const Ring& corners, bool bounded, std::size_t count, 
         clip_by_bisector(cell, p, neighbour(t), scratch);
         cell.swap(scratch);
     }
-    tidy(cell);
+    tidy_convex(cell);
 }
 
 // The cell of site s from its rows in `in`; `corners` is scratch space.
@@ -533,20 +496,28 @@ double clockwise_angle(Vec u, Vec v) {
 // whichever of them or the cell's boundary comes first clockwise from where it came (the
 // region stays on the left): else a region pinched at a domain vertex would trace itself twice.
 std::pair<std::size_t, double> next_chain(const Ring& cell, const std::vector<Chain>& open,
-                                          const std::vector<bool>& done, std::size_t c0, std::size_t c) {
+                                          const std::vector<bool>& done, std::size_t c0, std::size_t c,
+                                          double tol) {
     const double k = static_cast<double>(cell.size());
     auto ahead = [k](double from, double to) { return std::fmod(to - from + k, k); };
     const Chain& from = open[c];
     const Vec back = from.points[from.points.size() - 2] - from.points.back();
     const auto side = static_cast<std::size_t>(from.leave);
-    const double along_cell = clockwise_angle(back, cell[(side + 1) % cell.size()] - cell[side]);
+    const Vec cell_side = cell[(side + 1) % cell.size()] - cell[side];
+    const double along_cell = clockwise_angle(back, cell_side);
     std::size_t best = c0, touching = open.size();
     double gap = std::numeric_limits<double>::infinity(), turn = along_cell;
     for (std::size_t d = 0; d < open.size(); ++d) {
         if (done[d] && d != c0) continue;
         const double g = ahead(from.leave, open[d].enter);
-        if (g == 0 && open[d].points.size() > 1) {
-            const double t = clockwise_angle(back, open[d].points[1] - open[d].points[0]);
+        // Where a domain vertex is a corner of the cell, the chains through it leave and enter
+        // at that one point, computed from either side (their positions a few ulps either way).
+        if ((g == 0 || near(open[d].points.front(), from.points.back(), tol)) && open[d].points.size() > 1) {
+            // A chain runs into the cell or along its side: one that seems to run out of it
+            // runs along it, off by rounding, and comes before the side.
+            const Vec out = open[d].points[1] - open[d].points[0];
+            const bool along = cross(cell_side, out) <= 0 && dot(cell_side, out) > 0;
+            const double t = along ? along_cell : clockwise_angle(back, out);
             if (t <= turn) turn = t, touching = d;
         } else if (g > 0 && g < gap) {
             gap = g, best = d;
@@ -561,6 +532,7 @@ std::pair<std::size_t, double> next_chain(const Ring& cell, const std::vector<Ch
 std::vector<Ring> stitch(const Ring& cell, const std::vector<Chain>& open) {
     const double k = static_cast<double>(cell.size());
     auto ahead = [k](double from, double to) { return std::fmod(to - from + k, k); };
+    const double tol = tidy_tolerance(cell);
     std::vector<bool> done(open.size(), false);
     std::vector<Ring> rings;
     for (std::size_t c0 = 0; c0 < open.size(); ++c0) {
@@ -569,10 +541,13 @@ std::vector<Ring> stitch(const Ring& cell, const std::vector<Chain>& open) {
         for (std::size_t c = c0;;) {
             done[c] = true;
             ring.insert(ring.end(), open[c].points.begin(), open[c].points.end());
-            const auto [next, gap] = next_chain(cell, open, done, c0, c);
+            const auto [next, gap] = next_chain(cell, open, done, c0, c, tol);
             const auto from = static_cast<std::size_t>(std::floor(open[c].leave));
             for (std::size_t step = 1; step <= cell.size(); ++step) {
                 const std::size_t j = (from + step) % cell.size();
+                // A chain that leaves at a corner comes back to that corner last, all the way
+                // round: it is the chain's end already.
+                if (step == cell.size() && open[c].leave == static_cast<double>(from)) break;
                 if (ahead(open[c].leave, static_cast<double>(j)) >= gap) break;
                 ring.push_back(cell[j]);
             }
@@ -582,12 +557,6 @@ std::vector<Ring> stitch(const Ring& cell, const std::vector<Chain>& open) {
         if (tidy(ring)) rings.push_back(std::move(ring));
     }
     return rings;
-}
-
-Vec centroid(const Ring& ring) {
-    Vec sum{0, 0};
-    for (const Vec& v : ring) sum = sum + v;
-    return (1.0 / static_cast<double>(ring.size())) * sum;
 }
 
 // The exterior a hole lies in: the one holding most of its vertices (a vertex may touch an
@@ -628,33 +597,6 @@ void emit_parts(std::vector<Ring>& exteriors, const std::vector<Ring>& holes, Mu
     out.areas.back() += area;
 }
 
-// Sorts the rings into exteriors (counter-clockwise) and holes (clockwise), first cutting each
-// where it passes through one point twice: a region pinched at a domain vertex, or a hole
-// touching its exterior, is one ring for the stitching and two for GEOS.
-void sort_rings(std::vector<Ring>& rings, std::vector<Ring>& exteriors, std::vector<Ring>& holes) {
-    auto keep = [&](Ring&& ring) {
-        if (tidy(ring)) (signed_area(ring) > 0 ? exteriors : holes).push_back(std::move(ring));
-    };
-    for (Ring& ring : rings) {
-        Ring path;
-        std::map<std::pair<double, double>, std::size_t> seen;  // point -> its place in path
-        for (const Vec& v : ring) {
-            const auto found = seen.find({v.x, v.y});
-            if (found == seen.end()) {
-                seen.emplace(std::make_pair(v.x, v.y), path.size());
-                path.push_back(v);
-                continue;
-            }
-            // path[found..] returns to v: a loop of its own.
-            Ring loop(path.begin() + static_cast<std::ptrdiff_t>(found->second), path.end());
-            for (std::size_t i = found->second + 1; i < path.size(); ++i) seen.erase({path[i].x, path[i].y});
-            path.resize(found->second + 1);
-            keep(std::move(loop));
-        }
-        keep(std::move(path));
-    }
-}
-
 void clip_cell_to_domain(const Ring& cell, const std::vector<Piece>& pieces, bool probe_inside,
                          MultiPolygons& out) {
     std::vector<Chain> open;
@@ -662,15 +604,21 @@ void clip_cell_to_domain(const Ring& cell, const std::vector<Piece>& pieces, boo
     link_pieces(cell, pieces, open, loops);
     std::vector<Ring> rings = stitch(cell, open);
     if (open.empty()) {
-        // No domain edge crosses the cell's boundary: the boundary is in the domain when the
-        // centroid is, unless an odd number of loops inside the cell separates them.
+        // No domain edge crosses the cell's boundary: all of it is in the domain or none is. The
+        // outermost domain ring inside the cell (the largest) says which: the domain lies on its
+        // left, so around it when it is a hole (clockwise). With none, the probe says: the
+        // centroid of the corners, strictly inside the cell, so on no domain edge. (A centroid
+        // that a loop runs through would be on the domain's boundary: in or out is a toss-up.)
         bool boundary_inside = probe_inside;
-        const Vec g = centroid(cell);
-        for (const Ring& loop : loops) boundary_inside ^= contains(loop, g);
+        double largest = 0;
+        for (const Ring& loop : loops) {
+            const double area = signed_area(loop);
+            if (std::abs(area) > largest) largest = std::abs(area), boundary_inside = area < 0;
+        }
         if (boundary_inside) rings.push_back(cell);
     }
     rings.insert(rings.end(), std::make_move_iterator(loops.begin()), std::make_move_iterator(loops.end()));
-    sort_rings(rings, exteriors, holes);
+    regularize(rings, exteriors, holes);
     emit_parts(exteriors, holes, out);
 }
 
@@ -787,8 +735,9 @@ Ragged<double> triangulation_cells(const TriangulationView& tri, const double* c
             if (corner < 0) unbounded = true;
             if (corner < 0 || corner == static_cast<Index>(c)) break;
         }
-        // Cocircular triangles give one corner twice (to rounding): tidy drops the repeat.
-        const bool bounded = !unbounded && tidy(my.corners);
+        // Cocircular triangles give one corner twice (to rounding, a few ulps apart, which can
+        // make the ring turn back there): tidy_convex drops the repeat.
+        const bool bounded = !unbounded && tidy_convex(my.corners);
         const bool inside =
             box ? bounded && box_lo.x < lo.x && hi.x < box_hi.x && box_lo.y < lo.y && hi.y < box_hi.y
                 : region_inside(my.corners, bounded, clip_ring);

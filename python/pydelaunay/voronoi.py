@@ -240,11 +240,14 @@ class Voronoi:
         infinity. For a polygon, only the cells that its boundary crosses are clipped
         against it; the others are kept whole or dropped by one point-in-domain test.
 
-        Coordinates of clipped corners are rounded once or twice; the exact predicates end
-        with the triangulations. Where the polygon's vertices lie exactly on Voronoi edges
-        (sites and polygon on one integer lattice, say), a cell can come out as a ring that
-        touches or crosses itself by rounding, which shapely reports as invalid (``areas``
-        stay right); input in general position is not affected.
+        Every cell is a valid polygon (OGC, as shapely checks it): the regularized
+        intersection, without zero-area spikes or parts. Where the polygon's vertices lie
+        exactly on Voronoi edges (sites and polygon on one integer lattice, say), a cell
+        pinched at a point comes out as parts touching there, and a hole touching its
+        exterior at a point as a hole of that part. Coordinates of clipped corners are
+        rounded once or twice; which points coincide, lie on an edge or turn back is decided
+        exactly on the rounded coordinates, and points that rounding left within two ulps of
+        each other, or of an edge, are taken to meet.
 
         Examples
         --------

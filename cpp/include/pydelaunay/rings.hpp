@@ -1,0 +1,73 @@
+// Polygon rings in floating point, with the decisions that make a ring valid taken by exact
+// predicates: the turn at a corner, strict convexity, and the regularized polygon a set of
+// rings bounds. Plain C++ (the exact fallback links to predicates.cpp).
+#pragma once
+
+#include <cmath>
+#include <vector>
+
+namespace pydelaunay {
+
+struct Vec {
+    double x, y;
+};
+
+inline Vec operator-(Vec a, Vec b) { return {a.x - b.x, a.y - b.y}; }
+inline Vec operator+(Vec a, Vec b) { return {a.x + b.x, a.y + b.y}; }
+inline Vec operator*(double s, Vec a) { return {s * a.x, s * a.y}; }
+inline double cross(Vec a, Vec b) { return a.x * b.y - a.y * b.x; }
+inline double dot(Vec a, Vec b) { return a.x * b.x + a.y * b.y; }
+
+// A ring of points, not closed (the first point is not repeated).
+using Ring = std::vector<Vec>;
+
+int exact_orientation(Vec a, Vec b, Vec c);
+
+// The turn a -> b -> c, exactly: +1 left, -1 right, 0 straight on (or back). Shewchuk's static
+// error bound settles almost every case in floating point; the rest, and anything near
+// underflow or overflow where the bound does not hold, goes to the exact predicate.
+inline int orientation(Vec a, Vec b, Vec c) {
+    const double left = (a.x - c.x) * (b.y - c.y), right = (a.y - c.y) * (b.x - c.x);
+    const double det = left - right, permanent = std::abs(left) + std::abs(right);
+    constexpr double kEpsilon = 0x1p-53;
+    constexpr double kBound = (3.0 + 16.0 * kEpsilon) * kEpsilon;
+    constexpr double kSafeMin = 1e-280, kSafeMax = 1e280;
+    if (permanent > kSafeMin && permanent < kSafeMax) {
+        if (det > kBound * permanent) return 1;
+        if (-det > kBound * permanent) return -1;
+    }
+    return exact_orientation(a, b, c);
+}
+
+// The signed area, positive counter-clockwise. Relative to the first point: far from the
+// origin (offsets of 1e15) the sum does not cancel.
+double signed_area(const Ring& ring);
+
+// Two ulps of the ring's largest coordinate: how near two of its points must be to count as one
+// (a corner computed twice, from either side of it).
+double tidy_tolerance(const Ring& ring);
+
+inline bool near(Vec a, Vec b, double tol) {
+    return std::abs(a.x - b.x) <= tol && std::abs(a.y - b.y) <= tol;
+}
+
+// Drops points that repeat their predecessor to within two ulps (a corner computed twice, from
+// either side of it), then a ring left without area: GEOS counts such spikes and slivers as
+// self-intersections. Returns whether the ring is left.
+bool tidy(Ring& ring);
+
+// tidy for a ring meant to be convex and counter-clockwise (a clipped Voronoi cell): also drops
+// the corners where it does not turn strictly left (exactly), which rounding makes of a corner
+// computed twice a little apart. What is left is strictly convex. Returns whether anything is.
+bool tidy_convex(Ring& ring);
+
+// The regularized polygon that `rings` bound (the region on the left of every edge; rings as
+// the stitching leaves them, each tidy), as valid OGC rings: counter-clockwise exteriors and
+// clockwise holes. Edges that run along each other in opposite directions cancel (zero-area
+// spikes, a hole's side along its exterior's), and a boundary through one point twice is cut
+// there: two exteriors touching at a point, or an exterior and a hole touching it. The points
+// stay as they are; an edge is split at the points that lie on it, decided exactly, and at those
+// that rounding left within tidy's two ulps beside it. So areas change by rounding at most.
+void regularize(std::vector<Ring>& rings, std::vector<Ring>& exteriors, std::vector<Ring>& holes);
+
+}  // namespace pydelaunay
