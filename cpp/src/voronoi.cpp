@@ -575,6 +575,13 @@ Index exterior_of(const std::vector<Ring>& exteriors, const Ring& hole) {
     return best;
 }
 
+// Appends one ring to the cell's rings; returns its signed area.
+double emit_ring(const Ring& ring, MultiPolygons& out) {
+    append_ring(ring, out.coords);
+    out.ring_coords.push_back(static_cast<Index>(out.coords.size() / 2));
+    return signed_area(ring);
+}
+
 // Exterior rings with their holes.
 void emit_parts(std::vector<Ring>& exteriors, const std::vector<Ring>& holes, MultiPolygons& out) {
     std::vector<std::vector<const Ring*>> holes_of(exteriors.size());
@@ -582,23 +589,22 @@ void emit_parts(std::vector<Ring>& exteriors, const std::vector<Ring>& holes, Mu
         const Index o = exterior_of(exteriors, hole);
         if (o >= 0) holes_of[o].push_back(&hole);
     }
-    double area = 0;
     for (std::size_t o = 0; o < exteriors.size(); ++o) {
-        area += signed_area(exteriors[o]);
-        for (const Ring* hole : holes_of[o]) area += signed_area(*hole);
-        append_ring(exteriors[o], out.coords);
-        out.ring_coords.push_back(static_cast<Index>(out.coords.size() / 2));
-        for (const Ring* hole : holes_of[o]) {
-            append_ring(*hole, out.coords);
-            out.ring_coords.push_back(static_cast<Index>(out.coords.size() / 2));
-        }
+        out.areas.back() += emit_ring(exteriors[o], out);
+        for (const Ring* hole : holes_of[o]) out.areas.back() += emit_ring(*hole, out);
         out.part_rings.push_back(static_cast<Index>(out.ring_coords.size() - 1));
     }
-    out.areas.back() += area;
 }
 
 void clip_cell_to_domain(const Ring& cell, const std::vector<Piece>& pieces, bool probe_inside,
                          MultiPolygons& out) {
+    if (pieces.empty()) {  // most cells: no domain edge comes in, the cell is all in or all out
+        if (probe_inside) {
+            out.areas.back() += emit_ring(cell, out);
+            out.part_rings.push_back(static_cast<Index>(out.ring_coords.size() - 1));
+        }
+        return;
+    }
     std::vector<Chain> open;
     std::vector<Ring> loops, exteriors, holes;
     link_pieces(cell, pieces, open, loops);
