@@ -245,7 +245,7 @@ def test_grid_sites_on_the_domain_boundary() -> None:
 
 # Sites and domains on one integer lattice: Voronoi edges run along domain edges and through
 # domain vertices, so a cell can come out with zero-area spikes, pinched at a point, or with a
-# hole touching its exterior; these cases failed shapely's validity once.
+# hole touching its exterior; these cases (and two with sites at thirds) failed once.
 HOLES = shapely.Polygon(
     [(-5, -5), (5, -5), (5, 5), (-5, 5)],
     [
@@ -320,6 +320,15 @@ LATTICE_CASES = {
     ),
     # One cell, the whole domain: the centroid of its corners is a domain vertex.
     "centroid on the boundary": (sites("2 -3"), TWO_PARTS),
+    # Sites at thirds, rounded: a domain edge touching a cell at the notch's tip left a piece
+    # as long as rounding inside it, and the cell came out empty.
+    "edge touching a side": (
+        sites("-5 -5, -5 -4, -3 -3, -2 -3, -1 -3, 0 -2, 1 -5, 5 3, 5 5") / 3,
+        shapely.affinity.translate(NOTCHED, -5, -5),
+    ),
+    # Sites at thirds: two chains meet at a domain vertex on a cell side, their ends rounded
+    # from the edge's coordinates, larger than the cell's.
+    "chains meeting at a vertex": (sites("3 2, 3 4, 4 5, 2 2, -5 1") / 3, TWO_PARTS),
     # Cocircular triangles give one Voronoi vertex twice, a few ulps apart: the box cell must
     # not turn back there.
     "repeated corner": (

@@ -28,7 +28,7 @@ double signed_area(const Ring& ring) {
 double tidy_tolerance(const Ring& ring) {
     double scale = 0;
     for (const Vec& v : ring) scale = std::max({scale, std::abs(v.x), std::abs(v.y)});
-    return 2 * std::numeric_limits<double>::epsilon() * scale;
+    return tidy_tolerance(scale);
 }
 
 bool tidy(Ring& ring) {
@@ -298,12 +298,12 @@ void cut_at_repeats(const Ring& ring, Keep keep) {
 
 }  // namespace
 
-void regularize(std::vector<Ring>& rings, std::vector<Ring>& exteriors, std::vector<Ring>& holes) {
+void regularize(std::vector<Ring>& rings, double tol, std::vector<Ring>& exteriors,
+                std::vector<Ring>& holes) {
     auto keep = [&](Ring&& ring) {
         const double area = ring.size() < 3 ? 0.0 : signed_area(ring);
         if (area != 0) (area > 0 ? exteriors : holes).push_back(std::move(ring));
     };
-    double tol = 0;
     for (const Ring& ring : rings) tol = std::max(tol, tidy_tolerance(ring));
     const bool snapped = snap_near_points(rings, tol);
     const PointIndex points(rings);

@@ -373,6 +373,7 @@ struct Piece {
     Vec a, b;
     Index enter, leave;
     bool ends_on_boundary;  // b is the edge's endpoint and lies on the cell's boundary
+    double scale;           // the largest coordinate of the cell and the edge: a and b round to it
 };
 
 // The piece of edge a -> b inside the convex counter-clockwise `cell` (Cyrus-Beck), if any.
@@ -400,6 +401,10 @@ bool clip_segment(const Ring& cell, Vec a, Vec b, Piece& piece) {
     // its two ends could come out in either order along the boundary.
     double scale = 0;  // of the cell: near the origin, the piece's own coordinates say nothing
     for (const Vec& v : cell) scale = std::max({scale, std::abs(v.x), std::abs(v.y)});
+    // and of the edge, whose coordinates round a + t (b - a): an edge that touches the cell at
+    // a point (a domain vertex on a cell side) leaves a piece that long
+    scale = std::max({scale, std::abs(a.x), std::abs(a.y), std::abs(b.x), std::abs(b.y)});
+    piece.scale = scale;
     const double ulps = 4 * std::numeric_limits<double>::epsilon() * scale;
     if (std::abs(piece.a.x - piece.b.x) <= ulps && std::abs(piece.a.y - piece.b.y) <= ulps) return false;
     piece.ends_on_boundary = false;
@@ -529,10 +534,10 @@ std::pair<std::size_t, double> next_chain(const Ring& cell, const std::vector<Ch
 }
 
 // Joins open chains by the cell boundary between one's exit and the next entry (CCW).
-std::vector<Ring> stitch(const Ring& cell, const std::vector<Chain>& open) {
+// Points within `tol` count as one.
+std::vector<Ring> stitch(const Ring& cell, const std::vector<Chain>& open, double tol) {
     const double k = static_cast<double>(cell.size());
     auto ahead = [k](double from, double to) { return std::fmod(to - from + k, k); };
-    const double tol = tidy_tolerance(cell);
     std::vector<bool> done(open.size(), false);
     std::vector<Ring> rings;
     for (std::size_t c0 = 0; c0 < open.size(); ++c0) {
@@ -608,7 +613,10 @@ void clip_cell_to_domain(const Ring& cell, const std::vector<Piece>& pieces, boo
     std::vector<Chain> open;
     std::vector<Ring> loops, exteriors, holes;
     link_pieces(cell, pieces, open, loops);
-    std::vector<Ring> rings = stitch(cell, open);
+    double scale = 0;
+    for (const Piece& piece : pieces) scale = std::max(scale, piece.scale);
+    const double tol = tidy_tolerance(scale);
+    std::vector<Ring> rings = stitch(cell, open, tol);
     if (open.empty()) {
         // No domain edge crosses the cell's boundary: all of it is in the domain or none is. The
         // outermost domain ring inside the cell (the largest) says which: the domain lies on its
@@ -624,7 +632,7 @@ void clip_cell_to_domain(const Ring& cell, const std::vector<Piece>& pieces, boo
         if (boundary_inside) rings.push_back(cell);
     }
     rings.insert(rings.end(), std::make_move_iterator(loops.begin()), std::make_move_iterator(loops.end()));
-    regularize(rings, exteriors, holes);
+    regularize(rings, tol, exteriors, holes);
     emit_parts(exteriors, holes, out);
 }
 

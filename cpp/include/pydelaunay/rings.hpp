@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace pydelaunay {
@@ -43,8 +44,9 @@ inline int orientation(Vec a, Vec b, Vec c) {
 // origin (offsets of 1e15) the sum does not cancel.
 double signed_area(const Ring& ring);
 
-// Two ulps of the ring's largest coordinate: how near two of its points must be to count as one
-// (a corner computed twice, from either side of it).
+// Two ulps of the largest coordinate (of the ring): how near two points must be to count as
+// one (a corner computed twice, from either side of it).
+inline double tidy_tolerance(double scale) { return 2 * std::numeric_limits<double>::epsilon() * scale; }
 double tidy_tolerance(const Ring& ring);
 
 inline bool near(Vec a, Vec b, double tol) {
@@ -67,7 +69,9 @@ bool tidy_convex(Ring& ring);
 // spikes, a hole's side along its exterior's), and a boundary through one point twice is cut
 // there: two exteriors touching at a point, or an exterior and a hole touching it. The points
 // stay as they are; an edge is split at the points that lie on it, decided exactly, and at those
-// that rounding left within tidy's two ulps beside it. So areas change by rounding at most.
-void regularize(std::vector<Ring>& rings, std::vector<Ring>& exteriors, std::vector<Ring>& holes);
+// that rounding left within `tol` beside it. So areas change by rounding at most.
+// `tol` is how near points count as one: at least tidy's two ulps of the rings, more where the
+// points were rounded from larger coordinates.
+void regularize(std::vector<Ring>& rings, double tol, std::vector<Ring>& exteriors, std::vector<Ring>& holes);
 
 }  // namespace pydelaunay
