@@ -144,9 +144,9 @@ int zero_bits(double v) {
     return bits == 0 ? 52 : __builtin_ctzll(bits);
 }
 
-// Points of different rings, or far apart in one, that are within `tol` of each other (a
-// corner computed a few ulps off a domain vertex it is): moved onto one of them, the
-// roundest, so that the rings meet there instead of crossing. Returns whether any moved.
+// Points within `tol` of each other that are not one (a cell corner computed a few ulps away
+// from the domain vertex it truly is) move onto one of them, the roundest, so that the rings
+// meet there instead of crossing. Returns whether any moved.
 bool snap_near_points(std::vector<Ring>& rings, double tol) {
     std::vector<Vec> points;
     for (const Ring& ring : rings) points.insert(points.end(), ring.begin(), ring.end());

@@ -397,13 +397,12 @@ bool clip_segment(const Ring& cell, Vec a, Vec b, Piece& piece) {
     }
     piece.a = piece.enter < 0 ? a : a + t0 * (b - a);
     piece.b = piece.leave < 0 ? b : a + t1 * (b - a);
-    // A piece as long as rounding is an edge that only touches the cell (at a corner): kept,
-    // its two ends could come out in either order along the boundary.
-    double scale = 0;  // of the cell: near the origin, the piece's own coordinates say nothing
+    // A piece as long as rounding is an edge that only touches the cell (at a corner, or at a
+    // domain vertex on a side): kept, its two ends could come out in either order along the
+    // boundary. They round to ulps of the cell's coordinates and of the edge's (a + t (b - a));
+    // near the origin, the piece's own coordinates say nothing.
+    double scale = std::max({std::abs(a.x), std::abs(a.y), std::abs(b.x), std::abs(b.y)});
     for (const Vec& v : cell) scale = std::max({scale, std::abs(v.x), std::abs(v.y)});
-    // and of the edge, whose coordinates round a + t (b - a): an edge that touches the cell at
-    // a point (a domain vertex on a cell side) leaves a piece that long
-    scale = std::max({scale, std::abs(a.x), std::abs(a.y), std::abs(b.x), std::abs(b.y)});
     piece.scale = scale;
     const double ulps = 4 * std::numeric_limits<double>::epsilon() * scale;
     if (std::abs(piece.a.x - piece.b.x) <= ulps && std::abs(piece.a.y - piece.b.y) <= ulps) return false;
@@ -515,8 +514,8 @@ std::pair<std::size_t, double> next_chain(const Ring& cell, const std::vector<Ch
     for (std::size_t d = 0; d < open.size(); ++d) {
         if (done[d] && d != c0) continue;
         const double g = ahead(from.leave, open[d].enter);
-        // Where a domain vertex is a corner of the cell, the chains through it leave and enter
-        // at that one point, computed from either side (their positions a few ulps either way).
+        // At a domain vertex on the cell's boundary one chain leaves and the next enters, their
+        // ends computed from either edge: a few ulps apart, their positions either way round.
         if ((g == 0 || near(open[d].points.front(), from.points.back(), tol)) && open[d].points.size() > 1) {
             // A chain runs into the cell or along its side: one that seems to run out of it
             // runs along it, off by rounding, and comes before the side.
