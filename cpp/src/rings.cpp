@@ -31,21 +31,31 @@ double tidy_tolerance(const Ring& ring) {
     return tidy_tolerance(scale);
 }
 
-bool tidy(Ring& ring) {
+namespace {
+
+// Drops the points that repeat their predecessor to within two ulps.
+void drop_repeats(Ring& ring) {
     const double tol = tidy_tolerance(ring);
     std::size_t kept = 0;
     for (const Vec& v : ring)
         if (kept == 0 || !near(v, ring[kept - 1], tol)) ring[kept++] = v;
     while (kept > 1 && near(ring[kept - 1], ring[0], tol)) --kept;
     ring.resize(kept);
+}
+
+}  // namespace
+
+bool tidy(Ring& ring) {
+    drop_repeats(ring);
     if (ring.size() < 3 || signed_area(ring) == 0) ring.clear();
     return !ring.empty();
 }
 
 bool tidy_convex(Ring& ring) {
-    if (!tidy(ring)) return false;
+    drop_repeats(ring);
     // One pass keeps a chain that turns left at every corner (a corner that does not is dropped,
-    // and the turn before it looked at again), then the turns across the ring's start.
+    // and the turn before it looked at again), then the turns across the ring's start. What is
+    // left has area, so it needs no test of its own.
     std::size_t kept = 0;
     for (std::size_t i = 0; i < ring.size(); ++i) {
         const Vec v = ring[i];
