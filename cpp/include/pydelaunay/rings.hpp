@@ -67,11 +67,11 @@ bool tidy_convex(Ring& ring);
 // the stitching leaves them, each tidy), as valid OGC rings: counter-clockwise exteriors and
 // clockwise holes. Edges that run along each other in opposite directions cancel (zero-area
 // spikes, a hole's side along its exterior's), and a boundary through one point twice is cut
-// there: two exteriors touching at a point, or an exterior and a hole touching it. The points
-// stay as they are; an edge is split at the points that lie on it, decided exactly, and at those
-// that rounding left within `tol` beside it. So areas change by rounding at most.
-// `tol` is how near points count as one: at least tidy's two ulps of the rings, more where the
-// points were rounded from larger coordinates.
+// there: two exteriors touching at a point, or an exterior and a hole touching it. Which points
+// coincide, lie on an edge or turn back is decided exactly; rounding is allowed for by `tol`
+// (at least tidy's two ulps of the rings, more where points were rounded from larger
+// coordinates): points within it of each other become one, the roundest, and an edge is split
+// at the points within it beside the edge. So areas change by rounding at most.
 void regularize(std::vector<Ring>& rings, double tol, std::vector<Ring>& exteriors, std::vector<Ring>& holes);
 
 }  // namespace pydelaunay
