@@ -18,6 +18,13 @@ std::size_t pairs(const IndexArray& a, const char* name) {
     return static_cast<std::size_t>(a.shape(0));
 }
 
+std::size_t faces(const IndexArray& simplices, const IndexArray& neighbors) {
+    if (simplices.ndim() != 2 || simplices.shape(1) != 3 || neighbors.ndim() != 2 ||
+        neighbors.shape(0) != simplices.shape(0) || neighbors.shape(1) != 3)
+        throw std::invalid_argument("simplices and neighbors must have equal shapes (m, 3)");
+    return static_cast<std::size_t>(simplices.shape(0));
+}
+
 Csr rows(const IndexArray& indptr, const IndexArray& indices) {
     if (indptr.ndim() != 1 || indices.ndim() != 1 || indptr.shape(0) < 1)
         throw std::invalid_argument("a graph needs 1-dimensional indptr and indices");
@@ -67,14 +74,11 @@ py::tuple knn_arrays(const PointArray& points, const IndexArray& indptr, const I
 }
 
 py::array_t<Index> edges_of_triangles(const IndexArray& simplices, const IndexArray& neighbors) {
-    if (simplices.ndim() != 2 || simplices.shape(1) != 3 || neighbors.ndim() != 2 ||
-        neighbors.shape(0) != simplices.shape(0) || neighbors.shape(1) != 3)
-        throw std::invalid_argument("simplices and neighbors must have equal shapes (m, 3)");
+    const std::size_t m = faces(simplices, neighbors);
     std::vector<Index> edges;
     {
         py::gil_scoped_release release;
-        triangle_edges(simplices.data(), neighbors.data(), static_cast<std::size_t>(simplices.shape(0)),
-                       edges);
+        triangle_edges(simplices.data(), neighbors.data(), m, edges);
     }
     const std::size_t e = edges.size() / 2;
     return to_numpy(std::move(edges), {ssize(e), 2});
@@ -83,16 +87,29 @@ py::array_t<Index> edges_of_triangles(const IndexArray& simplices, const IndexAr
 py::array_t<Index> tree_candidate_edges(const PointArray& points, const IndexArray& simplices,
                                         const IndexArray& neighbors) {
     require_points(points, "points");
-    if (simplices.ndim() != 2 || simplices.shape(1) != 3 || neighbors.size() != simplices.size())
-        throw std::invalid_argument("simplices and neighbors must have equal shapes (m, 3)");
+    const std::size_t m = faces(simplices, neighbors);
     std::vector<Index> edges;
     {
         py::gil_scoped_release release;
-        tree_candidates(points.data(), simplices.data(), neighbors.data(),
-                        static_cast<std::size_t>(simplices.shape(0)), edges);
+        tree_candidates(points.data(), simplices.data(), neighbors.data(), m, edges);
     }
     const std::size_t e = edges.size() / 2;
     return to_numpy(std::move(edges), {ssize(e), 2});
+}
+
+py::tuple nearest_in_triangles(const PointArray& points, const IndexArray& simplices,
+                               const IndexArray& neighbors) {
+    require_points(points, "points");
+    const std::size_t m = faces(simplices, neighbors), n = static_cast<std::size_t>(points.shape(0));
+    std::vector<Index> nearest(n);
+    std::vector<double> distance(n);
+    {
+        py::gil_scoped_release release;
+        nearest_by_triangles(points.data(), simplices.data(), neighbors.data(), m, n, nearest.data(),
+                             distance.data());
+    }
+    return py::make_tuple(to_numpy(std::move(nearest), {ssize(n)}),
+                          to_numpy(std::move(distance), {ssize(n)}));
 }
 
 py::tuple nearest_arrays(const PointArray& points, const IndexArray& edges) {
@@ -204,6 +221,8 @@ void bind_proximity(py::module_& m) {
     m.def("tree_candidates", &tree_candidate_edges, py::arg("points").noconvert(),
           py::arg("simplices").noconvert(), py::arg("neighbors").noconvert());
     m.def("nearest_by_edges", &nearest_arrays, py::arg("points").noconvert(), py::arg("edges").noconvert());
+    m.def("nearest_by_triangles", &nearest_in_triangles, py::arg("points").noconvert(),
+          py::arg("simplices").noconvert(), py::arg("neighbors").noconvert());
     m.def("spatial_order", &order_array, py::arg("points").noconvert());
     m.def("circumcircles", &circumcircle_arrays, py::arg("points").noconvert(),
           py::arg("simplices").noconvert());

@@ -218,19 +218,42 @@ void tree_candidates(const double* xy, const Index* simplices, const Index* neig
         }
 }
 
-void nearest_by_edges(const double* xy, const Index* edges, std::size_t m, std::size_t n, Index* nearest,
-                      double* distance) {
+namespace {
+
+// Nearest neighbours along the edges that for_each_edge(edge) passes to edge(a, b). The
+// winner does not depend on the order of the edges.
+template <class ForEachEdge>
+void nearest_along(const double* xy, std::size_t n, Index* nearest, double* distance,
+                   ForEachEdge for_each_edge) {
     std::fill(nearest, nearest + n, -1);
     std::fill(distance, distance + n, kInf);
     auto offer = [&](Index v, Index w, double d) {
         if (d < distance[v] || (d == distance[v] && w < nearest[v])) distance[v] = d, nearest[v] = w;
     };
-    for (std::size_t e = 0; e < m; ++e) {
-        const Index a = edges[2 * e], b = edges[2 * e + 1];
+    for_each_edge([&](Index a, Index b) {
         const double d = pair_distance(xy, a, b);  // ties as reported: see KnnSearch
         offer(a, b, d);
         offer(b, a, d);
-    }
+    });
+}
+
+}  // namespace
+
+void nearest_by_edges(const double* xy, const Index* edges, std::size_t m, std::size_t n, Index* nearest,
+                      double* distance) {
+    nearest_along(xy, n, nearest, distance, [&](auto edge) {
+        for (std::size_t e = 0; e < m; ++e) edge(edges[2 * e], edges[2 * e + 1]);
+    });
+}
+
+void nearest_by_triangles(const double* xy, const Index* simplices, const Index* neighbors, std::size_t m,
+                          std::size_t n, Index* nearest, double* distance) {
+    nearest_along(xy, n, nearest, distance, [&](auto edge) {
+        for (std::size_t j = 0; j < m; ++j)
+            for (std::size_t i = 0; i < 3; ++i)  // each edge once, as in triangle_edges
+                if (neighbors[3 * j + i] < static_cast<Index>(j))
+                    edge(simplices[3 * j + (i + 1) % 3], simplices[3 * j + (i + 2) % 3]);
+    });
 }
 
 void spatial_order(const double* xy, std::size_t n, std::vector<Index>& order) {

@@ -64,6 +64,11 @@ def tree_candidates(
 def nearest_by_edges(
     points: NDArray[np.float64], edges: NDArray[np.int32]
 ) -> tuple[NDArray[np.int32], NDArray[np.float64]]: ...
+def nearest_by_triangles(
+    points: NDArray[np.float64], simplices: NDArray[np.int32], neighbors: NDArray[np.int32]
+) -> tuple[NDArray[np.int32], NDArray[np.float64]]:
+    """As nearest_by_edges, along the triangles' edges (dimension 2)."""
+
 def spatial_order(points: NDArray[np.float64]) -> NDArray[np.int32]:
     """A Morton-order permutation of the points."""
 

@@ -54,7 +54,10 @@ def nearest_neighbors(points: Any) -> tuple[IndexArray, NDArray[np.float64]]:
     """
     tri = triangulation(points)
     factor, pts = scaled(tri)
-    index, distance = _core.nearest_by_edges(pts, tri.edges)
+    if tri.dimension == 2:  # straight from the triangles: building the edge list costs as much
+        index, distance = _core.nearest_by_triangles(pts, tri.simplices, tri.neighbors)
+    else:
+        index, distance = _core.nearest_by_edges(pts, tri.edges)
     if factor != 1.0:
         distance /= factor
     # Duplicates are not in the Delaunay graph: a twin's nearest point is the one kept in its

@@ -38,6 +38,10 @@ void tree_candidates(const double* xy, const Index* simplices, const Index* neig
 // distance to it; -1 and +inf without edges.
 void nearest_by_edges(const double* xy, const Index* edges, std::size_t m, std::size_t n, Index* nearest,
                       double* distance);
+// The same along the edges of m triangles (dimension 2), without building the edge list: the
+// triangles' rows are in spatial order, so this pass stays in cache.
+void nearest_by_triangles(const double* xy, const Index* simplices, const Index* neighbors, std::size_t m,
+                          std::size_t n, Index* nearest, double* distance);
 
 // A permutation of n points that keeps near points near in the sequence (Morton order), so
 // consecutive searches reuse what the previous ones brought into cache.
