@@ -44,6 +44,18 @@ py::tuple adjacency_arrays(const IndexArray& edges, std::size_t n) {
                           to_numpy(std::move(indices), {ssize(2 * m)}));
 }
 
+py::tuple triangle_adjacency_arrays(const IndexArray& simplices, const IndexArray& neighbors, std::size_t n) {
+    const std::size_t m = faces(simplices, neighbors);
+    std::vector<Index> indptr, indices;
+    {
+        py::gil_scoped_release release;
+        triangle_adjacency(simplices.data(), neighbors.data(), m, n, indptr, indices);
+    }
+    const std::size_t arcs = indices.size();
+    return py::make_tuple(to_numpy(std::move(indptr), {ssize(n + 1)}),
+                          to_numpy(std::move(indices), {ssize(arcs)}));
+}
+
 py::tuple knn_arrays(const PointArray& points, const IndexArray& indptr, const IndexArray& indices,
                      const std::optional<IndexArray>& group_indptr,
                      const std::optional<IndexArray>& group_indices, const PointArray& queries,
@@ -212,6 +224,8 @@ py::tuple crossing_arrays(const PointArray& points, const IndexArray& simplices,
 
 void bind_proximity(py::module_& m) {
     m.def("adjacency", &adjacency_arrays, py::arg("edges").noconvert(), py::arg("n"));
+    m.def("triangle_adjacency", &triangle_adjacency_arrays, py::arg("simplices").noconvert(),
+          py::arg("neighbors").noconvert(), py::arg("n"));
     m.def("knn", &knn_arrays, py::arg("points").noconvert(), py::arg("indptr").noconvert(),
           py::arg("indices").noconvert(), py::arg("group_indptr").noconvert(),
           py::arg("group_indices").noconvert(), py::arg("queries").noconvert(), py::arg("start").noconvert(),

@@ -154,22 +154,57 @@ Index find_root(std::vector<Index>& parent, Index v) {
 
 }  // namespace
 
-void adjacency(const Index* edges, std::size_t m, std::size_t n, std::vector<Index>& indptr,
-               std::vector<Index>& indices) {
+namespace {
+
+// The adjacency of the directed edges a -> b that for_each_arc(arc) passes to arc(a, b), once
+// each (both directions of every undirected edge), as a counting sort; each row ascending.
+template <class ForEachArc>
+void adjacency_of_arcs(std::size_t n, std::vector<Index>& indptr, std::vector<Index>& indices,
+                       ForEachArc for_each_arc) {
     indptr.assign(n + 1, 0);
-    for (std::size_t e = 0; e < 2 * m; ++e) ++indptr[static_cast<std::size_t>(edges[e]) + 1];
+    for_each_arc([&](Index a, Index) { ++indptr[static_cast<std::size_t>(a) + 1]; });
     std::partial_sum(indptr.begin(), indptr.end(), indptr.begin());
     std::vector<Index> fill(indptr.begin(), indptr.end() - 1);
-    indices.resize(2 * m);
-    for (std::size_t e = 0; e < 2 * m; ++e) indices[fill[edges[e]]++] = edges[e ^ 1];
+    indices.resize(static_cast<std::size_t>(indptr.back()));
+    for_each_arc([&](Index a, Index b) { indices[fill[a]++] = b; });
     // Rows hold six neighbours on average: insertion sort beats a second counting pass, which
-    // would scatter over all of memory again.
-    for (std::size_t v = 0; v < n; ++v) {
-        Index* row = indices.data() + indptr[v];
-        const std::ptrdiff_t size = indptr[v + 1] - indptr[v];
-        for (std::ptrdiff_t i = 1; i < size; ++i)
-            for (std::ptrdiff_t j = i; j > 0 && row[j - 1] > row[j]; --j) std::swap(row[j - 1], row[j]);
-    }
+    // would scatter over all of memory again. On every core: rows are independent.
+    const unsigned threads = n < 200000 ? 1u : worker_count(0);
+    parallel_for(n, 100000, threads, [&](std::size_t, std::size_t begin, std::size_t end) {
+        for (std::size_t v = begin; v < end; ++v) {
+            Index* row = indices.data() + indptr[v];
+            const std::ptrdiff_t size = indptr[v + 1] - indptr[v];
+            for (std::ptrdiff_t i = 1; i < size; ++i)
+                for (std::ptrdiff_t j = i; j > 0 && row[j - 1] > row[j]; --j) std::swap(row[j - 1], row[j]);
+        }
+    });
+}
+
+}  // namespace
+
+void adjacency(const Index* edges, std::size_t m, std::size_t n, std::vector<Index>& indptr,
+               std::vector<Index>& indices) {
+    adjacency_of_arcs(n, indptr, indices, [&](auto arc) {
+        for (std::size_t e = 0; e < m; ++e) {
+            arc(edges[2 * e], edges[2 * e + 1]);
+            arc(edges[2 * e + 1], edges[2 * e]);
+        }
+    });
+}
+
+void triangle_adjacency(const Index* simplices, const Index* neighbors, std::size_t m, std::size_t n,
+                        std::vector<Index>& indptr, std::vector<Index>& indices) {
+    // Each triangle's sides run counter-clockwise, so the triangle across a side runs it the
+    // other way: every side once gives each interior edge both ways; a hull side is added
+    // reversed as well.
+    adjacency_of_arcs(n, indptr, indices, [&](auto arc) {
+        for (std::size_t j = 0; j < m; ++j)
+            for (std::size_t i = 0; i < 3; ++i) {
+                const Index a = simplices[3 * j + (i + 1) % 3], b = simplices[3 * j + (i + 2) % 3];
+                arc(a, b);
+                if (neighbors[3 * j + i] < 0) arc(b, a);
+            }
+    });
 }
 
 void triangle_edges(const Index* simplices, const Index* neighbors, std::size_t m,

@@ -36,6 +36,11 @@ def in_diametral_circle(
 ) -> NDArray[np.int8]: ...
 
 # Proximity over the Delaunay graph in compressed rows (cpp/src/proximity.cpp).
+def triangle_adjacency(
+    simplices: NDArray[np.int32], neighbors: NDArray[np.int32], n: int
+) -> tuple[NDArray[np.int32], NDArray[np.int32]]:
+    """As adjacency, for the edges of the triangles (dimension 2)."""
+
 def adjacency(edges: NDArray[np.int32], n: int) -> tuple[NDArray[np.int32], NDArray[np.int32]]:
     """Returns (indptr, indices), each row ascending."""
 

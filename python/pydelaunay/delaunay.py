@@ -306,8 +306,14 @@ class Delaunay:
         return self._cached("vertex_neighbor_vertices", self._compute_vertex_neighbor_vertices)
 
     def _compute_vertex_neighbor_vertices(self) -> tuple[IndexArray, IndexArray]:
-        # A counting sort in the core: linear time, where numpy would lexsort all 2e pairs.
-        indptr, indices = _core.adjacency(self.edges, self.npoints)
+        # A counting sort in the core: linear time, where numpy would lexsort all 2e pairs;
+        # straight from the triangles when there are some (the edge list would cost as much).
+        if self._dimension == 2:
+            indptr, indices = _core.triangle_adjacency(
+                self._simplices, self._neighbors, self.npoints
+            )
+        else:
+            indptr, indices = _core.adjacency(self.edges, self.npoints)
         return _frozen(indptr), _frozen(indices)
 
     @property

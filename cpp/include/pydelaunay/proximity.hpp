@@ -24,6 +24,9 @@ struct Csr {
 // Builds the symmetric adjacency of m undirected edges over n vertices, each row ascending.
 void adjacency(const Index* edges, std::size_t m, std::size_t n, std::vector<Index>& indptr,
                std::vector<Index>& indices);
+// The same for the edges of m triangles (dimension 2), without an edge list first.
+void triangle_adjacency(const Index* simplices, const Index* neighbors, std::size_t m, std::size_t n,
+                        std::vector<Index>& indptr, std::vector<Index>& indices);
 
 // The edges of a triangulation in scipy's layout (neighbors[3j + i] opposite simplices[3j + i],
 // -1 on the hull), each once, lower index first, in the order they are met row by row.
