@@ -280,3 +280,24 @@ def test_bad_points_are_an_error() -> None:
 
 def test_corpus_is_loaded() -> None:
     assert "grid_with_duplicates" in DEGENERATE_CORPUS
+
+
+@pytest.mark.parametrize("k", [1, 4, 8, 13])
+def test_spatially_renumbered_search_equals_the_plain_one(k: int) -> None:
+    # Without duplicates the self-search runs over the graph renumbered in space order, with
+    # the input indices as labels; ties (a lattice has many) must go exactly as in the plain
+    # search over the input numbering.
+    from pydelaunay import _core, neighbors
+    from pydelaunay._proximity import scaled
+
+    lattice = np.stack(np.meshgrid(np.arange(60.0), np.arange(50.0)), -1).reshape(-1, 2)
+    for points in (lattice, np.random.default_rng(1).random((5000, 2))):
+        tri = pdl.Delaunay(points)
+        factor, pts = scaled(tri)
+        order = _core.spatial_order(tri.points)
+        self_index = np.arange(tri.npoints, dtype=np.int32)
+        plain = neighbors._search(tri, pts, factor, pts, tri.vertex_of_point, self_index, k, order)
+        renumbered = neighbors._spatial_self_search(tri, pts, factor, order, k)
+        np.testing.assert_array_equal(renumbered[0], plain[0])
+        np.testing.assert_array_equal(renumbered[1], plain[1])
+        np.testing.assert_array_equal(pdl.knn(tri, k)[0], plain[0])

@@ -60,7 +60,8 @@ py::tuple knn_arrays(const PointArray& points, const IndexArray& indptr, const I
                      const std::optional<IndexArray>& group_indptr,
                      const std::optional<IndexArray>& group_indices, const PointArray& queries,
                      const IndexArray& start, const std::optional<IndexArray>& exclude,
-                     const std::optional<IndexArray>& order, std::size_t k) {
+                     const std::optional<IndexArray>& order, std::size_t k,
+                     const std::optional<IndexArray>& labels) {
     require_points(points, "points");
     require_points(queries, "queries");
     const std::size_t n = static_cast<std::size_t>(points.shape(0)),
@@ -69,7 +70,8 @@ py::tuple knn_arrays(const PointArray& points, const IndexArray& indptr, const I
         (group_indptr && static_cast<std::size_t>(group_indptr->size()) != n + 1) ||
         static_cast<std::size_t>(start.size()) != q ||
         (exclude && static_cast<std::size_t>(exclude->size()) != q) ||
-        (order && static_cast<std::size_t>(order->size()) != q))
+        (order && static_cast<std::size_t>(order->size()) != q) ||
+        (labels && (static_cast<std::size_t>(labels->size()) != n || group_indptr)))
         throw std::invalid_argument("knn: inconsistent array lengths");
     std::vector<Index> index(q * k);
     std::vector<double> distance(q * k);
@@ -77,6 +79,7 @@ py::tuple knn_arrays(const PointArray& points, const IndexArray& indptr, const I
         py::gil_scoped_release release;
         knn(points.data(), n, rows(indptr, indices),
             group_indptr ? rows(*group_indptr, *group_indices) : Csr{nullptr, nullptr},
+            labels ? labels->data() : nullptr,
             {queries.data(), start.data(), exclude ? exclude->data() : nullptr,
              order ? order->data() : nullptr, q},
             k, std::thread::hardware_concurrency(), index.data(), distance.data());
@@ -229,7 +232,8 @@ void bind_proximity(py::module_& m) {
     m.def("knn", &knn_arrays, py::arg("points").noconvert(), py::arg("indptr").noconvert(),
           py::arg("indices").noconvert(), py::arg("group_indptr").noconvert(),
           py::arg("group_indices").noconvert(), py::arg("queries").noconvert(), py::arg("start").noconvert(),
-          py::arg("exclude").noconvert(), py::arg("order").noconvert(), py::arg("k"));
+          py::arg("exclude").noconvert(), py::arg("order").noconvert(), py::arg("k"),
+          py::arg("labels").noconvert() = py::none());
     m.def("triangle_edges", &edges_of_triangles, py::arg("simplices").noconvert(),
           py::arg("neighbors").noconvert());
     m.def("tree_candidates", &tree_candidate_edges, py::arg("points").noconvert(),

@@ -63,8 +63,8 @@ using Entry = std::pair<double, Index>;  // (distance, index): ties go to lower 
 
 class KnnSearch {
   public:
-    KnnSearch(const double* xy, Csr graph, Csr groups, std::size_t n, std::size_t k)
-        : xy_(xy), graph_(graph), groups_(groups), k_(k), visited_(n) {}
+    KnnSearch(const double* xy, Csr graph, Csr groups, const Index* label, std::size_t n, std::size_t k)
+        : xy_(xy), graph_(graph), groups_(groups), label_(label), k_(k), visited_(n) {}
 
     void run(const double* q, Index start, Index exclude, Index* out_index, double* out_distance) {
         visited_.next();
@@ -80,7 +80,7 @@ class KnnSearch {
             heap_.pop_back();
             if (d > kth) break;
             if (!groups_.indptr) {  // no duplicates: each vertex is its one point
-                if (v != exclude) found_.emplace_back(d, v);
+                if (v != exclude) found_.emplace_back(d, label_ ? label_[v] : v);
             } else {
                 for (Index g = groups_.indptr[v]; g < groups_.indptr[v + 1]; ++g)
                     if (groups_.indices[g] != exclude) found_.emplace_back(d, groups_.indices[g]);
@@ -110,6 +110,7 @@ class KnnSearch {
 
     const double* xy_;
     Csr graph_, groups_;
+    const Index* label_;
     std::size_t k_;
     Visited visited_;
     std::vector<Entry> heap_, found_;
@@ -326,12 +327,12 @@ void spatial_order(const double* xy, std::size_t n, std::vector<Index>& order) {
     order = std::move(from);
 }
 
-void knn(const double* xy, std::size_t n, Csr graph, Csr groups, const KnnQuery& query, std::size_t k,
-         unsigned threads, Index* out_index, double* out_distance) {
+void knn(const double* xy, std::size_t n, Csr graph, Csr groups, const Index* label, const KnnQuery& query,
+         std::size_t k, unsigned threads, Index* out_index, double* out_distance) {
     const std::size_t q = query.count;
     // Below a thousand queries or so a slice, starting a thread costs more than it saves.
     auto work = [&](std::size_t lo, std::size_t hi) {
-        KnnSearch search(xy, graph, groups, n, k);
+        KnnSearch search(xy, graph, groups, label, n, k);
         for (std::size_t j = lo; j < hi; ++j) {
             const std::size_t i = query.order ? static_cast<std::size_t>(query.order[j]) : j;
             search.run(query.xy + 2 * i, query.start[i], query.exclude ? query.exclude[i] : -1,

@@ -55,8 +55,10 @@ def knn(
     exclude: NDArray[np.int32] | None,
     order: NDArray[np.int32] | None,
     k: int,
+    labels: NDArray[np.int32] | None = None,
 ) -> tuple[NDArray[np.int32], NDArray[np.float64]]:
-    """Returns (indices, distances), each (q, k); -1 and inf where fewer than k points."""
+    """Returns (indices, distances), each (q, k); -1 and inf where fewer than k points. With
+    labels (no groups), vertex v is reported, and ties decided, as labels[v]."""
 
 def triangle_edges(simplices: NDArray[np.int32], neighbors: NDArray[np.int32]) -> NDArray[np.int32]:
     """Each edge once, lower index first, in the order met row by row."""

@@ -135,7 +135,37 @@ def _self_search(tri: Delaunay, k: int) -> tuple[IndexArray, NDArray[np.float64]
     factor, pts = scaled(tri)
     self_index = np.arange(tri.npoints, dtype=np.int32)
     order = tri._cached("spatial_order", lambda: _frozen(_core.spatial_order(tri.points)))
+    if tri.dimension == 2 and tri.npoints == len(tri.vertices):
+        return _spatial_self_search(tri, pts, factor, order, k)
     return _search(tri, pts, factor, pts, tri.vertex_of_point, self_index, k, order)
+
+
+def _spatial_self_search(
+    tri: Delaunay, pts: NDArray[np.float64], factor: float, order: IndexArray, k: int
+) -> tuple[IndexArray, NDArray[np.float64]]:
+    """k-NN of every point (no duplicates) over the graph renumbered in ``order`` (space order):
+    the search then reads the graph and the coordinates where it read them last, about twice
+    as fast at 1M points. The core reports, and breaks ties by, the input indices (``labels``),
+    and answers each query in its own row, so the results are those of the plain search."""
+    new_index = np.empty(tri.npoints, dtype=np.int32)
+    new_index[order] = np.arange(tri.npoints, dtype=np.int32)
+    indptr, indices = _core.triangle_adjacency(new_index[tri.simplices], tri.neighbors, tri.npoints)
+    index, distance = _core.knn(
+        np.ascontiguousarray(pts[order]),
+        indptr,
+        indices,
+        None,
+        None,
+        pts,
+        new_index,
+        new_index,
+        order,
+        k,
+        order,
+    )
+    if factor != 1.0:
+        distance /= factor
+    return index, distance
 
 
 def _search(

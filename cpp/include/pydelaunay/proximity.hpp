@@ -66,9 +66,10 @@ struct KnnQuery {
 // the points at each kept vertex's position (duplicates included), so they count separately
 // (null rows: no duplicates). Ties are decided on the distances reported, square roots.
 // n is the number of points. Missing neighbours (fewer than k points) are -1 at distance +inf. Runs on
-// `threads` threads.
-void knn(const double* xy, std::size_t n, Csr graph, Csr groups, const KnnQuery& query, std::size_t k,
-         unsigned threads, Index* out_index, double* out_distance);
+// `threads` threads. With `label` (and no groups), vertex v is reported, and ties are decided,
+// as label[v]: the graph and xy may then be renumbered (in space order, for the cache).
+void knn(const double* xy, std::size_t n, Csr graph, Csr groups, const Index* label, const KnnQuery& query,
+         std::size_t k, unsigned threads, Index* out_index, double* out_distance);
 
 struct Tree {
     std::vector<Index> edges;  // (n - 1) x 2, lower index first, by length then indices
