@@ -239,6 +239,25 @@ def test_nearly_cocircular_points_at_the_filter_ranges(
         np.testing.assert_array_equal(scaled.simplices, reference.simplices)
 
 
+@pytest.mark.parametrize("small_first", [True, False], ids=["small_first", "large_first"])
+def test_the_error_bound_covers_every_insertion(
+    rng: np.random.Generator, small_first: bool
+) -> None:
+    # Nearly cocircular sets 2^20 apart in size, inserted one after the other: the second
+    # insertion's tests need the error bound of everything inserted so far, not that of the
+    # first batch nor of the second alone.
+    t = rng.uniform(0, 2 * np.pi, 200)
+    circle = np.stack([np.cos(t), np.sin(t)], axis=1)
+    first, second = circle * 2.0**-10, circle * 2.0**10
+    if not small_first:
+        first, second = second, first
+    tri = pdl.Delaunay(first)
+    tri.insert(second)
+    assert_valid_delaunay(tri)
+    fresh = pdl.Delaunay(np.concatenate([first, second]))
+    assert triangle_set(tri.simplices) == triangle_set(fresh.simplices)
+
+
 def test_exact_cocircular_points() -> None:
     circle = lattice_circle()
     tri = pdl.Delaunay(circle)
