@@ -417,7 +417,8 @@ def test_non_polygon_shapely_clip() -> None:
 def test_a_corner_computed_twice_does_not_cut_the_cell() -> None:
     # Found by hypothesis: with the duplicates, the cell of (2, 3) has one Voronoi vertex
     # computed from two cocircular triangles, 10 ulps apart. As a side of the convex cell that
-    # sliver pointed anywhere, cut away every domain edge, and the cell was kept whole.
+    # sliver pointed anywhere, cut away every domain edge, and the cell was kept whole; now
+    # tidy_convex drops the corner where the ring does not turn strictly left.
     domain = shapely.affinity.translate(shapely.affinity.scale(NOTCHED, 1.1, 1.1), -5.9137, -6.0419)
     points = np.array(
         [[-3, 5], [5, -3], [0, 5], [-4, 5], [5, 5], [2, 3], [5, 5], [5, 5], [5, 5]], dtype=float

@@ -383,13 +383,8 @@ bool clip_segment(const Ring& cell, Vec a, Vec b, Piece& piece) {
     const std::size_t k = cell.size();
     double scale = 0;  // of the cell: near the origin, the piece's own coordinates say nothing
     for (const Vec& v : cell) scale = std::max({scale, std::abs(v.x), std::abs(v.y)});
-    // A side as short as rounding (two computed corners of one Voronoi vertex, from cocircular
-    // triangles, that tidy left) points anywhere: as a half-plane it would cut the cell in two.
-    // Skipped, it moves the cell's boundary by no more than its own length.
-    const double short_side = 64 * std::numeric_limits<double>::epsilon() * scale;
     for (std::size_t q = 0; q < k; ++q) {
         const Vec side = cell[(q + 1) % k] - cell[q];
-        if (std::abs(side.x) <= short_side && std::abs(side.y) <= short_side) continue;
         const double g0 = cross(side, a - cell[q]), gd = cross(side, b - a);
         if (gd == 0) {
             // Outside, or along the cell's side against its direction: the domain lies outside
