@@ -5,6 +5,7 @@
 
 #include "arrays.hpp"
 #include "pydelaunay/proximity.hpp"
+#include "pydelaunay/spatial_sort.hpp"
 
 namespace pydelaunay {
 namespace {
@@ -140,12 +141,16 @@ py::tuple nearest_arrays(const PointArray& points, const IndexArray& edges) {
                           to_numpy(std::move(distance), {ssize(n)}));
 }
 
+// A permutation of the points that keeps near points near in the sequence (the insertion's
+// Hilbert order), so that consecutive searches reuse what the previous ones brought into cache.
 py::array_t<Index> order_array(const PointArray& points) {
     require_points(points, "points");
     std::vector<Index> order;
     {
         py::gil_scoped_release release;
-        spatial_order(points.data(), static_cast<std::size_t>(points.shape(0)), order);
+        const std::vector<std::uint32_t> curve =
+            hilbert_order(points.data(), static_cast<std::size_t>(points.shape(0)));
+        order.assign(curve.begin(), curve.end());
     }
     const std::size_t n = order.size();
     return to_numpy(std::move(order), {ssize(n)});

@@ -292,41 +292,6 @@ void nearest_by_triangles(const double* xy, const Index* simplices, const Index*
     });
 }
 
-void spatial_order(const double* xy, std::size_t n, std::vector<Index>& order) {
-    // Morton (Z-order) keys of 16 bits per axis over the bounding box; two stable 16-bit
-    // counting passes sort them.
-    double lo[2] = {kInf, kInf}, hi[2] = {-kInf, -kInf};
-    for (std::size_t i = 0; i < n; ++i)
-        for (int c = 0; c < 2; ++c)
-            lo[c] = std::min(lo[c], xy[2 * i + c]), hi[c] = std::max(hi[c], xy[2 * i + c]);
-    auto spread = [](std::uint32_t x) {
-        x = (x | (x << 8)) & 0x00FF00FFu;
-        x = (x | (x << 4)) & 0x0F0F0F0Fu;
-        x = (x | (x << 2)) & 0x33333333u;
-        return (x | (x << 1)) & 0x55555555u;
-    };
-    std::vector<std::uint32_t> key(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        std::uint32_t cell[2];
-        for (int c = 0; c < 2; ++c) {
-            const double span = hi[c] - lo[c];
-            const double t = span > 0 ? (xy[2 * i + c] - lo[c]) / span : 0.0;
-            cell[c] = static_cast<std::uint32_t>(std::min(65535.0, std::max(0.0, t * 65536.0)));
-        }
-        key[i] = spread(cell[0]) | (spread(cell[1]) << 1);
-    }
-    std::vector<Index> from(n), to(n);
-    std::iota(from.begin(), from.end(), 0);
-    for (int shift = 0; shift < 32; shift += 16) {
-        std::vector<std::size_t> count(65537, 0);
-        for (const Index i : from) ++count[((key[i] >> shift) & 0xFFFFu) + 1];
-        std::partial_sum(count.begin(), count.end(), count.begin());
-        for (const Index i : from) to[count[(key[i] >> shift) & 0xFFFFu]++] = i;
-        std::swap(from, to);
-    }
-    order = std::move(from);
-}
-
 void knn(const double* xy, std::size_t n, Csr graph, Csr groups, const Index* label, const KnnQuery& query,
          std::size_t k, unsigned threads, Index* out_index, double* out_distance) {
     const std::size_t q = query.count;

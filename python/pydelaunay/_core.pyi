@@ -77,7 +77,7 @@ def nearest_by_triangles(
     """As nearest_by_edges, along the triangles' edges (dimension 2)."""
 
 def spatial_order(points: NDArray[np.float64]) -> NDArray[np.int32]:
-    """A Morton-order permutation of the points."""
+    """A Hilbert-order permutation of the points (as the insertion sorts them)."""
 
 def circumcircles(
     points: NDArray[np.float64], simplices: NDArray[np.int32]

@@ -46,10 +46,6 @@ void nearest_by_edges(const double* xy, const Index* edges, std::size_t m, std::
 void nearest_by_triangles(const double* xy, const Index* simplices, const Index* neighbors, std::size_t m,
                           std::size_t n, Index* nearest, double* distance);
 
-// A permutation of n points that keeps near points near in the sequence (Morton order), so
-// consecutive searches reuse what the previous ones brought into cache.
-void spatial_order(const double* xy, std::size_t n, std::vector<Index>& order);
-
 // Centre and radius of each triangle's circumcircle.
 void circumcircles(const double* xy, const Index* simplices, std::size_t m, double* center, double* radius);
 
