@@ -10,6 +10,8 @@
 #include <cmath>
 #include <limits>
 
+#include "pydelaunay/extent.hpp"
+
 namespace pydelaunay {
 namespace {
 
@@ -124,15 +126,9 @@ void median_hilbert_sort(const double* xy, std::uint32_t* begin, std::uint32_t* 
 
 // Hilbert keys of the points on a 2^16 x 2^16 grid over their bounding box.
 std::vector<HilbertKey> hilbert_keys(const double* xy, std::size_t n) {
-    double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin;
-    double ymin = xmin, ymax = -xmin;
-    for (std::size_t i = 0; i < n; ++i) {
-        xmin = std::min(xmin, xy[2 * i]);
-        xmax = std::max(xmax, xy[2 * i]);
-        ymin = std::min(ymin, xy[2 * i + 1]);
-        ymax = std::max(ymax, xy[2 * i + 1]);
-    }
-    const Quantizer qx(xmin, xmax), qy(ymin, ymax);
+    Extent box;
+    box.add(xy, n);
+    const Quantizer qx(box.xmin, box.xmax), qy(box.ymin, box.ymax);
     std::vector<HilbertKey> items(n);
     for (std::size_t i = 0; i < n; ++i)
         items[i] = {hilbert_index(qx(xy[2 * i]), qy(xy[2 * i + 1])), static_cast<std::uint32_t>(i)};

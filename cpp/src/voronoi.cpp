@@ -674,18 +674,27 @@ Ragged<double> convex_cells(const CellInput& in, const double* clip, std::size_t
     return out;
 }
 
-// Whether the convex counter-clockwise ring is an axis-aligned rectangle; then `box` is it.
-bool is_box(const Ring& ring, Vec& lo, Vec& hi) {
-    if (ring.size() != 4) return false;
+namespace {
+
+// The corners lo and hi of the smallest axis-aligned box around a ring with points.
+void bounding_box(const Ring& ring, Vec& lo, Vec& hi) {
     lo = hi = ring[0];
     for (const Vec& v : ring) {
         lo = {std::min(lo.x, v.x), std::min(lo.y, v.y)};
         hi = {std::max(hi.x, v.x), std::max(hi.y, v.y)};
     }
+}
+
+// Whether the convex counter-clockwise ring is an axis-aligned rectangle, lo to hi.
+bool is_box(const Ring& ring, Vec& lo, Vec& hi) {
+    if (ring.size() != 4) return false;
+    bounding_box(ring, lo, hi);
     for (const Vec& v : ring)
         if ((v.x != lo.x && v.x != hi.x) || (v.y != lo.y && v.y != hi.y)) return false;
     return lo.x < hi.x && lo.y < hi.y;
 }
+
+}  // namespace
 
 Ragged<double> triangulation_cells(const TriangulationView& tri, const double* clip, std::size_t k,
                                    std::vector<double>& areas) {
@@ -725,13 +734,9 @@ Ragged<double> triangulation_cells(const TriangulationView& tri, const double* c
         Index thread, start, length;
     };
     Buffer<Row> rows(tri.n);
-    Buffer<double> area(tri.n);
-    for (std::size_t v = 0; v < tri.n; ++v) {
-        if (start[v] < 0) {  // a duplicate: an empty cell (the fans write every other row)
-            rows[v] = {0, 0, 0};
-            area[v] = 0.0;
-        }
-    }
+    for (std::size_t v = 0; v < tri.n; ++v)
+        if (start[v] < 0) rows[v] = {0, 0, 0};  // a duplicate: an empty cell (the fans write the rest)
+    areas.assign(tri.n, 0.0);
     for_each_fan(tri, start, [&](std::size_t t, std::size_t c) {
         Scratch& my = scratch[t];
         const Index v = tri.simplices[c];
@@ -763,7 +768,7 @@ Ragged<double> triangulation_cells(const TriangulationView& tri, const double* c
                       [&](std::size_t u) { return at(tri.xy, my.around[u]); }, clip_ring, my.cell, my.spare);
             cell = &my.cell;
         }
-        area[v] = cell->empty() ? 0.0 : signed_area(*cell);
+        areas[v] = cell->empty() ? 0.0 : signed_area(*cell);
         rows[v] = {static_cast<Index>(t), static_cast<Index>(my.buffer.size()),
                    static_cast<Index>(cell->size())};
         my.buffer.insert(my.buffer.end(), cell->begin(), cell->end());
@@ -780,7 +785,6 @@ Ragged<double> triangulation_cells(const TriangulationView& tri, const double* c
                         scratch[row.thread].buffer.data() + row.start, sizeof(Vec) * row.length);
         }
     });
-    areas.assign(area.begin(), area.end());
     return out;
 }
 
@@ -796,11 +800,8 @@ MultiPolygons clip_cells_to_domain(RaggedView<double> cells, std::size_t n, cons
         cell.clear();
         for (Index i = cells.offsets[c]; i < cells.offsets[c + 1]; ++i) cell.push_back(at(cells.values, i));
         if (cell.size() >= 3) {
-            Vec lo = cell[0], hi = cell[0];
-            for (const Vec& v : cell) {
-                lo = {std::min(lo.x, v.x), std::min(lo.y, v.y)};
-                hi = {std::max(hi.x, v.x), std::max(hi.y, v.y)};
-            }
+            Vec lo, hi;
+            bounding_box(cell, lo, hi);
             pieces.clear();
             grid.query(lo, hi, [&](Index edge) {
                 if (stamp[edge] == static_cast<Index>(c)) return;

@@ -10,7 +10,8 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
-#include <limits>
+
+#include "pydelaunay/extent.hpp"
 
 namespace pydelaunay {
 
@@ -19,22 +20,6 @@ using Index = std::int32_t;
 // Exact predicates, inexact constructions: every orientation and in-circle test is exact.
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = Kernel::Point_2;
-
-// The smallest axis-aligned box around some points; empty at first.
-struct Extent {
-    double xmin = std::numeric_limits<double>::infinity(), ymin = xmin;
-    double xmax = -std::numeric_limits<double>::infinity(), ymax = xmax;
-
-    // Grows the box around n points (x, y interleaved).
-    void add(const double* xy, std::size_t n) {
-        for (std::size_t i = 0; i < n; ++i) {
-            xmin = std::min(xmin, xy[2 * i]);
-            xmax = std::max(xmax, xy[2 * i]);
-            ymin = std::min(ymin, xy[2 * i + 1]);
-            ymax = std::max(ymax, xy[2 * i + 1]);
-        }
-    }
-};
 
 // The kernel with semi-static filters for a triangulation's two hot predicates. Epick's static
 // filters derive an error bound for every orientation and in-circle test from the coordinate
