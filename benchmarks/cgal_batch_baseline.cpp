@@ -77,7 +77,7 @@ struct Run {
     std::size_t faces;  // finite faces, so the work cannot be optimized away and can be checked
 };
 
-// Without a traits to bind (Epick's own), `bound` does nothing.
+// Without a traits to bind (Epick's own), `bind` does nothing.
 void bind(const InfoDelaunay&, const double*, std::size_t) {}
 void bind(FilteredDelaunay& dt, const double* xy, std::size_t n) {
     pydelaunay::Extent e;

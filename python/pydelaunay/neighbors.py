@@ -133,10 +133,10 @@ def _checked_k(k: Any, tri: Delaunay) -> int:
 
 def _self_search(tri: Delaunay, k: int) -> tuple[IndexArray, NDArray[np.float64]]:
     factor, pts = scaled(tri)
-    self_index = np.arange(tri.npoints, dtype=np.int32)
     order = tri._cached("spatial_order", lambda: _frozen(_core.spatial_order(tri.points)))
     if tri.dimension == 2 and tri.npoints == len(tri.vertices):
         return _spatial_self_search(tri, pts, factor, order, k)
+    self_index = np.arange(tri.npoints, dtype=np.int32)
     return _search(tri, pts, factor, pts, tri.vertex_of_point, self_index, k, order)
 
 
