@@ -479,7 +479,7 @@ def polygon_inputs() -> list[object]:
 
 
 def single_polygon(polygon: object, **kwargs: object) -> pdl.ConstrainedDelaunay:
-    from pydelaunay.batch import _polygon_parts
+    from pydelaunay.batch.polygons import _polygon_parts
 
     exterior, holes = _polygon_parts(polygon)
     return pdl.triangulate_polygon(exterior, holes, **kwargs)  # type: ignore[arg-type]
@@ -633,7 +633,7 @@ def test_the_gil_is_released_while_the_batch_runs() -> None:
     ],
 )
 def test_core_errors_keep_their_type(kind: str, error: type[Exception]) -> None:
-    from pydelaunay.batch import _raise_first
+    from pydelaunay.batch._base import _raise_first
 
     with pytest.raises(error, match=r"^sets\[12\]: "):
         _raise_first([(2, kind, "what happened", 0, 1, 0.5, 0.5, 1)], 10, "sets")

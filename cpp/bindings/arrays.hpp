@@ -30,6 +30,29 @@ py::array_t<T> to_numpy(std::vector<T, A>&& values, std::vector<py::ssize_t> sha
     return py::array_t<T>(std::move(shape), owner->data(), capsule);
 }
 
+// Exposes the vector field `field` of a bound result class as a read-only numpy array of rows
+// of `width` values ((rows,) for width 1): a view into the C++ object, which the array keeps
+// alive, so nothing is copied. One line per field (PythonCDT's def_array):
+//     py::class_<FaceArrays> cls(m, "FaceArrays");
+//     def_array(cls, "simplices", &FaceArrays::simplices, 3, "(m, 3) counter-clockwise triangles");
+template <class Owner, class Vector>
+void def_array(py::class_<Owner>& cls, const char* name, Vector Owner::*field, py::ssize_t width,
+               const char* doc = nullptr) {
+    using T = typename Vector::value_type;
+    cls.def_property_readonly(
+        name,
+        [field, width](const py::object& self) {
+            const Vector& values = self.cast<const Owner&>().*field;
+            const auto rows = static_cast<py::ssize_t>(values.size()) / width;
+            std::vector<py::ssize_t> shape{rows};
+            if (width != 1) shape.push_back(width);
+            py::array_t<T> out(std::move(shape), values.data(), self);
+            py::detail::array_proxy(out.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+            return out;
+        },
+        doc);
+}
+
 // Reports progress(done) when `progress` is not None, and turns a pending Ctrl-C into
 // KeyboardInterrupt when `check_interrupts` (signals reach only the main thread), taking the GIL
 // back for that moment. Neither: no report at all, so other threads never wait for the GIL.

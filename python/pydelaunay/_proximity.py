@@ -9,7 +9,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .delaunay import Delaunay, IndexArray, _frozen
+from ._arrays import IndexArray, _frozen
+from .delaunay import Delaunay
 
 __all__ = ["bounds", "duplicate_groups", "point_bounds", "scale_factor", "scaled", "triangulation"]
 

@@ -11,11 +11,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _core
+from ._arrays import IndexArray, _frozen, _query_points, triangle_areas
 from ._validation import as_points, as_segments
 
 __all__ = ["ConstrainedDelaunay", "IntersectingConstraintsError", "triangulate_polygon"]
 
-IndexArray = NDArray[np.int32]
 Domain = Literal["hull", "enclosed", "nesting"]
 
 #: Beyond this smallest angle CGAL's mesher is not guaranteed to terminate (arcsin(1/(2*sqrt 2))).
@@ -24,11 +24,6 @@ GUARANTEED_MIN_ANGLE = math.degrees(math.asin(1 / (2 * math.sqrt(2))))
 
 class IntersectingConstraintsError(ValueError):
     """Two input segments cross or overlap, and ``on_intersection="raise"`` was asked for."""
-
-
-def _frozen(a: NDArray[Any]) -> NDArray[Any]:
-    a.flags.writeable = False
-    return a
 
 
 class ConstrainedDelaunay:
@@ -229,10 +224,7 @@ class ConstrainedDelaunay:
     @property
     def areas(self) -> NDArray[np.float64]:
         """Area of each triangle."""
-        p = self._points[self.simplices]
-        d1, d2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
-        area: NDArray[np.float64] = 0.5 * (d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0])
-        return area
+        return triangle_areas(self._points, self.simplices)
 
     @property
     def angles(self) -> NDArray[np.float64]:
@@ -302,8 +294,6 @@ class ConstrainedDelaunay:
 
     def find_simplex(self, xi: Any) -> IndexArray:
         """Row of a domain triangle containing each query point; -1 outside the domain."""
-        from .delaunay import _query_points
-
         flat, shape = _query_points(xi)
         found: IndexArray = self._core.find_simplex(flat)
         return found.reshape(shape)

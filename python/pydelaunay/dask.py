@@ -21,7 +21,8 @@ import numpy as np
 import pandas as pd
 from dask.delayed import delayed
 
-from .batch import DelaunayBatch, Errors, triangulate_many
+from .batch import DelaunayBatch, triangulate_many
+from .batch._packing import Errors
 
 __all__ = ["compute_batch", "triangulate_array", "triangulate_bag", "triangulate_dataframe"]
 

@@ -9,6 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _core
+from ._arrays import IndexArray, _frozen, _query_points
 from ._progress import Progress, ProgressArg, on_main_thread
 from ._validation import as_points
 
@@ -18,27 +19,7 @@ if TYPE_CHECKING:
 
 __all__ = ["Delaunay"]
 
-IndexArray = NDArray[np.int32]
 T = TypeVar("T")
-
-
-def _frozen(a: NDArray[Any]) -> NDArray[Any]:
-    a.flags.writeable = False
-    return a
-
-
-def _query_points(xi: Any) -> tuple[NDArray[np.float64], tuple[int, ...]]:
-    """Query points ``xi`` of shape (..., 2) as validated (q, 2) points, and the shape (...)."""
-    try:
-        shape: tuple[int, ...] | None = np.shape(xi)
-    except ValueError:
-        shape = None  # ragged: as_points names the bad row
-    if shape == (0,):
-        shape = (0, 2)
-    if shape is not None and (len(shape) == 0 or shape[-1] != 2):
-        raise ValueError(f"xi must have shape (..., 2), got shape {shape}")
-    flat = as_points(xi if shape is None or len(shape) == 2 else np.reshape(xi, (-1, 2)), "xi")
-    return flat, (len(flat),) if shape is None else shape[:-1]
 
 
 class Delaunay:

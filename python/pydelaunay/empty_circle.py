@@ -18,9 +18,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _core
+from ._arrays import IndexArray, _frozen
 from ._proximity import Box, bounds, point_bounds, scaled, triangulation
 from .constrained import ConstrainedDelaunay, polygon_domain
-from .delaunay import Delaunay, IndexArray, _frozen
+from .delaunay import Delaunay
 
 __all__ = ["LargestEmptyCircle", "largest_empty_circle"]
 

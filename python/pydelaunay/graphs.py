@@ -15,8 +15,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _core
+from ._arrays import IndexArray, _frozen
 from ._proximity import scaled, triangulation
-from .delaunay import Delaunay, IndexArray, _frozen
+from .delaunay import Delaunay
 
 __all__ = [
     "Graph",

@@ -16,9 +16,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _core
+from ._arrays import IndexArray, _frozen
 from ._proximity import duplicate_groups, scaled, triangulation
 from ._validation import as_points
-from .delaunay import Delaunay, IndexArray, _frozen
+from .delaunay import Delaunay
 
 __all__ = ["knn", "nearest_neighbors"]
 

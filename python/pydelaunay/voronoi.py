@@ -14,8 +14,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _core
+from ._arrays import _frozen
 from .constrained import ConstrainedDelaunay, polygon_domain
-from .delaunay import Delaunay, _frozen
+from .delaunay import Delaunay
 
 __all__ = ["Voronoi", "VoronoiCells"]
 

@@ -1,0 +1,187 @@
+"""What Delaunay and polygon batches share: ragged arrays, errors, indexing, slicing, pickling."""
+
+from __future__ import annotations
+
+import operator
+from collections.abc import Iterator, Sequence
+from typing import Any, ClassVar, TypeVar
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .. import _core
+from .._arrays import IndexArray, OffsetArray, _frozen
+from ..constrained import IntersectingConstraintsError, _raise_on_crossings
+from ._packing import _Packed
+
+B = TypeVar("B", bound="_Batch")
+
+_ERROR_TYPES: dict[str, type[Exception]] = {
+    "value": ValueError,
+    "cgal": _core.CGALError,
+    "memory": MemoryError,
+    "intersection": IntersectingConstraintsError,
+}
+
+
+class _Batch:
+    """What Delaunay and polygon batches share: ragged arrays, errors, indexing, pickling."""
+
+    #: The ragged arrays of the batch, by name (pickled as they are: no per-set objects).
+    _arrays: tuple[str, ...] = (
+        "points",
+        "point_offsets",
+        "simplices",
+        "simplex_offsets",
+        "neighbors",
+    )
+
+    #: The offsets that each ragged array goes with; the other arrays have one row per set.
+    _offsets_of: ClassVar[dict[str, str]] = {
+        "points": "point_offsets",
+        "simplices": "simplex_offsets",
+        "neighbors": "simplex_offsets",
+    }
+
+    points: NDArray[np.float64]
+    point_offsets: OffsetArray
+    simplices: IndexArray
+    simplex_offsets: OffsetArray
+    neighbors: IndexArray
+    vertex_of_point: IndexArray
+    errors: dict[int, str]
+    start: int
+
+    def _set_arrays(self, arrays: dict[str, NDArray[Any]]) -> None:
+        for name in self._arrays:
+            setattr(self, name, _frozen(arrays[name]))
+
+    def __len__(self) -> int:
+        return len(self.simplex_offsets) - 1
+
+    @property
+    def ok(self) -> NDArray[np.bool_]:
+        """Whether each set has a result (False where ``errors`` has its index)."""
+        out = np.ones(len(self), dtype=bool)
+        out[[k - self.start for k in self.errors]] = False
+        return out
+
+    def _index(self, i: int) -> int:
+        k = operator.index(i)
+        if not -len(self) <= k < len(self):
+            raise IndexError(f"set index {i} out of range for a batch of {len(self)}")
+        k %= len(self)
+        if self.start + k in self.errors:
+            raise ValueError(f"set {self.start + k} has no result: {self.errors[self.start + k]}")
+        return k
+
+    def _rows(self, name: str, offsets: OffsetArray, k: int) -> NDArray[Any]:
+        a: NDArray[Any] = getattr(self, name)
+        return a[offsets[k] : offsets[k + 1]]
+
+    def __iter__(self) -> Iterator[Any]:
+        for k in range(len(self)):
+            yield None if self.start + k in self.errors else self[k]
+
+    def __getitem__(self, i: int | slice) -> Any:
+        if isinstance(i, slice):
+            return self._slice(i)
+        return self._item(self._index(i))
+
+    def _item(self, k: int) -> Any:
+        raise NotImplementedError
+
+    def _slice(self: B, s: slice) -> B:
+        """Sets ``s`` (a contiguous range) as a batch of their own: views of this one's arrays,
+        with the offsets rebased, ``start`` and ``errors`` keeping their set indices."""
+        a, b, step = s.indices(len(self))
+        if step != 1:
+            raise ValueError(
+                f"a batch slice must be contiguous (step 1, not {step}); for other selections "
+                "use concatenate() of one-set slices"
+            )
+        b = max(a, b)
+        out = object.__new__(type(self))
+        arrays = {}
+        for name in self._arrays:
+            values = getattr(self, name)
+            if name.endswith("_offsets"):
+                arrays[name] = values[a : b + 1] - values[a]
+            elif name in self._offsets_of:
+                offsets = getattr(self, self._offsets_of[name])
+                arrays[name] = values[offsets[a] : offsets[b]]
+            else:
+                arrays[name] = values[a:b]
+        out._set_arrays(arrays)
+        out.start = self.start + a
+        out.errors = {k: m for k, m in self.errors.items() if out.start <= k < self.start + b}
+        return out
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = {name: getattr(self, name) for name in self._arrays}
+        state.update(errors=self.errors, start=self.start)
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self._set_arrays(state)
+        self.errors, self.start = state["errors"], state["start"]
+
+    @classmethod
+    def concatenate(cls: type[B], batches: Sequence[B]) -> B:
+        """One batch of the sets of several, in order (set indices run on across them).
+
+        Examples
+        --------
+        >>> import pydelaunay as pdl
+        >>> a = pdl.triangulate_many([[[0, 0], [1, 0], [0, 1]]])
+        >>> b = pdl.triangulate_many([[[0, 0], [1, 0], [0, 1], [1, 1]]])
+        >>> len(pdl.DelaunayBatch.concatenate([a, b]).simplices)
+        3
+        """
+        if not batches:
+            raise ValueError("batches must hold at least one batch")
+        out = object.__new__(cls)
+        arrays = {}
+        for name in cls._arrays:
+            parts = [getattr(b, name) for b in batches]
+            if name.endswith("_offsets"):
+                ends = np.cumsum([0] + [p[-1] for p in parts[:-1]])
+                parts = [parts[0]] + [p[1:] + e for p, e in zip(parts[1:], ends[1:])]
+            arrays[name] = np.concatenate(parts)
+        out._set_arrays(arrays)
+        out.start = batches[0].start
+        out.errors = {}
+        offset = 0
+        for b in batches:
+            out.errors.update({offset + k - b.start: m for k, m in b.errors.items()})
+            offset += len(b)
+        out.errors = {out.start + k: m for k, m in out.errors.items()}
+        return out
+
+
+def _raise_first(errors: list[tuple[Any, ...]], start: int, name: str) -> None:
+    """Raise the batch's first error from the core, as its own type, naming the set."""
+    k, kind, message, first, second, x, y, count = errors[0]
+    if kind == "intersection":
+        message = _crossing_message(first, second, x, y, count)
+    raise _ERROR_TYPES.get(kind, RuntimeError)(f"{name}[{start + k}]: {message}")
+
+
+def _crossing_message(first: int, second: int, x: float, y: float, count: int) -> str:
+    """The message triangulate_polygon gives for crossing rings."""
+    try:
+        _raise_on_crossings([(first, second, x, y)] * count)
+    except IntersectingConstraintsError as exc:
+        return str(exc)
+    raise AssertionError("unreachable")  # pragma: no cover
+
+
+def _core_errors(found: list[tuple[Any, ...]], packed: _Packed, name: str) -> dict[int, str]:
+    if found and not packed.collect:
+        _raise_first(found, packed.start, name)
+    errors = dict(packed.errors)
+    for k, kind, message, first, second, x, y, count in found:
+        if kind == "intersection":
+            message = _crossing_message(first, second, x, y, count)
+        errors[packed.start + k] = f"{name}[{packed.start + k}]: {message}"
+    return dict(sorted(errors.items()))
