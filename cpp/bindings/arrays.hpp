@@ -30,27 +30,48 @@ py::array_t<T> to_numpy(std::vector<T, A>&& values, std::vector<py::ssize_t> sha
     return py::array_t<T>(std::move(shape), owner->data(), capsule);
 }
 
-// Exposes the vector field `field` of a bound result class as a read-only numpy array of rows
-// of `width` values ((rows,) for width 1): a view into the C++ object, which the array keeps
-// alive, so nothing is copied. One line per field (PythonCDT's def_array):
+// A read-only numpy view of `values` as rows of `width` ((rows,) for width 1), kept alive by
+// `owner`, the Python object that holds them: nothing is copied.
+template <class Vector>
+py::array_t<typename Vector::value_type> readonly_view(const Vector& values, py::ssize_t width,
+                                                       const py::object& owner) {
+    const auto rows = static_cast<py::ssize_t>(values.size()) / width;
+    std::vector<py::ssize_t> shape{rows};
+    if (width != 1) shape.push_back(width);
+    py::array_t<typename Vector::value_type> out(std::move(shape), values.data(), owner);
+    py::detail::array_proxy(out.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+    return out;
+}
+
+// Exposes the vector field `field` of a bound result class as a read-only array property (a
+// view into the C++ object, see readonly_view). One line per field (PythonCDT's def_array):
 //     py::class_<FaceArrays> cls(m, "FaceArrays");
 //     def_array(cls, "simplices", &FaceArrays::simplices, 3, "(m, 3) counter-clockwise triangles");
 template <class Owner, class Vector>
 void def_array(py::class_<Owner>& cls, const char* name, Vector Owner::*field, py::ssize_t width,
                const char* doc = nullptr) {
-    using T = typename Vector::value_type;
     cls.def_property_readonly(
         name,
         [field, width](const py::object& self) {
-            const Vector& values = self.cast<const Owner&>().*field;
-            const auto rows = static_cast<py::ssize_t>(values.size()) / width;
-            std::vector<py::ssize_t> shape{rows};
-            if (width != 1) shape.push_back(width);
-            py::array_t<T> out(std::move(shape), values.data(), self);
-            py::detail::array_proxy(out.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
-            return out;
+            return readonly_view(self.cast<const Owner&>().*field, width, self);
         },
         doc);
+}
+
+// The same for a ragged field (anything with `values` and `offsets` vectors): two properties,
+// the rows of `width` values and their offsets (set k's rows are offsets[k] to offsets[k + 1]).
+template <class Owner, class Rows>
+void def_ragged(py::class_<Owner>& cls, const char* values_name, const char* offsets_name, Rows Owner::*field,
+                py::ssize_t width, const char* doc = nullptr) {
+    cls.def_property_readonly(
+        values_name,
+        [field, width](const py::object& self) {
+            return readonly_view((self.cast<const Owner&>().*field).values, width, self);
+        },
+        doc);
+    cls.def_property_readonly(offsets_name, [field](const py::object& self) {
+        return readonly_view((self.cast<const Owner&>().*field).offsets, 1, self);
+    });
 }
 
 // Reports progress(done) when `progress` is not None, and turns a pending Ctrl-C into
