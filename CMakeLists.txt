@@ -25,15 +25,19 @@ add_library(pydelaunay_core STATIC
   cpp/src/batch.cpp
   cpp/src/batch_polygons.cpp
   cpp/src/constrained.cpp
+  cpp/src/convex_cells.cpp
   cpp/src/delaunay.cpp
+  cpp/src/domain_cells.cpp
+  cpp/src/empty_circle.cpp
+  cpp/src/graphs.cpp
   cpp/src/insertion.cpp
+  cpp/src/neighbors.cpp
   cpp/src/parallel.cpp
   cpp/src/predicates.cpp
-  cpp/src/proximity.cpp
   cpp/src/refine.cpp
   cpp/src/rings.cpp
   cpp/src/spatial_sort.cpp
-  cpp/src/voronoi.cpp)
+  cpp/src/voronoi_topology.cpp)
 target_include_directories(pydelaunay_core PUBLIC cpp/include)
 target_link_libraries(pydelaunay_core PUBLIC CGAL::CGAL Threads::Threads)
 target_compile_options(pydelaunay_core PRIVATE -Wall -Wextra)
@@ -49,8 +53,10 @@ pybind11_add_module(_core
   cpp/bindings/bind_batch.cpp
   cpp/bindings/bind_constrained.cpp
   cpp/bindings/bind_delaunay.cpp
+  cpp/bindings/bind_empty_circle.cpp
+  cpp/bindings/bind_graphs.cpp
+  cpp/bindings/bind_neighbors.cpp
   cpp/bindings/bind_predicates.cpp
-  cpp/bindings/bind_proximity.cpp
   cpp/bindings/bind_voronoi.cpp)
 target_link_libraries(_core PRIVATE pydelaunay_core)
 target_compile_options(_core PRIVATE -Wall -Wextra)

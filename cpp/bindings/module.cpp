@@ -8,8 +8,10 @@ namespace pydelaunay {
 void bind_batch(py::module_& m);
 void bind_constrained(py::module_& m);
 void bind_delaunay(py::module_& m);
+void bind_empty_circle(py::module_& m);
+void bind_graphs(py::module_& m);
+void bind_neighbors(py::module_& m);
 void bind_predicates(py::module_& m);
-void bind_proximity(py::module_& m);
 void bind_voronoi(py::module_& m);
 }  // namespace pydelaunay
 
@@ -20,7 +22,9 @@ PYBIND11_MODULE(_core, m) {
     pydelaunay::bind_delaunay(m);
     pydelaunay::bind_constrained(m);
     pydelaunay::bind_predicates(m);
-    pydelaunay::bind_proximity(m);
+    pydelaunay::bind_graphs(m);
+    pydelaunay::bind_neighbors(m);
+    pydelaunay::bind_empty_circle(m);
     pydelaunay::bind_voronoi(m);
     pydelaunay::bind_batch(m);
 }

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "pydelaunay/predicates.hpp"
+#include "pydelaunay/union_find.hpp"
 
 namespace pydelaunay {
 
@@ -162,16 +163,17 @@ bool snap_near_points(std::vector<Ring>& rings, double tol) {
     for (const Ring& ring : rings) points.insert(points.end(), ring.begin(), ring.end());
     std::sort(points.begin(), points.end(), before);
     points.erase(std::unique(points.begin(), points.end(), same), points.end());
-    std::vector<std::size_t> parent(points.size());
-    std::iota(parent.begin(), parent.end(), 0);
+    UnionFind near_points(points.size());
     auto root = [&](std::size_t i) {
-        while (parent[i] != i) i = parent[i] = parent[parent[i]];
-        return i;
+        return static_cast<std::size_t>(near_points.find(static_cast<Index>(i)));
     };
     bool any = false;
     for (std::size_t i = 0; i < points.size(); ++i)
         for (std::size_t j = i + 1; j < points.size() && points[j].x - points[i].x <= tol; ++j)
-            if (std::abs(points[j].y - points[i].y) <= tol) parent[root(j)] = root(i), any = true;
+            if (std::abs(points[j].y - points[i].y) <= tol) {
+                near_points.join(static_cast<Index>(j), static_cast<Index>(i));
+                any = true;
+            }
     if (!any) return false;
     std::vector<Vec> snapped(points.size());
     std::vector<int> roundness(points.size(), -1);

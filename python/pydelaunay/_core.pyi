@@ -35,14 +35,72 @@ def in_diametral_circle(
     a: NDArray[np.float64], b: NDArray[np.float64], c: NDArray[np.float64]
 ) -> NDArray[np.int8]: ...
 
-# Proximity over the Delaunay graph in compressed rows (cpp/src/proximity.cpp).
+class _pybind11_type(type):
+    """The metaclass of pybind11's classes (pybind11_builtins.pybind11_type)."""
+
+class _Result(metaclass=_pybind11_type):
+    """A result of the core: read-only array properties; pybind11 gives it no constructor (a
+    call raises TypeError)."""
+    def __init__(self, *args: Any, **kwargs: Any) -> None: ...
+
+# Graphs over a Delaunay triangulation (cpp/src/graphs.cpp).
+class Adjacency(_Result):
+    """A graph in compressed rows, each row ascending."""
+    @property
+    def indptr(self) -> NDArray[np.int32]: ...
+    @property
+    def indices(self) -> NDArray[np.int32]:
+        """The neighbours of v are indices[indptr[v]:indptr[v + 1]]."""
+
+class SpanningTree(_Result):
+    """A minimum spanning tree (or forest)."""
+    @property
+    def edges(self) -> NDArray[np.int32]:
+        """(t, 2) lower index first, by length then indices."""
+    @property
+    def lengths(self) -> NDArray[np.float64]:
+        """(t,) edge lengths."""
+
+class RelativeNeighborhood(_Result):
+    """Which candidate edges are relative-neighbourhood edges."""
+    @property
+    def keep(self) -> NDArray[np.uint8]:
+        """(m,) 1 for an edge kept."""
+    @property
+    def doubtful(self) -> NDArray[np.int32]:
+        """(d, 2) edge and point, kept, to decide exactly."""
+
+def adjacency(edges: NDArray[np.int32], n: int) -> Adjacency: ...
 def triangle_adjacency(
     simplices: NDArray[np.int32], neighbors: NDArray[np.int32], n: int
-) -> tuple[NDArray[np.int32], NDArray[np.int32]]:
+) -> Adjacency:
     """As adjacency, for the edges of the triangles (dimension 2)."""
 
-def adjacency(edges: NDArray[np.int32], n: int) -> tuple[NDArray[np.int32], NDArray[np.int32]]:
-    """Returns (indptr, indices), each row ascending."""
+def triangle_edges(simplices: NDArray[np.int32], neighbors: NDArray[np.int32]) -> NDArray[np.int32]:
+    """Each edge once, lower index first, in the order met row by row."""
+
+def tree_candidates(
+    points: NDArray[np.float64], simplices: NDArray[np.int32], neighbors: NDArray[np.int32]
+) -> NDArray[np.int32]:
+    """The Delaunay edges not strictly longest in a triangle: the candidates for an MST."""
+
+def euclidean_mst(points: NDArray[np.float64], edges: NDArray[np.int32]) -> SpanningTree: ...
+def relative_neighborhood_graph(
+    points: NDArray[np.float64],
+    indptr: NDArray[np.int32],
+    indices: NDArray[np.int32],
+    edges: NDArray[np.int32],
+) -> RelativeNeighborhood: ...
+
+# Nearest neighbours over the Delaunay graph (cpp/src/neighbors.cpp).
+class KnnResult(_Result):
+    """The k nearest points of each query, k per query in a row."""
+    @property
+    def indices(self) -> NDArray[np.int32]:
+        """(q * k,) nearest first; -1 where fewer than k."""
+    @property
+    def distances(self) -> NDArray[np.float64]:
+        """(q * k,) their distances; inf where -1."""
 
 def knn(
     points: NDArray[np.float64],
@@ -56,47 +114,41 @@ def knn(
     order: NDArray[np.int32] | None,
     k: int,
     labels: NDArray[np.int32] | None = None,
-) -> tuple[NDArray[np.int32], NDArray[np.float64]]:
-    """Returns (indices, distances), each (q, k); -1 and inf where fewer than k points. With
-    labels (no groups), vertex v is reported, and ties decided, as labels[v]."""
+) -> KnnResult:
+    """With labels (no groups), vertex v is reported, and ties decided, as labels[v]."""
 
-def triangle_edges(simplices: NDArray[np.int32], neighbors: NDArray[np.int32]) -> NDArray[np.int32]:
-    """Each edge once, lower index first, in the order met row by row."""
-
-def tree_candidates(
-    points: NDArray[np.float64], simplices: NDArray[np.int32], neighbors: NDArray[np.int32]
-) -> NDArray[np.int32]:
-    """The Delaunay edges not strictly longest in a triangle: the candidates for an MST."""
-
-def nearest_by_edges(
-    points: NDArray[np.float64], edges: NDArray[np.int32]
-) -> tuple[NDArray[np.int32], NDArray[np.float64]]: ...
+def nearest_by_edges(points: NDArray[np.float64], edges: NDArray[np.int32]) -> KnnResult: ...
 def nearest_by_triangles(
     points: NDArray[np.float64], simplices: NDArray[np.int32], neighbors: NDArray[np.int32]
-) -> tuple[NDArray[np.int32], NDArray[np.float64]]:
+) -> KnnResult:
     """As nearest_by_edges, along the triangles' edges (dimension 2)."""
 
 def spatial_order(points: NDArray[np.float64]) -> NDArray[np.int32]:
     """A Hilbert-order permutation of the points (as the insertion sorts them)."""
 
-def circumcircles(
-    points: NDArray[np.float64], simplices: NDArray[np.int32]
-) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Returns (centres (m, 2), radii (m,))."""
+# Candidates for the largest empty circle (cpp/src/empty_circle.cpp).
+class Circumcircles(_Result):
+    """The circumcircle of each triangle."""
+    @property
+    def centers(self) -> NDArray[np.float64]:
+        """(m, 2)"""
+    @property
+    def radii(self) -> NDArray[np.float64]:
+        """(m,)"""
 
-def minimum_spanning_tree(
-    points: NDArray[np.float64], edges: NDArray[np.int32]
-) -> tuple[NDArray[np.int32], NDArray[np.float64]]:
-    """Returns (edges, lengths), shortest first."""
+class Crossings(_Result):
+    """Each segment start and Voronoi-edge crossing."""
+    @property
+    def centers(self) -> NDArray[np.float64]:
+        """(c, 2) candidate centres."""
+    @property
+    def radii(self) -> NDArray[np.float64]:
+        """(c,) distance to the nearest point(s)."""
+    @property
+    def sites(self) -> NDArray[np.int32]:
+        """(c, 2) the two points equidistant there (-1 for a start)."""
 
-def relative_neighborhood(
-    points: NDArray[np.float64],
-    indptr: NDArray[np.int32],
-    indices: NDArray[np.int32],
-    edges: NDArray[np.int32],
-) -> tuple[NDArray[np.uint8], NDArray[np.int32]]:
-    """Returns (keep, doubtful (d, 2) pairs of edge and point to decide exactly)."""
-
+def circumcircles(points: NDArray[np.float64], simplices: NDArray[np.int32]) -> Circumcircles: ...
 def voronoi_crossings(
     points: NDArray[np.float64],
     simplices: NDArray[np.int32],
@@ -106,10 +158,8 @@ def voronoi_crossings(
     a: NDArray[np.float64],
     b: NDArray[np.float64],
     start: NDArray[np.int32],
-) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.int32]]:
-    """Returns (centres, radii, sites (c, 2)) of each segment start and Voronoi-edge crossing.
-
-    Walks the triangles when there are any, else the compressed rows."""
+) -> Crossings:
+    """Walks the triangles when there are any, else the compressed rows."""
 
 class ConstrainedCore:
     def __init__(self) -> None: ...
@@ -147,15 +197,66 @@ class ConstrainedCore:
     @property
     def number_of_points(self) -> int: ...
 
+# The Voronoi diagram and its cells (cpp/src/voronoi_topology.cpp, convex_cells.cpp,
+# domain_cells.cpp).
+class VoronoiTopology(_Result):
+    """The Voronoi diagram of a triangulation."""
+    @property
+    def triangle_vertex(self) -> NDArray[np.int32]:
+        """(m,) Voronoi vertex of each triangle."""
+    @property
+    def vertex_triangle(self) -> NDArray[np.int32]:
+        """(v,) the lowest triangle of each Voronoi vertex."""
+    @property
+    def vertices(self) -> NDArray[np.float64]:
+        """(v, 2) circumcentres."""
+    @property
+    def ridge_points(self) -> NDArray[np.int32]:
+        """(r, 2) the two points of each ridge."""
+    @property
+    def ridge_vertices(self) -> NDArray[np.int32]:
+        """(r, 2) the two Voronoi vertices of each ridge, -1 first for a ray."""
+    @property
+    def region_vertices(self) -> NDArray[np.int32]:
+        """Each point's Voronoi vertices counter-clockwise, -1 first when unbounded."""
+    @property
+    def region_offsets(self) -> NDArray[np.int32]: ...
+
+class Cells(_Result):
+    """One counter-clockwise ring per site, empty where its cell is."""
+    @property
+    def coords(self) -> NDArray[np.float64]:
+        """(total, 2) ring points, site after site."""
+    @property
+    def offsets(self) -> NDArray[np.int32]: ...
+    @property
+    def areas(self) -> NDArray[np.float64]:
+        """(n,) the area of each cell."""
+
+class MultiPolygons(_Result):
+    """Cells with holes and parts, nested as in GeoArrow."""
+    @property
+    def cell_offsets(self) -> NDArray[np.int32]:
+        """(n + 1,) into the parts."""
+    @property
+    def part_offsets(self) -> NDArray[np.int32]:
+        """(p + 1,) into the rings."""
+    @property
+    def ring_offsets(self) -> NDArray[np.int32]:
+        """(r + 1,) into the coordinates."""
+    @property
+    def coords(self) -> NDArray[np.float64]:
+        """(total, 2) ring points."""
+    @property
+    def areas(self) -> NDArray[np.float64]:
+        """(n,) the area of each cell, holes subtracted."""
+
 def voronoi_topology(
     points: NDArray[np.float64],
     simplices: NDArray[np.int32],
     neighbors: NDArray[np.int32],
     vertex_of_point: NDArray[np.int32],
-) -> dict[str, NDArray[Any]]:
-    """triangle_vertex, vertex_triangle, vertices, ridge_points, ridge_vertices, region_offsets,
-    region_vertices."""
-
+) -> VoronoiTopology: ...
 def convex_cells(
     points: NDArray[np.float64],
     neighbor_offsets: NDArray[np.int32],
@@ -164,16 +265,16 @@ def convex_cells(
     region_vertices: NDArray[np.int32],
     vertices: NDArray[np.float64],
     clip: NDArray[np.float64],
-) -> tuple[NDArray[np.int32], NDArray[np.float64], NDArray[np.float64]]:
-    """(offsets, coords, areas): each site's cell within the convex CCW ring clip."""
+) -> Cells:
+    """Each site's cell within the convex CCW ring clip."""
 
 def triangulation_cells(
     points: NDArray[np.float64],
     simplices: NDArray[np.int32],
     neighbors: NDArray[np.int32],
     clip: NDArray[np.float64],
-) -> tuple[NDArray[np.int32], NDArray[np.float64], NDArray[np.float64]]:
-    """(offsets, coords, areas): each point's cell within the convex CCW ring clip."""
+) -> Cells:
+    """Each point's cell within the convex CCW ring clip, straight from the triangles."""
 
 def clip_cells_to_domain(
     offsets: NDArray[np.int32],
@@ -181,14 +282,8 @@ def clip_cells_to_domain(
     domain_points: NDArray[np.float64],
     edges: NDArray[np.int32],
     probe_inside: NDArray[np.uint8],
-) -> tuple[
-    NDArray[np.int32],
-    NDArray[np.int32],
-    NDArray[np.int32],
-    NDArray[np.float64],
-    NDArray[np.float64],
-]:
-    """(cell_offsets, part_offsets, ring_offsets, coords, areas) of the cells in the domain."""
+) -> MultiPolygons:
+    """The convex cells (offsets, coords) intersected with the domain."""
 
 def worker_count(requested: int) -> int: ...
 def triangulate_many(

@@ -290,12 +290,10 @@ class Delaunay:
         # A counting sort in the core: linear time, where numpy would lexsort all 2e pairs;
         # straight from the triangles when there are some (the edge list would cost as much).
         if self._dimension == 2:
-            indptr, indices = _core.triangle_adjacency(
-                self._simplices, self._neighbors, self.npoints
-            )
+            graph = _core.triangle_adjacency(self._simplices, self._neighbors, self.npoints)
         else:
-            indptr, indices = _core.adjacency(self.edges, self.npoints)
-        return _frozen(indptr), _frozen(indices)
+            graph = _core.adjacency(self.edges, self.npoints)
+        return graph.indptr, graph.indices
 
     @property
     def vertex_to_simplex(self) -> IndexArray:

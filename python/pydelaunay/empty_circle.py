@@ -115,7 +115,7 @@ def _on_boundary(
         indptr = indices = np.zeros(1, dtype=np.int32)
     else:
         indptr, indices = tri.vertex_neighbor_vertices
-    xy, radius, _ = _core.voronoi_crossings(
+    crossings = _core.voronoi_crossings(
         pts,
         tri.simplices,
         tri.neighbors,
@@ -125,6 +125,7 @@ def _on_boundary(
         np.ascontiguousarray(b * factor),
         np.ascontiguousarray(start, dtype=np.int32),
     )
+    xy, radius = crossings.centers, crossings.radii
     # Segments may run either way round a corner: a corner that starts none is an end.
     ends = np.ascontiguousarray(b)
     nearest = tri.nearest_vertex(ends)
@@ -149,10 +150,10 @@ def _at_voronoi_vertex(
     if box is None:
         return center, radius
     factor, pts = scaled(tri)
-    cc, r = _core.circumcircles(pts, tri.simplices)
+    circles = _core.circumcircles(pts, tri.simplices)
+    cc, r = circles.centers, circles.radii
     if factor != 1.0:
-        cc /= factor
-        r /= factor
+        cc, r = cc / factor, r / factor
     # Outside the domain's box is outside the domain: that rules out the huge circles of the
     # slivers along the hull without a point location (and a rounded sliver's inf).
     lo, hi = box

@@ -184,9 +184,11 @@ def relative_neighborhood_graph(points: Any) -> Graph:
     gabriel = gabriel_graph(tri)
     _, pts = scaled(tri)
     indptr, indices = tri.vertex_neighbor_vertices
-    keep, doubtful = _core.relative_neighborhood(pts, indptr, indices, gabriel.edges)
-    keep = keep.view(bool)
-    for e, r in doubtful.tolist():  # near ties that rounding could decide either way: rare
+    rng = _core.relative_neighborhood_graph(pts, indptr, indices, gabriel.edges)
+    keep = rng.keep.view(bool)
+    if len(rng.doubtful):  # near ties that rounding could decide either way: rare
+        keep = keep.copy()
+    for e, r in rng.doubtful.tolist():
         p, q = gabriel.edges[e]
         pq = _exact_squared_distance(tri.points[p], tri.points[q])
         if all(_exact_squared_distance(tri.points[r], tri.points[s]) < pq for s in (p, q)):
@@ -234,7 +236,6 @@ def euclidean_mst(points: Any) -> SpanningTree:
     else:
         edges = tri.edges
     candidates = np.ascontiguousarray(np.concatenate([joins, edges]), dtype=np.int32)
-    edges, lengths = _core.minimum_spanning_tree(pts, candidates)
-    if factor != 1.0:
-        lengths /= factor
-    return SpanningTree(_frozen(edges), _frozen(lengths), tri.npoints)
+    tree = _core.euclidean_mst(pts, candidates)
+    lengths = tree.lengths if factor == 1.0 else _frozen(tree.lengths / factor)
+    return SpanningTree(tree.edges, lengths, tri.npoints)

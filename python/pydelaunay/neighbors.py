@@ -56,16 +56,20 @@ def nearest_neighbors(points: Any) -> tuple[IndexArray, NDArray[np.float64]]:
     tri = triangulation(points)
     factor, pts = scaled(tri)
     if tri.dimension == 2:  # straight from the triangles: building the edge list costs as much
-        index, distance = _core.nearest_by_triangles(pts, tri.simplices, tri.neighbors)
+        nearest = _core.nearest_by_triangles(pts, tri.simplices, tri.neighbors)
     else:
-        index, distance = _core.nearest_by_edges(pts, tri.edges)
+        nearest = _core.nearest_by_edges(pts, tri.edges)
+    index, distance = nearest.indices, nearest.distances
     if factor != 1.0:
-        distance /= factor
+        distance = _frozen(distance / factor)
     # Duplicates are not in the Delaunay graph: a twin's nearest point is the one kept in its
     # place (the group's lowest index), and the kept one's nearest is its lowest twin, unless
     # a Delaunay neighbour with a lower index is at distance 0 too (a subnormal difference
     # whose square underflows).
     twins = np.flatnonzero(tri.vertex_of_point != np.arange(tri.npoints)).astype(np.int32)
+    if len(twins) == 0:
+        return index, distance
+    index, distance = index.copy(), distance.copy()  # the core's results are read-only
     kept = tri.vertex_of_point[twins]
     groups, first_twin = np.unique(kept, return_index=True)
     for points_at, twin in ((twins, kept), (groups, twins[first_twin])):
@@ -73,7 +77,7 @@ def nearest_neighbors(points: Any) -> tuple[IndexArray, NDArray[np.float64]]:
         better = (distance[v] > 0) | (index[v] > twin)
         index[points_at] = np.where(better, twin, index[v])
         distance[points_at] = np.where(better, 0.0, distance[v])
-    return index, distance
+    return _frozen(index), _frozen(distance)
 
 
 def knn(points: Any, k: int, queries: Any = None) -> tuple[IndexArray, NDArray[np.float64]]:
@@ -150,11 +154,11 @@ def _spatial_self_search(
     and answers each query in its own row, so the results are those of the plain search."""
     new_index = np.empty(tri.npoints, dtype=np.int32)
     new_index[order] = np.arange(tri.npoints, dtype=np.int32)
-    indptr, indices = _core.triangle_adjacency(new_index[tri.simplices], tri.neighbors, tri.npoints)
-    index, distance = _core.knn(
+    graph = _core.triangle_adjacency(new_index[tri.simplices], tri.neighbors, tri.npoints)
+    found = _core.knn(
         np.ascontiguousarray(pts[order]),
-        indptr,
-        indices,
+        graph.indptr,
+        graph.indices,
         None,
         None,
         pts,
@@ -164,9 +168,7 @@ def _spatial_self_search(
         k,
         order,
     )
-    if factor != 1.0:
-        distance /= factor
-    return index, distance
+    return _unscaled(found, k, factor)
 
 
 def _search(
@@ -185,9 +187,15 @@ def _search(
     group_indices: IndexArray | None = None
     if tri.npoints > len(tri.vertices):  # duplicates: each kept vertex stands for its group
         group_indptr, group_indices = duplicate_groups(tri)
-    index, distance = _core.knn(
+    found = _core.knn(
         pts, indptr, indices, group_indptr, group_indices, queries, start, exclude, order, k
     )
-    if factor != 1.0:
-        distance /= factor
-    return index, distance
+    return _unscaled(found, k, factor)
+
+
+def _unscaled(
+    found: _core.KnnResult, k: int, factor: float
+) -> tuple[IndexArray, NDArray[np.float64]]:
+    """The core's (q * k,) rows as (q, k) indices and distances, in the points' own units."""
+    index, distance = found.indices.reshape(-1, k), found.distances.reshape(-1, k)
+    return index, distance if factor == 1.0 else _frozen(distance / factor)

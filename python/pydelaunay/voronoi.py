@@ -14,13 +14,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _core
-from ._arrays import _frozen
+from ._arrays import IndexArray, _frozen
 from .constrained import ConstrainedDelaunay, polygon_domain
 from .delaunay import Delaunay
 
 __all__ = ["Voronoi", "VoronoiCells"]
 
-IndexArray = NDArray[np.int32]
 FloatArray = NDArray[np.float64]
 
 
@@ -155,15 +154,10 @@ class Voronoi:
 
     def _init_planar(self, tri: Delaunay) -> None:
         topo = _core.voronoi_topology(tri.points, tri.simplices, tri.neighbors, tri.vertex_of_point)
-        self._vertices = _frozen(
-            _exact_where_overflowed(topo["vertices"], tri, topo["vertex_triangle"])
-        )
-        self._ridge_points: IndexArray = _frozen(topo["ridge_points"])
-        self._ridge_vertices: IndexArray = _frozen(topo["ridge_vertices"])
-        self._region_offsets, self._region_vertices = (
-            topo["region_offsets"],
-            topo["region_vertices"],
-        )
+        self._vertices = _frozen(_exact_where_overflowed(topo.vertices, tri, topo.vertex_triangle))
+        self._ridge_points: IndexArray = topo.ridge_points
+        self._ridge_vertices: IndexArray = topo.ridge_vertices
+        self._region_offsets, self._region_vertices = topo.region_offsets, topo.region_vertices
 
     def _init_linear(self, tri: Delaunay, kept: NDArray[np.bool_]) -> None:
         """Collinear sites, one site or none: parallel ridges, no vertices."""
@@ -263,11 +257,12 @@ class Voronoi:
         """
         box = _clip_box(clip)
         if box is not None:
-            return VoronoiCells.from_rings(*self._convex_cells(box))
+            rings = self._convex_cells(box)
+            return VoronoiCells.from_rings(rings.offsets, rings.coords, rings.areas)
         return self._domain_cells(polygon_domain(clip, "clip"))
 
-    def _convex_cells(self, ring: FloatArray) -> tuple[IndexArray, FloatArray, FloatArray]:
-        """(offsets, coords, areas) of each site's cell within a convex ring."""
+    def _convex_cells(self, ring: FloatArray) -> _core.Cells:
+        """Each site's cell within a convex ring."""
         tri = self.delaunay
         if tri.dimension == 2:
             return _core.triangulation_cells(tri.points, tri.simplices, tri.neighbors, ring)
@@ -293,7 +288,8 @@ class Voronoi:
         # extreme edges and corners off the cells' sides, where they would run along them.
         lo, hi = ends.min(axis=0), ends.max(axis=0)
         pad = 0.125 * (hi - lo)
-        offsets, coords, _ = self._convex_cells(_box_ring(*(lo - pad), *(hi + pad)))
+        rings = self._convex_cells(_box_ring(*(lo - pad), *(hi + pad)))
+        offsets, coords = rings.offsets, rings.coords
         counts = np.diff(offsets)
         sums = np.stack(
             [np.bincount(_segment_ids(offsets), coords[:, k], len(counts)) for k in (0, 1)],
@@ -304,7 +300,9 @@ class Voronoi:
         parts = _core.clip_cells_to_domain(
             offsets, coords, np.ascontiguousarray(cdt.points), edges, probe
         )
-        return VoronoiCells(*parts)
+        return VoronoiCells(
+            parts.cell_offsets, parts.part_offsets, parts.ring_offsets, parts.coords, parts.areas
+        )
 
     def plot(self, ax: Any = None, **kwargs: Any) -> Any:
         """Draw the ridges (rays to the edge of the view) and the sites with matplotlib.
@@ -331,8 +329,12 @@ def _exact_circumcenter(corners: FloatArray) -> tuple[float, float]:
 def _exact_where_overflowed(centers: FloatArray, tri: Delaunay, triangle: IndexArray) -> FloatArray:
     """Circumcentres of triangles too flat for float arithmetic (the determinant rounded to
     zero), computed again exactly. They are few: slivers one ulp off a line. ``triangle`` is
-    the triangle of each centre."""
-    for k in np.flatnonzero(~np.isfinite(centers).all(axis=1)):
+    the triangle of each centre. ``centers`` is the core's read-only view: copied only then."""
+    overflowed = np.flatnonzero(~np.isfinite(centers).all(axis=1))
+    if len(overflowed) == 0:
+        return centers
+    centers = centers.copy()
+    for k in overflowed:
         centers[k] = _exact_circumcenter(tri.points[tri.simplices[triangle[k]]])
     return centers
 

@@ -8,12 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "pydelaunay/index.hpp"
 #include "pydelaunay/parallel.hpp"
 
 namespace pydelaunay {
-
-using Index = std::int32_t;
-using Offset = std::int64_t;
 
 // Set k is the points [offsets[k], offsets[k + 1]) of xy (x, y interleaved), offsets[0] == 0.
 // A set with skip[k] != 0 (already known to be bad) is left out: no faces, vertex_of_point -1.
@@ -29,13 +27,9 @@ struct RaggedSets {
     bool skipped(std::size_t k) const { return skip != nullptr && skip[k] != 0; }
 };
 
-// Per-set rows of one output, concatenated in set order; set k's rows are
-// values[width * offsets[k] .. width * offsets[k + 1]).
+// Per-set rows of one output, concatenated in set order (set k is row k of the Ragged).
 template <class T>
-struct RaggedRows {
-    std::vector<T> values;
-    std::vector<Offset> offsets;
-};
+using RaggedRows = Ragged<T, Offset, std::vector<T>>;
 
 enum class ErrorKind : std::uint8_t { value, cgal, memory, intersection, other };
 

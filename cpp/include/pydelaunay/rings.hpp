@@ -3,21 +3,14 @@
 // rings bounds. Plain C++ (the exact fallback links to predicates.cpp).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
 
+#include "pydelaunay/vec.hpp"
+
 namespace pydelaunay {
-
-struct Vec {
-    double x, y;
-};
-
-inline Vec operator-(Vec a, Vec b) { return {a.x - b.x, a.y - b.y}; }
-inline Vec operator+(Vec a, Vec b) { return {a.x + b.x, a.y + b.y}; }
-inline Vec operator*(double s, Vec a) { return {s * a.x, s * a.y}; }
-inline double cross(Vec a, Vec b) { return a.x * b.y - a.y * b.x; }
-inline double dot(Vec a, Vec b) { return a.x * b.x + a.y * b.y; }
 
 // A ring of points, not closed (the first point is not repeated).
 using Ring = std::vector<Vec>;
@@ -38,6 +31,24 @@ inline int orientation(Vec a, Vec b, Vec c) {
         if (-det > kBound * permanent) return -1;
     }
     return exact_orientation(a, b, c);
+}
+
+// The corners lo and hi of the smallest axis-aligned box around a ring with points.
+inline void bounding_box(const Ring& ring, Vec& lo, Vec& hi) {
+    lo = hi = ring[0];
+    for (const Vec& v : ring) {
+        lo = {std::min(lo.x, v.x), std::min(lo.y, v.y)};
+        hi = {std::max(hi.x, v.x), std::max(hi.y, v.y)};
+    }
+}
+
+// Appends the ring's points to (x, y) interleaved coordinates.
+template <class Coords>
+void append_ring(const Ring& ring, Coords& coords) {
+    for (const Vec& v : ring) {
+        coords.push_back(v.x);
+        coords.push_back(v.y);
+    }
 }
 
 // The signed area, positive counter-clockwise. Relative to the first point: far from the
