@@ -68,26 +68,12 @@ py::array_t<Offset> offsets_of(std::vector<Offset>&& offsets) {
     return to_numpy(std::move(offsets), {n});
 }
 
-py::dict triangulate_many_binding(const PointArray& points, const OffsetArray& offsets,
-                                  const std::optional<MaskArray>& skip, unsigned workers,
-                                  const py::object& progress, bool check_interrupts) {
+DelaunayBatch triangulate_many_binding(const PointArray& points, const OffsetArray& offsets,
+                                       const std::optional<MaskArray>& skip, unsigned workers,
+                                       const py::object& progress, bool check_interrupts) {
     const RaggedSets sets = ragged_sets(points, offsets, skip);
     const BatchPoll poll = progress_reporter(progress, check_interrupts);
-    DelaunayBatch b;
-    {
-        py::gil_scoped_release release;
-        b = triangulate_many(sets, workers, poll);
-    }
-    py::dict out;
-    out["vertex_of_point"] = rows(std::move(b.vertex_of_point), 1);
-    out["dimension"] = rows(std::move(b.dimension), 1);
-    out["simplices"] = rows(std::move(b.simplices.values), 3);
-    out["simplex_offsets"] = offsets_of(std::move(b.simplices.offsets));
-    out["neighbors"] = rows(std::move(b.neighbors), 3);
-    out["hull_vertices"] = rows(std::move(b.hull_vertices.values), 1);
-    out["hull_offsets"] = offsets_of(std::move(b.hull_vertices.offsets));
-    out["errors"] = error_list(b.errors);
-    return out;
+    return without_gil([&] { return triangulate_many(sets, workers, poll); });
 }
 
 py::dict triangulate_polygons_binding(const PointArray& points, const OffsetArray& point_offsets,
@@ -145,6 +131,14 @@ py::dict triangulate_polygons_binding(const PointArray& points, const OffsetArra
 }  // namespace
 
 void bind_batch(py::module_& m) {
+    py::class_<DelaunayBatch> delaunay(m, "DelaunayBatch", "triangulate_many's result: ragged rows per set.");
+    def_array(delaunay, "vertex_of_point", &DelaunayBatch::vertex_of_point, 1, "per point, local to its set");
+    def_array(delaunay, "dimensions", &DelaunayBatch::dimensions, 1,
+              "per set, -1 for a skipped or failed one");
+    def_ragged(delaunay, "simplices", "simplex_offsets", &DelaunayBatch::simplices, 3, "local point indices");
+    def_array(delaunay, "neighbors", &DelaunayBatch::neighbors, 3, "local rows, with the simplex offsets");
+    def_ragged(delaunay, "hull_loops", "hull_offsets", &DelaunayBatch::hull_loops, 1, "each set's hull loop");
+    delaunay.def_property_readonly("errors", [](const DelaunayBatch& b) { return error_list(b.errors); });
     m.def("triangulate_many", &triangulate_many_binding, py::arg("points").noconvert(),
           py::arg("offsets").noconvert(), py::arg("skip").noconvert() = py::none(), py::arg("workers") = 0,
           py::arg("progress") = py::none(), py::arg("check_interrupts") = false);

@@ -21,29 +21,29 @@ py::array_t<Index> run_query(const DelaunayCore& self, const PointArray& xi) {
     return to_numpy(std::move(out), {static_cast<py::ssize_t>(n)});
 }
 
-// Returns (vertex_of_point, simplices, neighbors, hull_vertices).
-py::tuple insert(DelaunayCore& self, const PointArray& points, Index first_index, const py::object& progress,
-                 bool check_interrupts) {
+FaceArrays insert(DelaunayCore& self, const PointArray& points, Index first_index, const py::object& progress,
+                  bool check_interrupts) {
     require_points(points, "points");
     const std::size_t n = static_cast<std::size_t>(points.shape(0));
-    std::vector<Index> vertex_of_point(n);
     const Progress report = progress_reporter(progress, check_interrupts);
-    FaceArrays faces;
-    {
-        py::gil_scoped_release release;
-        faces = self.insert(points.data(), n, first_index, vertex_of_point.data(), report);
-    }
-    const auto m = static_cast<py::ssize_t>(faces.simplices.size() / 3);
-    const auto h = static_cast<py::ssize_t>(faces.hull_vertices.size());
-    return py::make_tuple(to_numpy(std::move(vertex_of_point), {static_cast<py::ssize_t>(n)}),
-                          to_numpy(std::move(faces.simplices), {m, 3}),
-                          to_numpy(std::move(faces.neighbors), {m, 3}),
-                          to_numpy(std::move(faces.hull_vertices), {h}));
+    std::vector<Index> vertex_of_point(n);
+    FaceArrays out = without_gil(
+        [&] { return self.insert(points.data(), n, first_index, vertex_of_point.data(), report); });
+    out.vertex_of_point = std::move(vertex_of_point);
+    return out;
 }
 
 }  // namespace
 
 void bind_delaunay(py::module_& m) {
+    py::class_<FaceArrays> faces(m, "FaceArrays",
+                                 "DelaunayCore.insert's result: the faces, as scipy.spatial lays them out.");
+    def_array(faces, "simplices", &FaceArrays::simplices, 3, "(m, 3) counter-clockwise triangles");
+    def_array(faces, "neighbors", &FaceArrays::neighbors, 3,
+              "(m, 3) the row opposite each corner, -1 on the hull");
+    def_array(faces, "hull_loop", &FaceArrays::hull_loop, 1, "the counter-clockwise loop of hull vertices");
+    def_array(faces, "vertex_of_point", &FaceArrays::vertex_of_point, 1, "the vertex of each point inserted");
+
     py::class_<DelaunayCore>(m, "DelaunayCore")
         .def(py::init<>())
         .def("copy",

@@ -22,7 +22,7 @@ DelaunayBatch triangulate_many(const RaggedSets& sets, unsigned workers, const B
     const std::size_t block_size = block_size_for(sets, workers);
     DelaunayBatch out;
     out.vertex_of_point.assign(sets.total(), -1);
-    out.dimension.assign(sets.count, -1);
+    out.dimensions.assign(sets.count, -1);
     RaggedBuilder<Index> simplices(sets.count, block_size, 3), neighbors(sets.count, block_size, 3),
         hulls(sets.count, block_size, 1);
 
@@ -35,15 +35,15 @@ DelaunayBatch triangulate_many(const RaggedSets& sets, unsigned workers, const B
             DelaunayCore core;
             FaceArrays faces = core.insert(sets.set(k), sets.size(k), 0,
                                            out.vertex_of_point.data() + sets.offsets[k], check_stop);
-            out.dimension[k] = static_cast<std::int8_t>(core.dimension());
+            out.dimensions[k] = static_cast<std::int8_t>(core.dimension());
             simplices.add(k, faces.simplices);
             neighbors.add(k, faces.neighbors);
-            hulls.add(k, faces.hull_vertices);
+            hulls.add(k, faces.hull_loop);
         });
     clear_failed_sets(sets, out.errors, out.vertex_of_point);
     out.simplices = simplices.gather();
     out.neighbors = neighbors.gather_values();
-    out.hull_vertices = hulls.gather();
+    out.hull_loops = hulls.gather();
     return out;
 }
 

@@ -117,7 +117,7 @@ FaceArrays DelaunayCore::number_faces() {
     // Around the infinite vertex, counter-clockwise is clockwise along the hull.
     auto circ = dt_.incident_vertices(dt_.infinite_vertex()), done = circ;
     do {
-        out.hull_vertices.push_back(circ->info().index);
+        out.hull_loop.push_back(circ->info().index);
     } while (--circ != done);
     return out;
 }

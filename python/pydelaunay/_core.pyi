@@ -1,12 +1,29 @@
 # Type stubs for the compiled core (cpp/bindings). Users import pydelaunay, not this module.
-from typing import Any, Callable
+from typing import Any, Callable, Never
 
 import numpy as np
 from numpy.typing import NDArray
 
 class CGALError(RuntimeError): ...
 
-class DelaunayCore:
+# pybind11 gives every bound class this metaclass; stubtest wants the stubs to say so.
+class _pybind11_type(type): ...
+
+# A result class: only the core makes them, calling the class raises TypeError.
+class _Result(metaclass=_pybind11_type):
+    def __init__(self, *args: Never, **kwargs: Never) -> None: ...
+
+class FaceArrays(_Result):
+    @property
+    def simplices(self) -> NDArray[np.int32]: ...
+    @property
+    def neighbors(self) -> NDArray[np.int32]: ...
+    @property
+    def hull_loop(self) -> NDArray[np.int32]: ...
+    @property
+    def vertex_of_point(self) -> NDArray[np.int32]: ...
+
+class DelaunayCore(metaclass=_pybind11_type):
     def __init__(self) -> None: ...
     def copy(self) -> DelaunayCore: ...
     progress_every: int  # points between two progress reports
@@ -16,8 +33,7 @@ class DelaunayCore:
         first_index: int,
         progress: Callable[[int], object] | None = None,
         check_interrupts: bool = False,
-    ) -> tuple[NDArray[np.int32], NDArray[np.int32], NDArray[np.int32], NDArray[np.int32]]:
-        """Returns (vertex_of_point, simplices, neighbors, hull_vertices)."""
+    ) -> FaceArrays: ...
     @property
     def dimension(self) -> int: ...
     @property
@@ -191,6 +207,26 @@ def clip_cells_to_domain(
     """(cell_offsets, part_offsets, ring_offsets, coords, areas) of the cells in the domain."""
 
 def worker_count(requested: int) -> int: ...
+
+class DelaunayBatch(_Result):
+    @property
+    def vertex_of_point(self) -> NDArray[np.int32]: ...
+    @property
+    def dimensions(self) -> NDArray[np.int8]: ...
+    @property
+    def simplices(self) -> NDArray[np.int32]: ...
+    @property
+    def simplex_offsets(self) -> NDArray[np.int64]: ...
+    @property
+    def neighbors(self) -> NDArray[np.int32]: ...
+    @property
+    def hull_loops(self) -> NDArray[np.int32]: ...
+    @property
+    def hull_offsets(self) -> NDArray[np.int64]: ...
+    @property
+    def errors(self) -> list[tuple[int, str, str, int, int, float, float, int]]:
+        """(set, kind, message, first, second, x, y, count) for each set that failed."""
+
 def triangulate_many(
     points: NDArray[np.float64],
     offsets: NDArray[np.int64],
@@ -198,10 +234,7 @@ def triangulate_many(
     workers: int = 0,
     progress: Callable[[int], object] | None = None,
     check_interrupts: bool = False,
-) -> dict[str, Any]:
-    """vertex_of_point, dimension, simplices, simplex_offsets, neighbors, hull_vertices,
-    hull_offsets (arrays) and errors: [(set, kind, message, first, second, x, y, count)]."""
-
+) -> DelaunayBatch: ...
 def triangulate_polygons(
     points: NDArray[np.float64],
     point_offsets: NDArray[np.int64],

@@ -10,6 +10,7 @@ from numpy.typing import NDArray
 
 from . import _core
 from ._arrays import IndexArray, _frozen, _query_points
+from ._core import DelaunayCore
 from ._progress import Progress, ProgressArg, on_main_thread
 from ._validation import as_points
 
@@ -78,37 +79,107 @@ class Delaunay:
 
     def __init__(self, points: Any, *, progress: ProgressArg = False) -> None:
         pts = as_points(points)
-        self._core = _core.DelaunayCore()
-        self._lock = threading.Lock()
-        self._points = np.empty((0, 2), dtype=np.float64)
-        self._vertex_of_point = np.empty(0, dtype=np.int32)
-        self._batch_ends: list[int] = []
+        self._start()
         self._add(pts, progress)
+
+    @classmethod
+    def _from_arrays(
+        cls,
+        points: NDArray[np.float64],
+        vertex_of_point: IndexArray,
+        simplices: IndexArray,
+        neighbors: IndexArray,
+        hull_loop: IndexArray,
+        dimension: int,
+        *,
+        core: DelaunayCore | None = None,
+        batch_ends: list[int] | None = None,
+    ) -> Delaunay:
+        """The triangulation of ``points`` that these arrays describe, used as they are (made
+        read-only, not copied): ``hull_loop`` as ``FaceArrays.hull_loop`` gives it, and the
+        points inserted in batches ending at ``batch_ends`` (one batch by default).
+
+        ``core`` is the triangulation they came from; without it, the first query builds it
+        again by inserting the same batches (deterministically the very same triangulation).
+        """
+        tri = object.__new__(cls)
+        tri._lock = threading.Lock()
+        tri._assign(
+            points,
+            vertex_of_point,
+            simplices,
+            neighbors,
+            hull_loop,
+            dimension,
+            core,
+            [len(points)] if batch_ends is None else batch_ends,
+        )
+        return tri
 
     # -- construction ---------------------------------------------------------------------
 
-    def _add(self, pts: NDArray[np.float64], progress: ProgressArg = False) -> None:
-        n = len(self._points)
-        try:
-            with Progress(progress, len(pts), "Delaunay") as report:
-                vertex_of_point, simplices, neighbors, hull = self._core.insert(
-                    pts, n, report if report.enabled else None, on_main_thread()
-                )
-        except BaseException:
-            if n:  # the core holds part of this batch now: rebuild it from the earlier ones
-                self._core = self._replayed(self._points, self._batch_ends)._core
-            raise
-        if n:
-            pts = np.concatenate([self._points, pts])
-            vertex_of_point = np.concatenate([self._vertex_of_point, vertex_of_point])
-        self._points = _frozen(pts.view())
+    def _start(self) -> None:
+        """No points yet."""
+        self._lock = threading.Lock()
+        self._built_core: DelaunayCore | None = DelaunayCore()
+        self._points = np.empty((0, 2), dtype=np.float64)
+        self._vertex_of_point = np.empty(0, dtype=np.int32)
+        self._batch_ends: list[int] = []
+
+    def _assign(
+        self,
+        points: NDArray[np.float64],
+        vertex_of_point: IndexArray,
+        simplices: IndexArray,
+        neighbors: IndexArray,
+        hull_loop: IndexArray,
+        dimension: int,
+        core: DelaunayCore | None,
+        batch_ends: list[int],
+    ) -> None:
+        self._built_core = core
+        self._points = _frozen(points)
         self._vertex_of_point = _frozen(vertex_of_point)
         self._simplices = _frozen(simplices)
         self._neighbors = _frozen(neighbors)
-        self._hull_loop = hull
-        self._dimension = self._core.dimension
-        self._batch_ends.append(len(pts))
+        self._hull_loop = hull_loop
+        self._dimension = dimension
+        self._batch_ends = batch_ends
         self._cache: dict[str, Any] = {}
+
+    @property
+    def _core(self) -> DelaunayCore:
+        """The CGAL triangulation, built again by inserting the same batches if there is none."""
+        if self._built_core is None:
+            replay = object.__new__(Delaunay)
+            replay.__setstate__(self.__getstate__())
+            self._built_core = replay._core
+        return self._built_core
+
+    def _add(self, pts: NDArray[np.float64], progress: ProgressArg = False) -> None:
+        n = len(self._points)
+        core = self._core
+        try:
+            with Progress(progress, len(pts), "Delaunay") as report:
+                faces = core.insert(pts, n, report if report.enabled else None, on_main_thread())
+        except BaseException:
+            if n:  # the core holds part of this batch now: built again from the earlier ones
+                self._built_core = None
+            raise
+        vertex_of_point = faces.vertex_of_point
+        if n:
+            pts = np.concatenate([self._points, pts])
+            vertex_of_point = np.concatenate([self._vertex_of_point, vertex_of_point])
+        self._assign(
+            pts.view(),
+            vertex_of_point,
+            faces.simplices,
+            faces.neighbors,
+            faces.hull_loop,
+            core.dimension,
+            core,
+            [*self._batch_ends, len(pts)],
+        )
 
     def insert(self, points: Any, *, progress: ProgressArg = False) -> None:
         """Insert more points into the triangulation.
@@ -136,27 +207,26 @@ class Delaunay:
         return {"points": self._points, "batch_ends": list(self._batch_ends)}
 
     def __setstate__(self, state: dict[str, Any]) -> None:
-        self.__dict__.update(self._replayed(state["points"], state["batch_ends"]).__dict__)
-
-    @staticmethod
-    def _replayed(points: NDArray[np.float64], batch_ends: list[int]) -> Delaunay:
-        """A triangulation built by inserting the same batches again.
-
-        The insertion order is deterministic, so this is the very same triangulation, simplex
-        numbering included.
-        """
-        tri = Delaunay(points[: batch_ends[0]])
-        for start, end in zip(batch_ends, batch_ends[1:]):
-            tri.insert(points[start:end])
-        return tri
+        # The insertion order is deterministic, so inserting the same batches again gives the
+        # very same triangulation, simplex numbering included.
+        points, ends = state["points"], state["batch_ends"]
+        self._start()
+        for start, end in zip([0, *ends], ends):
+            self._add(points[start:end])
 
     def __copy__(self) -> Delaunay:
-        clone = object.__new__(Delaunay)
-        clone.__dict__.update(self.__dict__)
-        clone._core = self._core.copy()
-        clone._lock = threading.Lock()
-        clone._batch_ends = list(self._batch_ends)
-        clone._cache = dict(self._cache)
+        core = self._built_core
+        clone = self._from_arrays(
+            self._points,
+            self._vertex_of_point,
+            self._simplices,
+            self._neighbors,
+            self._hull_loop,
+            self._dimension,
+            core=None if core is None else core.copy(),
+            batch_ends=list(self._batch_ends),
+        )
+        clone._cache.update(self._cache)
         return clone
 
     def __deepcopy__(self, memo: dict[int, Any]) -> Delaunay:

@@ -51,12 +51,12 @@ struct SetError {
 };
 
 struct DelaunayBatch {
-    std::vector<Index> vertex_of_point;  // per input point, local to its set
-    std::vector<std::int8_t> dimension;  // per set; -1 for a skipped or failed set
-    RaggedRows<Index> simplices;         // width 3, local point indices
-    std::vector<Index> neighbors;        // width 3, local rows, with the simplices' offsets
-    RaggedRows<Index> hull_vertices;     // width 1, the core's hull loop (dimension 2)
-    std::vector<SetError> errors;        // ascending set
+    std::vector<Index> vertex_of_point;   // per input point, local to its set
+    std::vector<std::int8_t> dimensions;  // per set; -1 for a skipped or failed set
+    RaggedRows<Index> simplices;          // width 3, local point indices
+    std::vector<Index> neighbors;         // width 3, local rows, with the simplices' offsets
+    RaggedRows<Index> hull_loops;         // width 1, each set's FaceArrays::hull_loop
+    std::vector<SetError> errors;         // ascending set
 };
 
 // Triangulates every set exactly as DelaunayCore::insert does alone, on `workers` threads (0:

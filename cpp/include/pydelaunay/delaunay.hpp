@@ -16,7 +16,13 @@ namespace pydelaunay {
 struct FaceArrays {
     Buffer<Index> simplices;
     Buffer<Index> neighbors;
-    std::vector<Index> hull_vertices;  // counter-clockwise loop of every hull vertex (dimension 2)
+    // Counter-clockwise loop of every hull vertex (dimension 2), starting wherever CGAL's
+    // infinite vertex does: Delaunay.hull_vertices rotates it to start at its lowest index.
+    std::vector<Index> hull_loop;
+    // Of the points inserted, for a caller without an array of its own to receive it (the
+    // binding); DelaunayCore::insert writes it through its pointer, so a batch has it written
+    // straight into the batch's array and leaves this empty.
+    std::vector<Index> vertex_of_point;
 };
 
 // Thread safety: insert() takes the object exclusively; queries share it, so any number of

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import operator
-import threading
 from collections.abc import Iterable, Iterator
 from itertools import islice
 from typing import Any, ClassVar, overload
@@ -22,24 +21,6 @@ __all__ = ["DelaunayBatch", "iter_triangulate_many", "triangulate_many"]
 
 #: Sets per chunk when triangulating an iterable that has no length.
 DEFAULT_CHUNK_SIZE = 10_000
-
-
-class _BatchMember(Delaunay):
-    """One set of a :class:`DelaunayBatch`: a full :class:`~pydelaunay.Delaunay` whose arrays
-    are views into the batch's. Queries build the triangulation once more (deterministically
-    the same one), on first use."""
-
-    @property
-    def _core(self) -> _core.DelaunayCore:
-        core = self.__dict__.get("_core")
-        if core is None:
-            core = Delaunay(self._points)._core
-            self.__dict__["_core"] = core
-        return core
-
-    @_core.setter
-    def _core(self, value: _core.DelaunayCore) -> None:
-        self.__dict__["_core"] = value
 
 
 class DelaunayBatch(_Batch):
@@ -110,26 +91,33 @@ class DelaunayBatch(_Batch):
         return super().__getitem__(i)  # type: ignore[no-any-return]
 
     def _item(self, k: int) -> Delaunay:
-        tri = object.__new__(_BatchMember)
-        points = self._rows("points", self.point_offsets, k)
-        tri.__dict__.update(
-            _lock=threading.Lock(),
-            _points=points,
-            _vertex_of_point=self._rows("vertex_of_point", self.point_offsets, k),
-            _simplices=self._rows("simplices", self.simplex_offsets, k),
-            _neighbors=self._rows("neighbors", self.simplex_offsets, k),
-            _hull_loop=self._rows("hull_loops", self.hull_offsets, k),
-            _dimension=int(self.dimensions[k]),
-            _batch_ends=[len(points)],
-            _cache={},
+        # Its core is built on its first query: most uses of a batch never query its sets.
+        return Delaunay._from_arrays(
+            self._rows("points", self.point_offsets, k),
+            self._rows("vertex_of_point", self.point_offsets, k),
+            self._rows("simplices", self.simplex_offsets, k),
+            self._rows("neighbors", self.simplex_offsets, k),
+            self._rows("hull_loops", self.hull_offsets, k),
+            int(self.dimensions[k]),
         )
-        return tri
 
     def __repr__(self) -> str:
         return (
             f"DelaunayBatch(sets={len(self)}, npoints={len(self.points)}, "
             f"nsimplex={len(self.simplices)}, errors={len(self.errors)})"
         )
+
+
+#: The arrays of a batch that the core computes (the others are its input).
+_FROM_CORE = (
+    "vertex_of_point",
+    "dimensions",
+    "simplices",
+    "simplex_offsets",
+    "neighbors",
+    "hull_loops",
+    "hull_offsets",
+)
 
 
 def _run_delaunay(packed: _Packed, workers: int, report: Progress | None) -> DelaunayBatch:
@@ -142,15 +130,10 @@ def _run_delaunay(packed: _Packed, workers: int, report: Progress | None) -> Del
         on_main_thread(),
     )
     batch = object.__new__(DelaunayBatch)
-    batch.errors = _core_errors(out.pop("errors"), packed, "sets")
+    batch.errors = _core_errors(out.errors, packed, "sets")
     batch.start = packed.start
-    out.update(
-        points=packed.points,
-        point_offsets=packed.offsets,
-        dimensions=out.pop("dimension"),
-        hull_loops=out.pop("hull_vertices"),
-    )
-    batch._set_arrays(out)
+    arrays = {name: getattr(out, name) for name in _FROM_CORE}
+    batch._set_arrays({**arrays, "points": packed.points, "point_offsets": packed.offsets})
     return batch
 
 
