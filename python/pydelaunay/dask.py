@@ -117,38 +117,41 @@ def triangulate_dataframe(
 ) -> dd.DataFrame:
     """Triangulate the point sets of a dask DataFrame of points, grouped by a set-id column.
 
-        Each partition is triangulated in one batch call. A set must lie within one partition
-        (sets that straddle partitions are triangulated piecewise): index the frame by the set
-        id (``df.set_index(by)``), which keeps equal ids in one partition, or build partitions
-        that way.
+    Each partition is triangulated in one batch call. A set must lie within one partition
+    (sets that straddle partitions are triangulated piecewise): index the frame by the set
+    id (``df.set_index(by)``), which keeps equal ids in one partition, or build partitions
+    that way.
 
-        Parameters
-        ----------
-        df : dask.dataframe.DataFrame
-            One row per point, with coordinates ``x`` and ``y`` and the set id ``by`` (a column
-            or the index).
-        by : str
-            The set-id column.
+    Parameters
+    ----------
+    df : dask.dataframe.DataFrame
+        One row per point, with coordinates ``x`` and ``y`` and the set id ``by`` (a column
+        or the index).
+    by : str
+        The set-id column.
+    x, y : str
+        The coordinate columns.
+    workers : int or None
+        As for :func:`~pydelaunay.triangulate_many`, per partition (one thread by default).
 
-        Returns
-        -------
-        dask.dataframe.DataFrame
-            One row per triangle: the set id, ``v0, v1, v2`` (the triangle's points, as positions
-            among the set's rows in their order in the partition) and ``n0, n1, n2`` (the rows,
-            within the set, of the triangles opposite them; -1 on the hull), counter-clockwise,
-            in the order of ``pdl.Delaunay(points of the set)``.
+    Returns
+    -------
+    dask.dataframe.DataFrame
+        One row per triangle: the set id, ``v0, v1, v2`` (the triangle's points, as positions
+        among the set's rows in their order in the partition) and ``n0, n1, n2`` (the rows,
+        within the set, of the triangles opposite them; -1 on the hull), counter-clockwise,
+        in the order of ``pdl.Delaunay(points of the set)``.
 
-        Examples
-        --------
-        >>> import dask.dataframe as dd
-        >>> import pandas as pd
-    from dask.delayed import delayed
-        >>> import pydelaunay.dask
-        >>> pts = pd.DataFrame({"cell": [0, 0, 0, 0, 1, 1, 1], "x": [0, 1, 0, 1, 5, 6, 5],
-        ...                     "y": [0, 0, 1, 1, 5, 5, 6]})
-        >>> tri = pydelaunay.dask.triangulate_dataframe(dd.from_pandas(pts, npartitions=1), "cell")
-        >>> tri.compute(scheduler="sync")["cell"].tolist()
-        [0, 0, 1]
+    Examples
+    --------
+    >>> import dask.dataframe as dd
+    >>> import pandas as pd
+    >>> import pydelaunay.dask
+    >>> pts = pd.DataFrame({"cell": [0, 0, 0, 0, 1, 1, 1], "x": [0, 1, 0, 1, 5, 6, 5],
+    ...                     "y": [0, 0, 1, 1, 5, 5, 6]})
+    >>> tri = pydelaunay.dask.triangulate_dataframe(dd.from_pandas(pts, npartitions=1), "cell")
+    >>> tri.compute(scheduler="sync")["cell"].tolist()
+    [0, 0, 1]
     """
     meta_id = df.index.dtype if by not in df.columns else df[by].dtype
     meta = pd.DataFrame(

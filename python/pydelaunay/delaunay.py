@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import threading
-from typing import TYPE_CHECKING, Any, Callable, TypeVar
+from typing import Any, Callable, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -13,10 +13,6 @@ from ._arrays import IndexArray, _frozen, _query_points
 from ._core import DelaunayCore
 from ._progress import Progress, ProgressArg, on_main_thread
 from ._validation import as_points
-
-if TYPE_CHECKING:
-    from .graphs import Graph
-    from .voronoi import Voronoi
 
 __all__ = ["Delaunay"]
 
@@ -397,10 +393,19 @@ class Delaunay:
         uy = (d1[:, 0] * n2 - d2[:, 0] * n1) / det
         return _frozen(2.0 * (a + scale * np.stack([ux, uy], axis=1)))
 
-    def graph(self) -> Graph:
+    # graph(), voronoi() and plot() hand back a higher topic's object: they import its module
+    # when called, and are typed Any, since naming its class here would make this module
+    # import one that imports it.
+
+    def graph(self) -> Any:
         """The Delaunay graph: every edge once, sorted, with its length.
 
-        See :class:`pydelaunay.Graph`. Duplicates that are not kept have no edges.
+        Duplicates that are not kept have no edges.
+
+        Returns
+        -------
+        Graph
+            See :class:`pydelaunay.Graph`.
 
         Examples
         --------
@@ -448,8 +453,13 @@ class Delaunay:
         """
         return self._query(self._core.nearest_vertex, xi)
 
-    def voronoi(self) -> Voronoi:
+    def voronoi(self) -> Any:
         """The Voronoi diagram of the points, built on this triangulation (no new one).
+
+        Returns
+        -------
+        Voronoi
+            See :class:`pydelaunay.Voronoi`.
 
         Examples
         --------

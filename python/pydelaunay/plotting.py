@@ -1,17 +1,76 @@
-"""Pictures of triangulations with matplotlib (the optional ``[plot]`` extra)."""
+"""Pictures of triangulations with matplotlib (the optional ``[plot]`` extra).
+
+Each function draws what it is given from its arrays alone: a :class:`~pydelaunay.Delaunay`,
+:class:`~pydelaunay.ConstrainedDelaunay`, :class:`~pydelaunay.Voronoi` or
+:class:`~pydelaunay.VoronoiCells`, or any object with the same attributes (the protocols below
+name the ones each reads). Their ``plot()`` methods call these.
+"""
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 import numpy as np
-
-if TYPE_CHECKING:
-    from .constrained import ConstrainedDelaunay
-    from .delaunay import Delaunay
-    from .voronoi import Voronoi, VoronoiCells
+from numpy.typing import NDArray
 
 __all__ = ["plot_cells", "plot_constrained", "plot_delaunay", "plot_voronoi"]
+
+
+class DrawnTriangulation(Protocol):
+    """What :func:`plot_delaunay` reads, as :class:`~pydelaunay.Delaunay` has it."""
+
+    @property
+    def points(self) -> NDArray[np.float64]: ...
+    @property
+    def edges(self) -> NDArray[np.int32]: ...
+    @property
+    def neighbors(self) -> NDArray[np.int32]: ...
+    @property
+    def circumcenters(self) -> NDArray[np.float64]: ...
+    @property
+    def dimension(self) -> int: ...
+
+
+class DrawnConstrained(Protocol):
+    """What :func:`plot_constrained` reads, as :class:`~pydelaunay.ConstrainedDelaunay` has it."""
+
+    @property
+    def points(self) -> NDArray[np.float64]: ...
+    @property
+    def simplices(self) -> NDArray[np.int32]: ...
+    @property
+    def region(self) -> NDArray[np.int32]: ...
+    @property
+    def constraint_edges(self) -> NDArray[np.int32]: ...
+
+
+class DrawnVoronoi(Protocol):
+    """What :func:`plot_voronoi` reads, as :class:`~pydelaunay.Voronoi` has it."""
+
+    @property
+    def points(self) -> NDArray[np.float64]: ...
+    @property
+    def vertices(self) -> NDArray[np.float64]: ...
+    @property
+    def ridge_points(self) -> NDArray[np.int32]: ...
+    @property
+    def ridge_vertices(self) -> NDArray[np.int32]: ...
+    @property
+    def ridge_directions(self) -> NDArray[np.float64]: ...
+
+
+class DrawnCells(Protocol):
+    """What :func:`plot_cells` reads, as :class:`~pydelaunay.VoronoiCells` has it."""
+
+    def __len__(self) -> int: ...
+    @property
+    def cell_offsets(self) -> NDArray[np.int32]: ...
+    @property
+    def part_offsets(self) -> NDArray[np.int32]: ...
+    @property
+    def ring_offsets(self) -> NDArray[np.int32]: ...
+    @property
+    def coords(self) -> NDArray[np.float64]: ...
 
 
 def _pyplot() -> Any:
@@ -38,15 +97,15 @@ def _frame(ax: Any, pts: np.ndarray) -> Any:
     return ax
 
 
-def _voronoi_segments(tri: Delaunay) -> np.ndarray:
+def _voronoi_segments(tri: DrawnTriangulation) -> np.ndarray:
     """Finite Voronoi edges: circumcentres of each pair of adjacent triangles."""
-    j, i = np.nonzero(tri.neighbors > np.arange(tri.nsimplex)[:, None])
+    j, i = np.nonzero(tri.neighbors > np.arange(len(tri.neighbors))[:, None])
     c = tri.circumcenters
     return np.stack([c[j], c[tri.neighbors[j, i]]], axis=1)
 
 
 def plot_delaunay(
-    tri: Delaunay,
+    tri: DrawnTriangulation,
     ax: Any = None,
     *,
     voronoi: bool = False,
@@ -58,6 +117,17 @@ def plot_delaunay(
 
     With ``voronoi=True`` the finite Voronoi edges (between circumcentres of adjacent
     triangles) are drawn too, clipped to the view of the points.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> import pydelaunay as pdl
+    >>> from pydelaunay.plotting import plot_delaunay
+    >>> tri = pdl.Delaunay([[0, 0], [2, 0], [0, 1], [2, 1.5]])
+    >>> ax = plot_delaunay(tri, voronoi=True)
+    >>> [len(lines.get_segments()) for lines in ax.collections]  # 5 edges, 1 finite ridge
+    [5, 1]
+    >>> plt.close(ax.figure)
     """
     from matplotlib.collections import LineCollection
 
@@ -84,14 +154,26 @@ def plot_delaunay(
 
 
 def plot_constrained(
-    cdt: ConstrainedDelaunay,
+    cdt: DrawnConstrained,
     ax: Any = None,
     *,
     edge_color: str = "#1f5fa8",
     constraint_color: str = "#d0542c",
     fill_regions: bool = True,
 ) -> Any:
-    """Draw a constrained triangulation: its triangles (filled by region), edges, constraints."""
+    """Draw a constrained triangulation: its triangles (filled by region), edges, constraints.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> import pydelaunay as pdl
+    >>> from pydelaunay.plotting import plot_constrained
+    >>> cdt = pdl.triangulate_polygon([[0, 0], [2, 0], [2, 2], [0, 2]])
+    >>> ax = plot_constrained(cdt)
+    >>> [len(c.get_paths()) for c in ax.collections]  # 2 triangles, 3 edges each, 4 sides
+    [2, 6, 4]
+    >>> plt.close(ax.figure)
+    """
     from matplotlib.collections import LineCollection, PolyCollection
 
     if ax is None:
@@ -110,7 +192,7 @@ def plot_constrained(
     return _frame(ax, pts)
 
 
-def _ridge_segments(vor: Voronoi) -> np.ndarray:
+def _ridge_segments(vor: DrawnVoronoi) -> np.ndarray:
     """Every ridge as a segment: rays and whole lines cut at a length past the sites' extent."""
     pts, rv = vor.points, vor.ridge_vertices
     if len(pts) == 0:
@@ -130,14 +212,26 @@ def _ridge_segments(vor: Voronoi) -> np.ndarray:
 
 
 def plot_voronoi(
-    vor: Voronoi,
+    vor: DrawnVoronoi,
     ax: Any = None,
     *,
     show_points: bool = True,
     show_vertices: bool = False,
     ridge_color: str = "#d0542c",
 ) -> Any:
-    """Draw the ridges of ``vor`` (rays drawn past the view) and return the Axes."""
+    """Draw the ridges of ``vor`` (rays drawn past the view) and return the Axes.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> import pydelaunay as pdl
+    >>> from pydelaunay.plotting import plot_voronoi
+    >>> vor = pdl.Voronoi([[0, 0], [2, 0], [0, 1], [2, 1.5]])
+    >>> ax = plot_voronoi(vor)
+    >>> len(ax.collections[0].get_segments()) == len(vor.ridge_points) == 5
+    True
+    >>> plt.close(ax.figure)
+    """
     from matplotlib.collections import LineCollection
 
     if ax is None:
@@ -154,13 +248,25 @@ def plot_voronoi(
 
 
 def plot_cells(
-    cells: VoronoiCells,
+    cells: DrawnCells,
     ax: Any = None,
     *,
     cmap: str = "Pastel1",
     edge_color: str = "#444444",
 ) -> Any:
-    """Fill each clipped cell (holes left open), coloured by its index, and return the Axes."""
+    """Fill each clipped cell (holes left open), coloured by its index, and return the Axes.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> import pydelaunay as pdl
+    >>> from pydelaunay.plotting import plot_cells
+    >>> cells = pdl.Voronoi([[0, 0], [2, 0], [0, 1], [2, 1.5]]).cells(clip=(-1, -1, 3, 3))
+    >>> ax = plot_cells(cells)
+    >>> len(ax.collections[0].get_paths())  # one filled cell per point
+    4
+    >>> plt.close(ax.figure)
+    """
     from matplotlib.collections import PathCollection
     from matplotlib.path import Path
 
