@@ -144,6 +144,21 @@ def test_members_are_full_delaunay_objects() -> None:
     assert [t.npoints for t in res] == [len(s) for s in sets]
 
 
+def test_members_are_views_into_the_batch_until_they_change() -> None:
+    sets = random_sets(4, seed=10, sizes=(20, 40))
+    res = pdl.triangulate_many(sets)
+    member = res[2]
+    assert type(member) is pdl.Delaunay
+    for name in ("points", "vertex_of_point", "simplices", "neighbors"):
+        assert np.shares_memory(getattr(member, name), getattr(res, name)), name
+    assert member._built_core is None  # built on the first query
+    member.find_simplex([[0.5, 0.5]])
+    assert member._built_core is not None
+    member.insert([[0.5, 0.25]])
+    assert not np.shares_memory(member.simplices, res.simplices)
+    assert_same_triangulation(res[2], pdl.Delaunay(sets[2]))
+
+
 def test_flat_arrays_are_read_only() -> None:
     res = pdl.triangulate_many(random_sets(3))
     for name in ("simplices", "neighbors", "simplex_offsets", "points"):

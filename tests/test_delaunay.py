@@ -421,6 +421,39 @@ def test_copies_are_independent(
     assert twin.npoints == 1200
 
 
+def test_from_arrays_uses_the_arrays_and_builds_the_core_when_queried(
+    random_points: np.ndarray, queries: np.ndarray
+) -> None:
+    tri = pdl.Delaunay(random_points[:600])
+    tri.insert(random_points[600:])
+    hull_loop = np.roll(tri.hull_vertices, 3)  # as the core may give it: from any vertex
+
+    def from_arrays() -> pdl.Delaunay:
+        return pdl.Delaunay._from_arrays(
+            tri.points,
+            tri.vertex_of_point,
+            tri.simplices,
+            tri.neighbors,
+            hull_loop,
+            tri.dimension,
+            batch_ends=[600, len(random_points)],
+        )
+
+    made = from_arrays()
+    assert type(made) is pdl.Delaunay
+    assert made.simplices is tri.simplices and made.points is tri.points  # not copied
+    assert_same_triangulation(made, tri)
+    assert made._built_core is None  # until the first query
+    np.testing.assert_array_equal(made.find_simplex(queries), tri.find_simplex(queries))
+    np.testing.assert_array_equal(made.nearest_vertex(queries), tri.nearest_vertex(queries))
+    for clone in CLONES.values():  # copies of one without its core yet
+        twin = clone(from_arrays())
+        np.testing.assert_array_equal(twin.find_simplex(queries), tri.find_simplex(queries))
+    made.insert([[0.5, 0.5]])
+    tri.insert([[0.5, 0.5]])
+    assert_same_triangulation(made, tri)
+
+
 # -- threads ------------------------------------------------------------------------------------
 
 

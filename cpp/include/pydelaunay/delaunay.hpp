@@ -16,8 +16,9 @@ namespace pydelaunay {
 struct FaceArrays {
     Buffer<Index> simplices;
     Buffer<Index> neighbors;
-    // Counter-clockwise loop of every hull vertex (dimension 2), starting wherever CGAL's
-    // infinite vertex does: Delaunay.hull_vertices rotates it to start at its lowest index.
+    // Counter-clockwise loop of every hull vertex (dimension 2), from whichever vertex CGAL's
+    // circulator around the infinite vertex starts at: Delaunay.hull_vertices rotates it to
+    // start at its lowest index.
     std::vector<Index> hull_loop;
     // Of the points inserted, for a caller without an array of its own to receive it (the
     // binding); DelaunayCore::insert writes it through its pointer, so a batch has it written
