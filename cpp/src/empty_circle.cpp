@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "pydelaunay/distance.hpp"
+#include "pydelaunay/parallel.hpp"
 
 namespace pydelaunay {
 
@@ -10,13 +11,17 @@ Circumcircles circumcircles(const TriangulationView& tri) {
     Circumcircles out;
     out.centers.resize(2 * tri.m);
     out.radii.resize(tri.m);
-    for (std::size_t j = 0; j < tri.m; ++j) {
-        const Vec c = tri.circumcenter(static_cast<Index>(j));
-        out.centers[2 * j] = c.x;
-        out.centers[2 * j + 1] = c.y;
-        out.radii[j] = pair_distance(out.centers.data() + 2 * j,
-                                     tri.xy + 2 * static_cast<std::size_t>(tri.simplices[3 * j]));
-    }
+    parallel_for(tri.m, TriangulationView::kMinPerSlice, worker_count(0),
+                 [&](std::size_t, std::size_t begin, std::size_t end) {
+                     for (std::size_t j = begin; j < end; ++j) {
+                         const TriangulationView::Circumcircle circle =
+                             tri.circumcircle(static_cast<Index>(j));
+                         const Vec c = circle.center();
+                         out.centers[2 * j] = c.x;
+                         out.centers[2 * j + 1] = c.y;
+                         out.radii[j] = circle.radius();
+                     }
+                 });
     return out;
 }
 

@@ -70,9 +70,10 @@ Adjacency adjacency_of_arcs(std::size_t n, ForEachArc for_each_arc) {
     return out;
 }
 
-// Appends edge a-b, lower index first.
-void push_edge(std::vector<Index>& edges, Index a, Index b) {
-    edges.insert(edges.end(), {std::min(a, b), std::max(a, b)});
+// Appends the edge, lower index first.
+void push_edge(std::vector<Index>& edges, const TriangleEdge& e) {
+    edges.push_back(std::min(e.from, e.to));
+    edges.push_back(std::max(e.from, e.to));
 }
 
 }  // namespace
@@ -92,9 +93,8 @@ Adjacency triangle_adjacency(const TriangulationView& tri) {
     // reversed as well.
     return adjacency_of_arcs(tri.n, [&](auto arc) {
         for (std::size_t j = 0; j < tri.m; ++j)
-            for (Index i = 0; i < 3; ++i) {
-                const auto t = static_cast<Index>(j);
-                const Index a = tri.edge_from(t, i), b = tri.edge_to(t, i);
+            for (std::size_t i = 0; i < 3; ++i) {
+                const Index a = tri.simplices[3 * j + (i + 1) % 3], b = tri.simplices[3 * j + (i + 2) % 3];
                 arc(a, b);
                 if (tri.neighbors[3 * j + i] < 0) arc(b, a);
             }
@@ -104,8 +104,7 @@ Adjacency triangle_adjacency(const TriangulationView& tri) {
 std::vector<Index> triangle_edges(const TriangulationView& tri) {
     std::vector<Index> edges;
     edges.reserve(3 * tri.m + 6);
-    tri.for_each_edge(
-        [&](Index j, Index i, Index) { push_edge(edges, tri.edge_from(j, i), tri.edge_to(j, i)); });
+    tri.for_each_edge([&](const TriangleEdge& e) { push_edge(edges, e); });
     return edges;
 }
 
@@ -122,14 +121,14 @@ std::vector<Index> tree_candidates(const TriangulationView& tri) {
             if (d[i] > d[(i + 1) % 3] && d[i] > d[(i + 2) % 3]) longest[j] = static_cast<std::int8_t>(i);
     }
     std::vector<Index> edges;
-    tri.for_each_edge([&](Index j, Index i, Index k) {
-        if (longest[j] == i) return;
-        if (k >= 0) {
-            const Index* back = tri.neighbors + 3 * static_cast<std::size_t>(k);
-            const int i2 = back[0] == j ? 0 : back[1] == j ? 1 : 2;
-            if (longest[k] == i2) return;
+    tri.for_each_edge([&](const TriangleEdge& e) {
+        if (longest[e.triangle] == e.side) return;
+        if (e.across >= 0) {
+            const Index* back = tri.neighbors + 3 * static_cast<std::size_t>(e.across);
+            const int i2 = back[0] == e.triangle ? 0 : back[1] == e.triangle ? 1 : 2;
+            if (longest[e.across] == i2) return;
         }
-        push_edge(edges, tri.edge_from(j, i), tri.edge_to(j, i));
+        push_edge(edges, e);
     });
     return edges;
 }

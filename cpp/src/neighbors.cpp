@@ -97,7 +97,7 @@ KnnResult nearest_by_edges(const double* xy, const Index* edges, std::size_t m, 
 
 KnnResult nearest_by_triangles(const TriangulationView& tri) {
     return nearest_along(tri.xy, tri.n, [&](auto edge) {
-        tri.for_each_edge([&](Index j, Index i, Index) { edge(tri.edge_from(j, i), tri.edge_to(j, i)); });
+        tri.for_each_edge([&](const TriangleEdge& e) { edge(e.from, e.to); });
     });
 }
 

@@ -46,13 +46,12 @@ void merge_cocircular(const TriangulationView& tri, VoronoiTopology& out) {
     std::vector<std::vector<std::pair<Index, Index>>> pairs(worker_count(0));
     on_all_cores(tri.m, [&](std::size_t t, std::size_t begin, std::size_t end) {
         auto& found = pairs[t];
-        tri.for_each_edge(begin, end, [&](Index j, Index i, Index k) {
-            if (k < 0) return;  // hull edges never
-            const Index* u = tri.simplices + 3 * j;
-            const Index opposite = u[i];
-            const Index* w = tri.simplices + 3 * k;
-            if (cocircular(p + 2 * w[0], p + 2 * w[1], p + 2 * w[2], p + 2 * opposite))
-                found.emplace_back(j, k);
+        tri.for_each_edge(begin, end, [&](const TriangleEdge& e) {
+            if (e.across < 0) return;  // hull edges never
+            const Index opposite = tri.simplices[3 * e.triangle + e.side];
+            const Index* u = tri.simplices + 3 * e.across;
+            if (cocircular(p + 2 * u[0], p + 2 * u[1], p + 2 * u[2], p + 2 * opposite))
+                found.emplace_back(e.triangle, e.across);
         });
     });
     UnionFind merged(tri.m);
@@ -85,10 +84,13 @@ void collect_ridges(const TriangulationView& tri, VoronoiTopology& out) {
     out.ridge_points.reserve(3 * tri.m + 3);
     out.ridge_vertices.reserve(3 * tri.m + 3);
     const auto& vertex = out.triangle_vertex;
-    tri.for_each_edge([&](Index j, Index i, Index k) {
+    tri.for_each_edge([&](const TriangleEdge& e) {
+        const Index j = e.triangle, k = e.across;
         if (k >= 0 && vertex[k] == vertex[j]) return;  // zero length
-        out.ridge_points.insert(out.ridge_points.end(), {tri.edge_from(j, i), tri.edge_to(j, i)});
-        out.ridge_vertices.insert(out.ridge_vertices.end(), {k < 0 ? -1 : vertex[k], vertex[j]});
+        out.ridge_points.push_back(e.from);
+        out.ridge_points.push_back(e.to);
+        out.ridge_vertices.push_back(k < 0 ? -1 : vertex[k]);
+        out.ridge_vertices.push_back(vertex[j]);
     });
 }
 

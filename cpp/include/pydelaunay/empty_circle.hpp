@@ -12,8 +12,8 @@
 namespace pydelaunay {
 
 struct Circumcircles {
-    std::vector<double> centers;  // (m, 2): TriangulationView::circumcenter
-    std::vector<double> radii;    // the distance from each centre to its triangle's first corner
+    std::vector<double> centers;  // (m, 2), as TriangulationView::circumcircle computes them
+    std::vector<double> radii;
 };
 
 Circumcircles circumcircles(const TriangulationView& tri);

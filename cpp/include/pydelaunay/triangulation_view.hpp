@@ -15,6 +15,12 @@
 
 namespace pydelaunay {
 
+// The side of `triangle` opposite its corner `side`, from `from` to `to` counter-clockwise, with
+// the triangle `across` it (-1 on the hull).
+struct TriangleEdge {
+    Index triangle, side, across, from, to;
+};
+
 struct TriangulationView {
     const double* xy = nullptr;  // n points, x and y interleaved
     std::size_t n = 0;
@@ -29,25 +35,26 @@ struct TriangulationView {
         return t[0] == v ? 0 : t[1] == v ? 1 : 2;
     }
 
-    // visit(j, i, k) for each edge of triangles [begin, end) once: the side opposite corner i of
-    // triangle j, seen from the higher-numbered of its two triangles (k = neighbors[3j + i] < j),
-    // or from its only one (k = -1, a hull edge). In row order: the order edges are listed in.
+    // visit(TriangleEdge) for each edge of triangles [begin, end) once: seen from the
+    // higher-numbered of its two triangles (across < triangle), or from its only one (across -1,
+    // a hull edge). In row order: the order edges are listed in.
     template <class Visit>
     void for_each_edge(std::size_t begin, std::size_t end, Visit visit) const {
+        // Locals, not members: the visits' writes could otherwise alias them, and every step
+        // would load them again.
+        const Index *s = simplices, *nb = neighbors;
         for (std::size_t j = begin; j < end; ++j)
-            for (Index i = 0; i < 3; ++i) {
-                const Index k = neighbors[3 * j + i];
-                if (k < static_cast<Index>(j)) visit(static_cast<Index>(j), i, k);
+            for (std::size_t i = 0; i < 3; ++i) {
+                const Index k = nb[3 * j + i];
+                if (k < static_cast<Index>(j))
+                    visit(TriangleEdge{static_cast<Index>(j), static_cast<Index>(i), k,
+                                       s[3 * j + (i + 1) % 3], s[3 * j + (i + 2) % 3]});
             }
     }
     template <class Visit>
     void for_each_edge(Visit visit) const {
         for_each_edge(0, m, visit);
     }
-
-    // The two ends of the side opposite corner i of triangle j, counter-clockwise.
-    Index edge_from(Index j, Index i) const { return simplices[3 * j + (i + 1) % 3]; }
-    Index edge_to(Index j, Index i) const { return simplices[3 * j + (i + 2) % 3]; }
 
     // Whether the triangle clockwise of corner c around its vertex is missing: c is then where
     // that vertex's fan starts, for a walk that covers it in one sweep.
@@ -110,10 +117,17 @@ struct TriangulationView {
     // Loops over a triangulation's items go on every core in slices of at least this many.
     static constexpr std::size_t kMinPerSlice = 100000;
 
-    // The centre of triangle j's circumcircle, as Delaunay.circumcenters computes it: in half
-    // coordinates no difference overflows, and in units of the triangle's size squares neither
-    // underflow nor overflow. Infinite for a triangle too flat for the determinant.
-    Vec circumcenter(Index j) const {
+    // Triangle j's circumcircle as Delaunay.circumcenters computes it: in half coordinates no
+    // difference overflows, and in units of the triangle's size squares neither underflow nor
+    // overflow. Infinite for a triangle too flat for the determinant.
+    struct Circumcircle {
+        double ax, ay, scale, ux, uy;  // centre 2 (a + scale u), for a the half first corner
+
+        Vec center() const { return {2.0 * (ax + scale * ux), 2.0 * (ay + scale * uy)}; }
+        double radius() const { return 2.0 * scale * std::sqrt(ux * ux + uy * uy); }
+    };
+
+    Circumcircle circumcircle(Index j) const {
         const Index* t = simplices + 3 * j;
         const double ax = 0.5 * xy[2 * t[0]], ay = 0.5 * xy[2 * t[0] + 1];
         double d1x = 0.5 * xy[2 * t[1]] - ax, d1y = 0.5 * xy[2 * t[1] + 1] - ay;
@@ -122,9 +136,10 @@ struct TriangulationView {
         d1x /= scale, d1y /= scale, d2x /= scale, d2y /= scale;
         const double det = 2.0 * (d1x * d2y - d1y * d2x);
         const double n1 = d1x * d1x + d1y * d1y, n2 = d2x * d2x + d2y * d2y;
-        return {2.0 * (ax + scale * ((d2y * n1 - d1y * n2) / det)),
-                2.0 * (ay + scale * ((d1x * n2 - d2x * n1) / det))};
+        return {ax, ay, scale, (d2y * n1 - d1y * n2) / det, (d1x * n2 - d2x * n1) / det};
     }
+
+    Vec circumcenter(Index j) const { return circumcircle(j).center(); }
 };
 
 }  // namespace pydelaunay
