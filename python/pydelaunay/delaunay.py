@@ -311,19 +311,10 @@ class Delaunay:
         return self._cached("circumcenters", self._compute_circumcenters)
 
     def _compute_circumcenters(self) -> NDArray[np.float64]:
-        # In half coordinates no difference overflows, even between points near +-1.8e308.
-        half = 0.5 * self._points[self._simplices]
-        a = half[:, 0]
-        d1, d2 = half[:, 1] - a, half[:, 2] - a
-        # In units of the triangle's size, coordinates near 1e-300 or 1e200 neither underflow
-        # nor overflow when squared.
-        scale = np.maximum(np.abs(d1).max(axis=1), np.abs(d2).max(axis=1))[:, None]
-        d1, d2 = d1 / scale, d2 / scale
-        det = 2.0 * (d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0])
-        n1, n2 = (d1 * d1).sum(axis=1), (d2 * d2).sum(axis=1)
-        ux = (d2[:, 1] * n1 - d1[:, 1] * n2) / det
-        uy = (d1[:, 0] * n2 - d2[:, 0] * n1) / det
-        return _frozen(2.0 * (a + scale * np.stack([ux, uy], axis=1)))
+        # The core's one circumcentre routine, which the Voronoi vertices come from too: in half
+        # coordinates no difference overflows, and in units of the triangle's size coordinates
+        # near 1e-300 or 1e200 neither underflow nor overflow when squared.
+        return _core.circumcircles(self._points, self._simplices).centers
 
     def graph(self) -> Graph:
         """The Delaunay graph: every edge once, sorted, with its length.
