@@ -8,9 +8,8 @@ namespace pydelaunay {
 namespace {
 
 VoronoiTopology voronoi_topology_of(const PointArray& points, const IndexArray& simplices,
-                                    const IndexArray& neighbors, const IndexArray& vertex_of_point) {
-    TriangulationView tri = triangulation(points, simplices, neighbors);
-    tri.vertex_of_point = vertex_of_point.data();
+                                    const IndexArray& neighbors) {
+    const TriangulationView tri = triangulation(points, simplices, neighbors);
     return without_gil([&] { return voronoi_topology(tri); });
 }
 
@@ -72,8 +71,7 @@ void bind_voronoi(py::module_& m) {
     def_array(polygons, "areas", &MultiPolygons::areas, 1, "(n,) the area of each cell, holes subtracted");
 
     m.def("voronoi_topology", &voronoi_topology_of, py::arg("points").noconvert(),
-          py::arg("simplices").noconvert(), py::arg("neighbors").noconvert(),
-          py::arg("vertex_of_point").noconvert());
+          py::arg("simplices").noconvert(), py::arg("neighbors").noconvert());
     m.def("convex_cells", &convex_cells_of, py::arg("points").noconvert(),
           py::arg("neighbor_offsets").noconvert(), py::arg("neighbor_indices").noconvert(),
           py::arg("region_offsets").noconvert(), py::arg("region_vertices").noconvert(),

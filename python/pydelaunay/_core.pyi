@@ -252,10 +252,7 @@ class MultiPolygons(_Result):
         """(n,) the area of each cell, holes subtracted."""
 
 def voronoi_topology(
-    points: NDArray[np.float64],
-    simplices: NDArray[np.int32],
-    neighbors: NDArray[np.int32],
-    vertex_of_point: NDArray[np.int32],
+    points: NDArray[np.float64], simplices: NDArray[np.int32], neighbors: NDArray[np.int32]
 ) -> VoronoiTopology: ...
 def convex_cells(
     points: NDArray[np.float64],

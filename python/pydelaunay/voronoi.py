@@ -153,7 +153,7 @@ class Voronoi:
         return self._ridge_vertices
 
     def _init_planar(self, tri: Delaunay) -> None:
-        topo = _core.voronoi_topology(tri.points, tri.simplices, tri.neighbors, tri.vertex_of_point)
+        topo = _core.voronoi_topology(tri.points, tri.simplices, tri.neighbors)
         self._vertices = _frozen(_exact_where_overflowed(topo.vertices, tri, topo.vertex_triangle))
         self._ridge_points: IndexArray = topo.ridge_points
         self._ridge_vertices: IndexArray = topo.ridge_vertices

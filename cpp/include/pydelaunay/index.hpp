@@ -32,7 +32,6 @@ struct RaggedView {
     explicit operator bool() const { return offsets != nullptr; }
     const T* begin(std::size_t r) const { return values + offsets[r]; }
     const T* end(std::size_t r) const { return values + offsets[r + 1]; }
-    O size(std::size_t r) const { return offsets[r + 1] - offsets[r]; }
 };
 
 // A graph in compressed rows: the neighbours of v are row v.

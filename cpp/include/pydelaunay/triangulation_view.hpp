@@ -27,7 +27,6 @@ struct TriangulationView {
     const Index* simplices = nullptr;  // m counter-clockwise triangles
     const Index* neighbors = nullptr;  // neighbors[3j + i] is opposite simplices[3j + i], -1 on the hull
     std::size_t m = 0;
-    const Index* vertex_of_point = nullptr;  // the kept point standing for each point (itself if kept)
 
     // The position (0, 1 or 2) of vertex v in triangle j.
     Index corner_of(Index j, Index v) const {
