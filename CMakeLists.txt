@@ -55,3 +55,15 @@ pybind11_add_module(_core
 target_link_libraries(_core PRIVATE pydelaunay_core)
 target_compile_options(_core PRIVATE -Wall -Wextra)
 install(TARGETS _core DESTINATION pydelaunay)
+
+# cpp/tests: the core's C++ tests (doctest, Debian's doctest-dev), run by ctest. Off for pip
+# builds; scripts/check.sh turns it on.
+option(PYDELAUNAY_BUILD_TESTS "Build the C++ tests of cpp/src (needs doctest)" OFF)
+if(PYDELAUNAY_BUILD_TESTS)
+  find_package(doctest CONFIG REQUIRED)
+  enable_testing()
+  add_executable(pydelaunay_cpp_tests cpp/tests/test_core.cpp)
+  target_link_libraries(pydelaunay_cpp_tests PRIVATE pydelaunay_core doctest::doctest)
+  target_compile_options(pydelaunay_cpp_tests PRIVATE -Wall -Wextra)
+  add_test(NAME pydelaunay_cpp_tests COMMAND pydelaunay_cpp_tests)
+endif()

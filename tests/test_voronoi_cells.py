@@ -152,7 +152,8 @@ def test_degenerate_corpus_tiles_its_box(degenerate_points: np.ndarray) -> None:
     pad = np.maximum(0.25 * (hi - lo), np.maximum(np.abs(lo), 1.0) * 1e-6)
     box = (*(lo - pad), *(hi + pad))
     cells = pdl.Voronoi(degenerate_points).cells(clip=box)
-    area = float(np.prod(hi - lo + 2 * pad))
+    with np.errstate(over="ignore"):  # expected for the 1e200 inputs, handled below
+        area = float(np.prod(hi - lo + 2 * pad))
     if not np.isfinite(area) or area < 1e-280:
         # Areas of 1e200-sized boxes overflow and of 1e-300-sized ones underflow; the
         # cells' shapes are still checked through their layout.

@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# Runs the habits that keep the house tidy; the run fails when any of them fails:
+#
+#   bash scripts/check.sh              # every check, in the order below
+#   bash scripts/check.sh ruff mypy    # only the ones named
+#
+# Checks: ruff (lint), format (ruff format --check), mypy (strict), clang-format, stubtest
+# (_core.pyi against the compiled module), doctests (every module's Examples), cpp-tests (the
+# C++ core through its headers, without Python, by ctest), pytest.
+#
+# It uses the tools of the virtual environment that `bash scripts/setup.sh --dev` makes (.venv,
+# or $VENV): ruff, mypy, pytest, cmake and ninja from the [dev] extra, pydelaunay installed into
+# it (doctests and stubtest run against the installed package, as users get it), and Debian's
+# clang-format and doctest-dev. .ci/run and .pre-commit-config.yaml call this script.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+VENV=${VENV:-.venv}
+BIN=$VENV/bin
+PY=$BIN/python
+ALL=(ruff format mypy clang-format stubtest doctests cpp-tests pytest)
+
+# Tracked and new (not ignored) files, so that build trees are never checked.
+cpp_files() { git ls-files --cached --others --exclude-standard -- 'cpp/*.cpp' 'cpp/*.hpp'; }
+
+run_check() {
+    case "$1" in
+        ruff) "$BIN/ruff" check . ;;
+        format) "$BIN/ruff" format --check . ;;
+        mypy) "$BIN/mypy" ;;
+        clang-format) cpp_files | xargs clang-format --dry-run -Werror ;;
+        stubtest) "$PY" -m mypy.stubtest pydelaunay._core ;;
+        # --pyargs: the installed package's modules (python/pydelaunay has no compiled _core).
+        doctests) "$PY" -m pytest -p no:cacheprovider --doctest-modules --pyargs pydelaunay ;;
+        cpp-tests)
+            local build=build/cpp-tests
+            # (set -e does not hold inside a function called by `if`, hence the &&.)
+            "$BIN/cmake" -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPYDELAUNAY_BUILD_TESTS=ON \
+                -DCMAKE_MAKE_PROGRAM="$BIN/ninja" -DPython_EXECUTABLE="$PY" \
+                -Dpybind11_DIR="$("$PY" -m pybind11 --cmakedir)" >/dev/null &&
+                nice "$BIN/cmake" --build "$build" --target pydelaunay_cpp_tests &&
+                "$BIN/ctest" --test-dir "$build" --output-on-failure
+            ;;
+        pytest) "$PY" -m pytest -p no:cacheprovider ;;
+        *)
+            echo "check: unknown check '$1' (known: ${ALL[*]})" >&2
+            return 2
+            ;;
+    esac
+}
+
+# Every check runs even after one fails, so that one run shows everything to fix.
+checks=("$@")
+[ ${#checks[@]} -gt 0 ] || checks=("${ALL[@]}")
+failed=()
+for check in "${checks[@]}"; do
+    echo "check: $check"
+    start=$SECONDS
+    if run_check "$check"; then
+        echo "check: $check passed ($((SECONDS - start)) s)"
+    else
+        echo "check: $check FAILED ($((SECONDS - start)) s)" >&2
+        failed+=("$check")
+    fi
+done
+if [ ${#failed[@]} -gt 0 ]; then
+    echo "check: FAILED: ${failed[*]}" >&2
+    exit 1
+fi
+echo "check: all passed: ${checks[*]}"
