@@ -15,7 +15,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-VENV=${VENV:-.venv}
+VENV=$(realpath -m "${VENV:-.venv}")  # absolute: CMake runs its tools from its build tree
 BIN=$VENV/bin
 PY=$BIN/python
 ALL=(ruff format mypy clang-format stubtest doctests cpp-tests pytest)
