@@ -30,8 +30,10 @@ run_check() {
         mypy) "$BIN/mypy" ;;
         clang-format) cpp_files | xargs clang-format --dry-run -Werror ;;
         stubtest) "$PY" -m mypy.stubtest pydelaunay._core ;;
-        # --pyargs: the installed package's modules (python/pydelaunay has no compiled _core).
-        doctests) "$PY" -m pytest -p no:cacheprovider --doctest-modules --pyargs pydelaunay ;;
+        # --pyargs: the installed package's modules (python/pydelaunay has no compiled _core); a
+        # module that fails to collect fails the check without hiding the others' results.
+        doctests) "$PY" -m pytest -p no:cacheprovider --doctest-modules --continue-on-collection-errors \
+            --pyargs pydelaunay ;;
         cpp-tests)
             local build=build/cpp-tests
             # (set -e does not hold inside a function called by `if`, hence the &&.)
