@@ -49,9 +49,11 @@ class _Packed:
 
     def check_finite(self) -> None:
         # A sum is non-finite if any term is (or if it overflows): a fast test for the common
-        # case, at a fraction of the cost of a per-row check.
-        if math.isfinite(float(self.points.sum())):
-            return
+        # case, at a fraction of the cost of a per-row check (an overflow only sends the check on
+        # to the rows, so numpy need not warn about it).
+        with np.errstate(over="ignore"):
+            if math.isfinite(float(self.points.sum())):
+                return
         finite = np.isfinite(self.points).all(axis=1)
         if finite.all():
             return
