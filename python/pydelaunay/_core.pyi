@@ -6,7 +6,8 @@ from numpy.typing import NDArray
 
 class CGALError(RuntimeError): ...
 
-# pybind11 gives every bound class this metaclass; stubtest wants the stubs to say so.
+# pybind11 gives every bound class this metaclass (pybind11_builtins.pybind11_type); stubtest
+# wants the stubs to say so.
 class _pybind11_type(type): ...
 
 # A result class: only the core makes them, calling the class raises TypeError.
@@ -50,14 +51,6 @@ def incircle(
 def in_diametral_circle(
     a: NDArray[np.float64], b: NDArray[np.float64], c: NDArray[np.float64]
 ) -> NDArray[np.int8]: ...
-
-class _pybind11_type(type):
-    """The metaclass of pybind11's classes (pybind11_builtins.pybind11_type)."""
-
-class _Result(metaclass=_pybind11_type):
-    """A result of the core: read-only array properties; pybind11 gives it no constructor (a
-    call raises TypeError)."""
-    def __init__(self, *args: Any, **kwargs: Any) -> None: ...
 
 # Graphs over a Delaunay triangulation (cpp/src/graphs.cpp).
 class Adjacency(_Result):
