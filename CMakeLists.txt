@@ -25,6 +25,7 @@ add_library(pydelaunay_core STATIC
   cpp/src/batch.cpp
   cpp/src/batch_polygons.cpp
   cpp/src/constrained.cpp
+  cpp/src/constrained_pipeline.cpp
   cpp/src/delaunay.cpp
   cpp/src/insertion.cpp
   cpp/src/parallel.cpp

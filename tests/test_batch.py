@@ -479,9 +479,9 @@ def polygon_inputs() -> list[object]:
 
 
 def single_polygon(polygon: object, **kwargs: object) -> pdl.ConstrainedDelaunay:
-    from pydelaunay.batch.polygons import _polygon_parts
+    from pydelaunay._polygons import polygon_parts
 
-    exterior, holes = _polygon_parts(polygon)
+    exterior, holes = polygon_parts(polygon)
     return pdl.triangulate_polygon(exterior, holes, **kwargs)  # type: ignore[arg-type]
 
 
@@ -633,10 +633,14 @@ def test_the_gil_is_released_while_the_batch_runs() -> None:
     ],
 )
 def test_core_errors_keep_their_type(kind: str, error: type[Exception]) -> None:
+    from types import SimpleNamespace
+
+    from pydelaunay import _core
     from pydelaunay.batch._base import _raise_first
 
+    found = SimpleNamespace(set=2, kind=_core.ErrorKind.__members__[kind], message="what happened")
     with pytest.raises(error, match=r"^sets\[12\]: "):
-        _raise_first([(2, kind, "what happened", 0, 1, 0.5, 0.5, 1)], 10, "sets")
+        _raise_first([found], 10, "sets")  # type: ignore[list-item]
 
 
 def test_worker_count() -> None:

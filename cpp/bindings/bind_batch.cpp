@@ -32,27 +32,10 @@ RaggedSets ragged_sets(const PointArray& points, const OffsetArray& offsets,
     return sets;
 }
 
-const char* kind_name(ErrorKind kind) {
-    switch (kind) {
-        case ErrorKind::value:
-            return "value";
-        case ErrorKind::cgal:
-            return "cgal";
-        case ErrorKind::memory:
-            return "memory";
-        case ErrorKind::intersection:
-            return "intersection";
-        case ErrorKind::other:
-            break;
-    }
-    return "other";
-}
-
+// The errors as bound SetError objects (a list of copies: errors are few).
 py::list error_list(const std::vector<SetError>& errors) {
     py::list out;
-    for (const SetError& e : errors)
-        out.append(
-            py::make_tuple(e.set, kind_name(e.kind), e.message, e.first, e.second, e.x, e.y, e.crossings));
+    for (const SetError& e : errors) out.append(py::cast(e));
     return out;
 }
 
@@ -90,11 +73,11 @@ py::dict triangulate_many_binding(const PointArray& points, const OffsetArray& o
     return out;
 }
 
-py::dict triangulate_polygons_binding(const PointArray& points, const OffsetArray& point_offsets,
-                                      const IndexArray& segments, const OffsetArray& segment_offsets,
-                                      const std::optional<MaskArray>& skip, bool raise_on_intersection,
-                                      int conforming, const std::optional<py::tuple>& refine,
-                                      unsigned workers, const py::object& progress, bool check_interrupts) {
+PolygonBatch triangulate_polygons_binding(const PointArray& points, const OffsetArray& point_offsets,
+                                          const IndexArray& segments, const OffsetArray& segment_offsets,
+                                          const std::optional<MaskArray>& skip,
+                                          const ConstrainedOptions& options, unsigned workers,
+                                          const py::object& progress, bool check_interrupts) {
     const RaggedSets polygons = ragged_sets(points, point_offsets, skip);
     if (segments.ndim() != 2 || segments.shape(1) != 2)
         throw std::invalid_argument("segments must have shape (s, 2)");
@@ -109,50 +92,47 @@ py::dict triangulate_polygons_binding(const PointArray& points, const OffsetArra
             if (segments.data()[t] < 0 || static_cast<std::size_t>(segments.data()[t]) >= polygons.size(k))
                 throw std::invalid_argument("segments: index out of range in polygon " + std::to_string(k));
     }
-    PolygonOptions options;
-    options.raise_on_intersection = raise_on_intersection;
-    if (conforming < 0 || conforming > 2) throw std::invalid_argument("conforming must be 0, 1 or 2");
-    options.conforming = static_cast<Conforming>(conforming);
-    if (refine) {
-        options.refine = true;
-        options.min_angle = (*refine)[0].cast<double>();
-        options.max_area = (*refine)[1].cast<double>();
-        options.max_edge = (*refine)[2].cast<double>();
-        options.max_added_points = (*refine)[3].cast<std::size_t>();
-        options.lloyd_iterations = (*refine)[4].cast<int>();
-    }
     const BatchPoll poll = progress_reporter(progress, check_interrupts);
-    PolygonBatch b;
-    {
-        py::gil_scoped_release release;
-        b = triangulate_polygons(polygons, segments.data(), segment_offsets.data(), options, workers, poll);
-    }
-    py::dict out;
-    out["vertex_of_point"] = rows(std::move(b.vertex_of_point), 1);
-    out["added_points"] = rows(std::move(b.added_points.values), 2);
-    out["added_offsets"] = offsets_of(std::move(b.added_points.offsets));
-    out["simplices"] = rows(std::move(b.simplices.values), 3);
-    out["simplex_offsets"] = offsets_of(std::move(b.simplices.offsets));
-    out["neighbors"] = rows(std::move(b.neighbors), 3);
-    out["is_constrained"] = rows(std::move(b.is_constrained), 3);
-    out["refinement_complete"] = rows(std::move(b.refinement_done), 1);
-    out["refine_failed"] = rows(std::move(b.refine_failed), 1);
-    out["conforming_short"] = rows(std::move(b.conforming_short), 1);
-    out["errors"] = error_list(b.errors);
-    return out;
+    py::gil_scoped_release release;
+    return triangulate_polygons(polygons, segments.data(), segment_offsets.data(), options, workers, poll);
+}
+
+void bind_polygon_batch(py::module_& m) {
+    py::class_<PolygonBatch> cls(m, "PolygonBatch");
+    def_array(cls, "vertex_of_point", &PolygonBatch::vertex_of_point, 1,
+              "per input point, local to its polygon");
+    def_ragged(cls, "added_points", "added_offsets", &PolygonBatch::added_points, 2);
+    def_ragged(cls, "simplices", "simplex_offsets", &PolygonBatch::simplices, 3);
+    def_array(cls, "neighbors", &PolygonBatch::neighbors, 3);
+    def_array(cls, "is_constrained", &PolygonBatch::is_constrained, 3);
+    def_array(cls, "refinement_complete", &PolygonBatch::refinement_complete, 1);
+    def_array(cls, "refine_failed", &PolygonBatch::refine_failed, 1);
+    def_array(cls, "conforming_complete", &PolygonBatch::conforming_complete, 1);
+    cls.def_readonly("errors", &PolygonBatch::errors);
 }
 
 }  // namespace
 
 void bind_batch(py::module_& m) {
+    py::enum_<ErrorKind>(m, "ErrorKind")
+        .value("value", ErrorKind::value)
+        .value("cgal", ErrorKind::cgal)
+        .value("memory", ErrorKind::memory)
+        .value("intersection", ErrorKind::intersection)
+        .value("other", ErrorKind::other);
+    py::class_<SetError>(m, "SetError")
+        .def_readonly("set", &SetError::set)
+        .def_readonly("kind", &SetError::kind)
+        .def_readonly("message", &SetError::message);
+    bind_polygon_batch(m);
     m.def("triangulate_many", &triangulate_many_binding, py::arg("points").noconvert(),
           py::arg("offsets").noconvert(), py::arg("skip").noconvert() = py::none(), py::arg("workers") = 0,
           py::arg("progress") = py::none(), py::arg("check_interrupts") = false);
     m.def("triangulate_polygons", &triangulate_polygons_binding, py::arg("points").noconvert(),
           py::arg("point_offsets").noconvert(), py::arg("segments").noconvert(),
           py::arg("segment_offsets").noconvert(), py::arg("skip").noconvert() = py::none(),
-          py::arg("raise_on_intersection") = false, py::arg("conforming") = 0, py::arg("refine") = py::none(),
-          py::arg("workers") = 0, py::arg("progress") = py::none(), py::arg("check_interrupts") = false);
+          py::arg("options"), py::arg("workers") = 0, py::arg("progress") = py::none(),
+          py::arg("check_interrupts") = false);
     m.def("worker_count", &worker_count, py::arg("requested"),
           "Threads a batch uses for `requested` workers: every core for 0.");
 }

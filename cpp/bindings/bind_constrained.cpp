@@ -10,22 +10,8 @@ namespace {
 
 using IndexArray = py::array_t<Index, py::array::c_style>;
 
-DomainRule domain_rule(const std::string& name) {
-    if (name == "hull") return DomainRule::hull;
-    if (name == "enclosed") return DomainRule::enclosed;
-    if (name == "nesting") return DomainRule::nesting;
-    throw std::invalid_argument("domain must be 'hull', 'enclosed' or 'nesting', not '" + name + "'");
-}
-
-template <class T>
-py::array_t<T> column(std::vector<T>&& values, py::ssize_t width) {
-    const auto rows = static_cast<py::ssize_t>(values.size()) / width;
-    if (width == 1) return to_numpy(std::move(values), {rows});
-    return to_numpy(std::move(values), {rows, width});
-}
-
-py::array_t<Index> build(ConstrainedCore& self, const PointArray& points, const IndexArray& segments,
-                         const std::optional<IndexArray>& sources) {
+CdtResult triangulate(const PointArray& points, const IndexArray& segments, const ConstrainedOptions& options,
+                      const std::optional<IndexArray>& sources) {
     require_points(points, "points");
     if (segments.ndim() != 2 || segments.shape(1) != 2)
         throw std::invalid_argument("segments must have shape (s, 2)");
@@ -36,53 +22,9 @@ py::array_t<Index> build(ConstrainedCore& self, const PointArray& points, const 
             throw std::invalid_argument("segments: index out of range in row " + std::to_string(k / 2));
     if (sources && (sources->ndim() != 1 || static_cast<std::size_t>(sources->shape(0)) != s))
         throw std::invalid_argument("sources must have one entry per segment");
-    std::vector<Index> vertex_of_point(n);
-    {
-        py::gil_scoped_release release;
-        self.build(points.data(), n, segments.data(), s, vertex_of_point.data(),
-                   sources ? sources->data() : nullptr);
-    }
-    return to_numpy(std::move(vertex_of_point), {static_cast<py::ssize_t>(n)});
-}
-
-py::list crossings(const ConstrainedCore& self) {
-    const std::vector<Crossing> found = without_gil([&] { return self.crossings(); });
-    py::list out;
-    for (const Crossing& c : found) out.append(py::make_tuple(c.first, c.second, c.x, c.y));
-    return out;
-}
-
-std::vector<Index> mark_domain(ConstrainedCore& self, const std::string& rule, const PointArray& seeds) {
-    require_points(seeds, "holes");
-    const DomainRule r = domain_rule(rule);
     py::gil_scoped_release release;
-    return self.mark_domain(r, seeds.data(), static_cast<std::size_t>(seeds.shape(0)));
-}
-
-py::dict arrays(ConstrainedCore& self) {
-    CdtArrays a = without_gil([&] { return self.arrays(); });
-    py::dict out;
-    out["added_points"] = column(std::move(a.added_points), 2);
-    out["simplices"] = column(std::move(a.simplices), 3);
-    out["outside"] = column(std::move(a.outside), 1);
-    return out;
-}
-
-py::dict face_arrays(const ConstrainedCore& self) {
-    CdtFaceArrays a = without_gil([&] { return self.face_arrays(); });
-    py::dict out;
-    out["neighbors"] = column(std::move(a.neighbors), 3);
-    out["is_constrained"] = column(std::move(a.is_constrained), 3);
-    out["region"] = column(std::move(a.region), 1);
-    return out;
-}
-
-py::dict constraint_pieces(const ConstrainedCore& self) {
-    CdtPieces a = without_gil([&] { return self.constraint_pieces(); });
-    py::dict out;
-    out["constraint_edges"] = column(std::move(a.edges), 2);
-    out["constraint_source"] = column(std::move(a.source), 1);
-    return out;
+    return triangulate_constrained(points.data(), n, segments.data(), s, sources ? sources->data() : nullptr,
+                                   options);
 }
 
 py::array_t<Index> find_simplex(const ConstrainedCore& self, const PointArray& xi) {
@@ -96,45 +38,85 @@ py::array_t<Index> find_simplex(const ConstrainedCore& self, const PointArray& x
     return to_numpy(std::move(out), {static_cast<py::ssize_t>(n)});
 }
 
+void bind_options(py::module_& m) {
+    py::enum_<DomainRule>(m, "DomainRule")
+        .value("hull", DomainRule::hull)
+        .value("enclosed", DomainRule::enclosed)
+        .value("nesting", DomainRule::nesting);
+    py::enum_<Conforming>(m, "Conforming")
+        .value("none", Conforming::none)
+        .value("delaunay", Conforming::delaunay)
+        .value("gabriel", Conforming::gabriel);
+    py::enum_<IntersectionPolicy>(m, "IntersectionPolicy")
+        .value("split", IntersectionPolicy::split)
+        .value("raise_", IntersectionPolicy::raise_);
+    py::class_<ConstrainedOptions>(m, "ConstrainedOptions")
+        .def(py::init<>())
+        .def_readwrite("domain", &ConstrainedOptions::domain)
+        .def_readwrite("conforming", &ConstrainedOptions::conforming)
+        .def_readwrite("on_intersection", &ConstrainedOptions::on_intersection)
+        .def_property(
+            "holes",
+            [](const ConstrainedOptions& self) {
+                return to_numpy(std::vector<double>(self.holes),
+                                {static_cast<py::ssize_t>(self.holes.size() / 2), 2});
+            },
+            [](ConstrainedOptions& self, const PointArray& seeds) {
+                require_points(seeds, "holes");
+                self.holes.assign(seeds.data(), seeds.data() + 2 * seeds.shape(0));
+            },
+            "hole seeds, (h, 2)")
+        .def_readwrite("refine", &ConstrainedOptions::refine)
+        .def_readwrite("min_angle", &ConstrainedOptions::min_angle)
+        .def_readwrite("max_area", &ConstrainedOptions::max_area)
+        .def_readwrite("max_edge", &ConstrainedOptions::max_edge)
+        .def_readwrite("max_points", &ConstrainedOptions::max_points)
+        .def_readwrite("lloyd_iterations", &ConstrainedOptions::lloyd_iterations);
+    m.attr("MAX_ADDED_POINTS") = kMaxAddedPoints;
+    m.def("conforming_budget", &conforming_budget, py::arg("points"), py::arg("segments"),
+          "The most points conforming adds to points and segments.");
+}
+
+void bind_results(py::module_& m) {
+    py::class_<CdtArrays> arrays(m, "CdtArrays");
+    def_array(arrays, "added_points", &CdtArrays::added_points, 2, "(x, y) of the points CGAL added");
+    def_array(arrays, "simplices", &CdtArrays::simplices, 3, "the domain's triangles");
+    def_array(arrays, "points_outside_domain", &CdtArrays::points_outside_domain, 1);
+    py::class_<CdtFaceArrays> faces(m, "CdtFaceArrays");
+    def_array(faces, "neighbors", &CdtFaceArrays::neighbors, 3);
+    def_array(faces, "is_constrained", &CdtFaceArrays::is_constrained, 3);
+    def_array(faces, "region", &CdtFaceArrays::region, 1);
+    py::class_<CdtPieces> pieces(m, "CdtPieces");
+    def_array(pieces, "constraint_edges", &CdtPieces::constraint_edges, 2);
+    def_array(pieces, "constraint_source", &CdtPieces::constraint_source, 1);
+    py::class_<CdtResult> result(m, "CdtResult");
+    result.def_readonly("core", &CdtResult::core);
+    def_array(result, "vertex_of_point", &CdtResult::vertex_of_point, 1);
+    result.def_readonly("arrays", &CdtResult::arrays);
+    def_array(result, "holes_outside_domain", &CdtResult::holes_outside_domain, 1);
+    result.def_readonly("conforming_complete", &CdtResult::conforming_complete)
+        .def_readonly("refinement_complete", &CdtResult::refinement_complete)
+        .def_readonly("refine_failure", &CdtResult::refine_failure);
+}
+
 }  // namespace
 
 void bind_constrained(py::module_& m) {
-    py::class_<ConstrainedCore>(m, "ConstrainedCore")
-        .def(py::init<>())
-        .def("copy",
-             [](const ConstrainedCore& self) {
-                 py::gil_scoped_release release;
-                 return new ConstrainedCore(self);
-             })
-        .def("build", &build, py::arg("points").noconvert(), py::arg("segments").noconvert(),
-             py::arg("sources").noconvert() = py::none())
-        .def("crossings", &crossings)
-        .def("mark_domain", &mark_domain, py::arg("rule"), py::arg("holes").noconvert())
-        .def("arrays", &arrays)
-        .def("face_arrays", &face_arrays)
-        .def("constraint_pieces", &constraint_pieces)
-        .def("find_simplex", &find_simplex, py::arg("xi").noconvert())
+    py::register_exception<IntersectingConstraints>(m, "IntersectingConstraintsError", PyExc_ValueError)
+        .attr("__doc__") = "Two input segments cross or overlap, and on_intersection='raise' was asked for.";
+    bind_options(m);
+    // Read-only once built (refinement makes a new one), so copies of a triangulation share it.
+    py::class_<ConstrainedCore, std::shared_ptr<ConstrainedCore>>(m, "ConstrainedCore")
+        .def("face_arrays",
+             [](const ConstrainedCore& self) { return without_gil([&] { return self.face_arrays(); }); })
         .def(
-            "make_conforming",
-            [](ConstrainedCore& self, bool gabriel, std::size_t max_points) {
-                py::gil_scoped_release release;
-                return self.make_conforming(gabriel, max_points);
-            },
-            py::arg("gabriel"), py::arg("max_points"))
-        .def(
-            "refined",
-            [](const ConstrainedCore& self, double min_angle, double max_area, double max_edge,
-               std::size_t max_points, int lloyd_iterations) {
-                RefineResult result;
-                std::unique_ptr<ConstrainedCore> core = without_gil([&] {
-                    return refined_copy(self, min_angle, max_area, max_edge, max_points, lloyd_iterations,
-                                        result);
-                });
-                return py::make_tuple(py::cast(std::move(core)), result.done, result.failure);
-            },
-            py::arg("min_angle"), py::arg("max_area"), py::arg("max_edge"), py::arg("max_points"),
-            py::arg("lloyd_iterations"))
-        .def_property_readonly("number_of_points", &ConstrainedCore::number_of_points);
+            "constraint_pieces",
+            [](const ConstrainedCore& self) { return without_gil([&] { return self.constraint_pieces(); }); })
+        .def("find_simplex", &find_simplex, py::arg("xi").noconvert());
+    bind_results(m);
+    m.def("triangulate_constrained", &triangulate, py::arg("points").noconvert(),
+          py::arg("segments").noconvert(), py::arg("options"), py::arg("sources").noconvert() = py::none(),
+          "The constrained pipeline: build, crossing check, conforming, domain, refinement.");
 }
 
 }  // namespace pydelaunay

@@ -73,6 +73,64 @@ void insert_delaunay(Cdt& target, const double* xy, std::size_t n, Index* vertex
     dt.set_infinite_vertex(infinite);
 }
 
+void mark_hull(Cdt& tr) {
+    for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f) f->set_in_domain(!tr.is_infinite(f));
+}
+
+void mark_enclosed(Cdt& tr) {
+    for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f) f->set_in_domain(false);
+    // Temporarily "in domain" means "reached from outside"; flipped below.
+    std::deque<Face_handle> outside{tr.infinite_face()};
+    tr.infinite_face()->set_in_domain(true);
+    auto around = tr.incident_faces(tr.infinite_vertex()), done = around;
+    do {
+        around->set_in_domain(true);
+        outside.push_back(around);
+    } while (++around != done);
+    flood(outside, [](Face_handle f) {
+        if (f->is_in_domain()) return false;
+        f->set_in_domain(true);
+        return true;
+    });
+    for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f)
+        f->set_in_domain(!f->is_in_domain() && !tr.is_infinite(f));
+}
+
+void mark_nesting(Cdt& tr) {
+    // Nesting levels, in the faces' row slot: each level is flooded from the faces that a
+    // constrained edge separates from the level before.
+    for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f) f->info().row = -1;
+    std::vector<Face_handle> level{tr.infinite_face()}, next, stack;
+    tr.infinite_face()->info().row = 0;
+    for (Index depth = 0; !level.empty(); ++depth) {
+        stack.swap(level);
+        next.clear();
+        while (!stack.empty()) {
+            const Face_handle f = stack.back();
+            stack.pop_back();
+            for (int i = 0; i < 3; ++i) {
+                const Face_handle g = f->neighbor(i);
+                if (g->info().row != -1) continue;
+                if (f->is_constrained(i)) {
+                    next.push_back(g);
+                } else {
+                    g->info().row = depth;
+                    stack.push_back(g);
+                }
+            }
+        }
+        level.clear();
+        for (const Face_handle g : next)
+            if (g->info().row == -1) {
+                g->info().row = depth + 1;
+                level.push_back(g);
+            }
+    }
+    // Every face has a level: the infinite ones are at 0, outside.
+    for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f)
+        f->set_in_domain(f->info().row % 2 == 1);
+}
+
 }  // namespace
 
 ConstrainedCore::ConstrainedCore(const ConstrainedCore& other) {
@@ -274,65 +332,16 @@ std::vector<Index> ConstrainedCore::mark_domain_unlocked(DomainRule rule, const 
         for (std::size_t k = 0; k < h; ++k) useless.push_back(static_cast<Index>(k));
         return useless;
     }
-    std::deque<Face_handle> outside{tr.infinite_face()};
     switch (rule) {
         case DomainRule::hull:
-            for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f)
-                f->set_in_domain(!tr.is_infinite(f));
+            mark_hull(tr);
             break;
-        case DomainRule::enclosed: {
-            for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f) f->set_in_domain(false);
-            // Temporarily "in domain" means "reached from outside"; flipped below.
-            tr.infinite_face()->set_in_domain(true);
-            auto around = tr.incident_faces(tr.infinite_vertex()), done = around;
-            do {
-                around->set_in_domain(true);
-                outside.push_back(around);
-            } while (++around != done);
-            flood(outside, [](Face_handle f) {
-                if (f->is_in_domain()) return false;
-                f->set_in_domain(true);
-                return true;
-            });
-            for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f)
-                f->set_in_domain(!f->is_in_domain() && !tr.is_infinite(f));
+        case DomainRule::enclosed:
+            mark_enclosed(tr);
             break;
-        }
-        case DomainRule::nesting: {
-            // Nesting levels, in the faces' row slot: each level is flooded from the faces that
-            // a constrained edge separates from the level before.
-            for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f) f->info().row = -1;
-            std::vector<Face_handle> level{tr.infinite_face()}, next, stack;
-            tr.infinite_face()->info().row = 0;
-            for (Index depth = 0; !level.empty(); ++depth) {
-                stack.swap(level);
-                next.clear();
-                while (!stack.empty()) {
-                    const Face_handle f = stack.back();
-                    stack.pop_back();
-                    for (int i = 0; i < 3; ++i) {
-                        const Face_handle g = f->neighbor(i);
-                        if (g->info().row != -1) continue;
-                        if (f->is_constrained(i)) {
-                            next.push_back(g);
-                        } else {
-                            g->info().row = depth;
-                            stack.push_back(g);
-                        }
-                    }
-                }
-                level.clear();
-                for (const Face_handle g : next)
-                    if (g->info().row == -1) {
-                        g->info().row = depth + 1;
-                        level.push_back(g);
-                    }
-            }
-            // Every face has a level: the infinite ones are at 0, outside.
-            for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f)
-                f->set_in_domain(f->info().row % 2 == 1);
+        case DomainRule::nesting:
+            mark_nesting(tr);
             break;
-        }
     }
     // Seeds are located first: one that lies in a hole another seed removes is not useless.
     std::vector<Face_handle> start(h);
@@ -381,6 +390,11 @@ void ConstrainedCore::number_added_points() {
         if (v->info().index < 0) v->info().index = next_index_++;
 }
 
+void ConstrainedCore::number_new_points() {
+    std::unique_lock lock(mutex_);
+    if (plus_) number_added_points();
+}
+
 // A piece that overlapping constraints share keeps the lowest source.
 CdtPieces ConstrainedCore::constraint_pieces() const {
     std::shared_lock lock(mutex_);
@@ -388,14 +402,14 @@ CdtPieces ConstrainedCore::constraint_pieces() const {
     pieces(all);
     if (!std::is_sorted(all.begin(), all.end())) std::sort(all.begin(), all.end());
     CdtPieces out;
-    out.edges.reserve(2 * all.size());
-    out.source.reserve(all.size());
+    out.constraint_edges.reserve(2 * all.size());
+    out.constraint_source.reserve(all.size());
     for (std::size_t k = 0; k < all.size(); ++k) {
         const auto [lo, hi, source] = all[k];
         if (k > 0 && std::get<0>(all[k - 1]) == lo && std::get<1>(all[k - 1]) == hi) continue;
-        out.edges.push_back(lo);
-        out.edges.push_back(hi);
-        out.source.push_back(source);
+        out.constraint_edges.push_back(lo);
+        out.constraint_edges.push_back(hi);
+        out.constraint_source.push_back(source);
     }
     return out;
 }
@@ -424,8 +438,9 @@ CdtArrays ConstrainedCore::arrays() {
             used[v] = 1;
         }
     for (auto v = tr.finite_vertices_begin(); v != tr.finite_vertices_end(); ++v)
-        if (v->info().index < input_points_ && !used[v->info().index]) out.outside.push_back(v->info().index);
-    std::sort(out.outside.begin(), out.outside.end());
+        if (v->info().index < input_points_ && !used[v->info().index])
+            out.points_outside_domain.push_back(v->info().index);
+    std::sort(out.points_outside_domain.begin(), out.points_outside_domain.end());
     return out;
 }
 

@@ -189,7 +189,7 @@ void ConstrainedCore::constrain_hull() {
     std::stable_sort(segments_.begin(), segments_.end(), [](const SegmentEnds& p, const SegmentEnds& q) {
         return std::pair{p.lo, p.hi} < std::pair{q.lo, q.hi};
     });
-    mark_domain_unlocked(rule_, hole_seeds_.data(), hole_seeds_.size() / 2);
+    mark_domain_again();
 }
 
 // Rows of a triangular lattice over the domain's bounding box, kept where they fall in the
@@ -229,7 +229,7 @@ void ConstrainedCore::seed_lattice(double spacing, std::size_t max_points) {
     hint = Face_handle();
     for (std::uint32_t k : hilbert_order(xy.data(), xy.size() / 2))
         hint = ct_.insert(point_at(xy.data(), k), hint)->face();
-    mark_domain_unlocked(rule_, hole_seeds_.data(), hole_seeds_.size() / 2);
+    mark_domain_again();
 }
 
 RefineResult ConstrainedCore::refine(double min_angle, double max_area, double max_edge,
@@ -268,7 +268,7 @@ RefineResult ConstrainedCore::refine(double min_angle, double max_area, double m
             ct_.clear();
             return {false, failure.what(), static_cast<long long>(step)};
         }
-        mark_domain_unlocked(rule_, hole_seeds_.data(), hole_seeds_.size() / 2);
+        mark_domain_again();
         return {false, failure.what()};
     }
     const bool done = mesher.is_refinement_done();
@@ -290,7 +290,7 @@ std::unique_ptr<ConstrainedCore> refined_copy(const ConstrainedCore& base, doubl
     auto core = std::make_unique<ConstrainedCore>(base);
     result = core->refine(min_angle, max_area, max_edge, max_points, lloyd_iterations);
     if (result.broken_at < 0) return core;
-    result.done = false;
+    result.refinement_complete = false;
     core = std::make_unique<ConstrainedCore>(base);
     const auto steps = static_cast<std::size_t>(result.broken_at);
     if (steps > 0 && core->refine(min_angle, max_area, max_edge, max_points, 0, steps).broken_at < 0)

@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import math
+import threading
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any, Literal
 
 import numpy as np
@@ -12,6 +13,7 @@ from numpy.typing import NDArray
 
 from . import _core
 from ._arrays import IndexArray, _frozen, _query_points, triangle_areas
+from ._polygons import polygon_input
 from ._validation import as_points, as_segments
 
 __all__ = ["ConstrainedDelaunay", "IntersectingConstraintsError", "triangulate_polygon"]
@@ -21,9 +23,61 @@ Domain = Literal["hull", "enclosed", "nesting"]
 #: Beyond this smallest angle CGAL's mesher is not guaranteed to terminate (arcsin(1/(2*sqrt 2))).
 GUARANTEED_MIN_ANGLE = math.degrees(math.asin(1 / (2 * math.sqrt(2))))
 
+#: Two input segments cross or overlap, and ``on_intersection="raise"`` was asked for (a
+#: ValueError; raised by the core, whose message names the segments and where they meet).
+IntersectingConstraintsError = _core.IntersectingConstraintsError
 
-class IntersectingConstraintsError(ValueError):
-    """Two input segments cross or overlap, and ``on_intersection="raise"`` was asked for."""
+_DOMAINS = {rule.name: rule for rule in _core.DomainRule.__members__.values()}
+_CONFORMING = {
+    None: _core.Conforming.none,
+    "delaunay": _core.Conforming.delaunay,
+    "gabriel": _core.Conforming.gabriel,
+}
+_ON_INTERSECTION = {"split": _core.IntersectionPolicy.split, "raise": _core.IntersectionPolicy.raise_}
+
+
+def _choice(name: str, value: Any, choices: dict[Any, Any], shown: str) -> Any:
+    try:
+        return choices[value]
+    except (KeyError, TypeError):  # TypeError: unhashable
+        raise ValueError(f"{name} must be {shown}, not {value!r}") from None
+
+
+def _options(
+    *,
+    domain: str = "hull",
+    conforming: str | None = None,
+    on_intersection: str = "split",
+    holes: NDArray[np.float64] | None = None,
+) -> _core.ConstrainedOptions:
+    """The core's options from the public arguments, each checked once here."""
+    options = _core.ConstrainedOptions()
+    options.conforming = _choice(
+        "conforming", conforming, _CONFORMING, "None, 'delaunay' or 'gabriel'"
+    )
+    options.on_intersection = _choice(
+        "on_intersection", on_intersection, _ON_INTERSECTION, "'split' or 'raise'"
+    )
+    options.domain = _choice("domain", domain, _DOMAINS, "'hull', 'enclosed' or 'nesting'")
+    if holes is not None:
+        options.holes = holes
+    return options
+
+
+def _refinement(
+    options: _core.ConstrainedOptions,
+    min_angle: float,
+    max_area: float | None,
+    max_edge: float | None,
+    lloyd_iterations: int = 0,
+    max_points: int | None = None,
+) -> _core.ConstrainedOptions:
+    """``options`` asking for refinement with these (checked) parameters."""
+    _check_refine_args(min_angle, max_area, max_edge, lloyd_iterations, max_points)
+    options.refine = True
+    options.min_angle, options.max_area, options.max_edge = min_angle, max_area or 0.0, max_edge or 0.0
+    options.lloyd_iterations, options.max_points = lloyd_iterations, max_points
+    return options
 
 
 class ConstrainedDelaunay:
@@ -105,39 +159,27 @@ class ConstrainedDelaunay:
         pts = as_points(points)
         segs = as_segments(segments, pts)
         seeds = as_points([] if holes is None else holes, "holes")
-        if conforming not in (None, "delaunay", "gabriel"):
-            raise ValueError(
-                f"conforming must be None, 'delaunay' or 'gabriel', not {conforming!r}"
-            )
-        if on_intersection not in ("split", "raise"):
-            raise ValueError(f"on_intersection must be 'split' or 'raise', not {on_intersection!r}")
-        rule = domain or ("enclosed" if len(seeds) else "hull")
-        core = _core.ConstrainedCore()
-        vertex_of_point = core.build(pts, segs)
-        if on_intersection == "raise":
-            _raise_on_crossings(core.crossings())
-        # refine() starts from the unconformed triangulation: its meshes conform anyway (the
-        # mesher leaves no constrained edge encroached), and CGAL 5.5's mesher can crash on
-        # split points rounded off their edge.
-        self._unconformed = core.copy() if conforming is not None else None
-        if conforming is not None:
-            # Midpoint splitting cascades forever at small input angles: bound it.
-            budget = 10 * (len(pts) + len(segs)) + 1000
-            if not core.make_conforming(conforming == "gabriel", budget):
-                warnings.warn(
-                    f"conforming={conforming!r}: some constrained edges could not be split "
-                    f"further (doubles ran out, or {budget} points were reached)",
-                    stacklevel=2,
-                )
-        useless = core.mark_domain(rule, seeds)
-        if self._unconformed is not None:
-            self._unconformed.mark_domain(rule, seeds)
-        if useless:
+        options = _options(
+            domain=domain or ("enclosed" if len(seeds) else "hull"),
+            conforming=conforming,
+            on_intersection=on_intersection,
+            holes=seeds,
+        )
+        result = _core.triangulate_constrained(pts, segs, options)
+        if not result.conforming_complete:
+            budget = _core.conforming_budget(len(pts), len(segs))
             warnings.warn(
-                f"holes: seed(s) {useless} lie outside the domain and remove nothing",
+                f"conforming={conforming!r}: some constrained edges could not be split "
+                f"further (doubles ran out, or {budget} points were reached)",
                 stacklevel=2,
             )
-        self._init(core, pts, vertex_of_point, rule, seeds)
+        if len(result.holes_outside_domain):
+            warnings.warn(
+                f"holes: seed(s) {result.holes_outside_domain.tolist()} lie outside the domain "
+                "and remove nothing",
+                stacklevel=2,
+            )
+        self._init(result, options, (pts, segs, None))
         if len(self.points_outside_domain):
             warnings.warn(
                 f"points: {len(self.points_outside_domain)} input points lie outside the domain "
@@ -147,39 +189,75 @@ class ConstrainedDelaunay:
 
     def _init(
         self,
-        core: _core.ConstrainedCore,
-        input_points: NDArray[np.float64],
-        vertex_of_point: IndexArray,
-        rule: str,
-        seeds: NDArray[np.float64],
+        result: _core.CdtResult,
+        options: _core.ConstrainedOptions,
+        built_from: tuple[NDArray[np.float64], IndexArray, IndexArray | None],
+        vertex_of_point: IndexArray | None = None,
     ) -> None:
-        """Read the arrays of a built core. ``input_points`` are the points it was built from."""
-        self._core = core
-        self._input_points = input_points
-        self._rule, self._seeds = rule, seeds
-        arrays = core.arrays()  # added_points, simplices, outside
-        self._points = _frozen(np.concatenate([input_points, arrays.pop("added_points")]))
-        self._vertex_of_point = _frozen(vertex_of_point)
+        """Read the pipeline's result. ``built_from`` is what it ran on (points, segments,
+        sources), and what refine() runs it on again, unless this is a refined mesh (then
+        ``_input`` is None: it refines as it stands). ``vertex_of_point`` defaults to the
+        result's."""
+        self._result = result
+        self._core = result.core
+        self._options = options
+        self._input: tuple[NDArray[np.float64], IndexArray, IndexArray | None] | None = (
+            None if options.refine else built_from
+        )
+        arrays = result.arrays
+        self._points = _frozen(np.concatenate([built_from[0], arrays.added_points]))
+        self._vertex_of_point = _frozen(
+            result.vertex_of_point if vertex_of_point is None else vertex_of_point
+        )
+        self._simplices = arrays.simplices
+        self.points_outside_domain = arrays.points_outside_domain
+        self.refinement_complete = result.refinement_complete
         # neighbors, is_constrained, region and the constraint pieces come when first asked for.
-        self._arrays: dict[str, NDArray[Any]] = {k: _frozen(v) for k, v in arrays.items()}
-        self.refinement_complete = True
-        self.points_outside_domain = self._arrays.pop("outside")
+        self._faces: _core.CdtFaceArrays | None = None
+        self._pieces: _core.CdtPieces | None = None
+
+    @classmethod
+    def _built(
+        cls,
+        points: NDArray[np.float64],
+        segments: IndexArray,
+        options: _core.ConstrainedOptions,
+    ) -> ConstrainedDelaunay:
+        """The pipeline's triangulation of checked input, without the constructor's warnings."""
+        out = object.__new__(cls)
+        out._init(_core.triangulate_constrained(points, segments, options), options, (points, segments, None))
+        return out
+
+    @classmethod
+    def _from_arrays(
+        cls,
+        points: NDArray[np.float64],
+        simplices: IndexArray,
+        neighbors: IndexArray,
+        is_constrained: NDArray[np.bool_],
+        vertex_of_point: IndexArray,
+        refinement_complete: bool,
+        rebuild: Callable[[], ConstrainedDelaunay],
+    ) -> ConstrainedDelaunay:
+        """A triangulation whose arrays are given (views of a batch's, say); ``rebuild`` makes
+        the same triangulation again, on first use of what the arrays do not hold (queries,
+        regions, constraint pieces, refinement, pickling)."""
+        given = cls if issubclass(cls, _GivenArrays) else _GivenArrays
+        return given(
+            points, simplices, neighbors, is_constrained, vertex_of_point, refinement_complete, rebuild
+        )
 
     # -- arrays ---------------------------------------------------------------------------
 
-    def _array(self, name: str) -> NDArray[Any]:
-        found = self._arrays.get(name)
-        if found is None:
-            fresh = (
-                self._core.face_arrays()
-                if name in ("neighbors", "is_constrained", "region")
-                else self._core.constraint_pieces()
-            )
-            if "is_constrained" in fresh:
-                fresh["is_constrained"] = fresh["is_constrained"].view(bool)
-            self._arrays.update({k: _frozen(v) for k, v in fresh.items()})
-            found = self._arrays[name]
-        return found
+    def _face_arrays(self) -> _core.CdtFaceArrays:
+        if self._faces is None:
+            self._faces = self._core.face_arrays()
+        return self._faces
+
+    def _constraint_pieces(self) -> _core.CdtPieces:
+        if self._pieces is None:
+            self._pieces = self._core.constraint_pieces()
+        return self._pieces
 
     @property
     def points(self) -> NDArray[np.float64]:
@@ -187,27 +265,27 @@ class ConstrainedDelaunay:
 
     @property
     def simplices(self) -> IndexArray:
-        return self._arrays["simplices"]
+        return self._simplices
 
     @property
     def neighbors(self) -> IndexArray:
-        return self._array("neighbors")
+        return self._face_arrays().neighbors
 
     @property
     def is_constrained(self) -> NDArray[np.bool_]:
-        return self._array("is_constrained")
+        return self._face_arrays().is_constrained.view(bool)
 
     @property
     def constraint_edges(self) -> IndexArray:
-        return self._array("constraint_edges")
+        return self._constraint_pieces().constraint_edges
 
     @property
     def constraint_source(self) -> IndexArray:
-        return self._array("constraint_source")
+        return self._constraint_pieces().constraint_source
 
     @property
     def region(self) -> IndexArray:
-        return self._array("region")
+        return self._face_arrays().region
 
     @property
     def vertex_of_point(self) -> IndexArray:
@@ -254,34 +332,27 @@ class ConstrainedDelaunay:
             "constraint_edges": self.constraint_edges,
             "constraint_source": self.constraint_source,
             "vertex_of_point": self._vertex_of_point,
-            "rule": self._rule,
-            "seeds": self._seeds,
+            "rule": self._options.domain.name,
+            "seeds": self._options.holes,
             "refinement_complete": self.refinement_complete,
         }
 
     def __setstate__(self, state: dict[str, Any]) -> None:
         points = np.ascontiguousarray(state["points"])
-        core = _core.ConstrainedCore()
-        core.build(
-            points,
-            np.ascontiguousarray(state["constraint_edges"]),
-            np.ascontiguousarray(state["constraint_source"]),
-        )
-        core.mark_domain(state["rule"], state["seeds"])
-        self._unconformed = None
-        self._init(core, points, state["vertex_of_point"], state["rule"], state["seeds"])
+        edges = np.ascontiguousarray(state["constraint_edges"])
+        sources = np.ascontiguousarray(state["constraint_source"])
+        options = _options(domain=state["rule"], holes=np.ascontiguousarray(state["seeds"]))
+        result = _core.triangulate_constrained(points, edges, options, sources)
+        self._init(result, options, (points, edges, sources), state["vertex_of_point"])
         self.refinement_complete = state["refinement_complete"]
 
     def __copy__(self) -> ConstrainedDelaunay:
-        clone = object.__new__(ConstrainedDelaunay)
+        # Everything is read-only, the core included: a copy shares it all.
+        clone = object.__new__(type(self))
         clone.__dict__.update(self.__dict__)
-        clone._arrays = dict(self._arrays)
-        clone._core = self._core.copy()
-        clone._unconformed = self._unconformed and self._unconformed.copy()
         return clone
 
     def __deepcopy__(self, memo: dict[int, Any]) -> ConstrainedDelaunay:
-        # The arrays are read-only and never modified, so sharing them is safe.
         return self.__copy__()
 
     def __repr__(self) -> str:
@@ -332,31 +403,105 @@ class ConstrainedDelaunay:
         holes and regions are kept. When the domain is the whole hull, its unconstrained hull
         edges are constrained first (as Triangle's ``-c``), with ``constraint_source`` -1.
         """
-        _check_refine_args(min_angle, max_area, max_edge, lloyd_iterations, max_points)
-        budget = self.npoints + 10_000_000 if max_points is None else int(max_points)
+        budget = self.npoints + _core.MAX_ADDED_POINTS if max_points is None else int(max_points)
+        options = _options(domain=self._options.domain.name, holes=self._options.holes)
+        _refinement(options, min_angle, max_area, max_edge, lloyd_iterations, budget)
         _warn_above_guarantee(min_angle, f"{budget} points", stacklevel=3)
-        core, done, failure = (self._unconformed or self._core).refined(
-            min_angle, max_area or 0.0, max_edge or 0.0, budget, lloyd_iterations
-        )
+        points, segments, sources = self._refine_input()
+        result = _core.triangulate_constrained(points, segments, options, sources)
         mesh = object.__new__(ConstrainedDelaunay)
-        mesh._unconformed = None
-        mesh._init(core, self._input_points, self._vertex_of_point, self._rule, self._seeds)
-        mesh.refinement_complete = done
-        if failure:
+        mesh._init(result, options, (points, segments, sources), self._vertex_of_point)
+        if result.refine_failure:
             warnings.warn(
                 "refinement stopped where CGAL's mesher failed on a near-degenerate triangle "
-                f"(the mesh so far is valid; lloyd_iterations were skipped): {failure}",
+                f"(the mesh so far is valid; lloyd_iterations were skipped): {result.refine_failure}",
                 stacklevel=2,
             )
-        elif not done:
+        elif not result.refinement_complete:
             warnings.warn(f"refinement stopped at the point budget ({budget})", stacklevel=2)
         return mesh
+
+    def _refine_input(self) -> tuple[NDArray[np.float64], IndexArray, IndexArray | None]:
+        """What refine() runs the pipeline on: the input (refinement skips conforming), or the
+        mesh itself once refined."""
+        if self._input is not None:
+            return self._input
+        return self._points, self.constraint_edges, self.constraint_source
 
     def plot(self, ax: Any = None, **kwargs: Any) -> Any:
         """Draw the mesh with its constrained edges emphasised (matplotlib)."""
         from .plotting import plot_constrained
 
         return plot_constrained(self, ax=ax, **kwargs)
+
+
+class _GivenArrays(ConstrainedDelaunay):
+    """A :class:`ConstrainedDelaunay` from ``_from_arrays``: the given arrays, and the rest
+    from the rebuilt triangulation (deterministically the same one), made once."""
+
+    def __init__(
+        self,
+        points: NDArray[np.float64],
+        simplices: IndexArray,
+        neighbors: IndexArray,
+        is_constrained: NDArray[np.bool_],
+        vertex_of_point: IndexArray,
+        refinement_complete: bool,
+        rebuild: Callable[[], ConstrainedDelaunay],
+    ) -> None:
+        self._points, self._simplices, self._vertex_of_point = points, simplices, vertex_of_point
+        self._given = (neighbors, is_constrained)
+        self.refinement_complete = refinement_complete
+        self._rebuild = rebuild
+        self._lock = threading.Lock()
+        self._whole: ConstrainedDelaunay | None = None
+
+    def _built_again(self) -> ConstrainedDelaunay:
+        with self._lock:
+            if self._whole is None:
+                self._whole = self._rebuild()
+            return self._whole
+
+    @property  # type: ignore[override]
+    def _core(self) -> _core.ConstrainedCore:
+        return self._built_again()._core
+
+    @property  # type: ignore[override]
+    def _options(self) -> _core.ConstrainedOptions:
+        return self._built_again()._options
+
+    @property  # type: ignore[override]
+    def _input(self) -> tuple[NDArray[np.float64], IndexArray, IndexArray | None] | None:
+        return self._built_again()._input
+
+    @property  # type: ignore[override]
+    def points_outside_domain(self) -> IndexArray:
+        return self._built_again().points_outside_domain
+
+    @property
+    def neighbors(self) -> IndexArray:
+        return self._given[0]
+
+    @property
+    def is_constrained(self) -> NDArray[np.bool_]:
+        return self._given[1]
+
+    def _face_arrays(self) -> _core.CdtFaceArrays:
+        return self._built_again()._face_arrays()
+
+    def _constraint_pieces(self) -> _core.CdtPieces:
+        return self._built_again()._constraint_pieces()
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # Unpickled as the plain class: its state rebuilds a whole one.
+        return (object.__new__, (ConstrainedDelaunay,), self.__getstate__())
+
+    def __copy__(self) -> ConstrainedDelaunay:
+        self._built_again()
+        clone = object.__new__(type(self))
+        clone.__dict__.update(self.__dict__)
+        clone._lock = threading.Lock()
+        return clone
 
 
 def _check_refine_args(
@@ -386,31 +531,6 @@ def _warn_above_guarantee(min_angle: float, budget: str, stacklevel: int) -> Non
         )
 
 
-def _raise_on_crossings(crossings: list[tuple[int, int, float, float]]) -> None:
-    if crossings:
-        a, b, x, y = crossings[0]
-        more = f" (and {len(crossings) - 1} more)" if len(crossings) > 1 else ""
-        raise IntersectingConstraintsError(
-            f"segments {a} and {b} cross or overlap at ({x!r}, {y!r}){more}"
-        )
-
-
-def _rings_of(exterior: Any, holes: Sequence[Any]) -> list[tuple[str, Any]]:
-    """(name, ring) for every ring, from arrays or a shapely Polygon / MultiPolygon."""
-    geoms = getattr(exterior, "geoms", None)
-    if hasattr(exterior, "exterior") or geoms is not None:
-        polygons = list(geoms) if geoms is not None else [exterior]
-        rings: list[tuple[str, Any]] = []
-        for k, poly in enumerate(polygons):
-            rings.append((f"polygon {k} exterior", np.asarray(poly.exterior.coords)))
-            rings += [
-                (f"polygon {k} hole {h}", np.asarray(r.coords))
-                for h, r in enumerate(poly.interiors)
-            ]
-        return rings + [(f"holes[{h}]", r) for h, r in enumerate(holes)]
-    return [("exterior", exterior)] + [(f"holes[{h}]", r) for h, r in enumerate(holes)]
-
-
 def triangulate_polygon(
     exterior: Any, holes: Sequence[Any] = (), **kwargs: Any
 ) -> ConstrainedDelaunay:
@@ -436,51 +556,5 @@ def triangulate_polygon(
     >>> round(float(cdt.areas.sum()), 12)
     8.0
     """
-    points, segments = _polygon_input(exterior, holes)
+    points, segments = polygon_input(exterior, holes)
     return ConstrainedDelaunay(points, segments, domain="nesting", **kwargs)
-
-
-def polygon_domain(polygon: Any, name: str) -> ConstrainedDelaunay:
-    """``polygon`` triangulated as a region, for the functions that take one (Voronoi cells'
-    ``clip``, the largest empty circle's ``within``).
-
-    ``polygon`` is a shapely Polygon or MultiPolygon, one ring (k, 2), or a sequence of rings:
-    the exterior, then holes; the region is their odd nesting levels. Rings that cross raise
-    :class:`IntersectingConstraintsError` (decided exactly), anything else that is no polygon
-    ValueError; both messages name the argument ``name``.
-    """
-    holes: list[Any] = []
-    if hasattr(polygon, "geom_type"):
-        exterior = polygon
-    else:
-        try:
-            one_ring = np.ndim(polygon) == 2
-        except ValueError:  # rings of different lengths
-            one_ring = False
-        exterior, holes = (polygon, holes) if one_ring else (polygon[0], list(polygon[1:]))
-    try:
-        return triangulate_polygon(exterior, holes, on_intersection="raise")
-    except IntersectingConstraintsError as exc:
-        raise IntersectingConstraintsError(f"{name} must not intersect itself: {exc}") from None
-    except (ValueError, TypeError, IndexError) as exc:
-        raise ValueError(f"{name} is not a valid polygon: {exc}") from None
-
-
-def _polygon_input(
-    exterior: Any, holes: Sequence[Any] = (), prefix: str = ""
-) -> tuple[NDArray[np.float64], NDArray[np.int32]]:
-    """The points and closing ring segments of a polygon; errors name rings after ``prefix``."""
-    points, segments = [], []
-    start = 0
-    for name, ring in _rings_of(exterior, list(holes)):
-        pts = as_points(ring, prefix + name)
-        # Repeated consecutive points (a closed ring's last point among them) are one vertex.
-        pts = pts[np.any(pts != np.roll(pts, 1, axis=0), axis=1)] if len(pts) > 1 else pts
-        if len(np.unique(pts, axis=0)) < 3:
-            raise ValueError(f"{prefix}{name} must have at least 3 distinct points, got {len(pts)}")
-        k = len(pts)
-        idx = np.arange(start, start + k, dtype=np.int32)
-        segments.append(np.stack([idx, np.roll(idx, -1)], axis=1))
-        points.append(pts)
-        start += k
-    return np.concatenate(points), np.concatenate(segments)

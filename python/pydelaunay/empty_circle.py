@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 from . import _core
 from ._arrays import IndexArray, _frozen
 from ._proximity import Box, bounds, point_bounds, scaled, triangulation
-from .constrained import ConstrainedDelaunay, polygon_domain
+from ._polygons import PolygonDomain, polygon_domain
 from .delaunay import Delaunay
 
 __all__ = ["LargestEmptyCircle", "largest_empty_circle"]
@@ -102,7 +102,7 @@ def largest_empty_circle(points: Any, within: Any = None) -> LargestEmptyCircle:
     return _circle(tri, center)
 
 
-def _in(domain: Delaunay | ConstrainedDelaunay) -> Callable[[NDArray[np.float64]], NDArray[Any]]:
+def _in(domain: Delaunay | PolygonDomain) -> Callable[[NDArray[np.float64]], NDArray[Any]]:
     return lambda xy: domain.find_simplex(xy) >= 0
 
 

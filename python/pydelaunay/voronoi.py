@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 
 from . import _core
 from ._arrays import _frozen
-from .constrained import ConstrainedDelaunay, polygon_domain
+from ._polygons import PolygonDomain, polygon_domain
 from .delaunay import Delaunay
 
 __all__ = ["Voronoi", "VoronoiCells"]
@@ -282,7 +282,7 @@ class Voronoi:
             ring,
         )
 
-    def _domain_cells(self, cdt: ConstrainedDelaunay) -> VoronoiCells:
+    def _domain_cells(self, cdt: PolygonDomain) -> VoronoiCells:
         j, i = np.nonzero(cdt.neighbors < 0)
         s = cdt.simplices
         # A domain triangle is counter-clockwise, so its boundary edges have the domain on the

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "pydelaunay/constrained_options.hpp"
 #include "pydelaunay/parallel.hpp"
 
 namespace pydelaunay {
@@ -39,15 +40,11 @@ struct RaggedRows {
 
 enum class ErrorKind : std::uint8_t { value, cgal, memory, intersection, other };
 
-// Why set `set` has no result. For ErrorKind::intersection: the first pair of crossing
-// segments (first, second) at (x, y), and how many pairs cross.
+// Why set `set` has no result (for ErrorKind::intersection, IntersectingConstraints' message).
 struct SetError {
     std::size_t set = 0;
     ErrorKind kind = ErrorKind::other;
     std::string message;
-    Index first = -1, second = -1;
-    double x = 0, y = 0;
-    std::size_t crossings = 0;
 };
 
 struct DelaunayBatch {
@@ -63,34 +60,23 @@ struct DelaunayBatch {
 // every core); poll as for run_blocks, with the number of sets done.
 DelaunayBatch triangulate_many(const RaggedSets& sets, unsigned workers, const BatchPoll& poll);
 
-enum class Conforming : std::uint8_t { none, delaunay, gabriel };
-
-struct PolygonOptions {
-    bool raise_on_intersection = false;        // crossing segments make the polygon an error
-    Conforming conforming = Conforming::none;  // without refinement (a refined mesh conforms)
-    bool refine = false;                       // then ConstrainedCore::refine with these
-    double min_angle = 20.0, max_area = 0.0, max_edge = 0.0;
-    std::size_t max_added_points = 10000000;  // per polygon
-    int lloyd_iterations = 0;
-};
-
 struct PolygonBatch {
-    std::vector<Index> vertex_of_point;          // per input point, local to its polygon
-    RaggedRows<double> added_points;             // width 2: the points CGAL added, per polygon
-    RaggedRows<Index> simplices;                 // width 3, the domain's triangles, local indices
-    std::vector<Index> neighbors;                // width 3, with the simplices' offsets
-    std::vector<std::uint8_t> is_constrained;    // width 3, with the simplices' offsets
-    std::vector<std::uint8_t> refinement_done;   // per polygon
-    std::vector<std::uint8_t> refine_failed;     // per polygon: CGAL's mesher failed (mesh kept)
-    std::vector<std::uint8_t> conforming_short;  // per polygon: some constrained edges could not be split
+    std::vector<Index> vertex_of_point;        // per input point, local to its polygon
+    RaggedRows<double> added_points;           // width 2: the points CGAL added, per polygon
+    RaggedRows<Index> simplices;               // width 3, the domain's triangles, local indices
+    std::vector<Index> neighbors;              // width 3, with the simplices' offsets
+    std::vector<std::uint8_t> is_constrained;  // width 3, with the simplices' offsets
+    // Per polygon, as CdtResult's (0 for a skipped or failed polygon, but conforming_complete).
+    std::vector<std::uint8_t> refinement_complete;
+    std::vector<std::uint8_t> refine_failed;        // CGAL's mesher failed (the mesh so far kept)
+    std::vector<std::uint8_t> conforming_complete;  // every constrained edge could be split
     std::vector<SetError> errors;
 };
 
-// Constrained triangulation of each polygon (its points, and its segments
-// segments[2 * segment_offsets[k] ..] as local index pairs), made conforming or refined, with the
-// domain marked by nesting, as ConstrainedCore does for one polygon.
+// Each polygon (its points, and its segments segments[2 * segment_offsets[k] ..] as local index
+// pairs) through triangulate_constrained with these options.
 PolygonBatch triangulate_polygons(const RaggedSets& polygons, const Index* segments,
-                                  const Offset* segment_offsets, const PolygonOptions& options,
+                                  const Offset* segment_offsets, const ConstrainedOptions& options,
                                   unsigned workers, const BatchPoll& poll);
 
 }  // namespace pydelaunay

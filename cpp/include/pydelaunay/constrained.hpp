@@ -24,6 +24,7 @@
 #include <utility>
 #include <vector>
 
+#include "pydelaunay/constrained_options.hpp"
 #include "pydelaunay/kernel.hpp"
 
 namespace pydelaunay {
@@ -104,17 +105,10 @@ class PlainCdt : public Cdt {
 using CdtDelaunay = CGAL::Delaunay_triangulation_2<FilteredKernel, CdtTds>;
 using CdtBase = CGAL::Triangulation_2<Kernel, CdtTds>;
 
-// Which faces make the domain.
-enum class DomainRule {
-    hull,      // every triangle of the convex hull
-    enclosed,  // what segments enclose: no path from the outside crosses no segment (Triangle's -p)
-    nesting,   // odd nesting level between rings (CGAL's polygon triangulation example)
-};
-
 struct CdtArrays {
     std::vector<double> added_points;  // (x, y) of the points CGAL added, in index order
     std::vector<Index> simplices;
-    std::vector<Index> outside;  // input points that are vertices of no domain triangle, in order
+    std::vector<Index> points_outside_domain;  // input points in no domain triangle, in order
 };
 
 // Per domain triangle, in the rows of CdtArrays::simplices.
@@ -124,7 +118,7 @@ struct CdtFaceArrays {
 };
 
 struct CdtPieces {
-    std::vector<Index> edges, source;
+    std::vector<Index> constraint_edges, constraint_source;
 };
 
 // Two input segments that cross or overlap; `at` is a crossing point (or one end of the overlap).
@@ -134,8 +128,8 @@ struct Crossing {
 };
 
 struct RefineResult {
-    bool done = true;     // every criterion met (false: a budget ran out, or a failure)
-    std::string failure;  // CGAL's message where the mesher failed an assertion, else empty
+    bool refinement_complete = true;  // every criterion met (false: a budget ran out, or a failure)
+    std::string failure;              // CGAL's message where the mesher failed an assertion, else empty
     // The step at which the failure left the triangulation invalid (it is then cleared), or -1.
     long long broken_at = -1;
 };
@@ -163,7 +157,6 @@ class ConstrainedCore {
     // Marks the domain; the hole seeds' regions are removed from it. Returns the seeds that
     // fell outside the domain as it stood (they removed nothing).
     std::vector<Index> mark_domain(DomainRule rule, const double* seeds, std::size_t h);
-    std::vector<Index> mark_domain_unlocked(DomainRule rule, const double* seeds, std::size_t h);
 
     // Gives the points CGAL added their indices, numbers the domain's faces, writes their
     // vertices. The rest waits until asked for: face_arrays() and constraint_pieces(), both
@@ -174,6 +167,8 @@ class ConstrainedCore {
     CdtPieces constraint_pieces() const;
 
     Index number_of_points() const { return next_index_; }
+    // Gives the points CGAL has added so far their indices (arrays() numbers the rest).
+    void number_new_points();
 
     // Row of a domain triangle containing each query point, -1 outside the domain.
     void find_simplex(const double* xy, std::size_t n, Index* out) const;
@@ -201,6 +196,9 @@ class ConstrainedCore {
     void build_plus(const double* xy, std::size_t n, const Index* segments,
                     const std::vector<std::size_t>& order, Index* vertex_of_point);
     void pieces(std::vector<std::tuple<Index, Index, Index>>& out) const;
+    // mark_domain without the lock, and again with the rule and seeds it was given.
+    std::vector<Index> mark_domain_unlocked(DomainRule rule, const double* seeds, std::size_t h);
+    void mark_domain_again() { mark_domain_unlocked(rule_, hole_seeds_.data(), hole_seeds_.size() / 2); }
     void number_rows();
     void number_added_points();
     void seed_lattice(double spacing, std::size_t max_points);
@@ -232,9 +230,28 @@ class ConstrainedCore {
 // A copy of base, refined (ConstrainedCore::refine). CGAL 5.5's mesher sometimes fails an
 // assertion after it has broken the triangulation: then the steps before are replayed on a fresh
 // copy (the mesher is deterministic), or, should that break too, the copy stays unrefined.
-// result.failure then holds CGAL's message and result.done is false.
+// result.failure then holds CGAL's message and result.refinement_complete is false.
 std::unique_ptr<ConstrainedCore> refined_copy(const ConstrainedCore& base, double min_angle, double max_area,
                                               double max_edge, std::size_t max_points, int lloyd_iterations,
                                               RefineResult& result);
+
+// What triangulate_constrained makes: the triangulation (its queries, face arrays and
+// constraint pieces) and what the caller reports about it.
+struct CdtResult {
+    std::shared_ptr<ConstrainedCore> core;
+    std::vector<Index> vertex_of_point;       // per input point, as for DelaunayCore
+    CdtArrays arrays;                         // the core's arrays()
+    std::vector<Index> holes_outside_domain;  // hole seeds that removed nothing
+    bool conforming_complete = true;          // every constrained edge conforms (when asked)
+    bool refinement_complete = true;          // as RefineResult
+    std::string refine_failure;               // as RefineResult::failure
+};
+
+// The constrained pipeline, for ConstrainedDelaunay and the polygon batch alike: builds the n
+// points and s segments (index pairs, already checked; sources as for ConstrainedCore::build),
+// raises IntersectingConstraints on crossings when asked, makes the edges conforming, marks the
+// domain, and refines it.
+CdtResult triangulate_constrained(const double* xy, std::size_t n, const Index* segments, std::size_t s,
+                                  const Index* sources, const ConstrainedOptions& options);
 
 }  // namespace pydelaunay

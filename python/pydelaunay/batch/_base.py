@@ -11,16 +11,15 @@ from numpy.typing import NDArray
 
 from .. import _core
 from .._arrays import IndexArray, OffsetArray, _frozen
-from ..constrained import IntersectingConstraintsError, _raise_on_crossings
 from ._packing import _Packed
 
 B = TypeVar("B", bound="_Batch")
 
-_ERROR_TYPES: dict[str, type[Exception]] = {
-    "value": ValueError,
-    "cgal": _core.CGALError,
-    "memory": MemoryError,
-    "intersection": IntersectingConstraintsError,
+_ERROR_TYPES: dict[_core.ErrorKind, type[Exception]] = {
+    _core.ErrorKind.value: ValueError,
+    _core.ErrorKind.cgal: _core.CGALError,
+    _core.ErrorKind.memory: MemoryError,
+    _core.ErrorKind.intersection: _core.IntersectingConstraintsError,
 }
 
 
@@ -159,29 +158,16 @@ class _Batch:
         return out
 
 
-def _raise_first(errors: list[tuple[Any, ...]], start: int, name: str) -> None:
+def _raise_first(errors: Sequence[_core.SetError], start: int, name: str) -> None:
     """Raise the batch's first error from the core, as its own type, naming the set."""
-    k, kind, message, first, second, x, y, count = errors[0]
-    if kind == "intersection":
-        message = _crossing_message(first, second, x, y, count)
-    raise _ERROR_TYPES.get(kind, RuntimeError)(f"{name}[{start + k}]: {message}")
+    first = errors[0]
+    raise _ERROR_TYPES.get(first.kind, RuntimeError)(f"{name}[{start + first.set}]: {first.message}")
 
 
-def _crossing_message(first: int, second: int, x: float, y: float, count: int) -> str:
-    """The message triangulate_polygon gives for crossing rings."""
-    try:
-        _raise_on_crossings([(first, second, x, y)] * count)
-    except IntersectingConstraintsError as exc:
-        return str(exc)
-    raise AssertionError("unreachable")  # pragma: no cover
-
-
-def _core_errors(found: list[tuple[Any, ...]], packed: _Packed, name: str) -> dict[int, str]:
+def _core_errors(found: Sequence[_core.SetError], packed: _Packed, name: str) -> dict[int, str]:
     if found and not packed.collect:
         _raise_first(found, packed.start, name)
     errors = dict(packed.errors)
-    for k, kind, message, first, second, x, y, count in found:
-        if kind == "intersection":
-            message = _crossing_message(first, second, x, y, count)
-        errors[packed.start + k] = f"{name}[{packed.start + k}]: {message}"
+    for e in found:
+        errors[packed.start + e.set] = f"{name}[{packed.start + e.set}]: {e.message}"
     return dict(sorted(errors.items()))

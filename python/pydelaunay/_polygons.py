@@ -1,0 +1,257 @@
+"""Polygons as rings: reading them (arrays or shapely geometries) into points and closing
+segments, for one polygon or a batch at once, and a polygon as a domain (``polygon_domain``).
+
+Low-level: imports only ``_core``, ``_arrays`` and ``_validation``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import _core
+from ._arrays import IndexArray, OffsetArray, _query_points
+from ._validation import as_points
+
+__all__ = ["PackedRings", "PolygonDomain", "pack_rings", "polygon_domain", "polygon_parts"]
+
+
+def polygon_parts(polygon: Any) -> tuple[Any, Sequence[Any]]:
+    """(exterior, holes) of a shapely geometry, an (exterior, holes) pair, or a bare ring."""
+    if hasattr(polygon, "exterior") or hasattr(polygon, "geoms"):
+        return polygon, ()
+    if isinstance(polygon, (tuple, list)) and len(polygon) == 2:
+        try:
+            is_pair = np.ndim(polygon[0]) == 2 or np.size(polygon[0]) == 0
+        except ValueError:  # a ragged exterior: a pair whose holes differ in length, or bad
+            is_pair = True
+        if is_pair:
+            return polygon[0], polygon[1]
+    return polygon, ()
+
+
+def _rings_of(exterior: Any, holes: Sequence[Any]) -> list[tuple[str, Any]]:
+    """(name, ring) for every ring, from arrays or a shapely Polygon / MultiPolygon."""
+    geoms = getattr(exterior, "geoms", None)
+    if hasattr(exterior, "exterior") or geoms is not None:
+        polygons = list(geoms) if geoms is not None else [exterior]
+        rings: list[tuple[str, Any]] = []
+        for k, poly in enumerate(polygons):
+            rings.append((f"polygon {k} exterior", np.asarray(poly.exterior.coords)))
+            rings += [
+                (f"polygon {k} hole {h}", np.asarray(r.coords))
+                for h, r in enumerate(poly.interiors)
+            ]
+        return rings + [(f"holes[{h}]", r) for h, r in enumerate(holes)]
+    return [("exterior", exterior)] + [(f"holes[{h}]", r) for h, r in enumerate(holes)]
+
+
+def _quick_ring(ring: Any) -> NDArray[Any] | None:
+    """The ring as an array if it plainly is a numeric (k >= 3, 2) array, else None."""
+    try:
+        a = np.asarray(ring)
+    except (TypeError, ValueError):
+        return None
+    return a if a.ndim == 2 and a.shape[1] == 2 and len(a) >= 3 and a.dtype.kind in "biuf" else None
+
+
+def _ring_array(ring: Any, name: str) -> NDArray[Any]:
+    """The ring as an array of at least 3 points: at once if it plainly is a numeric one, else
+    through the validator (which converts, or says what is wrong); ValueError if neither."""
+    quick = _quick_ring(ring)
+    if quick is not None:
+        return quick
+    a = as_points(ring, name)
+    if len(a) < 3:
+        raise ValueError(f"{name} has fewer than 3 points")  # worded by _polygon_error
+    return a
+
+
+def _polygon_error(exterior: Any, holes: Sequence[Any], prefix: str) -> ValueError:
+    """Why a polygon that the vectorized checks found bad is bad, ring by ring: its first
+    bad ring by name (after ``prefix``)."""
+    for name, ring in _rings_of(exterior, list(holes)):
+        try:
+            pts = as_points(ring, prefix + name)
+        except ValueError as exc:  # shape, type or finiteness
+            return exc
+        # Repeated consecutive points (a closed ring's last point among them) are one vertex.
+        pts = pts[np.any(pts != np.roll(pts, 1, axis=0), axis=1)] if len(pts) > 1 else pts
+        if len(np.unique(pts, axis=0)) < 3:
+            return ValueError(f"{prefix}{name} must have at least 3 distinct points, got {len(pts)}")
+    raise AssertionError(f"{prefix}the polygon was found bad, but each of its rings is good")
+
+
+@dataclass
+class PackedRings:
+    """Polygons as ragged points and segments: polygon k is ``points[offsets[k]:offsets[k +
+    1]]`` with the segments ``segments[offsets[k]:offsets[k + 1]]`` (one per point, local
+    indices); ``bad`` maps the polygons left out (no points) to their error."""
+
+    points: NDArray[np.float64]
+    offsets: OffsetArray
+    segments: NDArray[np.int32]
+    bad: dict[int, ValueError]
+
+
+def _ring_arrays(
+    polygons: Iterable[Any],
+    parts: Callable[[Any], tuple[Any, Sequence[Any]]],
+    prefix: Callable[[int], str],
+) -> tuple[list[tuple[Any, Sequence[Any]]], list[NDArray[Any]], list[int], dict[int, ValueError]]:
+    """Every polygon's (exterior, holes), its rings as arrays (polygon by polygon), each ring's
+    polygon, and the polygons already known to be bad."""
+    items: list[tuple[Any, Sequence[Any]]] = []
+    rings: list[NDArray[Any]] = []
+    owner: list[int] = []
+    bad: dict[int, ValueError] = {}
+    for k, polygon in enumerate(polygons):
+        exterior, holes = parts(polygon)
+        items.append((exterior, holes))
+        try:
+            named = _rings_of(exterior, list(holes))
+            arrays = [_ring_array(r, prefix(k) + name) for name, r in named]
+        except (TypeError, ValueError):
+            bad[k] = _polygon_error(exterior, holes, prefix(k))
+            continue
+        rings += arrays
+        owner += [k] * len(arrays)
+    return items, rings, owner, bad
+
+
+def _rings_with_few_distinct(
+    points: NDArray[np.float64], ring_of: NDArray[np.int64], rings: int
+) -> NDArray[np.int64]:
+    """The rings with fewer than 3 distinct points. Rings whose first three points differ
+    pass at once; only the others are counted exactly."""
+    sizes = np.bincount(ring_of, minlength=rings)
+    start = np.cumsum(sizes) - sizes
+    doubt = np.flatnonzero(sizes < 3)
+    many = np.flatnonzero(sizes >= 3)
+    a, b, c = (points[start[many] + i] for i in range(3))
+    differ = (a != b).any(axis=1) & (a != c).any(axis=1) & (b != c).any(axis=1)
+    doubt = np.concatenate([doubt, many[~differ]])
+    if not len(doubt):
+        return doubt
+    sel = np.isin(ring_of, doubt)
+    pts, rid = points[sel], ring_of[sel]
+    order = np.lexsort((pts[:, 1], pts[:, 0], rid))
+    ps, rs = pts[order], rid[order]
+    new = np.ones(len(ps), dtype=bool)
+    new[1:] = (rs[1:] != rs[:-1]) | (ps[1:] != ps[:-1]).any(axis=1)
+    distinct = np.bincount(rs[new], minlength=rings)
+    return doubt[distinct[doubt] < 3]
+
+
+def pack_rings(
+    polygons: Iterable[Any],
+    parts: Callable[[Any], tuple[Any, Sequence[Any]]] = polygon_parts,
+    prefix: Callable[[int], str] = lambda k: "",
+) -> PackedRings:
+    """The rings of every polygon as points and closing segments (repeated consecutive points
+    dropped, at least 3 distinct points per ring), checked and built for all rings at once.
+    ``parts`` splits a polygon into (exterior, holes); errors name rings after ``prefix(k)``."""
+    items, rings, owner, bad = _ring_arrays(polygons, parts, prefix)
+    lengths = np.array([len(r) for r in rings], dtype=np.int64)
+    ring_of = np.repeat(np.arange(len(rings)), lengths)
+    points = np.concatenate(rings, dtype=np.float64) if rings else np.empty((0, 2))
+    owners = np.array(owner, dtype=np.int64)
+
+    def fail_rings(ring_ids: NDArray[Any]) -> NDArray[np.bool_]:
+        """Marks the polygons of these rings bad; returns which points are still good."""
+        for k in np.unique(owners[ring_ids]).tolist():
+            bad.setdefault(k, _polygon_error(*items[k], prefix(k)))
+        return ~np.isin(owners[ring_of], list(bad))
+
+    good = np.ones(len(points), dtype=bool)
+    if not math.isfinite(float(points.sum())):
+        good &= fail_rings(ring_of[~np.isfinite(points).all(axis=1)])
+    # Each point against its predecessor around its ring: equal ones are one vertex.
+    first = np.cumsum(lengths) - lengths
+    prev = np.arange(len(points)) - 1
+    prev[first] = first + lengths - 1
+    good &= (points != points[prev]).any(axis=1)
+    # At least 3 distinct points in each ring.
+    short = _rings_with_few_distinct(points[good], ring_of[good], len(rings))
+    if len(short):
+        good &= fail_rings(short)
+
+    kept_ring = ring_of[good]
+    ring_sizes = np.bincount(kept_ring, minlength=len(rings))
+    poly_sizes = np.bincount(owners, weights=ring_sizes, minlength=len(items)).astype(np.int64)
+    offsets = np.zeros(len(items) + 1, dtype=np.int64)
+    np.cumsum(poly_sizes, out=offsets[1:])
+    # Segments: each kept point to the next around its ring, as indices local to its polygon.
+    pos = np.arange(len(kept_ring))
+    ring_first = np.cumsum(ring_sizes) - ring_sizes
+    nxt = pos + 1
+    last = ring_first + ring_sizes - 1
+    nxt[last[ring_sizes > 0]] = ring_first[ring_sizes > 0]
+    base = offsets[owners[kept_ring]]
+    segments = np.stack([pos - base, nxt - base], axis=1).astype(np.int32)
+    return PackedRings(np.ascontiguousarray(points[good]), offsets, segments, dict(sorted(bad.items())))
+
+
+def polygon_input(
+    exterior: Any, holes: Sequence[Any] = ()
+) -> tuple[NDArray[np.float64], NDArray[np.int32]]:
+    """The points and closing ring segments of one polygon (ValueError if it is none)."""
+    packed = pack_rings([(exterior, holes)], parts=lambda pair: pair)
+    if packed.bad:
+        raise packed.bad[0]
+    return packed.points, packed.segments
+
+
+class PolygonDomain:
+    """A polygon triangulated as a region: the domain's points, triangles, neighbours and
+    boundary (its constraint edges), and point location in it."""
+
+    def __init__(self, points: NDArray[np.float64], result: _core.CdtResult) -> None:
+        self._result = result
+        self.points = np.concatenate([points, result.arrays.added_points])
+        self.simplices: IndexArray = result.arrays.simplices
+        self.neighbors: IndexArray = result.core.face_arrays().neighbors
+        self.constraint_edges: IndexArray = result.core.constraint_pieces().constraint_edges
+
+    def find_simplex(self, xi: Any) -> IndexArray:
+        """Row of a domain triangle containing each query point; -1 outside the domain."""
+        flat, shape = _query_points(xi)
+        found: IndexArray = self._result.core.find_simplex(flat)
+        return found.reshape(shape)
+
+
+def polygon_domain(polygon: Any, name: str) -> PolygonDomain:
+    """``polygon`` triangulated as a region, for the functions that take one (Voronoi cells'
+    ``clip``, the largest empty circle's ``within``).
+
+    ``polygon`` is a shapely Polygon or MultiPolygon, one ring (k, 2), or a sequence of rings:
+    the exterior, then holes; the region is their odd nesting levels. Rings that cross raise
+    :class:`IntersectingConstraintsError` (decided exactly), anything else that is no polygon
+    ValueError; both messages name the argument ``name``.
+    """
+    holes: list[Any] = []
+    if hasattr(polygon, "geom_type"):
+        exterior = polygon
+    else:
+        try:
+            one_ring = np.ndim(polygon) == 2
+        except ValueError:  # rings of different lengths
+            one_ring = False
+        exterior, holes = (polygon, holes) if one_ring else (polygon[0], list(polygon[1:]))
+    options = _core.ConstrainedOptions()
+    options.domain = _core.DomainRule.nesting
+    options.on_intersection = _core.IntersectionPolicy.raise_
+    try:
+        points, segments = polygon_input(exterior, holes)
+        return PolygonDomain(points, _core.triangulate_constrained(points, segments, options))
+    except _core.IntersectingConstraintsError as exc:
+        raise _core.IntersectingConstraintsError(
+            f"{name} must not intersect itself: {exc}"
+        ) from None
+    except (ValueError, TypeError, IndexError) as exc:
+        raise ValueError(f"{name} is not a valid polygon: {exc}") from None
