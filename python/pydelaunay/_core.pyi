@@ -1,10 +1,17 @@
 # Type stubs for the compiled core (cpp/bindings). Users import pydelaunay, not this module.
-from typing import Any, Callable
+from typing import Any, Callable, ClassVar, Never
 
 import numpy as np
 from numpy.typing import NDArray
 
 class CGALError(RuntimeError): ...
+
+# pybind11 gives every bound class this metaclass; stubtest wants the stubs to say so.
+class _pybind11_type(type): ...
+
+# A result class: only the core makes them, calling the class raises TypeError.
+class _Result(metaclass=_pybind11_type):
+    def __init__(self, *args: Never, **kwargs: Never) -> None: ...
 
 class DelaunayCore:
     def __init__(self) -> None: ...
@@ -111,41 +118,131 @@ def voronoi_crossings(
 
     Walks the triangles when there are any, else the compressed rows."""
 
-class ConstrainedCore:
-    def __init__(self) -> None: ...
-    def copy(self) -> ConstrainedCore: ...
-    def build(
-        self,
-        points: NDArray[np.float64],
-        segments: NDArray[np.int32],
-        sources: NDArray[np.int32] | None = None,
-    ) -> NDArray[np.int32]:
-        """Inserts points then segments (labelled sources[t], or t); returns vertex_of_point."""
-    def crossings(self) -> list[tuple[int, int, float, float]]:
-        """(segment, segment, x, y) for each pair of input segments that cross or overlap."""
-    def mark_domain(self, rule: str, holes: NDArray[np.float64]) -> list[int]:
-        """Marks the domain by rule ('hull', 'enclosed', 'nesting'); returns useless seeds."""
-    def arrays(self) -> dict[str, NDArray[Any]]:
-        """Numbers the domain's triangles: added_points, simplices, and the input points that
-        are vertices of none (outside)."""
-    def face_arrays(self) -> dict[str, NDArray[Any]]:
-        """neighbors, is_constrained and region, in the rows of the last arrays()."""
-    def constraint_pieces(self) -> dict[str, NDArray[Any]]:
-        """constraint_edges and constraint_source."""
-    def find_simplex(self, xi: NDArray[np.float64]) -> NDArray[np.int32]: ...
-    def make_conforming(self, gabriel: bool, max_points: int) -> bool: ...
-    def refined(
-        self,
-        min_angle: float,
-        max_area: float,
-        max_edge: float,
-        max_points: int,
-        lloyd_iterations: int,
-    ) -> tuple[ConstrainedCore, bool, str]:
-        """A refined copy; whether every criterion was met within max_points; CGAL's message
-        where its mesher failed an assertion and refinement stopped (else '')."""
+class IntersectingConstraintsError(ValueError): ...
+
+# The constrained pipeline (cpp/src/constrained_pipeline.cpp) and its options.
+class DomainRule(metaclass=_pybind11_type):
+    hull: ClassVar[DomainRule]
+    enclosed: ClassVar[DomainRule]
+    nesting: ClassVar[DomainRule]
+    __members__: ClassVar[dict[str, DomainRule]]
+    def __init__(self, value: int) -> None: ...
+    def __eq__(self, other: object) -> bool: ...
+    def __hash__(self) -> int: ...
+    def __index__(self) -> int: ...
+    def __int__(self) -> int: ...
+    def __ne__(self, other: object) -> bool: ...
     @property
-    def number_of_points(self) -> int: ...
+    def name(self) -> str: ...
+    @property
+    def value(self) -> int: ...
+
+class Conforming(metaclass=_pybind11_type):
+    none: ClassVar[Conforming]
+    delaunay: ClassVar[Conforming]
+    gabriel: ClassVar[Conforming]
+    __members__: ClassVar[dict[str, Conforming]]
+    def __init__(self, value: int) -> None: ...
+    def __eq__(self, other: object) -> bool: ...
+    def __hash__(self) -> int: ...
+    def __index__(self) -> int: ...
+    def __int__(self) -> int: ...
+    def __ne__(self, other: object) -> bool: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def value(self) -> int: ...
+
+class IntersectionPolicy(metaclass=_pybind11_type):
+    split: ClassVar[IntersectionPolicy]
+    raise_: ClassVar[IntersectionPolicy]
+    __members__: ClassVar[dict[str, IntersectionPolicy]]
+    def __init__(self, value: int) -> None: ...
+    def __eq__(self, other: object) -> bool: ...
+    def __hash__(self) -> int: ...
+    def __index__(self) -> int: ...
+    def __int__(self) -> int: ...
+    def __ne__(self, other: object) -> bool: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def value(self) -> int: ...
+
+class ConstrainedOptions(metaclass=_pybind11_type):
+    def __init__(self) -> None: ...
+    domain: DomainRule
+    conforming: Conforming  # skipped when refining
+    on_intersection: IntersectionPolicy
+    @property
+    def holes(self) -> NDArray[np.float64]:
+        """hole seeds, (h, 2)"""
+    @holes.setter
+    def holes(self, seeds: NDArray[np.float64]) -> None: ...
+    refine: bool
+    min_angle: float
+    max_area: float  # <= 0: no bound
+    max_edge: float  # <= 0: no bound
+    max_points: int | None  # None: the points built + MAX_ADDED_POINTS
+    lloyd_iterations: int
+
+MAX_ADDED_POINTS: int
+
+def conforming_budget(points: int, segments: int) -> int:
+    """The most points conforming adds to points and segments."""
+
+class CdtArrays(_Result):
+    @property
+    def added_points(self) -> NDArray[np.float64]:
+        """(x, y) of the points CGAL added"""
+    @property
+    def simplices(self) -> NDArray[np.int32]:
+        """the domain's triangles"""
+    @property
+    def points_outside_domain(self) -> NDArray[np.int32]: ...
+
+class CdtFaceArrays(_Result):
+    @property
+    def neighbors(self) -> NDArray[np.int32]: ...
+    @property
+    def is_constrained(self) -> NDArray[np.uint8]: ...
+    @property
+    def region(self) -> NDArray[np.int32]: ...
+
+class CdtPieces(_Result):
+    @property
+    def constraint_edges(self) -> NDArray[np.int32]: ...
+    @property
+    def constraint_source(self) -> NDArray[np.int32]: ...
+
+class ConstrainedCore(_Result):
+    def face_arrays(self) -> CdtFaceArrays:
+        """In the rows of the result's simplices."""
+    def constraint_pieces(self) -> CdtPieces: ...
+    def find_simplex(self, xi: NDArray[np.float64]) -> NDArray[np.int32]: ...
+
+class CdtResult(_Result):
+    @property
+    def core(self) -> ConstrainedCore: ...
+    @property
+    def vertex_of_point(self) -> NDArray[np.int32]: ...
+    @property
+    def arrays(self) -> CdtArrays: ...
+    @property
+    def holes_outside_domain(self) -> NDArray[np.int32]: ...
+    @property
+    def conforming_complete(self) -> bool: ...
+    @property
+    def refinement_complete(self) -> bool: ...
+    @property
+    def refine_failure(self) -> str: ...
+
+def triangulate_constrained(
+    points: NDArray[np.float64],
+    segments: NDArray[np.int32],
+    options: ConstrainedOptions,
+    sources: NDArray[np.int32] | None = None,
+) -> CdtResult:
+    """The constrained pipeline: build, crossing check, conforming, domain, refinement."""
 
 def voronoi_topology(
     points: NDArray[np.float64],
@@ -202,19 +299,64 @@ def triangulate_many(
     """vertex_of_point, dimension, simplices, simplex_offsets, neighbors, hull_vertices,
     hull_offsets (arrays) and errors: [(set, kind, message, first, second, x, y, count)]."""
 
+class ErrorKind(metaclass=_pybind11_type):
+    value: ClassVar[ErrorKind]
+    cgal: ClassVar[ErrorKind]
+    memory: ClassVar[ErrorKind]
+    intersection: ClassVar[ErrorKind]
+    other: ClassVar[ErrorKind]
+    __members__: ClassVar[dict[str, ErrorKind]]
+    def __init__(self, value: int) -> None: ...
+    def __eq__(self, other: object) -> bool: ...
+    def __hash__(self) -> int: ...
+    def __index__(self) -> int: ...
+    def __int__(self) -> int: ...
+    def __ne__(self, other: object) -> bool: ...
+    @property
+    def name(self) -> str: ...
+
+class SetError(_Result):
+    @property
+    def set(self) -> int: ...
+    @property
+    def kind(self) -> ErrorKind: ...
+    @property
+    def message(self) -> str: ...
+
+class PolygonBatch(_Result):
+    @property
+    def vertex_of_point(self) -> NDArray[np.int32]:
+        """per input point, local to its polygon"""
+    @property
+    def added_points(self) -> NDArray[np.float64]: ...
+    @property
+    def added_offsets(self) -> NDArray[np.int64]: ...
+    @property
+    def simplices(self) -> NDArray[np.int32]: ...
+    @property
+    def simplex_offsets(self) -> NDArray[np.int64]: ...
+    @property
+    def neighbors(self) -> NDArray[np.int32]: ...
+    @property
+    def is_constrained(self) -> NDArray[np.uint8]: ...
+    @property
+    def refinement_complete(self) -> NDArray[np.uint8]: ...
+    @property
+    def refine_failed(self) -> NDArray[np.uint8]: ...
+    @property
+    def conforming_complete(self) -> NDArray[np.uint8]: ...
+    @property
+    def errors(self) -> list[SetError]: ...
+
 def triangulate_polygons(
     points: NDArray[np.float64],
     point_offsets: NDArray[np.int64],
     segments: NDArray[np.int32],
     segment_offsets: NDArray[np.int64],
-    skip: NDArray[np.uint8] | None = None,
-    raise_on_intersection: bool = False,
-    conforming: int = 0,
-    refine: tuple[float, float, float, int, int] | None = None,
+    skip: NDArray[np.uint8] | None,
+    options: ConstrainedOptions,
     workers: int = 0,
     progress: Callable[[int], object] | None = None,
     check_interrupts: bool = False,
-) -> dict[str, Any]:
-    """vertex_of_point, added_points, added_offsets, simplices, simplex_offsets, neighbors,
-    is_constrained, refinement_complete, refine_failed, conforming_short (arrays; conforming: 0
-    none, 1 Delaunay, 2 Gabriel) and errors, as for triangulate_many."""
+) -> PolygonBatch:
+    """Each polygon through triangulate_constrained with these options."""

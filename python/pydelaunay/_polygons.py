@@ -83,7 +83,9 @@ def _polygon_error(exterior: Any, holes: Sequence[Any], prefix: str) -> ValueErr
         # Repeated consecutive points (a closed ring's last point among them) are one vertex.
         pts = pts[np.any(pts != np.roll(pts, 1, axis=0), axis=1)] if len(pts) > 1 else pts
         if len(np.unique(pts, axis=0)) < 3:
-            return ValueError(f"{prefix}{name} must have at least 3 distinct points, got {len(pts)}")
+            return ValueError(
+                f"{prefix}{name} must have at least 3 distinct points, got {len(pts)}"
+            )
     raise AssertionError(f"{prefix}the polygon was found bad, but each of its rings is good")
 
 
@@ -165,7 +167,8 @@ def pack_rings(
     def fail_rings(ring_ids: NDArray[Any]) -> NDArray[np.bool_]:
         """Marks the polygons of these rings bad; returns which points are still good."""
         for k in np.unique(owners[ring_ids]).tolist():
-            bad.setdefault(k, _polygon_error(*items[k], prefix(k)))
+            exterior, holes = items[k]
+            bad.setdefault(k, _polygon_error(exterior, holes, prefix(k)))
         return ~np.isin(owners[ring_of], list(bad))
 
     good = np.ones(len(points), dtype=bool)
@@ -194,7 +197,9 @@ def pack_rings(
     nxt[last[ring_sizes > 0]] = ring_first[ring_sizes > 0]
     base = offsets[owners[kept_ring]]
     segments = np.stack([pos - base, nxt - base], axis=1).astype(np.int32)
-    return PackedRings(np.ascontiguousarray(points[good]), offsets, segments, dict(sorted(bad.items())))
+    return PackedRings(
+        np.ascontiguousarray(points[good]), offsets, segments, dict(sorted(bad.items()))
+    )
 
 
 def polygon_input(

@@ -33,7 +33,10 @@ _CONFORMING = {
     "delaunay": _core.Conforming.delaunay,
     "gabriel": _core.Conforming.gabriel,
 }
-_ON_INTERSECTION = {"split": _core.IntersectionPolicy.split, "raise": _core.IntersectionPolicy.raise_}
+_ON_INTERSECTION = {
+    "split": _core.IntersectionPolicy.split,
+    "raise": _core.IntersectionPolicy.raise_,
+}
 
 
 def _choice(name: str, value: Any, choices: dict[Any, Any], shown: str) -> Any:
@@ -75,7 +78,11 @@ def _refinement(
     """``options`` asking for refinement with these (checked) parameters."""
     _check_refine_args(min_angle, max_area, max_edge, lloyd_iterations, max_points)
     options.refine = True
-    options.min_angle, options.max_area, options.max_edge = min_angle, max_area or 0.0, max_edge or 0.0
+    options.min_angle, options.max_area, options.max_edge = (
+        min_angle,
+        max_area or 0.0,
+        max_edge or 0.0,
+    )
     options.lloyd_iterations, options.max_points = lloyd_iterations, max_points
     return options
 
@@ -210,7 +217,7 @@ class ConstrainedDelaunay:
             result.vertex_of_point if vertex_of_point is None else vertex_of_point
         )
         self._simplices = arrays.simplices
-        self.points_outside_domain = arrays.points_outside_domain
+        self._outside = arrays.points_outside_domain
         self.refinement_complete = result.refinement_complete
         # neighbors, is_constrained, region and the constraint pieces come when first asked for.
         self._faces: _core.CdtFaceArrays | None = None
@@ -225,7 +232,11 @@ class ConstrainedDelaunay:
     ) -> ConstrainedDelaunay:
         """The pipeline's triangulation of checked input, without the constructor's warnings."""
         out = object.__new__(cls)
-        out._init(_core.triangulate_constrained(points, segments, options), options, (points, segments, None))
+        out._init(
+            _core.triangulate_constrained(points, segments, options),
+            options,
+            (points, segments, None),
+        )
         return out
 
     @classmethod
@@ -244,8 +255,19 @@ class ConstrainedDelaunay:
         regions, constraint pieces, refinement, pickling)."""
         given = cls if issubclass(cls, _GivenArrays) else _GivenArrays
         return given(
-            points, simplices, neighbors, is_constrained, vertex_of_point, refinement_complete, rebuild
+            points,
+            simplices,
+            neighbors,
+            is_constrained,
+            vertex_of_point,
+            refinement_complete,
+            rebuild,
         )
+
+    def _whole(self) -> ConstrainedDelaunay:
+        """The object that holds the core, the options and the input (self, but for a
+        triangulation from _from_arrays)."""
+        return self
 
     # -- arrays ---------------------------------------------------------------------------
 
@@ -286,6 +308,10 @@ class ConstrainedDelaunay:
     @property
     def region(self) -> IndexArray:
         return self._face_arrays().region
+
+    @property
+    def points_outside_domain(self) -> IndexArray:
+        return self._whole()._outside
 
     @property
     def vertex_of_point(self) -> IndexArray:
@@ -332,8 +358,8 @@ class ConstrainedDelaunay:
             "constraint_edges": self.constraint_edges,
             "constraint_source": self.constraint_source,
             "vertex_of_point": self._vertex_of_point,
-            "rule": self._options.domain.name,
-            "seeds": self._options.holes,
+            "rule": self._whole()._options.domain.name,
+            "seeds": self._whole()._options.holes,
             "refinement_complete": self.refinement_complete,
         }
 
@@ -366,7 +392,7 @@ class ConstrainedDelaunay:
     def find_simplex(self, xi: Any) -> IndexArray:
         """Row of a domain triangle containing each query point; -1 outside the domain."""
         flat, shape = _query_points(xi)
-        found: IndexArray = self._core.find_simplex(flat)
+        found: IndexArray = self._whole()._core.find_simplex(flat)
         return found.reshape(shape)
 
     def refine(
@@ -404,7 +430,8 @@ class ConstrainedDelaunay:
         edges are constrained first (as Triangle's ``-c``), with ``constraint_source`` -1.
         """
         budget = self.npoints + _core.MAX_ADDED_POINTS if max_points is None else int(max_points)
-        options = _options(domain=self._options.domain.name, holes=self._options.holes)
+        built = self._whole()._options
+        options = _options(domain=built.domain.name, holes=built.holes)
         _refinement(options, min_angle, max_area, max_edge, lloyd_iterations, budget)
         _warn_above_guarantee(min_angle, f"{budget} points", stacklevel=3)
         points, segments, sources = self._refine_input()
@@ -414,7 +441,8 @@ class ConstrainedDelaunay:
         if result.refine_failure:
             warnings.warn(
                 "refinement stopped where CGAL's mesher failed on a near-degenerate triangle "
-                f"(the mesh so far is valid; lloyd_iterations were skipped): {result.refine_failure}",
+                "(the mesh so far is valid; lloyd_iterations were skipped): "
+                + result.refine_failure,
                 stacklevel=2,
             )
         elif not result.refinement_complete:
@@ -424,8 +452,9 @@ class ConstrainedDelaunay:
     def _refine_input(self) -> tuple[NDArray[np.float64], IndexArray, IndexArray | None]:
         """What refine() runs the pipeline on: the input (refinement skips conforming), or the
         mesh itself once refined."""
-        if self._input is not None:
-            return self._input
+        whole = self._whole()
+        if whole._input is not None:
+            return whole._input
         return self._points, self.constraint_edges, self.constraint_source
 
     def plot(self, ax: Any = None, **kwargs: Any) -> Any:
@@ -454,29 +483,13 @@ class _GivenArrays(ConstrainedDelaunay):
         self.refinement_complete = refinement_complete
         self._rebuild = rebuild
         self._lock = threading.Lock()
-        self._whole: ConstrainedDelaunay | None = None
+        self._rebuilt: ConstrainedDelaunay | None = None
 
-    def _built_again(self) -> ConstrainedDelaunay:
+    def _whole(self) -> ConstrainedDelaunay:
         with self._lock:
-            if self._whole is None:
-                self._whole = self._rebuild()
-            return self._whole
-
-    @property  # type: ignore[override]
-    def _core(self) -> _core.ConstrainedCore:
-        return self._built_again()._core
-
-    @property  # type: ignore[override]
-    def _options(self) -> _core.ConstrainedOptions:
-        return self._built_again()._options
-
-    @property  # type: ignore[override]
-    def _input(self) -> tuple[NDArray[np.float64], IndexArray, IndexArray | None] | None:
-        return self._built_again()._input
-
-    @property  # type: ignore[override]
-    def points_outside_domain(self) -> IndexArray:
-        return self._built_again().points_outside_domain
+            if self._rebuilt is None:
+                self._rebuilt = self._rebuild()
+            return self._rebuilt
 
     @property
     def neighbors(self) -> IndexArray:
@@ -487,17 +500,17 @@ class _GivenArrays(ConstrainedDelaunay):
         return self._given[1]
 
     def _face_arrays(self) -> _core.CdtFaceArrays:
-        return self._built_again()._face_arrays()
+        return self._whole()._face_arrays()
 
     def _constraint_pieces(self) -> _core.CdtPieces:
-        return self._built_again()._constraint_pieces()
+        return self._whole()._constraint_pieces()
 
     def __reduce__(self) -> tuple[Any, ...]:
         # Unpickled as the plain class: its state rebuilds a whole one.
         return (object.__new__, (ConstrainedDelaunay,), self.__getstate__())
 
     def __copy__(self) -> ConstrainedDelaunay:
-        self._built_again()
+        self._whole()
         clone = object.__new__(type(self))
         clone.__dict__.update(self.__dict__)
         clone._lock = threading.Lock()

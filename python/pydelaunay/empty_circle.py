@@ -19,8 +19,8 @@ from numpy.typing import NDArray
 
 from . import _core
 from ._arrays import IndexArray, _frozen
-from ._proximity import Box, bounds, point_bounds, scaled, triangulation
 from ._polygons import PolygonDomain, polygon_domain
+from ._proximity import Box, bounds, point_bounds, scaled, triangulation
 from .delaunay import Delaunay
 
 __all__ = ["LargestEmptyCircle", "largest_empty_circle"]

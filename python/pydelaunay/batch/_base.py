@@ -161,7 +161,9 @@ class _Batch:
 def _raise_first(errors: Sequence[_core.SetError], start: int, name: str) -> None:
     """Raise the batch's first error from the core, as its own type, naming the set."""
     first = errors[0]
-    raise _ERROR_TYPES.get(first.kind, RuntimeError)(f"{name}[{start + first.set}]: {first.message}")
+    raise _ERROR_TYPES.get(first.kind, RuntimeError)(
+        f"{name}[{start + first.set}]: {first.message}"
+    )
 
 
 def _core_errors(found: Sequence[_core.SetError], packed: _Packed, name: str) -> dict[int, str]:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import warnings
 from collections.abc import Iterable, Sequence
 from typing import Any, ClassVar, Literal, overload
@@ -92,10 +91,10 @@ class PolygonBatch(_Batch):
         return super().__getitem__(i)  # type: ignore[no-any-return]
 
     def _item(self, k: int) -> ConstrainedDelaunay:
-        rows = [
+        simplices, neighbors, is_constrained = (
             self._rows(name, self.simplex_offsets, k)
             for name in ("simplices", "neighbors", "is_constrained")
-        ]
+        )
         ring_points = self._rows("points", self.point_offsets, k)[
             : self.input_offsets[k + 1] - self.input_offsets[k]
         ]
@@ -103,7 +102,9 @@ class PolygonBatch(_Batch):
         options = self._options
         return PolygonMesh._from_arrays(
             self._rows("points", self.point_offsets, k),
-            *rows,
+            simplices,
+            neighbors,
+            is_constrained,
             vertex_of_point=self._rows("vertex_of_point", self.input_offsets, k),
             refinement_complete=bool(self.refinement_complete[k]),
             rebuild=lambda: ConstrainedDelaunay._built(
