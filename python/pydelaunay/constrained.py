@@ -253,16 +253,15 @@ class ConstrainedDelaunay:
         """A triangulation whose arrays are given (views of a batch's, say); ``rebuild`` makes
         the same triangulation again, on first use of what the arrays do not hold (queries,
         regions, constraint pieces, refinement, pickling)."""
-        given = cls if issubclass(cls, _GivenArrays) else _GivenArrays
-        return given(
-            points,
-            simplices,
-            neighbors,
-            is_constrained,
-            vertex_of_point,
-            refinement_complete,
-            rebuild,
-        )
+        out = object.__new__(cls if issubclass(cls, _GivenArrays) else _GivenArrays)
+        out._points, out._simplices = points, simplices
+        out._vertex_of_point = vertex_of_point
+        out._given = (neighbors, is_constrained)
+        out.refinement_complete = refinement_complete
+        out._rebuild = rebuild
+        out._lock = threading.Lock()
+        out._rebuilt = None
+        return out
 
     def _whole(self) -> ConstrainedDelaunay:
         """The object that holds the core, the options and the input (self, but for a
@@ -468,22 +467,10 @@ class _GivenArrays(ConstrainedDelaunay):
     """A :class:`ConstrainedDelaunay` from ``_from_arrays``: the given arrays, and the rest
     from the rebuilt triangulation (deterministically the same one), made once."""
 
-    def __init__(
-        self,
-        points: NDArray[np.float64],
-        simplices: IndexArray,
-        neighbors: IndexArray,
-        is_constrained: NDArray[np.bool_],
-        vertex_of_point: IndexArray,
-        refinement_complete: bool,
-        rebuild: Callable[[], ConstrainedDelaunay],
-    ) -> None:
-        self._points, self._simplices, self._vertex_of_point = points, simplices, vertex_of_point
-        self._given = (neighbors, is_constrained)
-        self.refinement_complete = refinement_complete
-        self._rebuild = rebuild
-        self._lock = threading.Lock()
-        self._rebuilt: ConstrainedDelaunay | None = None
+    _given: tuple[IndexArray, NDArray[np.bool_]]
+    _rebuild: Callable[[], ConstrainedDelaunay]
+    _lock: threading.Lock
+    _rebuilt: ConstrainedDelaunay | None
 
     def _whole(self) -> ConstrainedDelaunay:
         with self._lock:
