@@ -340,6 +340,27 @@ def test_refine_a_sliver_with_a_tiny_angle(height: float) -> None:
     assert result.returncode == 0, result.stderr[-2000:]
 
 
+def test_the_meshers_assertions_are_compiled_in() -> None:
+    """The sliver's failure is CGAL's assertion v == V[2] (Triangulation_ds_face_base_2), thrown
+    as CGAL::Failure_exception because refine.cpp keeps assertions on: compiled out, the mesher
+    would go on on a broken triangulation. Both the class and the batch report it."""
+    result = run_isolated(
+        "cdt = pdl.triangulate_polygon([[0.0, 0.0], [1.0, 0.0], [1.0, 1e-200]])\n"
+        "import warnings\n"
+        "with warnings.catch_warnings(record=True) as caught:\n"
+        "    warnings.simplefilter('always')\n"
+        "    mesh = cdt.refine(20.0, max_points=1000)\n"
+        "    batch = pdl.triangulate_many_polygons([[[0.0, 0.0], [1.0, 0.0], [1.0, 1e-200]]],"
+        " min_angle=20.0)\n"
+        "messages = [str(w.message) for w in caught]\n"
+        'assert any("CGAL ERROR: assertion violation" in m and "v == V[2]" in m'
+        " for m in messages), messages\n"
+        'assert any("in polygons [0]" in m for m in messages), messages\n'
+        "assert not batch.refinement_complete[0]\n"
+    )
+    assert result.returncode == 0, result.stderr[-2000:]
+
+
 # -- property tests ----------------------------------------------------------------------------
 
 

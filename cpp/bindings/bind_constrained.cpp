@@ -3,7 +3,7 @@
 #include <optional>
 
 #include "arrays.hpp"
-#include "pydelaunay/constrained.hpp"
+#include "pydelaunay/constrained_pipeline.hpp"
 
 namespace pydelaunay {
 namespace {
@@ -27,7 +27,7 @@ CdtResult triangulate(const PointArray& points, const IndexArray& segments, cons
                                    options);
 }
 
-py::array_t<Index> find_simplex(const ConstrainedCore& self, const PointArray& xi) {
+py::array_t<Index> find_simplex(const CdtQueries& self, const PointArray& xi) {
     require_points(xi, "xi");
     const auto n = static_cast<std::size_t>(xi.shape(0));
     std::vector<Index> out(n);
@@ -105,13 +105,11 @@ void bind_constrained(py::module_& m) {
     py::register_exception<IntersectingConstraints>(m, "IntersectingConstraintsError", PyExc_ValueError)
         .attr("__doc__") = "Two input segments cross or overlap, and on_intersection='raise' was asked for.";
     bind_options(m);
-    // Read-only once built (refinement makes a new one), so copies of a triangulation share it.
-    py::class_<ConstrainedCore, std::shared_ptr<ConstrainedCore>>(m, "ConstrainedCore")
+    py::class_<CdtQueries>(m, "CdtQueries")
         .def("face_arrays",
-             [](const ConstrainedCore& self) { return without_gil([&] { return self.face_arrays(); }); })
-        .def(
-            "constraint_pieces",
-            [](const ConstrainedCore& self) { return without_gil([&] { return self.constraint_pieces(); }); })
+             [](const CdtQueries& self) { return without_gil([&] { return self.face_arrays(); }); })
+        .def("constraint_pieces",
+             [](const CdtQueries& self) { return without_gil([&] { return self.constraint_pieces(); }); })
         .def("find_simplex", &find_simplex, py::arg("xi").noconvert());
     bind_results(m);
     m.def("triangulate_constrained", &triangulate, py::arg("points").noconvert(),

@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "pydelaunay/batch.hpp"
-#include "pydelaunay/constrained.hpp"
+#include "pydelaunay/constrained_pipeline.hpp"
 #include "pydelaunay/ragged.hpp"
 
 namespace pydelaunay {
@@ -41,7 +41,7 @@ PolygonBatch triangulate_polygons(const RaggedSets& polygons, const Index* segme
             out.refinement_complete[k] = result.refinement_complete;
             out.refine_failed[k] = !result.refine_failure.empty();
             out.conforming_complete[k] = result.conforming_complete;
-            CdtFaceArrays faces = result.core->face_arrays();
+            CdtFaceArrays faces = result.core.face_arrays();
             added.add(k, result.arrays.added_points);
             simplices.add(k, result.arrays.simplices);
             neighbors.add(k, faces.neighbors);

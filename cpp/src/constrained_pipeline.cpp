@@ -80,8 +80,16 @@ CdtResult triangulate_constrained(const double* xy, std::size_t n, const Index* 
         out.refine_failure = std::move(refined.failure);
     }
     out.arrays = core->arrays();
-    out.core = std::move(core);
+    out.core = CdtQueries(std::move(core));
     return out;
+}
+
+CdtFaceArrays CdtQueries::face_arrays() const { return core_->face_arrays(); }
+
+CdtPieces CdtQueries::constraint_pieces() const { return core_->constraint_pieces(); }
+
+void CdtQueries::find_simplex(const double* xy, std::size_t n, Index* out) const {
+    core_->find_simplex(xy, n, out);
 }
 
 }  // namespace pydelaunay

@@ -197,7 +197,7 @@ class CdtPieces(_Result):
     @property
     def constraint_source(self) -> NDArray[np.int32]: ...
 
-class ConstrainedCore(_Result):
+class CdtQueries(_Result):
     def face_arrays(self) -> CdtFaceArrays:
         """In the rows of the result's simplices."""
     def constraint_pieces(self) -> CdtPieces: ...
@@ -205,7 +205,7 @@ class ConstrainedCore(_Result):
 
 class CdtResult(_Result):
     @property
-    def core(self) -> ConstrainedCore: ...
+    def core(self) -> CdtQueries: ...
     @property
     def vertex_of_point(self) -> NDArray[np.int32]: ...
     @property

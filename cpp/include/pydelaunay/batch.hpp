@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "pydelaunay/constrained_options.hpp"
+#include "pydelaunay/constrained_pipeline.hpp"
 #include "pydelaunay/parallel.hpp"
 
 namespace pydelaunay {

@@ -24,7 +24,7 @@
 #include <utility>
 #include <vector>
 
-#include "pydelaunay/constrained_options.hpp"
+#include "pydelaunay/constrained_pipeline.hpp"
 #include "pydelaunay/kernel.hpp"
 
 namespace pydelaunay {
@@ -104,22 +104,6 @@ class PlainCdt : public Cdt {
 // data structure is then swapped into the constrained one.
 using CdtDelaunay = CGAL::Delaunay_triangulation_2<FilteredKernel, CdtTds>;
 using CdtBase = CGAL::Triangulation_2<Kernel, CdtTds>;
-
-struct CdtArrays {
-    std::vector<double> added_points;  // (x, y) of the points CGAL added, in index order
-    std::vector<Index> simplices;
-    std::vector<Index> points_outside_domain;  // input points in no domain triangle, in order
-};
-
-// Per domain triangle, in the rows of CdtArrays::simplices.
-struct CdtFaceArrays {
-    std::vector<Index> neighbors, region;
-    std::vector<std::uint8_t> is_constrained;
-};
-
-struct CdtPieces {
-    std::vector<Index> constraint_edges, constraint_source;
-};
 
 // Two input segments that cross or overlap; `at` is a crossing point (or one end of the overlap).
 struct Crossing {
@@ -234,24 +218,5 @@ class ConstrainedCore {
 std::unique_ptr<ConstrainedCore> refined_copy(const ConstrainedCore& base, double min_angle, double max_area,
                                               double max_edge, std::size_t max_points, int lloyd_iterations,
                                               RefineResult& result);
-
-// What triangulate_constrained makes: the triangulation (its queries, face arrays and
-// constraint pieces) and what the caller reports about it.
-struct CdtResult {
-    std::shared_ptr<ConstrainedCore> core;
-    std::vector<Index> vertex_of_point;       // per input point, as for DelaunayCore
-    CdtArrays arrays;                         // the core's arrays()
-    std::vector<Index> holes_outside_domain;  // hole seeds that removed nothing
-    bool conforming_complete = true;          // every constrained edge conforms (when asked)
-    bool refinement_complete = true;          // as RefineResult
-    std::string refine_failure;               // as RefineResult::failure
-};
-
-// The constrained pipeline, for ConstrainedDelaunay and the polygon batch alike: builds the n
-// points and s segments (index pairs, already checked; sources as for ConstrainedCore::build),
-// raises IntersectingConstraints on crossings when asked, makes the edges conforming, marks the
-// domain, and refines it.
-CdtResult triangulate_constrained(const double* xy, std::size_t n, const Index* segments, std::size_t s,
-                                  const Index* sources, const ConstrainedOptions& options);
 
 }  // namespace pydelaunay

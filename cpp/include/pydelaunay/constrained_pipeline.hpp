@@ -1,0 +1,119 @@
+// The constrained pipeline (triangulate_constrained): what it is asked to do, its budgets, and
+// what it returns. No CGAL here: the batch and the bindings include it without the
+// triangulation's headers (pybind11's inline code must not see -UNDEBUG, see CMakeLists.txt).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace pydelaunay {
+
+using Index = std::int32_t;
+
+// -- budgets ------------------------------------------------------------------------------------
+
+// Midpoint splitting cascades forever at small input angles: conforming stops after
+// kConformingPointsPerInput points per input point and segment, plus kConformingPointsBase.
+inline constexpr std::size_t kConformingPointsPerInput = 10;
+inline constexpr std::size_t kConformingPointsBase = 1000;
+// Refinement without an explicit max_points stops after this many added points.
+inline constexpr std::size_t kMaxAddedPoints = 10'000'000;
+
+// The conforming budget, in points, of n points and s segments.
+inline std::size_t conforming_budget(std::size_t n, std::size_t s) {
+    return kConformingPointsPerInput * (n + s) + kConformingPointsBase;
+}
+
+// -- options ------------------------------------------------------------------------------------
+
+// Which faces make the domain.
+enum class DomainRule {
+    hull,      // every triangle of the convex hull
+    enclosed,  // what segments enclose: no path from the outside crosses no segment (Triangle's -p)
+    nesting,   // odd nesting level between rings (CGAL's polygon triangulation example)
+};
+
+enum class Conforming { none, delaunay, gabriel };
+
+// What crossing or overlapping segments do: split where they meet, or raise
+// IntersectingConstraints (named raise_ for Python, where raise is a keyword).
+enum class IntersectionPolicy { split, raise_ };
+
+struct ConstrainedOptions {
+    DomainRule domain = DomainRule::hull;
+    Conforming conforming = Conforming::none;  // skipped when refining: the mesh conforms anyway
+    IntersectionPolicy on_intersection = IntersectionPolicy::split;
+    std::vector<double> holes;  // hole seeds, (x, y) interleaved
+    bool refine = false;        // then ConstrainedCore::refine with the parameters below
+    double min_angle = 20.0, max_area = 0.0, max_edge = 0.0;  // bounds <= 0: none
+    std::optional<std::size_t> max_points;  // in all; none: the points built + kMaxAddedPoints
+    int lloyd_iterations = 0;
+};
+
+// Two input segments cross or overlap under IntersectionPolicy::raise_. The message names the
+// first pair (lowest first), a point where they meet, and how many other pairs do.
+struct IntersectingConstraints : std::invalid_argument {
+    using std::invalid_argument::invalid_argument;
+};
+
+// -- results ------------------------------------------------------------------------------------
+
+struct CdtArrays {
+    std::vector<double> added_points;  // (x, y) of the points CGAL added, in index order
+    std::vector<Index> simplices;
+    std::vector<Index> points_outside_domain;  // input points in no domain triangle, in order
+};
+
+// Per domain triangle, in the rows of CdtArrays::simplices.
+struct CdtFaceArrays {
+    std::vector<Index> neighbors, region;
+    std::vector<std::uint8_t> is_constrained;
+};
+
+// Pieces of constraint: consecutive vertices along each constraint, ends lower first, and the
+// input segment each came from.
+struct CdtPieces {
+    std::vector<Index> constraint_edges, constraint_source;
+};
+
+class ConstrainedCore;
+
+// A built triangulation's queries, on a core that no one changes any more (so copies share it).
+// Its functions live with the core, behind CGAL's headers.
+class CdtQueries {
+  public:
+    explicit CdtQueries(std::shared_ptr<const ConstrainedCore> core = nullptr) : core_(std::move(core)) {}
+    CdtFaceArrays face_arrays() const;
+    CdtPieces constraint_pieces() const;
+    // Row of a domain triangle containing each query point, -1 outside the domain.
+    void find_simplex(const double* xy, std::size_t n, Index* out) const;
+
+  private:
+    std::shared_ptr<const ConstrainedCore> core_;
+};
+
+// What triangulate_constrained makes: the triangulation (its queries) and what the caller
+// reports about it.
+struct CdtResult {
+    CdtQueries core;
+    std::vector<Index> vertex_of_point;       // per input point, as for DelaunayCore
+    CdtArrays arrays;                         // the core's arrays()
+    std::vector<Index> holes_outside_domain;  // hole seeds that removed nothing
+    bool conforming_complete = true;          // every constrained edge conforms (when asked)
+    bool refinement_complete = true;          // every criterion met within the budget
+    std::string refine_failure;               // CGAL's message where its mesher failed, else empty
+};
+
+// The constrained pipeline, for ConstrainedDelaunay and the polygon batch alike: builds the n
+// points and s segments (index pairs, already checked; segment t reported as the source of its
+// pieces as sources[t], or t without sources), raises IntersectingConstraints on crossings when
+// asked, makes the edges conforming, marks the domain, and refines it.
+CdtResult triangulate_constrained(const double* xy, std::size_t n, const Index* segments, std::size_t s,
+                                  const Index* sources, const ConstrainedOptions& options);
+
+}  // namespace pydelaunay
