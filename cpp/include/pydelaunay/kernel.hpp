@@ -12,10 +12,9 @@
 #include <cstdint>
 
 #include "pydelaunay/extent.hpp"
+#include "pydelaunay/index.hpp"
 
 namespace pydelaunay {
-
-using Index = std::int32_t;
 
 // Exact predicates, inexact constructions: every orientation and in-circle test is exact.
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
