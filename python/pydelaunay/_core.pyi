@@ -1,5 +1,5 @@
 # Type stubs for the compiled core (cpp/bindings). Users import pydelaunay, not this module.
-from typing import Any, Callable, ClassVar, Never
+from typing import Callable, ClassVar, Never
 
 import numpy as np
 from numpy.typing import NDArray
@@ -382,8 +382,8 @@ class DelaunayBatch(_Result):
     @property
     def hull_offsets(self) -> NDArray[np.int64]: ...
     @property
-    def errors(self) -> list[tuple[int, str, str, int, int, float, float, int]]:
-        """(set, kind, message, first, second, x, y, count) for each set that failed."""
+    def errors(self) -> list[SetError]:
+        """Each set that failed: its index, the kind of error and the message."""
 
 def triangulate_many(
     points: NDArray[np.float64],
