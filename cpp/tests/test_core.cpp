@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "pydelaunay/constrained.hpp"
+#include "pydelaunay/constrained_pipeline.hpp"
 #include "pydelaunay/delaunay.hpp"
 #include "pydelaunay/kernel.hpp"
 
@@ -62,7 +62,7 @@ Built triangulate(DelaunayCore& core, std::vector<double> xy) {
 TEST_CASE("a grid's Delaunay triangulation: counter-clockwise, empty circles, Euler's relations") {
     DelaunayCore core;
     const Built b = triangulate(core, grid(6, 5));
-    const std::size_t n = 30, h = b.faces.hull_vertices.size();
+    const std::size_t n = 30, h = b.faces.hull_loop.size();
     const auto& s = b.faces.simplices;
 
     CHECK(core.dimension() == 2);
@@ -100,7 +100,7 @@ TEST_CASE("neighbors are symmetric and -1 exactly across the hull") {
             const auto* other = &s[3 * static_cast<std::size_t>(k)];
             CHECK(std::count(other, other + 3, s[3 * j + i]) == 0);
         }
-    CHECK(on_hull == b.faces.hull_vertices.size());
+    CHECK(on_hull == b.faces.hull_loop.size());
 }
 
 TEST_CASE("an exact duplicate maps to the lowest index with its coordinates") {
@@ -145,23 +145,39 @@ TEST_CASE("a constrained square keeps a segment that is not a Delaunay edge") {
     // Delaunay triangulation joins 6 and 7, the constraint forces 4-5 instead.
     const std::vector<double> xy{0, 0, 4, 0, 4, 4, 0, 4, 0.5, 2, 3.5, 2, 2, 1.5, 2, 2.5};
     const std::vector<Index> segments{0, 1, 1, 2, 2, 3, 3, 0, 4, 5};
-    std::vector<Index> vertex_of_point(8);
-    ConstrainedCore core;
-    core.build(xy.data(), 8, segments.data(), segments.size() / 2, vertex_of_point.data());
-    CHECK(core.crossings().empty());
-    core.mark_domain(DomainRule::hull, nullptr, 0);
-    const CdtArrays arrays = core.arrays();
+    ConstrainedOptions options;  // the hull is the domain; crossings raise
+    options.on_intersection = IntersectionPolicy::raise_;
+    const CdtResult result =
+        triangulate_constrained(xy.data(), 8, segments.data(), segments.size() / 2, nullptr, options);
+    CHECK(result.vertex_of_point == std::vector<Index>{0, 1, 2, 3, 4, 5, 6, 7});
+    const CdtArrays& arrays = result.arrays;
     CHECK(arrays.added_points.empty());
-    CHECK(arrays.outside.empty());
+    CHECK(arrays.points_outside_domain.empty());
     CHECK(arrays.simplices.size() / 3 == 2 * 8 - 2 - 4);  // Euler, four hull vertices
     const auto edges = edges_of(arrays.simplices);
     CHECK(edges.count({4, 5}) == 1);
     CHECK(edges.count({6, 7}) == 0);
 
-    const CdtPieces pieces = core.constraint_pieces();
-    CHECK(pieces.source.size() == 5);
+    const CdtPieces pieces = result.core.constraint_pieces();
+    CHECK(pieces.constraint_source.size() == 5);
     bool found = false;
-    for (std::size_t c = 0; c < pieces.source.size(); ++c)
-        if (pieces.edges[2 * c] == 4 && pieces.edges[2 * c + 1] == 5) found = pieces.source[c] == 4;
+    for (std::size_t c = 0; c < pieces.constraint_source.size(); ++c)
+        if (pieces.constraint_edges[2 * c] == 4 && pieces.constraint_edges[2 * c + 1] == 5)
+            found = pieces.constraint_source[c] == 4;
     CHECK(found);
+}
+
+TEST_CASE("crossing segments are split at their exact crossing, or raise when asked") {
+    // The square's diagonals cross at (2, 2), a double: the crossing is exactly that point.
+    const std::vector<double> xy{0, 0, 4, 0, 4, 4, 0, 4};
+    const std::vector<Index> diagonals{0, 2, 1, 3};
+    ConstrainedOptions options;
+    const CdtResult split = triangulate_constrained(xy.data(), 4, diagonals.data(), 2, nullptr, options);
+    CHECK(split.arrays.added_points == std::vector<double>{2, 2});
+    CHECK(split.arrays.simplices.size() / 3 == 4);
+    CHECK(split.core.constraint_pieces().constraint_source.size() == 4);  // two pieces each
+
+    options.on_intersection = IntersectionPolicy::raise_;
+    CHECK_THROWS_WITH_AS(triangulate_constrained(xy.data(), 4, diagonals.data(), 2, nullptr, options),
+                         "segments 0 and 1 cross or overlap at (2.0, 2.0)", IntersectingConstraints);
 }
