@@ -678,6 +678,16 @@ def test_huge_finite_coordinates_are_not_mistaken_for_infinite() -> None:
     assert_matches_single(pdl.triangulate_many(huge[0], [0, 4]), huge)
 
 
+def test_huge_finite_polygon_coordinates_are_not_mistaken_for_infinite() -> None:
+    # The polygon reader's quick finiteness test overflows too: it must neither reject the
+    # rings nor warn (warnings are errors in the tests), alone or in a batch.
+    square = [[0.0, 0.0], [1.5e308, 0.0], [1.5e308, 1.5e308], [0.0, 1.5e308]]
+    single = pdl.triangulate_polygon(square)
+    assert single.nsimplex == 2
+    batch = pdl.triangulate_many_polygons([square, square])
+    assert all(np.array_equal(m.simplices, single.simplices) for m in batch)
+
+
 def star_ring(radii: list[int], repeats: list[int], scale: float) -> list[list[float]]:
     """A star-shaped ring (radii at equal angles, so it never crosses itself) with points
     repeated in place ``repeats[i]`` times: the batch must drop the repeats as

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -17,6 +18,14 @@ def _frozen(a: NDArray[Any]) -> NDArray[Any]:
     """``a`` made read-only (results are shared between objects, never modified)."""
     a.flags.writeable = False
     return a
+
+
+def all_finite(a: NDArray[np.float64]) -> bool:
+    """Whether a sum of ``a`` is finite: True proves every value finite, at a fraction of a
+    per-row check's cost. False (a non-finite value, or a sum that overflows) sends the caller
+    on to its per-row check, so numpy need not warn about the overflow."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        return math.isfinite(float(a.sum()))
 
 
 def _query_points(xi: Any) -> tuple[NDArray[np.float64], tuple[int, ...]]:

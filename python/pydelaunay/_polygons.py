@@ -6,7 +6,6 @@ Low-level: imports only ``_core``, ``_arrays`` and ``_validation``.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -15,7 +14,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _core
-from ._arrays import IndexArray, OffsetArray, _query_points
+from ._arrays import IndexArray, OffsetArray, _query_points, all_finite
 from ._validation import as_points
 
 __all__ = ["PackedRings", "PolygonDomain", "pack_rings", "polygon_domain", "polygon_parts"]
@@ -172,7 +171,7 @@ def pack_rings(
         return ~np.isin(owners[ring_of], list(bad))
 
     good = np.ones(len(points), dtype=bool)
-    if not math.isfinite(float(points.sum())):
+    if not all_finite(points):
         good &= fail_rings(ring_of[~np.isfinite(points).all(axis=1)])
     # Each point against its predecessor around its ring: equal ones are one vertex.
     first = np.cumsum(lengths) - lengths

@@ -3,14 +3,13 @@ for the whole batch (shape, type and finiteness), with the sets found bad."""
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterable, Sequence
 from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
-from .._arrays import OffsetArray
+from .._arrays import OffsetArray, all_finite
 from .._validation import as_points
 
 Errors = Literal["raise", "collect"]
@@ -48,12 +47,8 @@ class _Packed:
         self.skip[k] = 1
 
     def check_finite(self) -> None:
-        # A sum is non-finite if any term is (or if it overflows): a fast test for the common
-        # case, at a fraction of the cost of a per-row check (an overflow only sends the check on
-        # to the rows, so numpy need not warn about it).
-        with np.errstate(over="ignore"):
-            if math.isfinite(float(self.points.sum())):
-                return
+        if all_finite(self.points):
+            return
         finite = np.isfinite(self.points).all(axis=1)
         if finite.all():
             return
