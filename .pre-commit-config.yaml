@@ -55,6 +55,13 @@ repos:
         pass_filenames: false
         always_run: true
         stages: [pre-push]
+      - id: assertion-scope
+        name: CGAL's assertions on for the mesher's templates only
+        entry: bash scripts/check.sh assertion-scope
+        language: system
+        types_or: [c++]
+        pass_filenames: false
+        stages: [pre-push]
       - id: pytest
         name: pytest
         entry: bash scripts/check.sh pytest

@@ -43,16 +43,9 @@ target_include_directories(pydelaunay_core PUBLIC cpp/include)
 target_link_libraries(pydelaunay_core PUBLIC CGAL::CGAL Threads::Threads)
 target_compile_options(pydelaunay_core PRIVATE -Wall -Wextra)
 set_target_properties(pydelaunay_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
-# CGAL's Mesh_2 fails some of its assertions on near-degenerate input (rounded split points,
-# smallest angles beyond its guarantee); compiled out they become crashes. Kept in, they throw
-# CGAL::Failure_exception, which refine() catches (it returns the valid mesh reached so far).
-# Only here: the mesher's own templates (instantiated on this file's Criteria) are local to it,
-# but the triangulation's inline functions it calls (Triangulation_ds_face_base_2::index, whose
-# assertion v == V[2] is the one the 1e-200 sliver fails) are also instantiated, without
-# assertions, by constrained.cpp: which copy the linker keeps decides which assertions survive
-# (tests/test_refine.py checks that this one does). Compiling every file that includes
-# constrained.hpp with assertions makes the constrained build 20-40% slower.
-set_source_files_properties(cpp/src/refine.cpp PROPERTIES COMPILE_OPTIONS "-UNDEBUG")
+# Every file compiles CGAL with NDEBUG, the same way: CGAL's assertions are switched on only for
+# the mesher's own templates, inside refine.cpp (cpp/include/pydelaunay/mesher_assertions.hpp
+# says why and how).
 
 # cpp/bindings: the thin pybind11 layer.
 pybind11_add_module(_core

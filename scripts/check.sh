@@ -6,7 +6,8 @@
 #
 # Checks: ruff (lint), format (ruff format --check), mypy (strict), clang-format, stubtest
 # (_core.pyi against the compiled module), doctests (every module's Examples), cpp-tests (the
-# C++ core through its headers, without Python, by ctest), pytest.
+# C++ core through its headers, without Python, by ctest), assertion-scope (CGAL's assertions
+# on for the mesher's templates only: scripts/assertion_scope.py), pytest.
 #
 # It uses the tools of the virtual environment that `bash scripts/setup.sh --dev` makes (.venv,
 # or $VENV): ruff, mypy, pytest, cmake and ninja from the [dev] extra, pydelaunay installed into
@@ -18,7 +19,7 @@ cd "$(dirname "$0")/.."
 VENV=$(realpath -m "${VENV:-.venv}")  # absolute: CMake runs its tools from its build tree
 BIN=$VENV/bin
 PY=$BIN/python
-ALL=(ruff format mypy clang-format stubtest doctests cpp-tests pytest)
+ALL=(ruff format mypy clang-format stubtest doctests cpp-tests assertion-scope pytest)
 
 # Tracked and new (not ignored) files, so that build trees are never checked.
 cpp_files() { git ls-files --cached --others --exclude-standard -- 'cpp/*.cpp' 'cpp/*.hpp'; }
@@ -42,6 +43,13 @@ run_check() {
                 -Dpybind11_DIR="$("$PY" -m pybind11 --cmakedir)" >/dev/null &&
                 nice "$BIN/cmake" --build "$build" --target pydelaunay_cpp_tests &&
                 "$BIN/ctest" --test-dir "$build" --output-on-failure
+            ;;
+        assertion-scope)
+            local build=build/cpp-tests  # configured only: the check preprocesses, it builds nothing
+            "$BIN/cmake" -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPYDELAUNAY_BUILD_TESTS=ON \
+                -DCMAKE_EXPORT_COMPILE_COMMANDS=ON -DCMAKE_MAKE_PROGRAM="$BIN/ninja" -DPython_EXECUTABLE="$PY" \
+                -Dpybind11_DIR="$("$PY" -m pybind11 --cmakedir)" >/dev/null &&
+                nice "$PY" scripts/assertion_scope.py "$build/compile_commands.json"
             ;;
         pytest) "$PY" -m pytest -p no:cacheprovider ;;
         *)

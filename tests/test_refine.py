@@ -341,9 +341,10 @@ def test_refine_a_sliver_with_a_tiny_angle(height: float) -> None:
 
 
 def test_the_meshers_assertions_are_compiled_in() -> None:
-    """The sliver's failure is CGAL's assertion v == V[2] (Triangulation_ds_face_base_2), thrown
-    as CGAL::Failure_exception because refine.cpp keeps assertions on: compiled out, the mesher
-    would go on on a broken triangulation. Both the class and the batch report it."""
+    """The sliver's failure is the check v == V[2] of the face's index(), thrown as CGAL's
+    assertion (CGAL::Failure_exception) because the face base compiles it in everywhere
+    (CheckedFaceBase): without it, the mesher would go on on a broken triangulation. Both the
+    class and the batch report it."""
     result = run_isolated(
         "cdt = pdl.triangulate_polygon([[0.0, 0.0], [1.0, 0.0], [1.0, 1e-200]])\n"
         "import warnings\n"
@@ -357,6 +358,26 @@ def test_the_meshers_assertions_are_compiled_in() -> None:
         " for m in messages), messages\n"
         'assert any("in polygons [0]" in m for m in messages), messages\n'
         "assert not batch.refinement_complete[0]\n"
+    )
+    assert result.returncode == 0, result.stderr[-2000:]
+
+
+def test_the_meshers_own_assertions_are_compiled_in() -> None:
+    """Mesh_2's own templates keep CGAL's assertions (mesher_assertions.hpp, in refine.cpp only):
+    refining these integer points and crossing segments to 30 degrees fails Refine_edges.h's
+    n == zone.fh, which refine() reports and survives."""
+    result = run_isolated(
+        "import warnings\n"
+        "points = [[2, 2], [3, 5], [4, 3], [2, 2], [4, 0], [5, 1], [2, 5], [5, 5], [3, 0],"
+        " [2, 0], [1, 4], [5, 1]]\n"
+        "cdt = pdl.ConstrainedDelaunay(points, [[8, 7], [7, 2], [11, 4], [6, 3], [9, 2]])\n"
+        "with warnings.catch_warnings(record=True) as caught:\n"
+        "    warnings.simplefilter('always')\n"
+        "    mesh = cdt.refine(30, max_points=3000)\n"
+        "messages = [str(w.message) for w in caught]\n"
+        'assert any("CGAL ERROR: assertion violation" in m and "n == zone.fh" in m'
+        ' and "Mesh_2/Refine_edges.h" in m for m in messages), messages\n'
+        "assert not mesh.refinement_complete and mesh.npoints <= 3000\n"
     )
     assert result.returncode == 0, result.stderr[-2000:]
 

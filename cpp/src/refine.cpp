@@ -1,6 +1,10 @@
 // Refinement and conforming of the constrained triangulation: CGAL's Mesh_2 package.
-#include "pydelaunay/constrained.hpp"  // first: it includes what Mesh_2's headers forget
-
+// First, compiled as in every other file (CGAL's assertions off): the triangulation. It also
+// includes what Mesh_2's headers forget.
+#include "pydelaunay/constrained.hpp"
+// Then CGAL's assertions on, for the mesher's own templates only (see the header).
+#include "pydelaunay/mesher_assertions.hpp"
+//
 #include <CGAL/Delaunay_mesh_size_criteria_2.h>
 #include <CGAL/Delaunay_mesher_2.h>
 #include <CGAL/Triangulation_conformer_2.h>

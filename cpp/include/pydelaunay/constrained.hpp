@@ -74,12 +74,48 @@ inline bool intersection<Epick>(const Epick&, const Epick::Point_2& pa, const Ep
 
 namespace pydelaunay {
 
+// A face base whose index() checks, in every build, that it is asked about one of the face's
+// own vertices or neighbours, as CGAL's does only with assertions on. CGAL 5.5's mesher breaks
+// the triangulation next to angles near 1e-200 radians, and this check is where that surfaces
+// (as CGAL's assertion v == V[2], a CGAL::Failure_exception that refine() catches); unchecked,
+// the mesher goes on on a broken triangulation and crashes. Part of the type, so compiled the
+// same in every file (see mesher_assertions.hpp).
+template <class Fb>
+class CheckedFaceBase : public Fb {
+  public:
+    using Vertex_handle = typename Fb::Vertex_handle;
+    using Face_handle = typename Fb::Face_handle;
+    template <class Tds2>
+    struct Rebind_TDS {
+        using Other = CheckedFaceBase<typename Fb::template Rebind_TDS<Tds2>::Other>;
+    };
+    using Fb::Fb;
+
+    int index(Vertex_handle v) const {
+        if (v == this->vertex(0)) return 0;
+        if (v == this->vertex(1)) return 1;
+        if (v != this->vertex(2)) fail("v == V[2]");
+        return 2;
+    }
+    int index(Face_handle n) const {
+        if (n == this->neighbor(0)) return 0;
+        if (n == this->neighbor(1)) return 1;
+        if (n != this->neighbor(2)) fail("n == N[2]");
+        return 2;
+    }
+
+  private:
+    [[noreturn, gnu::cold, gnu::noinline]] static void fail(const char* expression) {
+        CGAL::assertion_fail(expression, __FILE__, __LINE__, "not a vertex or neighbour of this face");
+    }
+};
+
 using CdtVertexBase = CGAL::Triangulation_vertex_base_with_info_2<VertexIndex, Kernel,
                                                                   CGAL::Delaunay_mesh_vertex_base_2<Kernel>>;
 // is_in_domain() (from Mesh_2's face base) marks the faces of the domain; FaceRow their rows.
-using CdtFaceBase = CGAL::Delaunay_mesh_face_base_2<
+using CdtFaceBase = CheckedFaceBase<CGAL::Delaunay_mesh_face_base_2<
     Kernel, CGAL::Triangulation_face_base_with_info_2<
-                FaceRow, Kernel, CGAL::Constrained_Delaunay_triangulation_face_base_2<Kernel>>>;
+                FaceRow, Kernel, CGAL::Constrained_Delaunay_triangulation_face_base_2<Kernel>>>>;
 using CdtTds = CGAL::Triangulation_data_structure_2<CdtVertexBase, CdtFaceBase>;
 using Cdt = CGAL::Constrained_Delaunay_triangulation_2<Kernel, CdtTds, CGAL::Exact_predicates_tag>;
 using ConstrainedTriangulation = CGAL::Constrained_triangulation_plus_2<Cdt>;
