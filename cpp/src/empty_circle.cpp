@@ -27,15 +27,17 @@ Circumcircles circumcircles(const TriangulationView& tri) {
 
 Stars::Stars(Graph graph) : graph_(graph) {}
 
-Stars::Stars(const TriangulationView& tri) : tri_(tri), start_(tri.fan_starts()) {}
+// Any corner of each point, turned to its fan's start when the walk gets there: the walk visits
+// few points, and a pass for the hull's corners would cost more than the walk.
+Stars::Stars(const TriangulationView& tri) : tri_(tri), corner_(tri.first_corners()) {}
 
 template <class F>
 void Stars::for_each(Index v, F&& visit) const {
     if (graph_) {
         for (const Index* w = graph_.begin(v); w != graph_.end(v); ++w) visit(*w);
-    } else if (start_[v] >= 0) {
+    } else if (corner_[v] >= 0) {
         tri_.walk_fan(
-            static_cast<std::size_t>(start_[v]), [](Index) {}, visit);
+            tri_.fan_start(static_cast<std::size_t>(corner_[v])), [](Index) {}, visit);
     }
 }
 

@@ -30,7 +30,7 @@ class Stars {
   private:
     Graph graph_;
     TriangulationView tri_;
-    std::vector<Index> start_;  // per vertex, the corner its fan starts at (TriangulationView::fan_starts)
+    std::vector<Index> corner_;  // per vertex, a corner of it (TriangulationView::first_corners)
 };
 
 // Where segments cross Voronoi edges: walking each segment from a to b through the cells of the

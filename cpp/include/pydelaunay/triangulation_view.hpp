@@ -63,15 +63,38 @@ struct TriangulationView {
     // point), -1 for a point in no triangle (a duplicate). `degree`, if given, receives each
     // point's number of neighbours.
     std::vector<Index> fan_starts(std::vector<Index>* degree = nullptr) const {
-        std::vector<Index> start(n, -1);
+        std::vector<Index> start = first_corners();
         if (degree) degree->assign(n, 0);
         for (std::size_t c = 0; c < 3 * m; ++c) {
-            const Index v = simplices[c];
             const bool hull = opens_fan(c);
-            if (start[v] < 0 || hull) start[v] = static_cast<Index>(c);
-            if (degree) (*degree)[v] += hull ? 2 : 1;  // a hull fan has one more neighbour
+            if (hull) start[simplices[c]] = static_cast<Index>(c);
+            if (degree) (*degree)[simplices[c]] += hull ? 2 : 1;  // a hull fan has one more neighbour
         }
         return start;
+    }
+
+    // Per point, its first corner, -1 for a point in no triangle. Stores only, backwards so that
+    // the first is written last: reading start[v] for each corner would wait on a cache miss
+    // each time (points in input order are scattered over the triangles).
+    std::vector<Index> first_corners() const {
+        std::vector<Index> first(n, -1);
+        for (std::size_t c = 3 * m; c-- > 0;) first[simplices[c]] = static_cast<Index>(c);
+        return first;
+    }
+
+    // The corner where the fan through corner c starts (fan_starts' corner of its point): c
+    // for an inner point, else the hull corner found turning clockwise from c.
+    std::size_t fan_start(std::size_t c) const {
+        const Index v = simplices[c];
+        const auto first = static_cast<Index>(c / 3);
+        Index j = first, i = static_cast<Index>(c % 3);
+        while (true) {
+            const Index k = neighbors[3 * j + (i + 2) % 3];
+            if (k < 0) return static_cast<std::size_t>(3 * j + i);
+            if (k == first) return c;
+            j = k;
+            i = corner_of(k, v);
+        }
     }
 
     // Walks the fan of the point at corner c counter-clockwise from there: on_triangle(j) for
