@@ -230,10 +230,20 @@ void ConstrainedCore::seed_lattice(double spacing, std::size_t max_points) {
             xy.push_back(y);
         }
     }
+    // Each point goes into a face of the domain, and flips never cross a constraint: the faces
+    // around it lie in its region, which is in the domain, and no other face changes. So they
+    // are marked here rather than by marking the whole domain again. (A point on a vertex adds
+    // none: that vertex may be on the boundary.)
     hint = Face_handle();
-    for (std::uint32_t k : hilbert_order(xy.data(), xy.size() / 2))
-        hint = ct_.insert(point_at(xy.data(), k), hint)->face();
-    mark_domain_again();
+    for (std::uint32_t k : hilbert_order(xy.data(), xy.size() / 2)) {
+        const std::size_t before = ct_.number_of_vertices();
+        const Vertex_handle v = ct_.insert(point_at(xy.data(), k), hint);
+        hint = v->face();
+        if (ct_.number_of_vertices() == before) continue;
+        auto f = ct_.incident_faces(v), done = f;
+        do f->set_in_domain(true);
+        while (++f != done);
+    }
 }
 
 RefineResult ConstrainedCore::refine(double min_angle, double max_area, double max_edge,
