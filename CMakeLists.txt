@@ -37,6 +37,7 @@ add_library(pydelaunay_core STATIC
   cpp/src/predicates.cpp
   cpp/src/refine.cpp
   cpp/src/rings.cpp
+  cpp/src/snap_rounding.cpp
   cpp/src/spatial_sort.cpp
   cpp/src/voronoi_topology.cpp)
 target_include_directories(pydelaunay_core PUBLIC cpp/include)

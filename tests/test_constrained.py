@@ -270,14 +270,16 @@ def test_self_crossing_ring_with_a_crossing_halfway_between_doubles() -> None:
     assert_valid_cdt(cdt, points, segments, enclosed=True)
 
 
-def test_crossing_resolved_with_a_nearby_input_point() -> None:
-    """(0, 0)-(2, 0) and (1, 5e-324)-(1, -1) cross at (1, 0), within an ulp of the input point
-    (1, 5e-324): CGAL resolves the crossing with that point, so no point is added and the
-    horizontal segment bends through it. It is still a crossing."""
+def test_a_crossing_an_ulp_from_an_input_point_is_exact() -> None:
+    """(0, 0)-(2, 0) and (1, 5e-324)-(1, -1) cross at (1, 0), one ulp from the input point
+    (1, 5e-324): the crossing is a double, so it is a point of its own, exactly there, and both
+    segments are straight chains through it (the horizontal one does not bend through the
+    input point, whose rounding cell it misses). It is still a crossing."""
     points = [[0.0, 0.0], [2.0, 0.0], [1.0, 5e-324], [1.0, -1.0]]
     cdt = pdl.ConstrainedDelaunay(points, [[0, 1], [2, 3]])
-    assert cdt.npoints == 4
-    assert pieces(cdt) == {(0, 2): 0, (1, 2): 0, (2, 3): 1}
+    assert cdt.npoints == 5
+    assert cdt.points[4].tolist() == [1.0, 0.0]
+    assert pieces(cdt) == {(0, 4): 0, (1, 4): 0, (2, 4): 1, (3, 4): 1}
     with pytest.raises(pdl.IntersectingConstraintsError, match=r"^segments 0 and 1 cross"):
         pdl.ConstrainedDelaunay(points, [[0, 1], [2, 3]], on_intersection="raise")
 
@@ -634,12 +636,6 @@ def test_random_polygons_with_holes(rings, free: np.ndarray) -> None:
         assert_agrees_with_triangle(points, segments, holes=[[0.0, 0.0]])
 
 
-@pytest.mark.xfail(
-    strict=False,
-    reason="known, issue 3: crossings are the nearest doubles, not the exact points, so next "
-    "to one a piece can skip an input point that lies exactly on its segment, or bend past "
-    "the chain check's tolerance; only snap rounding of the whole arrangement avoids that",
-)
 # No shrinking: the known failure would be shrunk at length on every run.
 @settings(max_examples=150, deadline=None, phases=[Phase.explicit, Phase.reuse, Phase.generate])
 @given(st.one_of(segment_soups(grid=False), segment_soups(grid=True)))

@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "pydelaunay/insertion.hpp"
+#include "pydelaunay/snap_rounding.hpp"
 #include "pydelaunay/spatial_sort.hpp"
 
 namespace pydelaunay {
@@ -197,11 +198,55 @@ void ConstrainedCore::build(const double* xy, std::size_t n, const Index* segmen
             }
             plain_.insert_constraint(a, b);
             // The pieces of crossing constraints need the hierarchy to be told apart.
-            if (plain_.crossed()) return build_plus(xy, n, segments, order, vertex_of_point);
+            if (plain_.crossed()) return build_snapped(xy, n, segments, order, vertex_of_point);
         }
         return;
     }
     build_plus(xy, n, segments, order, vertex_of_point);
+}
+
+// Constraints that cross: their arrangement is snap rounded first (snap_rounding.hpp), and each
+// segment goes in as the chain of its hot pixels, one constraint of the hierarchy. Snap rounding's
+// chains meet only at shared vertices, so CGAL computes no crossing; should it ever, its points
+// become hot pixels too and the arrangement is rounded again.
+void ConstrainedCore::build_snapped(const double* xy, std::size_t n, const Index* segments,
+                                    const std::vector<std::size_t>& order, Index* vertex_of_point) {
+    std::vector<Index> ends;
+    ends.reserve(2 * order.size());
+    for (std::size_t t : order)
+        ends.insert(ends.end(), {vertex_of_point[segments[2 * t]], vertex_of_point[segments[2 * t + 1]]});
+    std::vector<double> extra;
+    std::vector<Vertex_handle> chain;
+    for (int round = 0;; ++round) {
+        const SnapRounding snapped = snap_round(xy, n, vertex_of_point, ends.data(), order.size(), extra);
+        plain_.clear();
+        plus_ = true;
+        const std::size_t added = snapped.added.size() / 2;
+        std::vector<double> all(xy, xy + 2 * n);
+        all.insert(all.end(), snapped.added.begin(), snapped.added.end());
+        std::vector<Index> vertex_of(n + added);
+        input_vertex_.assign(n + added, Vertex_handle());
+        insert_delaunay(ct_, all.data(), n + added, vertex_of.data(), input_vertex_);
+        // Numbered later, with any point CGAL adds (number_added_points); marked until then.
+        constexpr Index kSnapped = -2;
+        for (std::size_t j = n; j < n + added; ++j) input_vertex_[j]->info().index = kSnapped;
+        const std::size_t vertices = ct_.number_of_vertices();
+        for (std::size_t q = 0; q < order.size(); ++q) {
+            chain.clear();
+            for (Index k = snapped.chain_offsets[q]; k < snapped.chain_offsets[q + 1]; ++k)
+                chain.push_back(input_vertex_[snapped.chain[k]]);
+            ct_.insert_chain(chain);
+        }
+        const bool crossed = ct_.number_of_vertices() != vertices;
+        if (crossed && round < 3) {
+            for (auto v = ct_.finite_vertices_begin(); v != ct_.finite_vertices_end(); ++v)
+                if (v->info().index == -1) extra.insert(extra.end(), {v->point().x(), v->point().y()});
+            continue;
+        }
+        for (std::size_t j = n; j < n + added; ++j) input_vertex_[j]->info().index = -1;
+        break;
+    }
+    input_vertex_.clear();
 }
 
 void ConstrainedCore::build_plus(const double* xy, std::size_t n, const Index* segments,

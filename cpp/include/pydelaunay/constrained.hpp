@@ -25,21 +25,8 @@
 #include <vector>
 
 #include "pydelaunay/constrained_pipeline.hpp"
+#include "pydelaunay/exact.hpp"
 #include "pydelaunay/kernel.hpp"
-
-namespace pydelaunay {
-
-// The double nearest to q (ties to even).
-inline double nearest_double(const CGAL::Gmpq& q) {
-    const auto [lo, hi] = CGAL::to_interval(q);  // equal, or neighbouring doubles
-    if (lo == hi) return lo;
-    const CGAL::Comparison_result side = CGAL::compare(q, (CGAL::Gmpq(lo) + CGAL::Gmpq(hi)) / 2);
-    if (side != CGAL::EQUAL) return side == CGAL::SMALLER ? lo : hi;
-    int exponent;
-    return std::fmod(std::ldexp(std::frexp(lo, &exponent), 53), 2.0) == 0 ? lo : hi;
-}
-
-}  // namespace pydelaunay
 
 namespace CGAL {
 
@@ -118,7 +105,25 @@ using CdtFaceBase = CheckedFaceBase<CGAL::Delaunay_mesh_face_base_2<
                 FaceRow, Kernel, CGAL::Constrained_Delaunay_triangulation_face_base_2<Kernel>>>>;
 using CdtTds = CGAL::Triangulation_data_structure_2<CdtVertexBase, CdtFaceBase>;
 using Cdt = CGAL::Constrained_Delaunay_triangulation_2<Kernel, CdtTds, CGAL::Exact_predicates_tag>;
-using ConstrainedTriangulation = CGAL::Constrained_triangulation_plus_2<Cdt>;
+// With the constraint hierarchy: which input constraint each piece belongs to.
+class ConstrainedTriangulation : public CGAL::Constrained_triangulation_plus_2<Cdt> {
+    using Base = CGAL::Constrained_triangulation_plus_2<Cdt>;
+
+  public:
+    using Base::Base;
+
+    // One constraint through the chain of existing vertices (snap rounding's chain of a
+    // segment): as insert_constraint(first, last) for points, without locating each again.
+    void insert_chain(const std::vector<Vertex_handle>& chain) {
+        if (chain.size() < 2) return;
+        const Constraint_id id = hierarchy.insert_constraint(chain[0], chain[1]);
+        insert_subconstraint(chain[0], chain[1]);
+        for (std::size_t j = 1; j + 1 < chain.size(); ++j) {
+            hierarchy.append_constraint(id, chain[j], chain[j + 1]);
+            insert_subconstraint(chain[j], chain[j + 1]);
+        }
+    }
+};
 // A constrained triangulation that notes whether a constraint crossed another: CGAL may
 // resolve a crossing with an existing vertex near it, so counting vertices is not enough.
 class PlainCdt : public Cdt {
@@ -215,6 +220,8 @@ class ConstrainedCore {
     void promote();
     void build_plus(const double* xy, std::size_t n, const Index* segments,
                     const std::vector<std::size_t>& order, Index* vertex_of_point);
+    void build_snapped(const double* xy, std::size_t n, const Index* segments,
+                       const std::vector<std::size_t>& order, Index* vertex_of_point);
     void pieces(std::vector<std::tuple<Index, Index, Index>>& out) const;
     // mark_domain without the lock, and again with the rule and seeds it was given.
     std::vector<Index> mark_domain_unlocked(DomainRule rule, const double* seeds, std::size_t h);
