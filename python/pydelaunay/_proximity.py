@@ -16,8 +16,10 @@ __all__ = ["bounds", "duplicate_groups", "point_bounds", "scale_factor", "scaled
 
 
 def triangulation(points: Any) -> Delaunay:
-    """``points`` itself when it is a :class:`Delaunay`, else the triangulation of ``points``."""
-    return points if isinstance(points, Delaunay) else Delaunay(points)
+    """A snapshot of ``points`` when it is a :class:`Delaunay` (its arrays as they are now,
+    unchanged by another thread's insert() while the caller reads them), else the
+    triangulation of ``points``."""
+    return points._snapshot() if isinstance(points, Delaunay) else Delaunay(points)
 
 
 def duplicate_groups(tri: Delaunay) -> tuple[IndexArray, IndexArray]:
@@ -26,7 +28,7 @@ def duplicate_groups(tri: Delaunay) -> tuple[IndexArray, IndexArray]:
     Row v lists, ascending, the points whose ``vertex_of_point`` is v (v first); rows of points
     that are not kept are empty.
     """
-    return tri._cached("duplicate_groups", lambda: _compute_groups(tri.vertex_of_point))
+    return tri._cached("duplicate_groups", lambda t: _compute_groups(t.vertex_of_point))
 
 
 def _compute_groups(vertex_of_point: IndexArray) -> tuple[IndexArray, IndexArray]:
@@ -51,7 +53,7 @@ def bounds(points: NDArray[np.float64]) -> Box | None:
 
 def point_bounds(tri: Delaunay) -> Box | None:
     """The bounding box of the triangulation's points, cached."""
-    return tri._cached("bounds", lambda: bounds(tri.points))
+    return tri._cached("bounds", lambda t: bounds(t.points))
 
 
 def scale_factor(*boxes: Box | None) -> float:
@@ -80,7 +82,7 @@ def scaled(tri: Delaunay, *others: NDArray[np.float64]) -> tuple[float, NDArray[
 
     The points' own scaling is cached on the triangulation (the points themselves for 1).
     """
-    own: tuple[float, NDArray[np.float64]] = tri._cached("scaled_points", lambda: _scale(tri))
+    own: tuple[float, NDArray[np.float64]] = tri._cached("scaled_points", _scale)
     if not others:
         return own
     factor = scale_factor(point_bounds(tri), *(bounds(o) for o in others))

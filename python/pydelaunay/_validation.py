@@ -117,3 +117,117 @@ def as_segments(x: Any, points: NDArray[np.float64], name: str = "segments") -> 
             f"{segs[row, 1]} coincide)"
         )
     return segs
+
+
+# -- pickled states ----------------------------------------------------------------------------
+#
+# An unpickled object is rebuilt from its state: a tampered one must fail here, with a message
+# naming the field and its first bad row, rather than reach the compiled core.
+
+
+def state_field(state: Any, name: str) -> Any:
+    """``state[name]``, for a state that must be a dict holding it."""
+    if not isinstance(state, dict):
+        raise TypeError(f"pickled state must be a dict, got {type(state).__name__}")
+    try:
+        return state[name]
+    except KeyError:
+        raise ValueError(f"pickled state has no field {name!r}") from None
+
+
+def as_int(x: Any, name: str, low: int = 0) -> int:
+    """``x`` as a Python int of at least ``low`` (bools refused)."""
+    if isinstance(x, bool) or not isinstance(x, (int, np.integer)):
+        raise TypeError(f"{name} must be an integer, got {type(x).__name__}")
+    if x < low:
+        raise ValueError(f"{name} must be at least {low}, got {x}")
+    return int(x)
+
+
+def _first_row(bad: NDArray[np.bool_]) -> int:
+    return int(np.flatnonzero(bad.reshape(len(bad), -1).any(axis=1))[0])
+
+
+def as_index_array(
+    x: Any,
+    name: str,
+    width: int | None,
+    low: int | NDArray[np.int64] = 0,
+    high: int | NDArray[np.int64] | None = None,
+    dtype: type[np.integer[Any]] = np.int32,
+) -> NDArray[Any]:
+    """``x`` as a C-contiguous integer array of shape (r,) (``width`` None) or (r, width) whose
+    row i lies in ``[low[i], high[i])`` (bounds per row, or one for all)."""
+    raw = np.asarray(x)
+    if raw.dtype.kind not in "iu":
+        raise TypeError(f"{name} must be an integer array, got {raw.dtype} values")
+    shape = "(r,)" if width is None else f"(r, {width})"
+    if raw.ndim != (1 if width is None else 2) or (width is not None and raw.shape[1] != width):
+        raise ValueError(f"{name} must have shape {shape}, got shape {raw.shape}")
+    info = np.iinfo(dtype)
+    if raw.size and (raw.min() < info.min or raw.max() > info.max):
+        raise ValueError(f"{name} has a value beyond {dtype.__name__}")
+    values = np.ascontiguousarray(raw, dtype=dtype)
+    lo = np.asarray(low) if width is None else np.asarray(low).reshape(-1, 1)
+    bad = values < lo
+    if high is not None:
+        hi = np.asarray(high) if width is None else np.asarray(high).reshape(-1, 1)
+        bad |= values >= hi
+    if bad.any():
+        row = _first_row(bad)
+        raise ValueError(f"{name} has an index out of range ({values[row].tolist()}) at row {row}")
+    return values
+
+
+def as_offsets(
+    x: Any, name: str, rows: int | None = None, total: int | None = None
+) -> NDArray[Any]:
+    """``x`` as int64 offsets of ``rows`` + 1 entries, from 0, not decreasing, ending at
+    ``total`` (the length of the ragged array they cut)."""
+    off = as_index_array(x, name, None, dtype=np.int64)
+    if len(off) < 1 or (rows is not None and len(off) != rows + 1):
+        want = "at least 1" if rows is None else str(rows + 1)
+        raise ValueError(f"{name} must have {want} entries, got {len(off)}")
+    down = np.flatnonzero(np.diff(off) < 0)
+    if len(down):
+        raise ValueError(f"{name} must not decrease, but does at row {int(down[0]) + 1}")
+    if off[0] != 0 or (total is not None and off[-1] != total):
+        end = "" if total is None else f" and end at {total}"
+        raise ValueError(f"{name} must start at 0{end}, got {off[0]} .. {off[-1]}")
+    return off
+
+
+def as_flags(x: Any, name: str, shape: tuple[int, ...]) -> NDArray[np.bool_]:
+    """``x`` as a C-contiguous bool array of this shape."""
+    raw = np.asarray(x)
+    if raw.dtype != np.bool_:
+        raise TypeError(f"{name} must be a bool array, got {raw.dtype} values")
+    if raw.shape != shape:
+        raise ValueError(f"{name} must have shape {shape}, got shape {raw.shape}")
+    return np.ascontiguousarray(raw)
+
+
+def check_triangles(
+    simplices: NDArray[np.int32], neighbors: NDArray[np.int32], name: str = "simplices"
+) -> None:
+    """Raise unless each triangle has three different corners and ``neighbors`` pairs up: the
+    triangle across each edge holds that edge and has this one across it. The compiled helpers
+    walk the triangles by these two arrays, trusting both; the index ranges are checked
+    already."""
+    s, nb = simplices.astype(np.int64), neighbors.astype(np.int64)
+    same = (s[:, 0] == s[:, 1]) | (s[:, 1] == s[:, 2]) | (s[:, 0] == s[:, 2])
+    if same.any():
+        raise ValueError(f"{name} has a triangle with a repeated corner at row {_first_row(same)}")
+    j, i = np.nonzero(nb >= 0)
+    other = nb[j, i]
+    a, b = s[j, (i + 1) % 3], s[j, (i + 2) % 3]
+    # The corner of the neighbour opposite the shared edge: neither a nor b.
+    has_a, has_b = s[other] == a[:, None], s[other] == b[:, None]
+    opposite = np.argmin(has_a | has_b, axis=1)
+    bad = (has_a.sum(axis=1) != 1) | (has_b.sum(axis=1) != 1) | (nb[other, opposite] != j)
+    if bad.any():
+        row = int(j[np.argmax(bad)])
+        raise ValueError(
+            f"neighbors does not match {name} at row {row} (the triangle across an edge must "
+            "share it and have this one across it)"
+        )

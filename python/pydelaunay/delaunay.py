@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import contextlib
 import threading
+from collections.abc import Iterator
 from typing import Any, Callable, TypeVar
 
 import numpy as np
@@ -12,7 +14,7 @@ from . import _core
 from ._arrays import IndexArray, _frozen, _query_points
 from ._core import DelaunayCore
 from ._progress import Progress, ProgressArg, on_main_thread
-from ._validation import as_points
+from ._validation import as_int, as_points, state_field
 
 __all__ = ["Delaunay"]
 
@@ -76,7 +78,7 @@ class Delaunay:
     def __init__(self, points: Any, *, progress: ProgressArg = False) -> None:
         pts = as_points(points)
         self._start()
-        self._add(pts, progress)
+        self.insert(pts, progress=progress)
 
     @classmethod
     def _from_arrays(
@@ -98,84 +100,68 @@ class Delaunay:
         ``core`` is the triangulation they came from; without it, the first query builds it
         again by inserting the same batches (deterministically the very same triangulation).
         """
-        tri = object.__new__(cls)
-        tri._lock = threading.Lock()
-        tri._assign(
+        state = _State(
             points,
             vertex_of_point,
             simplices,
             neighbors,
             hull_loop,
             dimension,
-            core,
-            [len(points)] if batch_ends is None else batch_ends,
+            (len(points),) if batch_ends is None else tuple(batch_ends),
         )
+        tri = object.__new__(cls)
+        tri._state, tri._home = state, _Home(core, state)
         return tri
 
     # -- construction ---------------------------------------------------------------------
+    #
+    # All that describes the triangulation is one immutable _State, which insert() replaces
+    # in one assignment: whoever reads self._state once sees arrays that belong together. The
+    # CGAL triangulation is modified in place, so it lives in the _Home that the object shares
+    # with its snapshots, with the state it holds, under a read-write lock: insert() writes,
+    # queries read, and a query answers for a state only while the core holds that state.
+
+    #: True for the snapshots that readers take: their state never changes.
+    _is_snapshot = False
 
     def _start(self) -> None:
         """No points yet."""
-        self._lock = threading.Lock()
-        self._built_core: DelaunayCore | None = DelaunayCore()
-        self._points = np.empty((0, 2), dtype=np.float64)
-        self._vertex_of_point = np.empty(0, dtype=np.int32)
-        self._batch_ends: list[int] = []
+        empty = np.empty(0, dtype=np.int32)
+        state = _State(
+            np.empty((0, 2)), empty, empty.reshape(0, 3), empty.reshape(0, 3), empty, -1, ()
+        )
+        self._state, self._home = state, _Home(DelaunayCore(), state)
 
-    def _assign(
-        self,
-        points: NDArray[np.float64],
-        vertex_of_point: IndexArray,
-        simplices: IndexArray,
-        neighbors: IndexArray,
-        hull_loop: IndexArray,
-        dimension: int,
-        core: DelaunayCore | None,
-        batch_ends: list[int],
-    ) -> None:
-        self._built_core = core
-        self._points = _frozen(points)
-        self._vertex_of_point = _frozen(vertex_of_point)
-        self._simplices = _frozen(simplices)
-        self._neighbors = _frozen(neighbors)
-        self._hull_loop = hull_loop
-        self._dimension = dimension
-        self._batch_ends = batch_ends
-        self._cache: dict[str, Any] = {}
+    def _snapshot(self) -> Delaunay:
+        """This triangulation as it is now, unchanged by later insertions (itself for a
+        snapshot): what every reader reads, so that its arrays and its core queries agree."""
+        if self._is_snapshot:
+            return self
+        snap = object.__new__(_Snapshot)
+        snap._state, snap._home = self._state, self._home
+        return snap
 
     @property
-    def _core(self) -> DelaunayCore:
-        """The CGAL triangulation, built again by inserting the same batches if there is none."""
-        if self._built_core is None:
-            replay = object.__new__(Delaunay)
-            replay.__setstate__(self.__getstate__())
-            self._built_core = replay._core
-        return self._built_core
+    def _built_core(self) -> DelaunayCore | None:
+        """The CGAL triangulation of this state, if there is one (none until the first query of
+        a triangulation from arrays)."""
+        home = self._home
+        return home.core if home.core_state is self._state else None
 
-    def _add(self, pts: NDArray[np.float64], progress: ProgressArg = False) -> None:
-        n = len(self._points)
-        core = self._core
-        try:
-            with Progress(progress, len(pts), "Delaunay") as report:
-                faces = core.insert(pts, n, report if report.enabled else None, on_main_thread())
-        except BaseException:
-            if n:  # the core holds part of this batch now: built again from the earlier ones
-                self._built_core = None
-            raise
-        vertex_of_point = faces.vertex_of_point
-        if n:
-            pts = np.concatenate([self._points, pts])
-            vertex_of_point = np.concatenate([self._vertex_of_point, vertex_of_point])
-        self._assign(
-            pts.view(),
-            vertex_of_point,
-            faces.simplices,
-            faces.neighbors,
-            faces.hull_loop,
-            core.dimension,
-            core,
-            [*self._batch_ends, len(pts)],
-        )
+    def _with_core(self, query: Callable[[DelaunayCore], T]) -> T:
+        """``query`` run on a CGAL triangulation that holds exactly this object's state."""
+        state, home = self._state, self._home
+        with home.lock.read():
+            if home.core_state is state:
+                return query(home.core)  # type: ignore[arg-type]
+        core = _replayed(state)
+        with home.lock.write():
+            if home.current is state and home.core_state is not state:
+                home.core, home.core_state = core, state  # kept for the next queries
+                return query(core)
+        if self._is_snapshot:  # a state the object has moved on from: the snapshot's own core
+            self._home = _Home(core, state)
+        return query(core)
 
     def insert(self, points: Any, *, progress: ProgressArg = False) -> None:
         """Insert more points into the triangulation.
@@ -194,35 +180,65 @@ class Delaunay:
         (4, 2)
         """
         pts = as_points(points)
-        with self._lock:
-            self._add(pts, progress)
+        if self._is_snapshot:
+            raise TypeError("a snapshot of a triangulation cannot be inserted into")
+        home = self._home
+        with home.lock.write():
+            state = self._state
+            core = home.core if home.core_state is state else None
+            home.core = home.core_state = None  # until the insertion is through
+            if core is None:
+                core = _replayed(state)
+            n = len(state.points)
+            with Progress(progress, len(pts), "Delaunay") as report:
+                faces = core.insert(pts, n, report if report.enabled else None, on_main_thread())
+            vertex_of_point = faces.vertex_of_point
+            if n:
+                pts = np.concatenate([state.points, pts])
+                vertex_of_point = np.concatenate([state.vertex_of_point, vertex_of_point])
+            new = _State(
+                pts.view(),
+                vertex_of_point,
+                faces.simplices,
+                faces.neighbors,
+                faces.hull_loop,
+                core.dimension,
+                (*state.batch_ends, len(pts)),
+            )
+            home.core, home.core_state, home.current = core, new, new
+            self._state = new
 
     # -- pickling and copying -------------------------------------------------------------
 
     def __getstate__(self) -> dict[str, Any]:
-        return {"points": self._points, "batch_ends": list(self._batch_ends)}
+        state = self._state
+        return {"points": state.points, "batch_ends": list(state.batch_ends)}
 
     def __setstate__(self, state: dict[str, Any]) -> None:
         # The insertion order is deterministic, so inserting the same batches again gives the
         # very same triangulation, simplex numbering included.
-        points, ends = state["points"], state["batch_ends"]
+        points = as_points(state_field(state, "points"))
+        ends = state_field(state, "batch_ends")
+        if not isinstance(ends, (list, tuple)):
+            raise TypeError(f"batch_ends must be a list, got {type(ends).__name__}")
+        previous = 0
+        for row, end in enumerate(ends):
+            if as_int(end, f"batch_ends[{row}]") < previous:
+                raise ValueError(f"batch_ends must not decrease, but does at row {row}")
+            previous = end
+        if previous != len(points) or (len(points) and not ends):
+            raise ValueError(f"batch_ends must end at the number of points ({len(points)})")
         self._start()
         for start, end in zip([0, *ends], ends):
-            self._add(points[start:end])
+            self.insert(points[start:end])
 
     def __copy__(self) -> Delaunay:
-        core = self._built_core
-        clone = self._from_arrays(
-            self._points,
-            self._vertex_of_point,
-            self._simplices,
-            self._neighbors,
-            self._hull_loop,
-            self._dimension,
-            core=None if core is None else core.copy(),
-            batch_ends=list(self._batch_ends),
-        )
-        clone._cache.update(self._cache)
+        state, home = self._state, self._home
+        with home.lock.read():
+            core = home.core.copy() if home.core is not None and home.core_state is state else None
+        clone = object.__new__(Delaunay)
+        # The state is immutable, its cache of derived arrays included: the copy shares it.
+        clone._state, clone._home = state, _Home(core, state)
         return clone
 
     def __deepcopy__(self, memo: dict[int, Any]) -> Delaunay:
@@ -239,47 +255,50 @@ class Delaunay:
 
     @property
     def points(self) -> NDArray[np.float64]:
-        return self._points
+        return self._state.points
 
     @property
     def npoints(self) -> int:
         """Number of input points, duplicates included."""
-        return len(self._points)
+        return len(self._state.points)
 
     @property
     def simplices(self) -> IndexArray:
-        return self._simplices
+        return self._state.simplices
 
     @property
     def nsimplex(self) -> int:
-        return len(self._simplices)
+        return len(self._state.simplices)
 
     @property
     def neighbors(self) -> IndexArray:
-        return self._neighbors
+        return self._state.neighbors
 
     @property
     def dimension(self) -> int:
-        return self._dimension
+        return self._state.dimension
 
     @property
     def vertex_of_point(self) -> IndexArray:
-        return self._vertex_of_point
+        return self._state.vertex_of_point
 
     # -- arrays derived in numpy ----------------------------------------------------------
 
-    def _cached(self, name: str, compute: Callable[[], T]) -> T:
-        if name not in self._cache:
-            self._cache[name] = compute()
-        return self._cache[name]  # type: ignore[no-any-return]
+    def _cached(self, name: str, compute: Callable[[Delaunay], T]) -> T:
+        """``compute(snapshot)``, kept with the state it was computed from."""
+        snap = self._snapshot()
+        cache = snap._state.cache
+        if name not in cache:
+            cache[name] = compute(snap)
+        return cache[name]  # type: ignore[no-any-return]
 
     @property
     def vertices(self) -> IndexArray:
         """Indices of the kept points (the vertices), ascending."""
-        return self._cached("vertices", self._compute_vertices)
+        return self._cached("vertices", Delaunay._compute_vertices)
 
     def _compute_vertices(self) -> IndexArray:
-        kept = self._vertex_of_point == np.arange(self.npoints)
+        kept = self.vertex_of_point == np.arange(self.npoints)
         return _frozen(np.flatnonzero(kept).astype(np.int32))
 
     def _line_order(self) -> IndexArray:
@@ -289,7 +308,7 @@ class Delaunay:
         is exact.
         """
         v = self.vertices
-        return v[np.lexsort((self._points[v, 1], self._points[v, 0]))]
+        return v[np.lexsort((self.points[v, 1], self.points[v, 0]))]
 
     @property
     def edges(self) -> IndexArray:
@@ -297,15 +316,15 @@ class Delaunay:
 
         For collinear input (``dimension == 1``), the edges join consecutive points along the line.
         """
-        return self._cached("edges", self._compute_edges)
+        return self._cached("edges", Delaunay._compute_edges)
 
     def _compute_edges(self) -> IndexArray:
-        if self._dimension == 2:
+        if self.dimension == 2:
             # Each edge from the higher-numbered of its two triangles (a hull edge, whose
             # neighbour is -1, from its only one), in one pass in the core: numpy's masks and
             # fancy indexing took several times longer.
-            return _frozen(_core.triangle_edges(self._simplices, self._neighbors))
-        if self._dimension == 1:
+            return _frozen(_core.triangle_edges(self.simplices, self.neighbors))
+        if self.dimension == 1:
             chain = self._line_order()
             a, b = chain[:-1], chain[1:]
         else:
@@ -320,13 +339,13 @@ class Delaunay:
         repeated). For collinear input it runs along the line from the lexicographically
         smallest point; for a single distinct point it is that point.
         """
-        return self._cached("hull_vertices", self._compute_hull_vertices)
+        return self._cached("hull_vertices", Delaunay._compute_hull_vertices)
 
     def _compute_hull_vertices(self) -> IndexArray:
-        if self._dimension == 2:
-            loop = self._hull_loop
+        if self.dimension == 2:
+            loop = self._state.hull_loop
             return _frozen(np.roll(loop, -int(np.argmin(loop))))
-        return _frozen(self._line_order() if self._dimension == 1 else self.vertices.copy())
+        return _frozen(self._line_order() if self.dimension == 1 else self.vertices.copy())
 
     @property
     def convex_hull(self) -> IndexArray:
@@ -335,10 +354,10 @@ class Delaunay:
         Collinear hull vertices split the hull edges they lie on. For collinear input these
         are the ``edges``.
         """
-        return self._cached("convex_hull", self._compute_convex_hull)
+        return self._cached("convex_hull", Delaunay._compute_convex_hull)
 
     def _compute_convex_hull(self) -> IndexArray:
-        if self._dimension < 2:
+        if self.dimension < 2:
             return self.edges
         loop = self.hull_vertices
         return _frozen(np.stack([loop, np.roll(loop, -1)], axis=1))
@@ -350,13 +369,13 @@ class Delaunay:
         The neighbours of point ``k`` are ``indices[indptr[k]:indptr[k + 1]]``, ascending.
         Duplicates that are not kept have none.
         """
-        return self._cached("vertex_neighbor_vertices", self._compute_vertex_neighbor_vertices)
+        return self._cached("vertex_neighbor_vertices", Delaunay._compute_vertex_neighbor_vertices)
 
     def _compute_vertex_neighbor_vertices(self) -> tuple[IndexArray, IndexArray]:
         # A counting sort in the core: linear time, where numpy would lexsort all 2e pairs;
         # straight from the triangles when there are some (the edge list would cost as much).
-        if self._dimension == 2:
-            graph = _core.triangle_adjacency(self._simplices, self._neighbors, self.npoints)
+        if self.dimension == 2:
+            graph = _core.triangle_adjacency(self.simplices, self.neighbors, self.npoints)
         else:
             graph = _core.adjacency(self.edges, self.npoints)
         return graph.indptr, graph.indices
@@ -364,23 +383,23 @@ class Delaunay:
     @property
     def vertex_to_simplex(self) -> IndexArray:
         """For each point a triangle it is a vertex of, -1 if none (as in scipy.spatial)."""
-        return self._cached("vertex_to_simplex", self._compute_vertex_to_simplex)
+        return self._cached("vertex_to_simplex", Delaunay._compute_vertex_to_simplex)
 
     def _compute_vertex_to_simplex(self) -> IndexArray:
         out = np.full(self.npoints, -1, dtype=np.int32)
-        out[self._simplices.ravel()] = np.repeat(np.arange(self.nsimplex, dtype=np.int32), 3)
+        out[self.simplices.ravel()] = np.repeat(np.arange(self.nsimplex, dtype=np.int32), 3)
         return _frozen(out)
 
     @property
     def circumcenters(self) -> NDArray[np.float64]:
         """Centre of each triangle's circumcircle, shape (m, 2): the Voronoi vertices."""
-        return self._cached("circumcenters", self._compute_circumcenters)
+        return self._cached("circumcenters", Delaunay._compute_circumcenters)
 
     def _compute_circumcenters(self) -> NDArray[np.float64]:
         # The core's one circumcentre routine, which the Voronoi vertices come from too: in half
         # coordinates no difference overflows, and in units of the triangle's size coordinates
         # near 1e-300 or 1e200 neither underflow nor overflow when squared.
-        return _core.circumcircles(self._points, self._simplices).centers
+        return _core.circumcircles(self.points, self.simplices).centers
 
     # graph(), voronoi() and plot() hand back a higher topic's object: they import its module
     # when called, and are typed Any, since naming its class here would make this module
@@ -408,9 +427,11 @@ class Delaunay:
 
     # -- queries --------------------------------------------------------------------------
 
-    def _query(self, method: Callable[[NDArray[np.float64]], IndexArray], xi: Any) -> IndexArray:
+    def _query(
+        self, method: Callable[[DelaunayCore, NDArray[np.float64]], IndexArray], xi: Any
+    ) -> IndexArray:
         flat, shape = _query_points(xi)
-        return method(flat).reshape(shape)
+        return self._with_core(lambda core: method(core, flat)).reshape(shape)
 
     def find_simplex(self, xi: Any) -> IndexArray:
         """Row of a triangle containing each query point, -1 outside the hull.
@@ -425,7 +446,7 @@ class Delaunay:
         -------
         ndarray of int32, shape (...)
         """
-        return self._query(self._core.find_simplex, xi)
+        return self._query(lambda core, flat: core.find_simplex(flat), xi)
 
     def nearest_vertex(self, xi: Any) -> IndexArray:
         """Index of the vertex nearest to each query point (one of them on ties), exactly.
@@ -440,7 +461,7 @@ class Delaunay:
         -------
         ndarray of int32, shape (...)
         """
-        return self._query(self._core.nearest_vertex, xi)
+        return self._query(lambda core, flat: core.nearest_vertex(flat), xi)
 
     def voronoi(self) -> Any:
         """The Voronoi diagram of the points, built on this triangulation (no new one).
@@ -470,3 +491,113 @@ class Delaunay:
         from .plotting import plot_delaunay
 
         return plot_delaunay(self, ax=ax, voronoi=voronoi, **kwargs)
+
+
+class _State:
+    """One state of a triangulation: its arrays, and the arrays derived from them (``cache``),
+    all computed once and never modified."""
+
+    __slots__ = (
+        "batch_ends",
+        "cache",
+        "dimension",
+        "hull_loop",
+        "neighbors",
+        "points",
+        "simplices",
+        "vertex_of_point",
+    )
+
+    def __init__(
+        self,
+        points: NDArray[np.float64],
+        vertex_of_point: IndexArray,
+        simplices: IndexArray,
+        neighbors: IndexArray,
+        hull_loop: IndexArray,
+        dimension: int,
+        batch_ends: tuple[int, ...],
+    ) -> None:
+        self.points = _frozen(points)
+        self.vertex_of_point = _frozen(vertex_of_point)
+        self.simplices = _frozen(simplices)
+        self.neighbors = _frozen(neighbors)
+        self.hull_loop = hull_loop
+        self.dimension = dimension
+        self.batch_ends = batch_ends
+        self.cache: dict[str, Any] = {}
+
+
+class _ReadWriteLock:
+    """Many readers at once, or one writer; a waiting writer goes before new readers."""
+
+    def __init__(self) -> None:
+        self._changed = threading.Condition(threading.Lock())
+        self._readers = 0
+        self._writing = False
+        self._writers_waiting = 0
+
+    @contextlib.contextmanager
+    def read(self) -> Iterator[None]:
+        with self._changed:
+            while self._writing or self._writers_waiting:
+                self._changed.wait()
+            self._readers += 1
+        try:
+            yield
+        finally:
+            with self._changed:
+                self._readers -= 1
+                if not self._readers:
+                    self._changed.notify_all()
+
+    @contextlib.contextmanager
+    def write(self) -> Iterator[None]:
+        with self._changed:
+            self._writers_waiting += 1
+            try:
+                while self._writing or self._readers:
+                    self._changed.wait()
+            finally:
+                self._writers_waiting -= 1
+            self._writing = True
+        try:
+            yield
+        finally:
+            with self._changed:
+                self._writing = False
+                self._changed.notify_all()
+
+
+class _Home:
+    """What a triangulation shares with its snapshots: the CGAL triangulation (None until it
+    is built again), the state it holds, the object's newest state, and the lock over them."""
+
+    __slots__ = ("core", "core_state", "current", "lock")
+
+    def __init__(self, core: DelaunayCore | None, state: _State) -> None:
+        self.core = core
+        self.core_state: _State | None = None if core is None else state
+        self.current = state
+        self.lock = _ReadWriteLock()
+
+
+class _Snapshot(Delaunay):
+    """A :class:`Delaunay` as it was when taken: readers work on one, so that another thread's
+    insert() cannot change the arrays between their reads."""
+
+    _is_snapshot = True
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (object.__new__, (Delaunay,), self.__getstate__())
+
+
+def _replayed(state: _State) -> DelaunayCore:
+    """The CGAL triangulation of ``state``, built again by inserting the same batches (the
+    insertion is deterministic: the very same triangulation)."""
+    core = DelaunayCore()
+    start = 0
+    for end in state.batch_ends:
+        core.insert(np.ascontiguousarray(state.points[start:end]), start, None, on_main_thread())
+        start = end
+    return core

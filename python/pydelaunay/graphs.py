@@ -105,7 +105,7 @@ def delaunay_graph(points: Any) -> Graph:
     """The Delaunay graph of ``points`` (array_like (n, 2) or Delaunay); see
     :meth:`Delaunay.graph`."""
     tri = triangulation(points)
-    return tri._cached("graph", lambda: _graph(tri, tri.edges[:, 0], tri.edges[:, 1]))
+    return tri._cached("graph", lambda t: _graph(t, t.edges[:, 0], t.edges[:, 1]))
 
 
 def gabriel_graph(points: Any) -> Graph:
@@ -134,7 +134,7 @@ def gabriel_graph(points: Any) -> Graph:
     [[0, 1], [0, 3], [1, 2], [2, 3]]
     """
     tri = triangulation(points)
-    return tri._cached("gabriel_graph", lambda: _compute_gabriel(tri))
+    return tri._cached("gabriel_graph", _compute_gabriel)
 
 
 def _compute_gabriel(tri: Delaunay) -> Graph:

@@ -117,7 +117,7 @@ def knn(points: Any, k: int, queries: Any = None) -> tuple[IndexArray, NDArray[n
         return _self_search(tri, k)
     xi = as_points(queries, "queries")
     factor, pts = scaled(tri, xi)
-    start = tri._core.nearest_vertex(xi)
+    start = tri._with_core(lambda core: core.nearest_vertex(xi))
     order = _core.spatial_order(xi)
     return _search(tri, pts, factor, np.ascontiguousarray(xi * factor), start, None, k, order)
 
@@ -138,7 +138,7 @@ def _checked_k(k: Any, tri: Delaunay) -> int:
 
 def _self_search(tri: Delaunay, k: int) -> tuple[IndexArray, NDArray[np.float64]]:
     factor, pts = scaled(tri)
-    order = tri._cached("spatial_order", lambda: _frozen(_core.spatial_order(tri.points)))
+    order = tri._cached("spatial_order", lambda t: _frozen(_core.spatial_order(t.points)))
     if tri.dimension == 2 and tri.npoints == len(tri.vertices):
         return _spatial_self_search(tri, pts, factor, order, k)
     self_index = np.arange(tri.npoints, dtype=np.int32)

@@ -13,6 +13,8 @@ from typing import Any, Protocol
 import numpy as np
 from numpy.typing import NDArray
 
+from .delaunay import Delaunay
+
 __all__ = ["plot_cells", "plot_constrained", "plot_delaunay", "plot_voronoi"]
 
 
@@ -131,6 +133,8 @@ def plot_delaunay(
     """
     from matplotlib.collections import LineCollection
 
+    if isinstance(tri, Delaunay):  # as it is now, whatever another thread inserts
+        tri = tri._snapshot()
     if ax is None:
         _, ax = _pyplot().subplots(figsize=(7, 7))
     pts = tri.points

@@ -86,7 +86,8 @@ class Voronoi:
     point_region : ndarray of int32, shape (n,)
         The region of each site. An exact duplicate of an earlier site shares its region.
     delaunay : Delaunay
-        The triangulation the diagram was built from.
+        The triangulation the diagram was built from. The diagram describes it as it was
+        then: points inserted into it later are not in the diagram.
 
     Notes
     -----
@@ -113,6 +114,8 @@ class Voronoi:
     def __init__(self, points: Any) -> None:
         tri = points if isinstance(points, Delaunay) else Delaunay(points)
         self.delaunay = tri
+        # What the diagram reads: the triangulation as it is now, whatever insert() does later.
+        self._tri = tri._snapshot()
         self._point_region: IndexArray | None = None
         self._built = False
         self._regions: list[list[int]] | None = None
@@ -121,7 +124,7 @@ class Voronoi:
     def _build(self) -> None:
         """The diagram's arrays, on first use: cells do not need them."""
         if not self._built:
-            tri = self.delaunay
+            tri = self._tri
             if tri.dimension == 2:
                 self._init_planar(tri)
             else:
@@ -131,7 +134,7 @@ class Voronoi:
     @property
     def point_region(self) -> IndexArray:
         if self._point_region is None:  # on first use: cells do not need it
-            tri = self.delaunay
+            tri = self._tri
             kept = tri.vertex_of_point == np.arange(tri.npoints)
             region_of_kept = np.cumsum(kept, dtype=np.int32) - 1
             self._point_region = _frozen(region_of_kept[tri.vertex_of_point])
@@ -177,7 +180,7 @@ class Voronoi:
 
     @property
     def points(self) -> FloatArray:
-        return self.delaunay.points
+        return self._tri.points
 
     @property
     def ridge_directions(self) -> FloatArray:
@@ -188,7 +191,7 @@ class Voronoi:
     def _compute_ridge_directions(self) -> FloatArray:
         """Unit normals of the rays' Delaunay edges: the rays run perpendicular to them."""
         a, b = (self.points[self.ridge_points[:, i]] for i in (0, 1))
-        if self.delaunay.dimension < 2:  # a whole line, either way: the left normal
+        if self._tri.dimension < 2:  # a whole line, either way: the left normal
             return _unit(np.stack([a[:, 1] - b[:, 1], b[:, 0] - a[:, 0]], axis=1))
         directions = np.full((len(self.ridge_points), 2), np.nan)
         ray = self.ridge_vertices[:, 0] < 0
@@ -202,7 +205,7 @@ class Voronoi:
     def regions(self) -> list[list[int]]:
         if self._regions is None:
             self._build()
-            kept = self.delaunay.vertices
+            kept = self._tri.vertices
             with _collector_paused():
                 flat = self._region_vertices.tolist()
                 bounds = self._region_offsets.tolist()
@@ -263,7 +266,7 @@ class Voronoi:
 
     def _convex_cells(self, ring: FloatArray) -> _core.Cells:
         """Each site's cell within a convex ring."""
-        tri = self.delaunay
+        tri = self._tri
         if tri.dimension == 2:
             return _core.triangulation_cells(tri.points, tri.simplices, tri.neighbors, ring)
         self._build()
