@@ -14,7 +14,13 @@ from numpy.typing import NDArray
 from . import _core
 from ._arrays import IndexArray, _frozen, _query_points, triangle_areas
 from ._polygons import polygon_input
-from ._validation import as_points, as_segments
+from ._validation import (
+    as_index_array,
+    as_int,
+    as_points,
+    as_segments,
+    state_field,
+)
 
 __all__ = ["ConstrainedDelaunay", "IntersectingConstraintsError", "triangulate_polygon"]
 
@@ -208,6 +214,7 @@ class ConstrainedDelaunay:
         self._result = result
         self._core = result.core
         self._options = options
+        self._recipe = built_from  # with the options, what pickling runs the pipeline on again
         self._input: tuple[NDArray[np.float64], IndexArray, IndexArray | None] | None = (
             None if options.refine else built_from
         )
@@ -349,27 +356,35 @@ class ConstrainedDelaunay:
     # -- pickling and copying -------------------------------------------------------------
 
     def __getstate__(self) -> dict[str, Any]:
-        # A constrained Delaunay triangulation is fixed by its points and constrained edges
-        # (up to the diagonals of cocircular points), so those rebuild it: row numbering may
-        # differ, everything else is the same.
+        # What the pipeline ran on, and its options: it is deterministic, so running it again
+        # gives the very same arrays, row numbering included (a triangulation rebuilt from its
+        # own points and pieces may not: cocircular points, and a refined hull's boundary
+        # points a rounding error inside the hull, would give other triangles).
+        whole = self._whole()
+        points, segments, sources = whole._recipe
         return {
-            "points": self._points,
-            "constraint_edges": self.constraint_edges,
-            "constraint_source": self.constraint_source,
+            "points": points,
+            "segments": segments,
+            "sources": sources,
+            "options": _options_state(whole._options),
             "vertex_of_point": self._vertex_of_point,
-            "rule": self._whole()._options.domain.name,
-            "seeds": self._whole()._options.holes,
-            "refinement_complete": self.refinement_complete,
         }
 
     def __setstate__(self, state: dict[str, Any]) -> None:
-        points = np.ascontiguousarray(state["points"])
-        edges = np.ascontiguousarray(state["constraint_edges"])
-        sources = np.ascontiguousarray(state["constraint_source"])
-        options = _options(domain=state["rule"], holes=np.ascontiguousarray(state["seeds"]))
-        result = _core.triangulate_constrained(points, edges, options, sources)
-        self._init(result, options, (points, edges, sources), state["vertex_of_point"])
-        self.refinement_complete = state["refinement_complete"]
+        # Checked as the constructor checks its arguments: the core trusts what it is given.
+        points = as_points(state_field(state, "points"))
+        segments = as_segments(state_field(state, "segments"), points)
+        sources = state_field(state, "sources")
+        if sources is not None:
+            sources = as_index_array(sources, "sources", None, low=-1)
+            if len(sources) != len(segments):
+                raise ValueError(
+                    f"sources must have one entry per segment ({len(segments)}), got {len(sources)}"
+                )
+        options = _options_from_state(state_field(state, "options"))
+        vertex_of_point = _checked_vertex_of_point(state_field(state, "vertex_of_point"), points)
+        result = _core.triangulate_constrained(points, segments, options, sources)
+        self._init(result, options, (points, segments, sources), vertex_of_point)
 
     def __copy__(self) -> ConstrainedDelaunay:
         # Everything is read-only, the core included: a copy shares it all.
@@ -558,3 +573,68 @@ def triangulate_polygon(
     """
     points, segments = polygon_input(exterior, holes)
     return ConstrainedDelaunay(points, segments, domain="nesting", **kwargs)
+
+
+_OPTION_FIELDS = ("min_angle", "max_area", "max_edge", "max_points", "lloyd_iterations")
+
+
+def _options_state(options: _core.ConstrainedOptions) -> dict[str, Any]:
+    """The options as plain values (the public spellings of the choices), to pickle."""
+    state: dict[str, Any] = {name: getattr(options, name) for name in _OPTION_FIELDS}
+    state.update(
+        domain=options.domain.name,
+        conforming=next(k for k, v in _CONFORMING.items() if v == options.conforming),
+        on_intersection=next(
+            k for k, v in _ON_INTERSECTION.items() if v == options.on_intersection
+        ),
+        holes=options.holes,
+        refine=options.refine,
+    )
+    return state
+
+
+def _options_from_state(state: Any) -> _core.ConstrainedOptions:
+    """The options of a pickled state, each checked as the public arguments are."""
+    field = lambda name: state_field(state, name)  # noqa: E731
+    options = _options(
+        domain=field("domain"),
+        conforming=field("conforming"),
+        on_intersection=field("on_intersection"),
+        holes=as_points(field("holes"), "holes"),
+    )
+    refine = field("refine")
+    if not isinstance(refine, (bool, np.bool_)):
+        raise TypeError(f"refine must be a bool, got {type(refine).__name__}")
+    if refine:
+        bounds = {}
+        for name in ("min_angle", "max_area", "max_edge"):
+            value = field(name)
+            if isinstance(value, bool) or not isinstance(value, (int, float, np.number)):
+                raise TypeError(f"{name} must be a number, got {type(value).__name__}")
+            bounds[name] = float(value)
+        max_points = field("max_points")
+        _refinement(
+            options,
+            bounds["min_angle"],
+            bounds["max_area"] if bounds["max_area"] != 0 else None,
+            bounds["max_edge"] if bounds["max_edge"] != 0 else None,
+            as_int(field("lloyd_iterations"), "lloyd_iterations"),
+            None if max_points is None else as_int(max_points, "max_points"),
+        )
+    return options
+
+
+def _checked_vertex_of_point(x: Any, points: NDArray[np.float64]) -> IndexArray:
+    """A pickled ``vertex_of_point``: for each of the first input points, an index no higher of a
+    point with the same coordinates, itself kept."""
+    v = as_index_array(x, "vertex_of_point", None)
+    if len(v) > len(points):
+        raise ValueError(f"vertex_of_point has {len(v)} entries, for {len(points)} points")
+    v = as_index_array(v, "vertex_of_point", None, high=np.arange(1, len(v) + 1))
+    bad = (v[v] != v) | (points[v] != points[: len(v)]).any(axis=1)
+    if bad.any():
+        row = int(np.argmax(bad))
+        raise ValueError(
+            f"vertex_of_point at row {row} ({v[row]}) is not a kept point with the same coordinates"
+        )
+    return _frozen(v)

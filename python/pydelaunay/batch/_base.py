@@ -11,6 +11,7 @@ from numpy.typing import NDArray
 
 from .. import _core
 from .._arrays import IndexArray, OffsetArray, _frozen
+from .._validation import as_index_array, as_int, as_offsets, check_triangles, state_field
 from ._packing import _Packed
 
 B = TypeVar("B", bound="_Batch")
@@ -122,8 +123,64 @@ class _Batch:
         return state
 
     def __setstate__(self, state: dict[str, Any]) -> None:
-        self._set_arrays(state)
-        self.errors, self.start = state["errors"], state["start"]
+        # Checked as the constructors check their input, and for the consistency they give
+        # their results: the compiled helpers index by these arrays, trusting them.
+        start = as_int(state_field(state, "start"), "start")
+        errors = state_field(state, "errors")
+        arrays = {name: state_field(state, name) for name in self._arrays}
+        sets = len(as_offsets(arrays["simplex_offsets"], "simplex_offsets")) - 1
+        if not isinstance(errors, dict) or not all(
+            isinstance(k, int) and start <= k < start + sets and isinstance(m, str)
+            for k, m in errors.items()
+        ):
+            raise ValueError(
+                f"errors must map set indices in [{start}, {start + sets}) to messages"
+            )
+        ok = np.ones(sets, dtype=bool)
+        ok[[k - start for k in errors]] = False
+        self._set_arrays(self._checked(arrays, ok))
+        self.errors, self.start = dict(sorted(errors.items())), start
+
+    def _checked(self, arrays: dict[str, Any], ok: NDArray[np.bool_]) -> dict[str, NDArray[Any]]:
+        """The arrays of a pickled state, checked (``ok``: the sets with a result)."""
+        sets = len(ok)
+        points = np.asarray(arrays["points"])
+        if points.dtype != np.float64 or points.ndim != 2 or points.shape[1:] != (2,):
+            raise ValueError(
+                f"points must be a float64 array of shape (N, 2), got {points.dtype} of shape "
+                f"{points.shape}"
+            )
+        point_offsets = as_offsets(arrays["point_offsets"], "point_offsets", sets, len(points))
+        npoints = np.diff(point_offsets)
+        finite = np.isfinite(points).all(axis=1) | ~np.repeat(ok, npoints)
+        if not finite.all():
+            row = int(np.argmin(finite))
+            raise ValueError(f"points has a non-finite coordinate at row {row}")
+        simplices = np.asarray(arrays["simplices"])
+        simplex_offsets = as_offsets(
+            arrays["simplex_offsets"], "simplex_offsets", sets, len(simplices)
+        )
+        nsimplex = np.diff(simplex_offsets)
+        simplices = as_index_array(simplices, "simplices", 3, 0, np.repeat(npoints, nsimplex))
+        neighbors = as_index_array(
+            arrays["neighbors"], "neighbors", 3, -1, np.repeat(nsimplex, nsimplex)
+        )
+        if neighbors.shape != simplices.shape:
+            raise ValueError(f"neighbors must have shape {simplices.shape}, got {neighbors.shape}")
+        # One check over the whole batch, in batch-wide indices.
+        first_row = np.repeat(simplex_offsets[:-1], nsimplex)[:, None]
+        check_triangles(
+            simplices + np.repeat(point_offsets[:-1], nsimplex)[:, None],
+            np.where(neighbors >= 0, neighbors + first_row, -1),
+        )
+        return {
+            **arrays,
+            "points": points,
+            "point_offsets": point_offsets,
+            "simplices": simplices,
+            "simplex_offsets": simplex_offsets,
+            "neighbors": neighbors,
+        }
 
     @classmethod
     def concatenate(cls: type[B], batches: Sequence[B]) -> B:
@@ -173,3 +230,21 @@ def _core_errors(found: Sequence[_core.SetError], packed: _Packed, name: str) ->
     for e in found:
         errors[packed.start + e.set] = f"{name}[{packed.start + e.set}]: {e.message}"
     return dict(sorted(errors.items()))
+
+
+def _checked_vertex_of_point(
+    x: Any, offsets: OffsetArray, ok: NDArray[np.bool_], name: str = "vertex_of_point"
+) -> IndexArray:
+    """A batch's pickled ``vertex_of_point`` (local indices, with ``offsets``): in a set with a
+    result, each point's entry is a kept point no higher than it (-1 allowed elsewhere)."""
+    sizes = np.diff(offsets)
+    local = np.arange(offsets[-1]) - np.repeat(offsets[:-1], sizes)
+    row_ok = np.repeat(ok, sizes)
+    v = as_index_array(x, name, None, np.where(row_ok, 0, -1), local + 1)
+    if len(v) != offsets[-1]:
+        raise ValueError(f"{name} must have {offsets[-1]} entries, got {len(v)}")
+    first = np.repeat(offsets[:-1], sizes)
+    kept = np.where(row_ok, v[np.maximum(v, 0) + first] == v, True)
+    if not kept.all():
+        raise ValueError(f"{name} names a point that is not kept at row {int(np.argmin(kept))}")
+    return v

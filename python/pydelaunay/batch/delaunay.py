@@ -13,8 +13,9 @@ from numpy.typing import NDArray
 from .. import _core
 from .._arrays import IndexArray, OffsetArray
 from .._progress import Progress, ProgressArg, on_main_thread
+from .._validation import as_index_array, as_offsets
 from ..delaunay import Delaunay
-from ._base import _Batch, _core_errors
+from ._base import _Batch, _checked_vertex_of_point, _core_errors
 from ._packing import Errors, _check_errors_arg, _pack, _pack_list, _Packed, _workers
 
 __all__ = ["DelaunayBatch", "iter_triangulate_many", "triangulate_many"]
@@ -100,6 +101,29 @@ class DelaunayBatch(_Batch):
             self._rows("hull_loops", self.hull_offsets, k),
             int(self.dimensions[k]),
         )
+
+    def _checked(self, arrays: dict[str, Any], ok: NDArray[np.bool_]) -> dict[str, NDArray[Any]]:
+        out = super()._checked(arrays, ok)
+        point_offsets, simplex_offsets = out["point_offsets"], out["simplex_offsets"]
+        out["vertex_of_point"] = _checked_vertex_of_point(
+            arrays["vertex_of_point"], point_offsets, ok
+        )
+        dimensions = as_index_array(arrays["dimensions"], "dimensions", None, -1, 3, np.int8)
+        if len(dimensions) != len(ok):
+            raise ValueError(f"dimensions must have {len(ok)} entries, got {len(dimensions)}")
+        loops = np.asarray(arrays["hull_loops"])
+        hull_offsets = as_offsets(arrays["hull_offsets"], "hull_offsets", len(ok), len(loops))
+        nloop = np.diff(hull_offsets)
+        planar = (dimensions == 2) & ok
+        flat = ((np.diff(simplex_offsets) > 0) != planar) | ((nloop > 0) != planar)
+        if flat.any():
+            raise ValueError(
+                f"dimensions does not match simplices and hull_loops at row {int(np.argmax(flat))}"
+            )
+        out["hull_loops"] = as_index_array(
+            loops, "hull_loops", None, 0, np.repeat(np.diff(point_offsets), nloop)
+        )
+        return {**out, "dimensions": dimensions, "hull_offsets": hull_offsets}
 
     def __repr__(self) -> str:
         return (

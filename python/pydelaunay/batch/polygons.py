@@ -13,14 +13,17 @@ from .. import _core
 from .._arrays import OffsetArray
 from .._polygons import pack_rings, polygon_parts
 from .._progress import Progress, ProgressArg, on_main_thread
+from .._validation import as_flags, as_index_array, as_offsets, state_field
 from ..constrained import (
     ConstrainedDelaunay,
     _GivenArrays,
     _options,
+    _options_from_state,
+    _options_state,
     _refinement,
     _warn_above_guarantee,
 )
-from ._base import _Batch, _core_errors
+from ._base import _Batch, _checked_vertex_of_point, _core_errors
 from ._packing import Errors, _check_errors_arg, _Packed, _workers
 
 __all__ = ["PolygonBatch", "PolygonMesh", "triangulate_many_polygons"]
@@ -126,39 +129,52 @@ class PolygonBatch(_Batch):
     def __getstate__(self) -> dict[str, Any]:
         return {**super().__getstate__(), "options": _options_state(self._options)}
 
+    def _checked(self, arrays: dict[str, Any], ok: NDArray[np.bool_]) -> dict[str, NDArray[Any]]:
+        out = super()._checked(arrays, ok)
+        points, point_offsets = out["points"], out["point_offsets"]
+        m = len(out["simplices"])
+        out["is_constrained"] = as_flags(arrays["is_constrained"], "is_constrained", (m, 3))
+        out["refinement_complete"] = as_flags(
+            arrays["refinement_complete"], "refinement_complete", (len(ok),)
+        )
+        vertices = np.asarray(arrays["vertex_of_point"])
+        input_offsets = as_offsets(arrays["input_offsets"], "input_offsets", len(ok), len(vertices))
+        ninput = np.diff(input_offsets)
+        longer = ninput > np.diff(point_offsets)
+        if longer.any():
+            raise ValueError(
+                f"input_offsets gives more input points than points at row {int(np.argmax(longer))}"
+            )
+        out["vertex_of_point"] = _checked_vertex_of_point(vertices, input_offsets, ok)
+        segments = np.asarray(arrays["input_segments"])
+        segment_offsets = as_offsets(
+            arrays["segment_offsets"], "segment_offsets", len(ok), len(segments)
+        )
+        nseg = np.diff(segment_offsets)
+        segments = as_index_array(segments, "input_segments", 2, 0, np.repeat(ninput, nseg))
+        ends = points[segments + np.repeat(point_offsets[:-1], nseg)[:, None]]
+        same = (ends[:, 0] == ends[:, 1]).all(axis=1) & np.repeat(ok, nseg)
+        if same.any():
+            raise ValueError(
+                f"input_segments has a zero-length segment at row {int(np.argmax(same))}"
+            )
+        return {
+            **out,
+            "input_offsets": input_offsets,
+            "input_segments": segments,
+            "segment_offsets": segment_offsets,
+        }
+
     def __setstate__(self, state: dict[str, Any]) -> None:
+        options = _options_from_state(state_field(state, "options"))
         super().__setstate__(state)
-        self._options = _options_from_state(state["options"])
+        self._options = options
 
     def __repr__(self) -> str:
         return (
             f"PolygonBatch(polygons={len(self)}, npoints={len(self.points)}, "
             f"nsimplex={len(self.simplices)}, errors={len(self.errors)})"
         )
-
-
-_OPTION_FIELDS = ("min_angle", "max_area", "max_edge", "max_points", "lloyd_iterations", "refine")
-
-
-def _options_state(options: _core.ConstrainedOptions) -> dict[str, Any]:
-    """The options as plain values, to pickle."""
-    state = {name: getattr(options, name) for name in _OPTION_FIELDS}
-    state.update(
-        domain=options.domain.name,
-        conforming=options.conforming.name,
-        on_intersection=options.on_intersection.name,
-    )
-    return state
-
-
-def _options_from_state(state: dict[str, Any]) -> _core.ConstrainedOptions:
-    options = _core.ConstrainedOptions()
-    for name in _OPTION_FIELDS:
-        setattr(options, name, state[name])
-    options.domain = _core.DomainRule.__members__[state["domain"]]
-    options.conforming = _core.Conforming.__members__[state["conforming"]]
-    options.on_intersection = _core.IntersectionPolicy.__members__[state["on_intersection"]]
-    return options
 
 
 def _interleave(
