@@ -595,7 +595,10 @@ def _options_state(options: _core.ConstrainedOptions) -> dict[str, Any]:
 
 def _options_from_state(state: Any) -> _core.ConstrainedOptions:
     """The options of a pickled state, each checked as the public arguments are."""
-    field = lambda name: state_field(state, name)  # noqa: E731
+
+    def field(name: str) -> Any:
+        return state_field(state, name)
+
     options = _options(
         domain=field("domain"),
         conforming=field("conforming"),
