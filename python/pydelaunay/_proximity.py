@@ -3,7 +3,9 @@ and duplicate groups in compressed rows, and coordinates scaled for squared dist
 
 from __future__ import annotations
 
+import contextlib
 import math
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
@@ -12,7 +14,15 @@ from numpy.typing import NDArray
 from ._arrays import IndexArray, _frozen
 from .delaunay import Delaunay
 
-__all__ = ["bounds", "duplicate_groups", "point_bounds", "scale_factor", "scaled", "triangulation"]
+__all__ = [
+    "bounds",
+    "duplicate_groups",
+    "point_bounds",
+    "reading",
+    "scale_factor",
+    "scaled",
+    "triangulation",
+]
 
 
 def triangulation(points: Any) -> Delaunay:
@@ -20,6 +30,17 @@ def triangulation(points: Any) -> Delaunay:
     unchanged by another thread's insert() while the caller reads them), else the
     triangulation of ``points``."""
     return points._snapshot() if isinstance(points, Delaunay) else Delaunay(points)
+
+
+@contextlib.contextmanager
+def reading(points: Any) -> Iterator[Delaunay]:
+    """As :func:`triangulation`, with insert() on a given :class:`Delaunay` held off until the
+    block ends, for readers that query its core too (a query must see the snapshot's state)."""
+    if isinstance(points, Delaunay):
+        with points._reading() as snapshot:
+            yield snapshot
+    else:
+        yield Delaunay(points)
 
 
 def duplicate_groups(tri: Delaunay) -> tuple[IndexArray, IndexArray]:

@@ -151,17 +151,23 @@ class Delaunay:
     def _with_core(self, query: Callable[[DelaunayCore], T]) -> T:
         """``query`` run on a CGAL triangulation that holds exactly this object's state."""
         state, home = self._state, self._home
-        with home.lock.read():
+        with home.lock.read():  # no insert() meanwhile
             if home.core_state is state:
                 return query(home.core)  # type: ignore[arg-type]
-        core = _replayed(state)
-        with home.lock.write():
-            if home.current is state and home.core_state is not state:
-                home.core, home.core_state = core, state  # kept for the next queries
-                return query(core)
-        if self._is_snapshot:  # a state the object has moved on from: the snapshot's own core
-            self._home = _Home(core, state)
-        return query(core)
+            core = _replayed(state)
+            if home.current is state:  # kept for the next queries (core first: see above)
+                home.core, home.core_state = core, state
+            elif self._is_snapshot:  # a state the object has moved on from: its own core
+                self._home = _Home(core, state)
+            return query(core)
+
+    @contextlib.contextmanager
+    def _reading(self) -> Iterator[Delaunay]:
+        """A snapshot of the current state, with insert() held off until the block ends: for
+        readers that query the core as well as read the arrays, so that the core still holds
+        the snapshot's state when they query it."""
+        with self._home.lock.read():
+            yield self._snapshot()
 
     def insert(self, points: Any, *, progress: ProgressArg = False) -> None:
         """Insert more points into the triangulation.
@@ -529,34 +535,54 @@ class _State:
 
 
 class _ReadWriteLock:
-    """Many readers at once, or one writer; a waiting writer goes before new readers."""
+    """Many readers at once, or one writer. Phase-fair: a waiting writer goes before new
+    readers, and the readers that waited for a writer go before the next one, so a thread
+    inserting in a loop starves no reader. A thread may take the read lock again while it holds
+    it."""
 
     def __init__(self) -> None:
         self._changed = threading.Condition(threading.Lock())
+        self._held = threading.local()
         self._readers = 0
+        self._readers_waiting = 0
+        self._read_turn = 0  # readers let in ahead of the waiting writers
         self._writing = False
         self._writers_waiting = 0
 
     @contextlib.contextmanager
     def read(self) -> Iterator[None]:
-        with self._changed:
-            while self._writing or self._writers_waiting:
-                self._changed.wait()
-            self._readers += 1
+        depth = getattr(self._held, "depth", 0)
+        if not depth:
+            with self._changed:
+                self._readers_waiting += 1
+                try:
+                    while self._writing or (self._writers_waiting and not self._read_turn):
+                        self._changed.wait()
+                except BaseException:
+                    self._read_turn = min(self._read_turn, self._readers_waiting - 1)
+                    self._changed.notify_all()
+                    raise
+                finally:
+                    self._readers_waiting -= 1
+                self._read_turn = max(self._read_turn - 1, 0)
+                self._readers += 1
+        self._held.depth = depth + 1
         try:
             yield
         finally:
-            with self._changed:
-                self._readers -= 1
-                if not self._readers:
-                    self._changed.notify_all()
+            self._held.depth = depth
+            if not depth:
+                with self._changed:
+                    self._readers -= 1
+                    if not self._readers:
+                        self._changed.notify_all()
 
     @contextlib.contextmanager
     def write(self) -> Iterator[None]:
         with self._changed:
             self._writers_waiting += 1
             try:
-                while self._writing or self._readers:
+                while self._writing or self._readers or self._read_turn:
                     self._changed.wait()
             finally:
                 self._writers_waiting -= 1
@@ -566,6 +592,7 @@ class _ReadWriteLock:
         finally:
             with self._changed:
                 self._writing = False
+                self._read_turn = self._readers_waiting
                 self._changed.notify_all()
 
 

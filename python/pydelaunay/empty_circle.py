@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 from . import _core
 from ._arrays import IndexArray, _frozen
 from ._polygons import PolygonDomain, polygon_domain
-from ._proximity import Box, bounds, point_bounds, scaled, triangulation
+from ._proximity import Box, bounds, point_bounds, reading, scaled
 from .delaunay import Delaunay
 
 __all__ = ["LargestEmptyCircle", "largest_empty_circle"]
@@ -81,7 +81,11 @@ def largest_empty_circle(points: Any, within: Any = None) -> LargestEmptyCircle:
     >>> pdl.largest_empty_circle(square, within=[[0, 0], [4, 0], [4, 4], [0, 4]]).center.tolist()
     [4.0, 4.0]
     """
-    tri = triangulation(points)
+    with reading(points) as tri:  # its core finds the nearest vertices
+        return _largest_empty_circle(tri, within)
+
+
+def _largest_empty_circle(tri: Delaunay, within: Any) -> LargestEmptyCircle:
     if tri.npoints == 0:
         raise ValueError("points must have at least one point")
     if within is None:

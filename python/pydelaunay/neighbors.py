@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 
 from . import _core
 from ._arrays import IndexArray, _frozen
-from ._proximity import duplicate_groups, scaled, triangulation
+from ._proximity import duplicate_groups, reading, scaled, triangulation
 from ._validation import as_points
 from .delaunay import Delaunay
 
@@ -111,7 +111,11 @@ def knn(points: Any, k: int, queries: Any = None) -> tuple[IndexArray, NDArray[n
     >>> pdl.knn(pts, 1, queries=[[2.9, 0.1]])[0].tolist()
     [[3]]
     """
-    tri = triangulation(points)
+    with reading(points) as tri:  # the start vertices come from its core
+        return _knn(tri, k, queries)
+
+
+def _knn(tri: Delaunay, k: Any, queries: Any) -> tuple[IndexArray, NDArray[np.float64]]:
     k = _checked_k(k, tri)
     if queries is None:
         return _self_search(tri, k)
