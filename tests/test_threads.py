@@ -93,12 +93,14 @@ def _valid(name: str, result: Any, points: np.ndarray, ends: list[int]) -> bool:
     if name == "largest_empty_circle":
         for m in _sizes(ends, int(result.sites.max()) + 1):
             gaps = np.hypot(*(points[:m] - result.center).T)
-            if gaps.min() >= result.radius * (1 - 1e-9) and np.isclose(
-                np.sort(gaps)[0], result.radius
+            # Empty, touching its sites, and the circle of a fresh triangulation of the
+            # same points (its centre may lie on the hull, where find_simplex may round out).
+            if (
+                gaps.min() >= result.radius * (1 - 1e-9)
+                and np.isclose(gaps[result.sites], result.radius).all()
+                and pdl.largest_empty_circle(points[:m]).radius == result.radius
             ):
-                hull = pdl.Delaunay(points[:m])
-                if hull.find_simplex(result.center) >= 0:
-                    return True
+                return True
         return False
     if name == "voronoi cells":
         return len(result.areas) in ends and np.isclose(result.areas.sum(), 1.0)

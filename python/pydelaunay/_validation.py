@@ -211,20 +211,25 @@ def check_triangles(
     simplices: NDArray[np.int32], neighbors: NDArray[np.int32], name: str = "simplices"
 ) -> None:
     """Raise unless each triangle has three different corners and ``neighbors`` pairs up: the
-    triangle across each edge holds that edge and has this one across it. The compiled helpers
+    triangle across each edge holds that edge, the other way round, and has this one across
+    it. The compiled helpers
     walk the triangles by these two arrays, trusting both; the index ranges are checked
     already."""
-    s, nb = simplices.astype(np.int64), neighbors.astype(np.int64)
+    s, nb = simplices, neighbors
     same = (s[:, 0] == s[:, 1]) | (s[:, 1] == s[:, 2]) | (s[:, 0] == s[:, 2])
     if same.any():
         raise ValueError(f"{name} has a triangle with a repeated corner at row {_first_row(same)}")
     j, i = np.nonzero(nb >= 0)
+    j = j.astype(np.int32)
     other = nb[j, i]
-    a, b = s[j, (i + 1) % 3], s[j, (i + 2) % 3]
-    # The corner of the neighbour opposite the shared edge: neither a nor b.
-    has_a, has_b = s[other] == a[:, None], s[other] == b[:, None]
-    opposite = np.argmin(has_a | has_b, axis=1)
-    bad = (has_a.sum(axis=1) != 1) | (has_b.sum(axis=1) != 1) | (nb[other, opposite] != j)
+    # Where this triangle is across from the other, the edge runs the other way round there
+    # (both counter-clockwise): the other's next corners are this one's b then a.
+    k = np.argmax(nb[other] == j[:, None], axis=1)
+    bad = (
+        (nb[other, k] != j)
+        | (s[other, (k + 1) % 3] != s[j, (i + 2) % 3])
+        | (s[other, (k + 2) % 3] != s[j, (i + 1) % 3])
+    )
     if bad.any():
         row = int(j[np.argmax(bad)])
         raise ValueError(

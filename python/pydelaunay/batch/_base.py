@@ -168,9 +168,10 @@ class _Batch:
         if neighbors.shape != simplices.shape:
             raise ValueError(f"neighbors must have shape {simplices.shape}, got {neighbors.shape}")
         # One check over the whole batch, in batch-wide indices.
-        first_row = np.repeat(simplex_offsets[:-1], nsimplex)[:, None]
+        wide = np.int32 if max(len(points), len(simplices)) < 2**31 else np.int64
+        first_row = np.repeat(simplex_offsets[:-1].astype(wide), nsimplex)[:, None]
         check_triangles(
-            simplices + np.repeat(point_offsets[:-1], nsimplex)[:, None],
+            simplices + np.repeat(point_offsets[:-1].astype(wide), nsimplex)[:, None],
             np.where(neighbors >= 0, neighbors + first_row, -1),
         )
         return {
