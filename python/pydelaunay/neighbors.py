@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 
 from . import _core
 from ._arrays import IndexArray, _frozen
-from ._proximity import duplicate_groups, scaled, triangulation
+from ._proximity import duplicate_groups, reading, scaled, triangulation
 from ._validation import as_points
 from .delaunay import Delaunay
 
@@ -111,13 +111,17 @@ def knn(points: Any, k: int, queries: Any = None) -> tuple[IndexArray, NDArray[n
     >>> pdl.knn(pts, 1, queries=[[2.9, 0.1]])[0].tolist()
     [[3]]
     """
-    tri = triangulation(points)
+    with reading(points) as tri:  # the start vertices come from its core
+        return _knn(tri, k, queries)
+
+
+def _knn(tri: Delaunay, k: Any, queries: Any) -> tuple[IndexArray, NDArray[np.float64]]:
     k = _checked_k(k, tri)
     if queries is None:
         return _self_search(tri, k)
     xi = as_points(queries, "queries")
     factor, pts = scaled(tri, xi)
-    start = tri._core.nearest_vertex(xi)
+    start = tri._with_core(lambda core: core.nearest_vertex(xi))
     order = _core.spatial_order(xi)
     return _search(tri, pts, factor, np.ascontiguousarray(xi * factor), start, None, k, order)
 
@@ -138,7 +142,7 @@ def _checked_k(k: Any, tri: Delaunay) -> int:
 
 def _self_search(tri: Delaunay, k: int) -> tuple[IndexArray, NDArray[np.float64]]:
     factor, pts = scaled(tri)
-    order = tri._cached("spatial_order", lambda: _frozen(_core.spatial_order(tri.points)))
+    order = tri._cached("spatial_order", lambda t: _frozen(_core.spatial_order(t.points)))
     if tri.dimension == 2 and tri.npoints == len(tri.vertices):
         return _spatial_self_search(tri, pts, factor, order, k)
     self_index = np.arange(tri.npoints, dtype=np.int32)
