@@ -57,6 +57,7 @@ pybind11_add_module(_core
   cpp/bindings/bind_graphs.cpp
   cpp/bindings/bind_neighbors.cpp
   cpp/bindings/bind_predicates.cpp
+  cpp/bindings/bind_rings.cpp
   cpp/bindings/bind_voronoi.cpp)
 target_link_libraries(_core PRIVATE pydelaunay_core)
 target_compile_options(_core PRIVATE -Wall -Wextra)

@@ -140,7 +140,8 @@ def test_crossing_segments_stay_chains_through_their_crossing() -> None:
 
 def test_nesting_domain_with_an_island() -> None:
     rings = [regular_polygon(12, 3.0), regular_polygon(8, 2.0), regular_polygon(5, 1.0)]
-    cdt = pdl.triangulate_polygon(rings[0], rings[1:])
+    # As segments: triangulate_polygon takes no hole inside a hole (not a valid polygon).
+    cdt = pdl.ConstrainedDelaunay(*pslg(rings), domain="nesting")
     mesh = cdt.refine(20.0, max_area=0.05)
     area = polygon_area(rings[0], rings[1:2]) + polygon_area(rings[2])
     assert_mesh(mesh, *pslg(rings), area)

@@ -12,6 +12,7 @@ void bind_empty_circle(py::module_& m);
 void bind_graphs(py::module_& m);
 void bind_neighbors(py::module_& m);
 void bind_predicates(py::module_& m);
+void bind_rings(py::module_& m);
 void bind_voronoi(py::module_& m);
 }  // namespace pydelaunay
 
@@ -22,6 +23,7 @@ PYBIND11_MODULE(_core, m) {
     pydelaunay::bind_delaunay(m);
     pydelaunay::bind_constrained(m);
     pydelaunay::bind_predicates(m);
+    pydelaunay::bind_rings(m);
     pydelaunay::bind_graphs(m);
     pydelaunay::bind_neighbors(m);
     pydelaunay::bind_empty_circle(m);

@@ -52,6 +52,40 @@ def in_diametral_circle(
     a: NDArray[np.float64], b: NDArray[np.float64], c: NDArray[np.float64]
 ) -> NDArray[np.int8]: ...
 
+# Polygon rings checked (cpp/src/rings.cpp).
+class RingFault(_Enum):
+    crossing: ClassVar[RingFault]
+    overlap: ClassVar[RingFault]
+    outside: ClassVar[RingFault]
+    nested: ClassVar[RingFault]
+    __members__: ClassVar[dict[str, RingFault]]
+
+class RingIssue(_Result):
+    @property
+    def polygon(self) -> int: ...
+    @property
+    def fault(self) -> RingFault: ...
+    @property
+    def ring(self) -> int: ...
+    @property
+    def other(self) -> int: ...
+    @property
+    def start_x(self) -> float: ...
+    @property
+    def start_y(self) -> float: ...
+    @property
+    def end_x(self) -> float: ...
+    @property
+    def end_y(self) -> float: ...
+
+def check_rings(
+    points: NDArray[np.float64],
+    ring_offsets: NDArray[np.int64],
+    polygon_offsets: NDArray[np.int64],
+    shell: NDArray[np.int32],
+) -> list[RingIssue]:
+    """Each bad polygon's first ring issue (ascending polygon); see rings.hpp."""
+
 # Graphs over a Delaunay triangulation (cpp/src/graphs.cpp).
 class Adjacency(_Result):
     """A graph in compressed rows, each row ascending."""

@@ -34,20 +34,25 @@ def polygon_parts(polygon: Any) -> tuple[Any, Sequence[Any]]:
     return polygon, ()
 
 
-def _rings_of(exterior: Any, holes: Sequence[Any]) -> list[tuple[str, Any]]:
-    """(name, ring) for every ring, from arrays or a shapely Polygon / MultiPolygon."""
+def _rings_of(exterior: Any, holes: Sequence[Any]) -> list[tuple[str, Any, int]]:
+    """(name, ring, shell) for every ring, from arrays or a shapely Polygon / MultiPolygon:
+    ``shell`` is the index (in this list) of the ring's exterior, the ring's own for an
+    exterior, -1 for a hole of whichever exterior holds it (``holes`` given with a shapely
+    MultiPolygon)."""
     geoms = getattr(exterior, "geoms", None)
     if hasattr(exterior, "exterior") or geoms is not None:
         polygons = list(geoms) if geoms is not None else [exterior]
-        rings: list[tuple[str, Any]] = []
+        rings: list[tuple[str, Any, int]] = []
         for k, poly in enumerate(polygons):
-            rings.append((f"polygon {k} exterior", np.asarray(poly.exterior.coords)))
+            shell = len(rings)
+            rings.append((f"polygon {k} exterior", np.asarray(poly.exterior.coords), shell))
             rings += [
-                (f"polygon {k} hole {h}", np.asarray(r.coords))
+                (f"polygon {k} hole {h}", np.asarray(r.coords), shell)
                 for h, r in enumerate(poly.interiors)
             ]
-        return rings + [(f"holes[{h}]", r) for h, r in enumerate(holes)]
-    return [("exterior", exterior)] + [(f"holes[{h}]", r) for h, r in enumerate(holes)]
+        shell = 0 if len(polygons) == 1 else -1
+        return rings + [(f"holes[{h}]", r, shell) for h, r in enumerate(holes)]
+    return [("exterior", exterior, 0)] + [(f"holes[{h}]", r, 0) for h, r in enumerate(holes)]
 
 
 def _quick_ring(ring: Any) -> NDArray[Any] | None:
@@ -74,7 +79,7 @@ def _ring_array(ring: Any, name: str) -> NDArray[Any]:
 def _polygon_error(exterior: Any, holes: Sequence[Any], prefix: str) -> ValueError:
     """Why a polygon that the vectorized checks found bad is bad, ring by ring: its first
     bad ring by name (after ``prefix``)."""
-    for name, ring in _rings_of(exterior, list(holes)):
+    for name, ring, _ in _rings_of(exterior, list(holes)):
         try:
             pts = as_points(ring, prefix + name)
         except ValueError as exc:  # shape, type or finiteness
@@ -100,29 +105,61 @@ class PackedRings:
     bad: dict[int, ValueError]
 
 
+@dataclass
+class _RingList:
+    """Every polygon's (exterior, holes), its rings as arrays (polygon by polygon) with each
+    ring's polygon and shell (as in ``_rings_of``), and the polygons already known to be bad."""
+
+    items: list[tuple[Any, Sequence[Any]]]
+    rings: list[NDArray[Any]]
+    owner: list[int]
+    shell: list[int]
+    bad: dict[int, ValueError]
+
+
 def _ring_arrays(
     polygons: Iterable[Any],
     parts: Callable[[Any], tuple[Any, Sequence[Any]]],
     prefix: Callable[[int], str],
-) -> tuple[list[tuple[Any, Sequence[Any]]], list[NDArray[Any]], list[int], dict[int, ValueError]]:
-    """Every polygon's (exterior, holes), its rings as arrays (polygon by polygon), each ring's
-    polygon, and the polygons already known to be bad."""
-    items: list[tuple[Any, Sequence[Any]]] = []
-    rings: list[NDArray[Any]] = []
-    owner: list[int] = []
-    bad: dict[int, ValueError] = {}
+) -> _RingList:
+    out = _RingList([], [], [], [], {})
     for k, polygon in enumerate(polygons):
         exterior, holes = parts(polygon)
-        items.append((exterior, holes))
+        out.items.append((exterior, holes))
         try:
             named = _rings_of(exterior, list(holes))
-            arrays = [_ring_array(r, prefix(k) + name) for name, r in named]
+            arrays = [_ring_array(r, prefix(k) + name) for name, r, _ in named]
         except (TypeError, ValueError):
-            bad[k] = _polygon_error(exterior, holes, prefix(k))
+            out.bad[k] = _polygon_error(exterior, holes, prefix(k))
             continue
-        rings += arrays
-        owner += [k] * len(arrays)
-    return items, rings, owner, bad
+        out.rings += arrays
+        out.owner += [k] * len(arrays)
+        out.shell += [shell for _, _, shell in named]
+    return out
+
+
+def _ring_issue_error(
+    issue: _core.RingIssue, exterior: Any, holes: Sequence[Any], prefix: str
+) -> ValueError:
+    """The error for a polygon whose rings the core found at fault (``issue``), naming them."""
+    names = [name for name, _, _ in _rings_of(exterior, list(holes))]
+    ring = names[issue.ring]
+    other = names[issue.other] if issue.other >= 0 else "any exterior"
+    other = (
+        "the exterior" if other == "exterior" and issue.fault == _core.RingFault.outside else other
+    )
+    start = f"({float(issue.start_x)!r}, {float(issue.start_y)!r})"
+    end = f"({float(issue.end_x)!r}, {float(issue.end_y)!r})"
+    fault = issue.fault
+    if fault == _core.RingFault.crossing:
+        return _core.IntersectingConstraintsError(f"{prefix}{ring} and {other} cross at {start}")
+    if fault == _core.RingFault.overlap:
+        return _core.IntersectingConstraintsError(
+            f"{prefix}{ring} and {other} share the edge from {start} to {end}"
+        )
+    if fault == _core.RingFault.outside:
+        return ValueError(f"{prefix}{ring} is not inside {other}")
+    return ValueError(f"{prefix}{ring} lies inside {other}")
 
 
 def _rings_with_few_distinct(
@@ -156,8 +193,17 @@ def pack_rings(
 ) -> PackedRings:
     """The rings of every polygon as points and closing segments (repeated consecutive points
     dropped, at least 3 distinct points per ring), checked and built for all rings at once.
-    ``parts`` splits a polygon into (exterior, holes); errors name rings after ``prefix(k)``."""
-    items, rings, owner, bad = _ring_arrays(polygons, parts, prefix)
+    ``parts`` splits a polygon into (exterior, holes); errors name rings after ``prefix(k)``.
+
+    The rings of a polygon must bound it as OGC (shapely's ``is_valid``) wants it, as far as
+    its area goes (decided exactly, in the core): rings that cross each other, or share an
+    edge or a piece of one (a ring given twice among them), are an
+    :class:`IntersectingConstraintsError` naming the rings and where; a hole not inside its
+    exterior, or inside another hole (an exterior inside an exterior), a ValueError naming
+    both. Rings may touch at points where they do not cross. A ring that crosses itself is
+    left to the triangulation (``on_intersection``)."""
+    listed = _ring_arrays(polygons, parts, prefix)
+    items, rings, owner, bad = listed.items, listed.rings, listed.owner, listed.bad
     lengths = np.array([len(r) for r in rings], dtype=np.int64)
     ring_of = np.repeat(np.arange(len(rings)), lengths)
     points = np.concatenate(rings, dtype=np.float64) if rings else np.empty((0, 2))
@@ -179,12 +225,28 @@ def pack_rings(
     prev[first] = first + lengths - 1
     good &= (points != points[prev]).any(axis=1)
     # At least 3 distinct points in each ring.
-    short = _rings_with_few_distinct(points[good], ring_of[good], len(rings))
+    kept, kept_ring = points[good], ring_of[good]
+    short = _rings_with_few_distinct(kept, kept_ring, len(rings))
     if len(short):
         good &= fail_rings(short)
-
-    kept_ring = ring_of[good]
+        kept, kept_ring = points[good], ring_of[good]
     ring_sizes = np.bincount(kept_ring, minlength=len(rings))
+    # How the rings lie to each other (the polygons found bad so far have no points: skipped).
+    ring_offsets = np.zeros(len(rings) + 1, dtype=np.int64)
+    np.cumsum(ring_sizes, out=ring_offsets[1:])
+    polygon_rings = np.zeros(len(items) + 1, dtype=np.int64)
+    np.cumsum(np.bincount(owners, minlength=len(items)), out=polygon_rings[1:])
+    issues = _core.check_rings(
+        kept, ring_offsets, polygon_rings, np.array(listed.shell, dtype=np.int32)
+    )
+    if issues:
+        for issue in issues:
+            exterior, holes = items[issue.polygon]
+            bad[issue.polygon] = _ring_issue_error(issue, exterior, holes, prefix(issue.polygon))
+        good &= ~np.isin(owners[ring_of], list(bad))
+        kept, kept_ring = points[good], ring_of[good]
+        ring_sizes = np.bincount(kept_ring, minlength=len(rings))
+
     poly_sizes = np.bincount(owners, weights=ring_sizes, minlength=len(items)).astype(np.int64)
     offsets = np.zeros(len(items) + 1, dtype=np.int64)
     np.cumsum(poly_sizes, out=offsets[1:])
@@ -196,9 +258,7 @@ def pack_rings(
     nxt[last[ring_sizes > 0]] = ring_first[ring_sizes > 0]
     base = offsets[owners[kept_ring]]
     segments = np.stack([pos - base, nxt - base], axis=1).astype(np.int32)
-    return PackedRings(
-        np.ascontiguousarray(points[good]), offsets, segments, dict(sorted(bad.items()))
-    )
+    return PackedRings(kept, offsets, segments, dict(sorted(bad.items())))
 
 
 def polygon_input(
@@ -234,9 +294,9 @@ def polygon_domain(polygon: Any, name: str) -> PolygonDomain:
     ``clip``, the largest empty circle's ``within``).
 
     ``polygon`` is a shapely Polygon or MultiPolygon, one ring (k, 2), or a sequence of rings:
-    the exterior, then holes; the region is their odd nesting levels. Rings that cross raise
-    :class:`IntersectingConstraintsError` (decided exactly), anything else that is no polygon
-    ValueError; both messages name the argument ``name``.
+    the exterior, then holes, a valid polygon as ``pack_rings`` checks it. Rings that cross
+    or share edges raise :class:`IntersectingConstraintsError` (decided exactly), anything
+    else that is no polygon ValueError; both messages name the argument ``name``.
     """
     holes: list[Any] = []
     if hasattr(polygon, "geom_type"):

@@ -24,7 +24,8 @@ Domain = Literal["hull", "enclosed", "nesting"]
 GUARANTEED_MIN_ANGLE = math.degrees(math.asin(1 / (2 * math.sqrt(2))))
 
 #: Two input segments cross or overlap, and ``on_intersection="raise"`` was asked for (a
-#: ValueError; raised by the core, whose message names the segments and where they meet).
+#: ValueError; raised by the core, whose message names the segments and where they meet); or
+#: two rings of a polygon cross or share an edge (always; the message names the rings).
 IntersectingConstraintsError = _core.IntersectingConstraintsError
 
 _DOMAINS = {rule.name: rule for rule in _core.DomainRule.__members__.values()}
@@ -105,7 +106,8 @@ class ConstrainedDelaunay:
         the input, and ``constraint_source`` tells which input segment each piece came from.
     holes : array_like, shape (h, 2), optional
         Hole seeds, as in Triangle: the region around each seed, up to the segments that
-        enclose it, is removed from the domain. A seed outside the domain warns.
+        enclose it, is removed from the domain. A seed outside the domain warns; a seed
+        exactly on a segment (which side would go is undefined) is a ValueError.
     conforming : {None, "delaunay", "gabriel"}
         Split constrained edges at their midpoints until every one is a Delaunay (or Gabriel)
         edge: no vertex of a neighbouring triangle strictly inside the circumcircle (or the
@@ -166,6 +168,7 @@ class ConstrainedDelaunay:
         pts = as_points(points)
         segs = as_segments(segments, pts)
         seeds = as_points([] if holes is None else holes, "holes")
+        _check_seeds(pts, segs, seeds)
         options = _options(
             domain=domain or ("enclosed" if len(seeds) else "hull"),
             conforming=conforming,
@@ -463,6 +466,33 @@ class ConstrainedDelaunay:
         return plot_constrained(self, ax=ax, **kwargs)
 
 
+def _check_seeds(
+    points: NDArray[np.float64], segments: IndexArray, seeds: NDArray[np.float64]
+) -> None:
+    """ValueError for the first hole seed that lies exactly on a segment: it would remove the
+    region on one side of the segment or the other, as point location happens to go."""
+    if not len(seeds) or not len(segments):
+        return
+    a, b = points[segments[:, 0]], points[segments[:, 1]]
+    lo, hi = np.minimum(a, b), np.maximum(a, b)
+    step = max(1, (1 << 22) // len(segments))  # seeds per chunk: bounded temporaries
+    for first in range(0, len(seeds), step):
+        chunk = seeds[first : first + step, None, :]
+        seed, seg = np.nonzero(((chunk >= lo) & (chunk <= hi)).all(axis=2))
+        if not len(seed):
+            continue
+        on = np.flatnonzero(
+            _core.orient2d(a[seg], b[seg], np.ascontiguousarray(chunk[seed, 0])) == 0
+        )
+        if len(on):
+            k, j = first + int(seed[on[0]]), int(seg[on[0]])
+            x, y = (float(v) for v in seeds[k])
+            raise ValueError(
+                f"holes[{k}] at ({x!r}, {y!r}) lies on segment {j}: a seed must lie inside the "
+                "region it removes, not on a constraint (which side it removes is undefined)"
+            )
+
+
 class _GivenArrays(ConstrainedDelaunay):
     """A :class:`ConstrainedDelaunay` from ``_from_arrays``: the given arrays, and the rest
     from the rebuilt triangulation (deterministically the same one), made once."""
@@ -545,8 +575,13 @@ def triangulate_polygon(
     **kwargs
         Passed to :class:`ConstrainedDelaunay` (``conforming``, ``on_intersection``).
 
-    The domain is the odd nesting levels of the rings: the polygon minus its holes (and an
-    island inside a hole is in again).
+    The domain is the polygon minus its holes. The rings must make a valid polygon as far as
+    its area goes (OGC, as shapely's ``is_valid``; decided exactly): rings that cross each
+    other or share an edge or a piece of one (a ring given twice) are an
+    :class:`IntersectingConstraintsError`, whatever ``on_intersection`` says, and a hole not
+    inside the exterior or inside another hole a ValueError; each message names the rings and
+    where. Rings may touch at points where they do not cross. An island in a hole is a part
+    of a shapely MultiPolygon (or use ``ConstrainedDelaunay(..., domain="nesting")``).
 
     Examples
     --------

@@ -62,7 +62,8 @@ def largest_empty_circle(points: Any, within: Any = None) -> LargestEmptyCircle:
         points, the point itself for one distinct point). Otherwise a polygon with holes: a
         shapely Polygon or MultiPolygon, a ring as array_like (k, 2), or a sequence of rings
         whose first is the exterior and the rest holes. The points may lie anywhere.
-        Self-intersecting rings are a ValueError.
+        Self-intersecting rings, and rings that are no valid polygon (as
+        :func:`~pydelaunay.triangulate_polygon` checks them), are a ValueError.
 
     Returns
     -------

@@ -216,9 +216,9 @@ class Voronoi:
         ----------
         clip : (xmin, ymin, xmax, ymax), ring, sequence of rings, or shapely (Multi)Polygon
             The region to clip to. A box; a ring of shape (k, 2); a sequence of rings, the
-            first the exterior and the rest holes (odd nesting levels are inside, as in
-            :func:`pydelaunay.triangulate_polygon`); or a shapely Polygon or MultiPolygon.
-            Rings must not cross themselves or each other (decided exactly).
+            first the exterior and the rest holes; or a shapely Polygon or MultiPolygon. The
+            rings must make a valid polygon, as :func:`pydelaunay.triangulate_polygon` checks
+            it, and not cross themselves (decided exactly).
 
         Returns
         -------

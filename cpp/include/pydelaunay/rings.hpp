@@ -5,9 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
+#include "pydelaunay/index.hpp"
 #include "pydelaunay/vec.hpp"
 
 namespace pydelaunay {
@@ -84,5 +86,32 @@ bool tidy_convex(Ring& ring);
 // coordinates): points within it of each other become one, the roundest, and an edge is split
 // at the points within it beside the edge. So areas change by rounding at most.
 void regularize(std::vector<Ring>& rings, double tol, std::vector<Ring>& exteriors, std::vector<Ring>& holes);
+
+// What makes a polygon's rings lose area in a triangulation of their nesting levels (OGC
+// validity, as far as area goes): two rings that cross, or share an edge or a piece of one; a
+// hole not inside its exterior; a ring inside a ring it must not be inside (a hole in another
+// hole, an exterior in an exterior or in its own hole).
+enum class RingFault : std::uint8_t { crossing, overlap, outside, nested };
+
+// The first fault found in polygon `polygon`: rings `ring` and `other` (indices among the
+// polygon's rings; `other` is -1 for "no exterior"), and where: the crossing point (from == to),
+// the shared piece of edge from `from` to `to`, or a point of `ring` (outside, nested).
+struct RingIssue {
+    Offset polygon = 0;
+    RingFault fault = RingFault::crossing;
+    Index ring = 0, other = -1;
+    Vec from{0, 0}, to{0, 0};
+};
+
+// Checks the rings of every polygon, exactly. Ring r is points r_0 .. r_1 - 1 of the (x, y)
+// interleaved `xy`, with r_0, r_1 = ring_offsets[r], ring_offsets[r + 1] (no point equal to its
+// predecessor, the last not repeating the first); polygon k has the rings polygon_offsets[k] ..
+// polygon_offsets[k + 1] - 1; shell[r] is the polygon-local index of ring r's exterior: r's own
+// for an exterior, -1 for a hole of whichever exterior holds it. Rings may touch at points where
+// they do not cross. A ring that crosses itself is not looked at (the triangulation's own
+// business); a polygon with a ring of fewer than 3 points is skipped. Returns one issue per bad
+// polygon, by ascending polygon.
+std::vector<RingIssue> check_rings(const double* xy, const Offset* ring_offsets,
+                                   const Offset* polygon_offsets, std::size_t polygons, const Index* shell);
 
 }  // namespace pydelaunay

@@ -202,8 +202,10 @@ def triangulate_many_polygons(
         Each polygon is a shapely Polygon or MultiPolygon, an exterior ring (k, 2), or a pair
         ``(exterior, holes)`` with ``holes`` a sequence of rings.
     on_intersection : {"split", "raise"}
-        "raise" makes a polygon whose rings cross an
+        "raise" makes a polygon whose ring crosses itself an
         :class:`~pydelaunay.IntersectingConstraintsError` (collected with ``errors="collect"``).
+        Rings that cross each other or share an edge, holes outside their exterior or inside
+        another hole, are errors either way, as for :func:`~pydelaunay.triangulate_polygon`.
     conforming : {None, "delaunay", "gabriel"}
         Split the constrained edges until each is a Delaunay (or Gabriel) edge, as
         :class:`~pydelaunay.ConstrainedDelaunay` does; a warning names the polygons where the
