@@ -545,3 +545,25 @@ def test_rings_with_many_edges_close_together(poke) -> None:
         assert not reference.is_valid
         assert isinstance(result, pdl.IntersectingConstraintsError)
         assert_explains(result, exterior, [hole])
+
+
+@pytest.mark.parametrize("scale", [1e-200, 1e-20, 1.0, 1e20, 1e200])
+def test_at_every_scale(scale) -> None:
+    exterior = np.array(SQUARE2, dtype=float) * scale
+    touching = np.array([[0, 0], [1, 0.5], [0.5, 1]]) * scale
+    cdt = pdl.triangulate_polygon(exterior, [touching])
+    if scale < 1e150:  # the areas are doubles
+        area = shapely.Polygon(exterior, [touching]).area
+        assert cdt.areas.sum() == pytest.approx(area, rel=1e-12)
+    else:
+        unit = pdl.triangulate_polygon(exterior / scale, [touching / scale])
+        assert cdt.nsimplex == unit.nsimplex
+    with pytest.raises(pdl.IntersectingConstraintsError, match=r"share the edge from"):
+        pdl.triangulate_polygon(exterior, [np.array(SHARED["corner hole"]) * scale])
+    crossing = np.array([[1, 1], [3, 1], [3, 3], [1, 3]]) * scale
+    with pytest.raises(pdl.IntersectingConstraintsError) as info:
+        pdl.triangulate_polygon(exterior, [crossing])
+    x, y = points_in(str(info.value))[-1]
+    assert sorted([x / scale, y / scale]) == pytest.approx(
+        [1.0, 2.0], rel=1e-12
+    )  # (2, 1) or (1, 2)

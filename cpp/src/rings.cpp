@@ -405,10 +405,16 @@ Contact contact(Vec a, Vec b, Vec c, Vec d) {
         if (same(lo, hi)) return {Contact::touch, lo, lo};
         return {};
     }
-    if (oc * od < 0 && oa * ob < 0) {  // where, for the message only
-        const Vec ab = b - a, cd = d - c;
-        const Vec p = a + (cross(c - a, cd) / cross(ab, cd)) * ab;
-        return {Contact::cross, p, p};
+    if (oc * od < 0 && oa * ob < 0) {  // where, for the message only: scaled by a power of 2
+        int exponent = 0;
+        std::frexp(std::max({std::abs(a.x), std::abs(a.y), std::abs(b.x), std::abs(b.y), std::abs(c.x),
+                             std::abs(c.y), std::abs(d.x), std::abs(d.y)}),
+                   &exponent);
+        const double down = std::ldexp(1.0, -exponent), up = std::ldexp(1.0, exponent);
+        const Vec as = down * a, bs = down * b, cs = down * c, ds = down * d;
+        const Vec ab = bs - as, cd = ds - cs;
+        const Vec p = as + (cross(cs - as, cd) / cross(ab, cd)) * ab;
+        return {Contact::cross, up * p, up * p};
     }
     const Vec p = oc == 0 ? c : od == 0 ? d : oa == 0 ? a : b;
     return {Contact::touch, p, p};
@@ -685,7 +691,8 @@ class RingChecker {
         const RingSpan& ring = rings_[inner];
         probe_.clear();
         for (std::size_t i = 1; i < ring.n; ++i) probe_.push_back(ring[i]);
-        for (std::size_t i = 0; i < ring.n; ++i) probe_.push_back(0.5 * (ring[i] + ring.next(i)));
+        for (std::size_t i = 0; i < ring.n; ++i)
+            probe_.push_back(0.5 * ring[i] + 0.5 * ring.next(i));  // no overflow
         locate(rings_[outer], probe_, where_);
         for (const int w : where_)
             if (w != 0) return w > 0;
