@@ -15,18 +15,63 @@ from numpy.typing import NDArray
 
 from . import _core
 from ._arrays import IndexArray, OffsetArray, _query_points, all_finite
-from ._validation import as_points
+from ._validation import ArgumentTypeError, as_points
 
 __all__ = ["PackedRings", "PolygonDomain", "pack_rings", "polygon_domain", "polygon_parts"]
 
 
+def box_ring(polygon: Any) -> NDArray[np.float64] | None:
+    """The ring of a box ``(xmin, ymin, xmax, ymax)`` (four real numbers, xmin < xmax and
+    ymin < ymax), counter-clockwise; None for anything else."""
+    if isinstance(polygon, (str, bytes)) or hasattr(polygon, "geom_type"):
+        return None
+    try:
+        raw = np.asarray(polygon)
+    except (TypeError, ValueError):
+        return None
+    if raw.shape != (4,) or raw.dtype.kind not in "iuf":
+        return None
+    xmin, ymin, xmax, ymax = raw.astype(np.float64).tolist()
+    if not (xmin < xmax and ymin < ymax):  # NaN too
+        raise ValueError(
+            f"a box must have xmin < xmax and ymin < ymax (finite), got {raw.tolist()}"
+        )
+    return np.array([[xmin, ymin], [xmax, ymin], [xmax, ymax], [xmin, ymax]], dtype=np.float64)
+
+
+def _unboxed(ring: Any) -> Any:
+    """A box as its ring; any other ring as it is."""
+    box = box_ring(ring)
+    return ring if box is None else box
+
+
+def _geometry(polygon: Any) -> bool:
+    """Whether ``polygon`` is a shapely Polygon or MultiPolygon; TypeError for other shapely
+    geometries (and GeoSeries), naming the type."""
+    kind = getattr(polygon, "geom_type", None)
+    if kind is None:
+        return False
+    if isinstance(kind, str) and kind in ("Polygon", "MultiPolygon"):
+        return True
+    shown = f"shapely {kind}" if isinstance(kind, str) else type(polygon).__name__
+    raise ArgumentTypeError(
+        "a polygon must be a box (xmin, ymin, xmax, ymax), a ring (k, 2), rings, or a shapely "
+        f"Polygon or MultiPolygon, not a {shown}"
+    )
+
+
 def polygon_parts(polygon: Any) -> tuple[Any, Sequence[Any]]:
-    """(exterior, holes) of a shapely geometry, an (exterior, holes) pair, or a bare ring."""
-    if hasattr(polygon, "exterior") or hasattr(polygon, "geoms"):
+    """(exterior, holes) of a shapely geometry, an (exterior, holes) pair, a box, or a bare
+    ring."""
+    if _geometry(polygon):
         return polygon, ()
+    box = box_ring(polygon)
+    if box is not None:
+        return box, ()
     if isinstance(polygon, (tuple, list)) and len(polygon) == 2:
         try:
             is_pair = np.ndim(polygon[0]) == 2 or np.size(polygon[0]) == 0
+            is_pair = is_pair or _geometry(polygon[0]) or box_ring(polygon[0]) is not None
         except ValueError:  # a ragged exterior: a pair whose holes differ in length, or bad
             is_pair = True
         if is_pair:
@@ -36,6 +81,8 @@ def polygon_parts(polygon: Any) -> tuple[Any, Sequence[Any]]:
 
 def _rings_of(exterior: Any, holes: Sequence[Any]) -> list[tuple[str, Any]]:
     """(name, ring) for every ring, from arrays or a shapely Polygon / MultiPolygon."""
+    exterior = exterior if _geometry(exterior) else _unboxed(exterior)
+    holes = [_unboxed(r) for r in holes]
     geoms = getattr(exterior, "geoms", None)
     if hasattr(exterior, "exterior") or geoms is not None:
         polygons = list(geoms) if geoms is not None else [exterior]
@@ -56,7 +103,11 @@ def _quick_ring(ring: Any) -> NDArray[Any] | None:
         a = np.asarray(ring)
     except (TypeError, ValueError):
         return None
-    return a if a.ndim == 2 and a.shape[1] == 2 and len(a) >= 3 and a.dtype.kind in "biuf" else None
+    if not (a.ndim == 2 and a.shape[1] == 2 and len(a) >= 3 and a.dtype.kind in "biuf"):
+        return None
+    # Integers that float64 may round: through the validator, which checks the conversion.
+    wide = a.dtype.kind in "iu" and a.dtype.itemsize >= 8
+    return None if wide and (a.min() < -(2**53) or a.max() > 2**53) else a
 
 
 def _ring_array(ring: Any, name: str) -> NDArray[Any]:
@@ -112,7 +163,12 @@ def _ring_arrays(
     owner: list[int] = []
     bad: dict[int, ValueError] = {}
     for k, polygon in enumerate(polygons):
-        exterior, holes = parts(polygon)
+        try:
+            exterior, holes = parts(polygon)
+        except ValueError as exc:  # a bad box, a shapely geometry that is no polygon
+            items.append(((), ()))
+            bad[k] = type(exc)(prefix(k) + str(exc))
+            continue
         items.append((exterior, holes))
         try:
             named = _rings_of(exterior, list(holes))
@@ -229,33 +285,43 @@ class PolygonDomain:
         return found.reshape(shape)
 
 
+def _exterior_and_holes(polygon: Any) -> tuple[Any, list[Any]]:
+    """(exterior, holes) of a domain: a shapely geometry or a box is an exterior alone, one
+    ring too, and a sequence of rings is the exterior and its holes."""
+    if _geometry(polygon):
+        return polygon, []
+    box = box_ring(polygon)
+    if box is not None:
+        return box, []
+    try:
+        one_ring = np.ndim(polygon) == 2
+    except ValueError:  # rings of different lengths
+        one_ring = False
+    return (polygon, []) if one_ring else (polygon[0], list(polygon[1:]))
+
+
 def polygon_domain(polygon: Any, name: str) -> PolygonDomain:
     """``polygon`` triangulated as a region, for the functions that take one (Voronoi cells'
     ``clip``, the largest empty circle's ``within``).
 
-    ``polygon`` is a shapely Polygon or MultiPolygon, one ring (k, 2), or a sequence of rings:
+    ``polygon`` is a shapely Polygon or MultiPolygon, a box (xmin, ymin, xmax, ymax), one ring
+    (k, 2), or a sequence of rings:
     the exterior, then holes; the region is their odd nesting levels. Rings that cross raise
     :class:`IntersectingConstraintsError` (decided exactly), anything else that is no polygon
     ValueError; both messages name the argument ``name``.
     """
-    holes: list[Any] = []
-    if hasattr(polygon, "geom_type"):
-        exterior = polygon
-    else:
-        try:
-            one_ring = np.ndim(polygon) == 2
-        except ValueError:  # rings of different lengths
-            one_ring = False
-        exterior, holes = (polygon, holes) if one_ring else (polygon[0], list(polygon[1:]))
     options = _core.ConstrainedOptions()
     options.domain = _core.DomainRule.nesting
     options.on_intersection = _core.IntersectionPolicy.raise_
     try:
+        exterior, holes = _exterior_and_holes(polygon)
         points, segments = polygon_input(exterior, holes)
         return PolygonDomain(points, _core.triangulate_constrained(points, segments, options))
     except _core.IntersectingConstraintsError as exc:
         raise _core.IntersectingConstraintsError(
             f"{name} must not intersect itself: {exc}"
         ) from None
+    except ArgumentTypeError as exc:
+        raise ArgumentTypeError(f"{name} is not a polygon: {exc}") from None
     except (ValueError, TypeError, IndexError) as exc:
         raise ValueError(f"{name} is not a valid polygon: {exc}") from None

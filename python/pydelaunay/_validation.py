@@ -1,17 +1,136 @@
-"""Validation of array arguments, done once before anything reaches the compiled core.
+"""Validation of arguments, done once before anything reaches the compiled core.
 
-Every error is a ``ValueError`` that names the argument and, where one row is at fault, the
-first bad row.
+Every error is a ``ValueError`` (or, for an argument of the wrong type, an
+:class:`ArgumentTypeError`, both a ``TypeError`` and a ``ValueError``) that names the argument
+and, where one row is at fault, the first bad row.
+
+Points are converted to float64. Integers beyond 2**53 are rounded on the way; where that makes
+two different input points one (so that one of them would silently disappear as a duplicate),
+the conversion refuses, naming both rows. Options each have one checker here: a count
+(:func:`as_count`), a positive bound (:func:`as_bound`), a real number (:func:`as_real`) and a
+worker count (:func:`as_workers`).
 """
 
 from __future__ import annotations
 
+import math
+import numbers
+import operator
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["as_points", "as_segments"]
+__all__ = [
+    "MAX_WORKERS",
+    "ArgumentTypeError",
+    "as_bound",
+    "as_count",
+    "as_indices",
+    "as_points",
+    "as_real",
+    "as_segments",
+    "as_workers",
+    "check_exact_conversion",
+]
+
+#: The most threads a batch may be asked for (beyond it, a ValueError: a thread costs memory).
+MAX_WORKERS = 1024
+
+#: Counts (``max_points``, ``chunk_size``...) must fit the core's 64-bit integers.
+MAX_COUNT = 2**63 - 1
+
+
+class ArgumentTypeError(TypeError, ValueError):
+    """An argument of the wrong type: a TypeError, and a ValueError like every other bad
+    argument (so either ``except`` catches it)."""
+
+
+# -- options ------------------------------------------------------------------------------
+
+
+def _shown(value: Any) -> str:
+    """``value`` as an error message shows it: briefly, with its type when that is the fault."""
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def as_count(
+    value: Any, name: str, *, minimum: int = 0, maximum: int = MAX_COUNT, what: str = ""
+) -> int:
+    """``value`` as an int in [minimum, maximum]: an integer (not a bool, not a float).
+
+    Examples
+    --------
+    >>> as_count(3, "lloyd_iterations")
+    3
+    >>> as_count(1.5, "lloyd_iterations")
+    Traceback (most recent call last):
+        ...
+    pydelaunay._validation.ArgumentTypeError: lloyd_iterations must be an integer, got 1.5 (float)
+    """
+    if isinstance(value, (bool, np.bool_)):
+        raise ArgumentTypeError(f"{name} must be an integer, got {value!r}")
+    try:
+        count = operator.index(value)
+    except TypeError:
+        raise ArgumentTypeError(
+            f"{name} must be an integer, got {_shown(value)} ({type(value).__name__})"
+        ) from None
+    if count < minimum:
+        raise ValueError(what or f"{name} must be >= {minimum}, got {count}")
+    if count > maximum:
+        raise ValueError(f"{name} must be at most {maximum}, got {count}")
+    return count
+
+
+def as_real(value: Any, name: str) -> float:
+    """``value`` as a float: a real number (an int, a float, a numpy scalar; not a bool, not a
+    string). NaN and infinities pass: the caller's range check words them."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Real, np.number)):
+        raise ArgumentTypeError(
+            f"{name} must be a real number, got {_shown(value)} ({type(value).__name__})"
+        )
+    try:
+        return float(value)
+    except (OverflowError, TypeError, ValueError):  # an int beyond the doubles; np.complex
+        raise ValueError(f"{name} must be a finite real number, got {_shown(value)}") from None
+
+
+def as_bound(value: Any, name: str) -> float | None:
+    """``value`` as a positive finite float, or None for no bound.
+
+    Examples
+    --------
+    >>> as_bound(None, "max_area") is None, as_bound(2, "max_area")
+    (True, 2.0)
+    >>> as_bound(float("inf"), "max_edge")
+    Traceback (most recent call last):
+        ...
+    ValueError: max_edge must be a positive finite number, got inf
+    """
+    if value is None:
+        return None
+    bound = as_real(value, name)
+    if not (math.isfinite(bound) and bound > 0):
+        raise ValueError(f"{name} must be a positive finite number, got {_shown(value)}")
+    return bound
+
+
+def as_workers(value: Any) -> int:
+    """A worker (thread) count for the core: None is 0 (every core), else 1..MAX_WORKERS."""
+    if value is None:
+        return 0
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise ArgumentTypeError(f"workers must be a positive integer or None, got {_shown(value)}")
+    if value < 1:
+        raise ValueError(f"workers must be a positive integer or None, got {value!r}")
+    if value > MAX_WORKERS:
+        raise ValueError(f"workers must be at most {MAX_WORKERS} (threads), got {value!r}")
+    return int(value)
+
+
+# -- points -------------------------------------------------------------------------------
 
 
 def _first_bad_row(raw: Any) -> int | None:
@@ -23,7 +142,9 @@ def _first_bad_row(raw: Any) -> int | None:
     for i, row in enumerate(rows):
         try:
             values = np.asarray(row)
-            if values.dtype.kind not in "biuf" or values.shape != (2,):
+            if values.dtype.kind == "O":
+                values = _numeric_objects(values)
+            if values is None or values.dtype.kind not in "biuf" or values.shape != (2,):
                 return i
         except (TypeError, ValueError):
             return i
@@ -36,10 +157,102 @@ def _non_numeric(name: str, raw: Any, detail: str) -> ValueError:
     return ValueError(f"{name} must be a real-valued array of shape (n, 2); {detail}{where}")
 
 
+def _is_real(v: Any) -> bool:
+    """Whether ``v`` is a real number (Python's, numpy's, Fraction, Decimal; not a string,
+    not complex, not None)."""
+    if isinstance(v, (numbers.Real, np.integer, np.floating)):
+        return True
+    return isinstance(v, numbers.Number) and not isinstance(v, numbers.Complex)  # Decimal
+
+
+def _numeric_objects(raw: NDArray[Any]) -> NDArray[Any] | None:
+    """An object array of real numbers as float64 (None if it holds anything else)."""
+    if not all(_is_real(v) for v in raw.flat):
+        return None
+    try:
+        with np.errstate(over="ignore", invalid="ignore"):
+            return np.array([float(v) for v in raw.flat], dtype=np.float64).reshape(raw.shape)
+    except OverflowError:  # an int beyond the doubles: inf, which the finiteness check words
+        return np.array(
+            [float(v) if abs(v) < 2**1024 else math.copysign(math.inf, v) for v in raw.flat],
+            dtype=np.float64,
+        ).reshape(raw.shape)
+
+
+def _point_geometries(x: Any, name: str) -> Any:
+    """Coordinates of shapely points, or of the points of a GeoSeries / GeoDataFrame (by their
+    ``geometry``); other geometries are an error naming their type. Anything else: ``x``."""
+    if isinstance(getattr(x, "geom_type", None), str):  # one shapely geometry
+        if x.geom_type not in ("Point", "MultiPoint"):
+            raise ArgumentTypeError(
+                f"{name} must be points (array_like (n, 2), a shapely Point or MultiPoint), "
+                f"not a shapely {x.geom_type}"
+            )
+        parts = list(x.geoms) if x.geom_type == "MultiPoint" else [x]
+        return _points_of(np.array(parts, dtype=object), name)
+    geometry = getattr(x, "geometry", None)  # a GeoSeries or GeoDataFrame
+    if geometry is not None and not isinstance(geometry, str) and hasattr(geometry, "__len__"):
+        return _points_of(np.array(list(geometry), dtype=object), name)
+    return x
+
+
+def _points_of(geoms: NDArray[Any], name: str) -> NDArray[np.float64]:
+    """Coordinates of a 1-D object array of shapely Points; others named by row and type."""
+    rows = np.empty((len(geoms), 2), dtype=np.float64)
+    for i, g in enumerate(geoms):
+        if getattr(g, "geom_type", None) != "Point":
+            kind = f"a shapely {g.geom_type}" if hasattr(g, "geom_type") else type(g).__name__
+            raise ArgumentTypeError(f"{name} must hold shapely Points, got {kind} at row {i}")
+        if g.is_empty:
+            raise ValueError(f"{name} has an empty Point at row {i}")
+        rows[i] = (g.x, g.y)
+    return rows
+
+
+def check_exact_conversion(raw: NDArray[Any], points: NDArray[np.float64], name: str) -> None:
+    """Refuse if converting ``raw`` (integers, or numbers as objects) to ``points`` (float64)
+    made two different input points equal: ValueError naming both rows. Integers within
+    2**53 convert exactly, so this costs one comparison of the extremes then."""
+    kind = raw.dtype.kind
+    if kind in "iu" and raw.dtype.itemsize >= 8 and raw.size:
+        if -(2**53) <= int(raw.min()) and int(raw.max()) <= 2**53:
+            return
+        # Exact where the float converts back to the same integer (below 2**63 / 2**64).
+        top = float(2**63 if kind == "i" else 2**64)
+        fits = points < top
+        back = np.where(fits, points, 0).astype(raw.dtype)
+        inexact = ~fits | (back != raw)
+    elif kind == "O" and raw.size:
+        # Python compares ints, Fractions and Decimals with floats exactly.
+        inexact = np.array([v != f for v, f in zip(raw.flat, points.flat)]).reshape(raw.shape)
+    else:
+        return
+    rows_inexact = np.flatnonzero(inexact.any(axis=1))
+    if not len(rows_inexact):
+        return
+    _, group, counts = np.unique(points, axis=0, return_inverse=True, return_counts=True)
+    group = group.ravel()
+    shared = np.unique(group[rows_inexact][counts[group[rows_inexact]] > 1])
+    for g in shared.tolist():
+        rows = np.flatnonzero(group == g)
+        values = [tuple(raw[r].tolist()) for r in rows]
+        first = next((j for j in range(1, len(rows)) if values[j] != values[0]), None)
+        if first is None:  # all the same input point: a duplicate anyway
+            continue
+        raise ValueError(
+            f"{name} rows {rows[0]} and {rows[first]} are different points "
+            f"({values[0][0]}, {values[0][1]} and {values[first][0]}, {values[first][1]}) "
+            "that are equal as float64 (integers beyond 2**53 are rounded): subtract a common "
+            "offset first, or round them yourself"
+        )
+
+
 def as_points(x: Any, name: str = "points") -> NDArray[np.float64]:
     """Return ``x`` as a C-contiguous float64 array of shape (n, 2) with finite coordinates.
 
     An empty input gives shape (0, 2). The result is ``x`` itself when it already qualifies.
+    ``x`` may also be an object array of real numbers, shapely Points (one, a MultiPoint, or
+    an array of them) or a GeoSeries / GeoDataFrame of Points.
 
     Examples
     --------
@@ -49,11 +262,25 @@ def as_points(x: Any, name: str = "points") -> NDArray[np.float64]:
     Traceback (most recent call last):
         ...
     ValueError: points has a non-finite coordinate (nan) at row 1
+    >>> as_points([[2**60, 0], [2**60 + 1, 0]])  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+        ...
+    ValueError: points rows 0 and 1 are different points (...) that are equal as float64 ...
     """
+    x = _point_geometries(x, name)
     try:
         raw = np.asarray(x)
     except (TypeError, ValueError) as exc:  # ragged nested sequences
         raise _non_numeric(name, x, f"got a ragged sequence ({exc})") from None
+    exact_from = raw
+    if raw.dtype.kind == "O":
+        if raw.ndim == 1 and len(raw) and all(hasattr(g, "geom_type") for g in raw):
+            raw = exact_from = _points_of(raw, name)
+        else:
+            converted = _numeric_objects(raw)
+            if converted is None:
+                raise _non_numeric(name, x, f"got non-numeric ({raw.dtype}) values")
+            raw = converted
     if raw.dtype.kind not in "biuf":
         kind = "complex" if raw.dtype.kind == "c" else f"non-numeric ({raw.dtype})"
         raise _non_numeric(name, x, f"got {kind} values")
@@ -66,7 +293,44 @@ def as_points(x: Any, name: str = "points") -> NDArray[np.float64]:
         row = int(np.argmin(np.isfinite(points).all(axis=1)))
         bad = points[row][~np.isfinite(points[row])][0]
         raise ValueError(f"{name} has a non-finite coordinate ({bad}) at row {row}")
+    check_exact_conversion(exact_from, points, name)
     return points
+
+
+# -- indices ------------------------------------------------------------------------------
+
+
+def as_indices(raw: NDArray[Any], name: str, what: str) -> NDArray[Any]:
+    """``raw`` checked to hold integers (integer dtype, integral floats, or integer objects),
+    unchanged, so that range checks compare and report the values as given (1e+20, not the
+    int64 it would cast to). ``what`` says what they should be, for the message."""
+    kind = raw.dtype.kind
+    if kind in "iu":
+        return raw
+    if kind == "f":
+        bad = ~np.isfinite(raw) | (raw != np.round(raw))
+    elif kind == "O":
+        bad = np.array(
+            [
+                not (
+                    (isinstance(v, (numbers.Integral, np.integer)) and not isinstance(v, bool))
+                    or (isinstance(v, (float, np.floating)) and math.isfinite(v) and v == int(v))
+                )
+                for v in raw.flat
+            ],
+            dtype=bool,
+        ).reshape(raw.shape)
+    else:
+        raise ArgumentTypeError(f"{name} must hold {what}, got {raw.dtype} values")
+    if bad.any():
+        at = np.argwhere(bad)[0]
+        value = raw[tuple(at)]
+        value = value.item() if isinstance(value, np.generic) else value
+        row = f"row {at[0]}" if raw.ndim > 1 else f"position {at[0]}"
+        raise ValueError(
+            f"{name} must hold {what}, got {raw.dtype} values ({_shown(value)} at {row})"
+        )
+    return raw
 
 
 def as_segments(x: Any, points: NDArray[np.float64], name: str = "segments") -> NDArray[np.int32]:
@@ -84,6 +348,10 @@ def as_segments(x: Any, points: NDArray[np.float64], name: str = "segments") -> 
     Traceback (most recent call last):
         ...
     ValueError: segments has an index out of range (3, for 3 points) at row 0
+    >>> as_segments([[0, 1e20]], pts)
+    Traceback (most recent call last):
+        ...
+    ValueError: segments has an index out of range (1e+20, for 3 points) at row 0
     """
     if x is None:
         return np.empty((0, 2), dtype=np.int32)
@@ -95,20 +363,18 @@ def as_segments(x: Any, points: NDArray[np.float64], name: str = "segments") -> 
         return np.empty((0, 2), dtype=np.int32)
     if raw.ndim != 2 or raw.shape[1] != 2:
         raise ValueError(f"{name} must have shape (s, 2), got shape {raw.shape}")
-    if raw.dtype.kind not in "iu":
-        if raw.dtype.kind == "f" and np.all(np.isfinite(raw)) and np.all(raw == np.round(raw)):
-            raw = raw.astype(np.int64)
-        else:
-            raise ValueError(f"{name} must hold integer point indices, got {raw.dtype} values")
+    if raw.dtype.kind not in "iufO":
+        raise ValueError(f"{name} must hold integer point indices, got {raw.dtype} values")
+    raw = as_indices(raw, name, "integer point indices")
     # The row search only when min and max say there is one to find.
     if raw.size and (raw.min() < 0 or raw.max() >= len(points)):
-        bad = np.flatnonzero(((raw < 0) | (raw >= len(points))).any(axis=1))
-        row = int(bad[0])
-        value = raw[row][(raw[row] < 0) | (raw[row] >= len(points))][0]
+        outside = (raw < 0) | (raw >= len(points))
+        row = int(np.flatnonzero(outside.any(axis=1))[0])
+        value = raw[row][outside[row]][0]
         raise ValueError(
             f"{name} has an index out of range ({value}, for {len(points)} points) at row {row}"
         )
-    segs = np.ascontiguousarray(raw, dtype=np.int32)
+    segs = np.ascontiguousarray(raw.astype(np.int64), dtype=np.int32)
     same = np.flatnonzero((points[segs[:, 0]] == points[segs[:, 1]]).all(axis=1))
     if len(same):
         row = int(same[0])

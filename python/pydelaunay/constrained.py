@@ -14,7 +14,7 @@ from numpy.typing import NDArray
 from . import _core
 from ._arrays import IndexArray, _frozen, _query_points, triangle_areas
 from ._polygons import polygon_input
-from ._validation import as_points, as_segments
+from ._validation import as_bound, as_count, as_points, as_real, as_segments
 
 __all__ = ["ConstrainedDelaunay", "IntersectingConstraintsError", "triangulate_polygon"]
 
@@ -69,21 +69,19 @@ def _options(
 
 def _refinement(
     options: _core.ConstrainedOptions,
-    min_angle: float,
-    max_area: float | None,
-    max_edge: float | None,
-    lloyd_iterations: int = 0,
-    max_points: int | None = None,
+    min_angle: Any,
+    max_area: Any,
+    max_edge: Any,
+    lloyd_iterations: Any = 0,
+    max_points: Any = None,
 ) -> _core.ConstrainedOptions:
     """``options`` asking for refinement with these (checked) parameters."""
-    _check_refine_args(min_angle, max_area, max_edge, lloyd_iterations, max_points)
-    options.refine = True
-    options.min_angle, options.max_area, options.max_edge = (
-        min_angle,
-        max_area or 0.0,
-        max_edge or 0.0,
+    angle, area, edge, iterations, points = _check_refine_args(
+        min_angle, max_area, max_edge, lloyd_iterations, max_points
     )
-    options.lloyd_iterations, options.max_points = lloyd_iterations, max_points
+    options.refine = True
+    options.min_angle, options.max_area, options.max_edge = angle, area or 0.0, edge or 0.0
+    options.lloyd_iterations, options.max_points = iterations, points
     return options
 
 
@@ -428,11 +426,14 @@ class ConstrainedDelaunay:
         holes and regions are kept. When the domain is the whole hull, its unconstrained hull
         edges are constrained first (as Triangle's ``-c``), with ``constraint_source`` -1.
         """
-        budget = self.npoints + _core.MAX_ADDED_POINTS if max_points is None else int(max_points)
+        if max_points is None:
+            budget = self.npoints + _core.MAX_ADDED_POINTS
+        else:
+            budget = as_count(max_points, "max_points")
         built = self._whole()._options
         options = _options(domain=built.domain.name, holes=built.holes)
         _refinement(options, min_angle, max_area, max_edge, lloyd_iterations, budget)
-        _warn_above_guarantee(min_angle, f"{budget} points", stacklevel=3)
+        _warn_above_guarantee(options.min_angle, f"{budget} points", stacklevel=3)
         points, segments, sources = self._refine_input()
         result = _core.triangulate_constrained(points, segments, options, sources)
         mesh = object.__new__(ConstrainedDelaunay)
@@ -505,21 +506,20 @@ class _GivenArrays(ConstrainedDelaunay):
 
 
 def _check_refine_args(
-    min_angle: float,
-    max_area: float | None,
-    max_edge: float | None,
-    lloyd_iterations: int = 0,
-    max_points: int | None = None,
-) -> None:
-    if not 0 < min_angle < 60:
+    min_angle: Any,
+    max_area: Any,
+    max_edge: Any,
+    lloyd_iterations: Any = 0,
+    max_points: Any = None,
+) -> tuple[float, float | None, float | None, int, int | None]:
+    """The refinement arguments, each checked (type and range) by its kind's validator."""
+    angle = as_real(min_angle, "min_angle")
+    if not 0 < angle < 60:
         raise ValueError(f"min_angle must be in (0, 60) degrees, got {min_angle}")
-    for name, bound in (("max_area", max_area), ("max_edge", max_edge)):
-        if bound is not None and not (math.isfinite(bound) and bound > 0):
-            raise ValueError(f"{name} must be a positive finite number, got {bound}")
-    if lloyd_iterations < 0:
-        raise ValueError(f"lloyd_iterations must be >= 0, got {lloyd_iterations}")
-    if max_points is not None and max_points < 0:
-        raise ValueError(f"max_points must be >= 0, got {max_points}")
+    area, edge = as_bound(max_area, "max_area"), as_bound(max_edge, "max_edge")
+    iterations = as_count(lloyd_iterations, "lloyd_iterations", maximum=2**31 - 1)
+    points = None if max_points is None else as_count(max_points, "max_points")
+    return angle, area, edge, iterations, points
 
 
 def _warn_above_guarantee(min_angle: float, budget: str, stacklevel: int) -> None:

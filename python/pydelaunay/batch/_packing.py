@@ -10,21 +10,17 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._arrays import OffsetArray, all_finite
-from .._validation import as_points
+from .._validation import as_points, as_workers, check_exact_conversion
 
 Errors = Literal["raise", "collect"]
 
 
 def _workers(workers: int | None) -> int:
-    if workers is None:
-        return 0  # the core's "every core"
-    if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
-        raise ValueError(f"workers must be a positive integer or None, got {workers!r}")
-    return int(workers)
+    return as_workers(workers)
 
 
 def _check_errors_arg(errors: str) -> None:
-    if errors not in ("raise", "collect"):
+    if not isinstance(errors, str) or errors not in ("raise", "collect"):
         raise ValueError(f"errors must be 'raise' or 'collect', not {errors!r}")
 
 
@@ -63,6 +59,17 @@ class _Packed:
             except ValueError as exc:
                 self.fail(k, exc)
 
+    def check_exact(self, raw: NDArray[Any]) -> None:
+        """The sets whose integer points (``raw``, beside ``points``) float64 made equal."""
+        for k in range(len(self.offsets) - 1):
+            lo, hi = self.offsets[k], self.offsets[k + 1]
+            if self.skip[k] or not _wide(raw[lo:hi]):
+                continue
+            try:
+                check_exact_conversion(raw[lo:hi], self.points[lo:hi], f"sets[{self.start + k}]")
+            except ValueError as exc:
+                self.fail(k, exc)
+
     @property
     def skip_mask(self) -> NDArray[np.uint8] | None:
         return self.skip if self.skip.any() else None
@@ -76,7 +83,7 @@ def _pack_list(sets: Sequence[Any], start: int, errors: Errors) -> _Packed:
     for k, x in enumerate(sets):
         try:
             a = np.asarray(x)
-            ok = a.ndim == 2 and a.shape[1] == 2 and a.dtype.kind in "biuf"
+            ok = a.ndim == 2 and a.shape[1] == 2 and a.dtype.kind in "biuf" and not _wide(a)
         except (TypeError, ValueError):
             ok = False
         if not ok:
@@ -104,8 +111,8 @@ def _as_offsets(offsets: Any, npoints: int) -> OffsetArray:
             f"offsets must be a 1-D integer array of shape (s + 1,), got {off.dtype} of shape "
             f"{off.shape}"
         )
-    off = off.astype(np.int64)
-    down = np.flatnonzero(np.diff(off) < 0)
+    # Compared as given, cast only once in range: a uint64 beyond int64 would wrap.
+    down = np.flatnonzero(off[1:] < off[:-1])
     if len(down):
         raise ValueError(
             f"offsets must not decrease, but offsets[{down[0] + 1}] < offsets[{down[0]}]"
@@ -114,7 +121,7 @@ def _as_offsets(offsets: Any, npoints: int) -> OffsetArray:
         raise ValueError(
             f"offsets must lie in [0, {npoints}] (len(points)), got {off[0]} .. {off[-1]}"
         )
-    return off
+    return off.astype(np.int64)
 
 
 def _pack_ragged(points: Any, offsets: Any, start: int, errors: Errors) -> _Packed:
@@ -130,7 +137,15 @@ def _pack_ragged(points: Any, offsets: Any, start: int, errors: Errors) -> _Pack
     pts = np.ascontiguousarray(raw[off[0] : off[-1]], dtype=np.float64)
     packed = _Packed(pts, off - off[0], start, errors)
     packed.check_finite()
+    if _wide(raw):
+        packed.check_exact(raw[off[0] : off[-1]])
     return packed
+
+
+def _wide(a: NDArray[Any]) -> bool:
+    """Whether ``a`` holds integers that float64 may round (beyond 2**53)."""
+    wide = a.dtype.kind in "iu" and a.dtype.itemsize >= 8 and a.size > 0
+    return bool(wide and (a.min() < -(2**53) or a.max() > 2**53))
 
 
 def _pack(sets: Any, offsets: Any, errors: Errors) -> _Packed | None:

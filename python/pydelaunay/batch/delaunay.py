@@ -13,6 +13,7 @@ from numpy.typing import NDArray
 from .. import _core
 from .._arrays import IndexArray, OffsetArray
 from .._progress import Progress, ProgressArg, on_main_thread
+from .._validation import as_count
 from ..delaunay import Delaunay
 from ._base import _Batch, _core_errors
 from ._packing import Errors, _check_errors_arg, _pack, _pack_list, _Packed, _workers
@@ -199,6 +200,7 @@ def triangulate_many(
     """
     _check_errors_arg(errors)
     nworkers = _workers(workers)
+    _chunk_size(chunk_size)
     packed = _pack(sets, offsets, errors)
     if packed is None:
         chunks = list(
@@ -249,11 +251,17 @@ def iter_triangulate_many(
     """
     _check_errors_arg(errors)
     nworkers = _workers(workers)
-    size = DEFAULT_CHUNK_SIZE if chunk_size is None else operator.index(chunk_size)
-    if size < 1:
-        raise ValueError(f"chunk_size must be at least 1, got {chunk_size}")
+    size = _chunk_size(chunk_size)
     # Arguments are checked now, the chunks are read as the caller asks for them.
     return _chunks(iter(sets), operator.length_hint(sets), size, nworkers, errors, progress)
+
+
+def _chunk_size(chunk_size: Any) -> int:
+    if chunk_size is None:
+        return DEFAULT_CHUNK_SIZE
+    return as_count(
+        chunk_size, "chunk_size", minimum=1, what=f"chunk_size must be at least 1, got {chunk_size}"
+    )
 
 
 def _chunks(

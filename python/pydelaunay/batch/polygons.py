@@ -228,10 +228,11 @@ def triangulate_many_polygons(
     nworkers = _workers(workers)
     options = _options(domain="nesting", conforming=conforming, on_intersection=on_intersection)
     if (min_angle, max_area, max_edge) != (None, None, None):
-        angle = 20.0 if min_angle is None else float(min_angle)
-        _refinement(options, angle, max_area, max_edge)
+        _refinement(options, 20.0 if min_angle is None else min_angle, max_area, max_edge)
         _warn_above_guarantee(
-            angle, f"{_core.MAX_ADDED_POINTS:,} added points per polygon", stacklevel=3
+            options.min_angle,
+            f"{_core.MAX_ADDED_POINTS:,} added points per polygon",
+            stacklevel=3,
         )
     rings = pack_rings(polygons, polygon_parts, lambda k: f"polygons[{k}]: ")
     packed = _Packed(rings.points, rings.offsets, 0, errors)
