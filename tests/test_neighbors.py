@@ -240,22 +240,23 @@ def test_knn_equals_brute_force(points: np.ndarray, k: int) -> None:
 # -- errors -------------------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("k", [0, -1, 4, 10, True])
+@pytest.mark.parametrize("k", [0, -1, 6, 10])
 def test_k_out_of_range_is_an_error(k: object) -> None:
-    pts = [[0, 0], [1, 0], [0, 1], [1, 1], [1, 1]]  # 4 distinct points
-    with pytest.raises(ValueError, match=r"k must be at least 1 and less than the number of "):
+    pts = [[0, 0], [1, 0], [0, 1], [1, 1], [1, 1]]  # 5 points, 4 distinct: k up to 5
+    with pytest.raises(ValueError, match=r"k must be at least 1 and at most the number of "):
         pdl.knn(pts, k)  # type: ignore[arg-type]
 
 
-@pytest.mark.parametrize("k", [1.5, "2", None])
+@pytest.mark.parametrize("k", [1.5, "2", None, True])
 def test_k_must_be_an_integer(k: object) -> None:
     with pytest.raises(ValueError, match=r"k must be an integer"):
         pdl.knn([[0, 0], [1, 0], [0, 1]], k)  # type: ignore[arg-type]
 
 
-def test_k_counts_distinct_points() -> None:
-    with pytest.raises(ValueError, match=r"number of distinct points \(1\), got 1"):
-        pdl.knn([[2, 2], [2, 2], [2, 2]], 1)
+def test_k_counts_every_point() -> None:
+    # Duplicates count, as in cKDTree: three copies of one point are each other's neighbours.
+    indices, distances = pdl.knn([[2, 2], [2, 2], [2, 2]], 2)
+    assert indices.tolist() == [[1, 2], [0, 2], [0, 1]] and not distances.any()
 
 
 @pytest.mark.parametrize(

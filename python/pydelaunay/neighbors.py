@@ -9,7 +9,6 @@ neighbours in order and looks at only a few dozen points.
 
 from __future__ import annotations
 
-import operator
 from typing import Any
 
 import numpy as np
@@ -18,7 +17,7 @@ from numpy.typing import NDArray
 from . import _core
 from ._arrays import IndexArray, _frozen
 from ._proximity import duplicate_groups, scaled, triangulation
-from ._validation import as_points
+from ._validation import ArgumentTypeError, as_count, as_points
 from .delaunay import Delaunay
 
 __all__ = ["knn", "nearest_neighbors"]
@@ -88,7 +87,8 @@ def knn(points: Any, k: int, queries: Any = None) -> tuple[IndexArray, NDArray[n
     points : array_like, shape (n, 2), or Delaunay
         The points, or a triangulation of them (reused, not rebuilt).
     k : int
-        How many neighbours: at least 1 and less than the number of distinct points.
+        How many neighbours: at least 1 and at most the number of points n (duplicates
+        count, as in :class:`scipy.spatial.cKDTree`).
     queries : array_like, shape (q, 2), optional
         Query points. Without them each input point is a query and is not its own neighbour.
 
@@ -96,8 +96,9 @@ def knn(points: Any, k: int, queries: Any = None) -> tuple[IndexArray, NDArray[n
     -------
     indices : ndarray of int32, shape (n, k) or (q, k)
         Nearest first; equal distances in ascending index order. Duplicates count as separate
-        points (as in :class:`scipy.spatial.cKDTree`). Where fewer than k other points exist
-        (duplicates of a point excluded from being distinct), the row ends in -1.
+        points (as in :class:`scipy.spatial.cKDTree`). Where fewer than k points are there
+        to find (k = n without queries: a point is not its own neighbour), the row ends in -1
+        (where cKDTree gives n).
     distances : ndarray of float64, same shape
         The Euclidean distances (``inf`` where ``indices`` is -1).
 
@@ -123,16 +124,17 @@ def knn(points: Any, k: int, queries: Any = None) -> tuple[IndexArray, NDArray[n
 
 
 def _checked_k(k: Any, tri: Delaunay) -> int:
-    distinct = len(tri.vertices)
+    n = tri.npoints
     try:
-        value = operator.index(k)
-    except TypeError:
-        raise ValueError(f"k must be an integer, got {k!r}") from None
-    if isinstance(k, bool) or not 1 <= value < distinct:
+        value = as_count(k, "k", minimum=1, maximum=max(n, 1))
+    except ValueError as exc:
+        if isinstance(exc, TypeError):
+            raise ArgumentTypeError(f"k must be an integer, got {k!r}") from None
         raise ValueError(
-            f"k must be at least 1 and less than the number of distinct points ({distinct}), "
-            f"got {k!r}"
-        )
+            f"k must be at least 1 and at most the number of points ({n}), got {k!r}"
+        ) from None
+    if n == 0:
+        raise ValueError("k must be at least 1 and at most the number of points (0): no points")
     return value
 
 

@@ -15,7 +15,8 @@ from numpy.typing import NDArray
 
 from . import _core
 from ._arrays import IndexArray, _frozen
-from ._polygons import PolygonDomain, polygon_domain
+from ._polygons import PolygonDomain, box_ring, polygon_domain
+from ._proximity import bounds, scale_factor, scaled
 from .delaunay import Delaunay
 
 __all__ = ["Voronoi", "VoronoiCells"]
@@ -256,19 +257,29 @@ class Voronoi:
         [3.0, 4.0]
         """
         box = _clip_box(clip)
-        if box is not None:
-            rings = self._convex_cells(box)
-            return VoronoiCells.from_rings(rings.offsets, rings.coords, rings.areas)
-        return self._domain_cells(polygon_domain(clip, "clip"))
+        domain = None if box is not None else polygon_domain(clip, "clip")
+        # In units where the extent is near 1 (a power of two: exact), so that neither the
+        # clipping nor the areas under- or overflow at any scale.
+        factor, pts = scaled(self.delaunay, box if domain is None else domain.points)
+        with np.errstate(under="ignore"):
+            if factor != 1.0 and not np.array_equal(pts / factor, self.points):
+                factor, pts = 1.0, self.points  # subnormal points would round: as they are
+        if domain is not None:
+            return self._domain_cells(domain, factor, pts)
+        rings = self._convex_cells(box * factor, pts)
+        return VoronoiCells.from_rings(
+            rings.offsets, _unscaled(rings.coords, factor), _unscaled(rings.areas, factor, 2)
+        )
 
-    def _convex_cells(self, ring: FloatArray) -> _core.Cells:
-        """Each site's cell within a convex ring."""
+    def _convex_cells(self, ring: FloatArray, pts: FloatArray) -> _core.Cells:
+        """Each site's cell within a convex ring, for the sites at ``pts`` (the points, or
+        the points scaled)."""
         tri = self.delaunay
         if tri.dimension == 2:
-            return _core.triangulation_cells(tri.points, tri.simplices, tri.neighbors, ring)
-        self._build()
+            return _core.triangulation_cells(pts, tri.simplices, tri.neighbors, ring)
+        self._build()  # collinear sites: no Voronoi vertices to scale
         return _core.convex_cells(
-            self.points,
+            np.ascontiguousarray(pts),
             self._neighbor_offsets,
             self._neighbor_indices,
             self._region_offsets,
@@ -277,18 +288,19 @@ class Voronoi:
             ring,
         )
 
-    def _domain_cells(self, cdt: PolygonDomain) -> VoronoiCells:
+    def _domain_cells(self, cdt: PolygonDomain, factor: float, pts: FloatArray) -> VoronoiCells:
         j, i = np.nonzero(cdt.neighbors < 0)
         s = cdt.simplices
         # A domain triangle is counter-clockwise, so its boundary edges have the domain on the
         # left.
         edges = np.ascontiguousarray(np.stack([s[j, (i + 1) % 3], s[j, (i + 2) % 3]], axis=1))
-        ends = cdt.points[edges.ravel()]
+        corners = np.ascontiguousarray(cdt.points * factor)
+        ends = corners[edges.ravel()]
         # Cells are cut to a box around the domain first; a margin keeps the domain's own
         # extreme edges and corners off the cells' sides, where they would run along them.
         lo, hi = ends.min(axis=0), ends.max(axis=0)
         pad = 0.125 * (hi - lo)
-        rings = self._convex_cells(_box_ring(*(lo - pad), *(hi + pad)))
+        rings = self._convex_cells(_box_ring(*(lo - pad), *(hi + pad)), pts)
         offsets, coords = rings.offsets, rings.coords
         counts = np.diff(offsets)
         sums = np.stack(
@@ -296,12 +308,14 @@ class Voronoi:
             axis=1,
         )
         centroids = sums / np.maximum(counts, 1)[:, None]
-        probe = (cdt.find_simplex(centroids) >= 0).astype(np.uint8)
-        parts = _core.clip_cells_to_domain(
-            offsets, coords, np.ascontiguousarray(cdt.points), edges, probe
-        )
+        probe = (cdt.find_simplex(_unscaled(centroids, factor)) >= 0).astype(np.uint8)
+        parts = _core.clip_cells_to_domain(offsets, coords, corners, edges, probe)
         return VoronoiCells(
-            parts.cell_offsets, parts.part_offsets, parts.ring_offsets, parts.coords, parts.areas
+            parts.cell_offsets,
+            parts.part_offsets,
+            parts.ring_offsets,
+            _unscaled(parts.coords, factor),
+            _unscaled(parts.areas, factor, 2),
         )
 
     def plot(self, ax: Any = None, **kwargs: Any) -> Any:
@@ -312,6 +326,17 @@ class Voronoi:
         from .plotting import plot_voronoi
 
         return plot_voronoi(self, ax=ax, **kwargs)
+
+
+def _unscaled(a: FloatArray, factor: float, power: int = 1) -> FloatArray:
+    """``a`` (lengths, or areas for ``power`` 2) back from units scaled by ``factor``: inf
+    where the true value overflows, 0 where it underflows."""
+    if factor == 1.0:
+        return a
+    with np.errstate(over="ignore", under="ignore"):
+        for _ in range(power):  # factor**2 itself might overflow
+            a = a / factor
+    return a
 
 
 def _exact_circumcenter(corners: FloatArray) -> tuple[float, float]:
@@ -356,18 +381,22 @@ def _clip_box(clip: Any) -> FloatArray | None:
             raise ValueError(f"{_CLIP_FORMS}, not a shapely {clip.geom_type}")
         return None
     try:
+        box = box_ring(clip)
+    except ValueError:
+        raw = np.asarray(clip, dtype=np.float64)
+        if not np.isfinite(raw).all():
+            raise ValueError(f"clip has a non-finite bound: {raw.tolist()}") from None
+        raise ValueError(
+            f"clip must have xmin < xmax and ymin < ymax, got {raw.tolist()}"
+        ) from None
+    if box is not None:
+        return box
+    try:
         raw = np.asarray(clip, dtype=np.float64)
     except (TypeError, ValueError):  # ragged: rings of different lengths
         if isinstance(clip, (list, tuple)) and len(clip) > 0:
             return None
         raise ValueError(f"{_CLIP_FORMS}, got {type(clip).__name__}") from None
-    if raw.shape == (4,):
-        if not np.isfinite(raw).all():
-            raise ValueError(f"clip has a non-finite bound: {raw.tolist()}")
-        xmin, ymin, xmax, ymax = raw.tolist()
-        if not (xmin < xmax and ymin < ymax):
-            raise ValueError(f"clip must have xmin < xmax and ymin < ymax, got {raw.tolist()}")
-        return _box_ring(xmin, ymin, xmax, ymax)
     if (raw.ndim == 2 and raw.shape[1] == 2) or (
         raw.ndim == 3 and raw.shape[0] > 0 and raw.shape[2] == 2
     ):
@@ -450,13 +479,17 @@ class VoronoiCells:
         if self._areas is None:
             ring = _segment_ids(self.ring_offsets)
             starts = self.ring_offsets[:-1]
+            # In units of a power of two near the extent: products neither overflow (inf -
+            # inf would be NaN) nor underflow; the areas go back, inf where they overflow.
+            factor = scale_factor(bounds(self.coords))
+            coords = self.coords * factor if factor != 1.0 else self.coords
             # Relative to its ring's first point, a ring's shoelace sum does not cancel
             # catastrophically far from the origin.
-            local = self.coords - self.coords[starts[ring]] if len(ring) else self.coords
+            local = coords - coords[starts[ring]] if len(ring) else coords
             nxt = np.arange(1, len(local) + 1)
             nxt[self.ring_offsets[1:] - 1] = starts
             twice = local[:, 0] * local[nxt, 1] - local[nxt, 0] * local[:, 1]
-            ring_area = 0.5 * np.bincount(ring, twice, len(starts))
+            ring_area = _unscaled(0.5 * np.bincount(ring, twice, len(starts)), factor, 2)
             part = _segment_ids(self.part_offsets)
             cell = _segment_ids(self.cell_offsets)
             part_area = np.bincount(part, ring_area, len(self.part_offsets) - 1)
