@@ -12,17 +12,32 @@ worker thread, and more threads per task would only compete for the same cores. 
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import dask.array as da
-import dask.bag as db
-import dask.dataframe as dd
 import numpy as np
-import pandas as pd
-from dask.delayed import delayed
 
+from ._validation import as_workers
 from .batch import DelaunayBatch, triangulate_many
-from .batch._packing import Errors
+from .batch._packing import Errors, _check_errors_arg
+
+if TYPE_CHECKING:  # imported where used: each function needs only what it uses
+    import dask.array as da
+    import dask.bag as db
+    import dask.dataframe as dd
+    import pandas as pd
+
+
+def _needs(module: str) -> Any:
+    """``module`` imported, or an ImportError that says how to install it."""
+    import importlib
+
+    try:
+        return importlib.import_module(module)
+    except ImportError as exc:
+        raise ImportError(
+            f"this function needs {module.split('.')[0]}: pip install 'pydelaunay[dask]'"
+        ) from exc
+
 
 __all__ = ["compute_batch", "triangulate_array", "triangulate_bag", "triangulate_dataframe"]
 
@@ -59,6 +74,8 @@ def triangulate_bag(bag: db.Bag, *, workers: int | None = 1, errors: Errors = "r
     >>> len(res), np.array_equal(res[42].simplices, pydelaunay.Delaunay(sets[42]).simplices)
     (100, True)
     """
+    _check_errors_arg(errors)
+    as_workers(workers)
     return bag.map_partitions(_triangulate_partition, workers=workers, errors=errors)
 
 
@@ -86,21 +103,39 @@ def triangulate_array(
     """
     if array.ndim != 3 or array.shape[2] != 2:
         raise ValueError(f"array must have shape (s, n, 2), got shape {array.shape}")
+    _check_errors_arg(errors)
+    as_workers(workers)
+    delayed = _needs("dask.delayed").delayed
     whole = array.rechunk({1: -1, 2: -1})
     blocks = whole.to_delayed().ravel()
     run = delayed(_triangulate_block, pure=True)
-    return db.from_delayed([run(b, workers=workers, errors=errors) for b in blocks])
+    return _needs("dask.bag").from_delayed([run(b, workers=workers, errors=errors) for b in blocks])
 
 
 #: The columns of :func:`triangulate_dataframe`'s result besides the set id.
 SIMPLEX_COLUMNS = ("v0", "v1", "v2", "n0", "n1", "n2")
 
 
+#: The columns that number each row (its partition, its row there) while sets are shuffled.
+_PLACE = ("__pydelaunay_partition", "__pydelaunay_row")
+
+
+def _numbered(part: pd.DataFrame, partition_info: dict[str, Any] | None = None) -> pd.DataFrame:
+    """``part`` with each row's place in the whole frame: partition number, row within it."""
+    number = 0 if partition_info is None else partition_info["number"]
+    return part.assign(
+        **{_PLACE[0]: np.full(len(part), number, dtype=np.int64), _PLACE[1]: np.arange(len(part))}
+    )
+
+
 def _simplices_frame(
     part: pd.DataFrame, by: str, x: str, y: str, workers: int | None
 ) -> pd.DataFrame:
+    pd = _needs("pandas")
     part = part.reset_index() if by not in part.columns else part
-    part = part.sort_values(by, kind="stable")
+    # Each set's rows in their order in the frame (a shuffle may have mixed them).
+    keys = [by, *_PLACE] if _PLACE[0] in part.columns else [by]
+    part = part.sort_values(keys, kind="stable")
     ids, starts = np.unique(part[by].to_numpy(), return_index=True)
     offsets = np.append(starts, len(part)).astype(np.int64)
     points = part[[x, y]].to_numpy(dtype=np.float64)
@@ -117,10 +152,11 @@ def triangulate_dataframe(
 ) -> dd.DataFrame:
     """Triangulate the point sets of a dask DataFrame of points, grouped by a set-id column.
 
-    Each partition is triangulated in one batch call. A set must lie within one partition
-    (sets that straddle partitions are triangulated piecewise): index the frame by the set
-    id (``df.set_index(by)``), which keeps equal ids in one partition, or build partitions
-    that way.
+    Each partition is triangulated in one batch call, so each set must lie within one
+    partition. A frame indexed by the set id with known divisions (``df.set_index(by)``)
+    already keeps equal ids in one partition; any other frame is first shuffled on ``by``
+    (``df.shuffle(by)``), each row carrying its place in the frame, so that every set is
+    whole and its rows keep their order.
 
     Parameters
     ----------
@@ -138,7 +174,7 @@ def triangulate_dataframe(
     -------
     dask.dataframe.DataFrame
         One row per triangle: the set id, ``v0, v1, v2`` (the triangle's points, as positions
-        among the set's rows in their order in the partition) and ``n0, n1, n2`` (the rows,
+        among the set's rows in their order in ``df``) and ``n0, n1, n2`` (the rows,
         within the set, of the triangles opposite them; -1 on the hull), counter-clockwise,
         in the order of ``pdl.Delaunay(points of the set)``.
 
@@ -153,10 +189,21 @@ def triangulate_dataframe(
     >>> tri.compute(scheduler="sync")["cell"].tolist()
     [0, 0, 1]
     """
+    pd = _needs("pandas")
+    as_workers(workers)
+    if by not in df.columns and df.index.name != by:
+        raise ValueError(f"by must name a column or the index of df, got {by!r}")
+    for name, column in (("x", x), ("y", y)):
+        if column not in df.columns:
+            raise ValueError(f"{name}={column!r} is not a column of df")
     meta_id = df.index.dtype if by not in df.columns else df[by].dtype
     meta = pd.DataFrame(
         {by: pd.Series(dtype=meta_id), **{c: pd.Series(dtype=np.int32) for c in SIMPLEX_COLUMNS}}
     )
+    if by in df.columns or not df.known_divisions:
+        frame = df if by in df.columns else df.reset_index()
+        numbered = frame.map_partitions(_numbered, meta=_numbered(frame._meta))
+        df = numbered.shuffle(on=by)
     return df.map_partitions(_simplices_frame, by, x, y, workers, meta=meta)
 
 

@@ -73,12 +73,18 @@ class DrawnCells(Protocol):
     def coords(self) -> NDArray[np.float64]: ...
 
 
-def _pyplot() -> Any:
+def _matplotlib(module: str = "matplotlib.pyplot") -> Any:
+    """A matplotlib module, or an ImportError that says how to install it."""
+    import importlib
+
     try:
-        import matplotlib.pyplot as plt
+        return importlib.import_module(module)
     except ImportError as exc:
-        raise ImportError("plotting needs matplotlib: pip install 'pydelaunay[plot]'") from exc
-    return plt
+        raise ImportError("plotting needs matplotlib: install pydelaunay[plot]") from exc
+
+
+def _pyplot() -> Any:
+    return _matplotlib("matplotlib.pyplot")
 
 
 def _segments(array: np.ndarray) -> Any:
@@ -129,7 +135,7 @@ def plot_delaunay(
     [5, 1]
     >>> plt.close(ax.figure)
     """
-    from matplotlib.collections import LineCollection
+    LineCollection = _matplotlib("matplotlib.collections").LineCollection
 
     if ax is None:
         _, ax = _pyplot().subplots(figsize=(7, 7))
@@ -174,7 +180,8 @@ def plot_constrained(
     [2, 6, 4]
     >>> plt.close(ax.figure)
     """
-    from matplotlib.collections import LineCollection, PolyCollection
+    collections = _matplotlib("matplotlib.collections")
+    LineCollection, PolyCollection = collections.LineCollection, collections.PolyCollection
 
     if ax is None:
         _, ax = _pyplot().subplots(figsize=(7, 7))
@@ -232,7 +239,7 @@ def plot_voronoi(
     True
     >>> plt.close(ax.figure)
     """
-    from matplotlib.collections import LineCollection
+    LineCollection = _matplotlib("matplotlib.collections").LineCollection
 
     if ax is None:
         _, ax = _pyplot().subplots(figsize=(7, 7))
@@ -267,8 +274,8 @@ def plot_cells(
     4
     >>> plt.close(ax.figure)
     """
-    from matplotlib.collections import PathCollection
-    from matplotlib.path import Path
+    PathCollection = _matplotlib("matplotlib.collections").PathCollection
+    Path = _matplotlib("matplotlib.path").Path
 
     if ax is None:
         _, ax = _pyplot().subplots(figsize=(7, 7))
