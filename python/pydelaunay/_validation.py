@@ -141,9 +141,8 @@ def _first_bad_row(raw: Any) -> int | None:
         return None
     for i, row in enumerate(rows):
         try:
-            values = np.asarray(row)
-            if values.dtype.kind == "O":
-                values = _numeric_objects(values)
+            given = np.asarray(row)
+            values = _numeric_objects(given) if given.dtype.kind == "O" else given
             if values is None or values.dtype.kind not in "biuf" or values.shape != (2,):
                 return i
         except (TypeError, ValueError):
@@ -224,7 +223,8 @@ def check_exact_conversion(raw: NDArray[Any], points: NDArray[np.float64], name:
         inexact = ~fits | (back != raw)
     elif kind == "O" and raw.size:
         # Python compares ints, Fractions and Decimals with floats exactly.
-        inexact = np.array([v != f for v, f in zip(raw.flat, points.flat)]).reshape(raw.shape)
+        inexact = np.array([v != f for v, f in zip(raw.flat, points.ravel().tolist())])
+        inexact = inexact.reshape(raw.shape)
     else:
         return
     rows_inexact = np.flatnonzero(inexact.any(axis=1))
@@ -365,6 +365,11 @@ def as_segments(x: Any, points: NDArray[np.float64], name: str = "segments") -> 
         raise ValueError(f"{name} must have shape (s, 2), got shape {raw.shape}")
     if raw.dtype.kind not in "iufO":
         raise ValueError(f"{name} must hold integer point indices, got {raw.dtype} values")
+    if raw.dtype.kind == "f" and not isinstance(x, np.ndarray):
+        # numpy reads a list mixing ints beyond int64 and others as floats: keep the ints.
+        given = np.asarray(x, dtype=object)
+        if all(isinstance(v, int) for v in given.flat):
+            raw = given
     raw = as_indices(raw, name, "integer point indices")
     # The row search only when min and max say there is one to find.
     if raw.size and (raw.min() < 0 or raw.max() >= len(points)):

@@ -257,19 +257,23 @@ class Voronoi:
         [3.0, 4.0]
         """
         box = _clip_box(clip)
-        domain = None if box is not None else polygon_domain(clip, "clip")
-        # In units where the extent is near 1 (a power of two: exact), so that neither the
-        # clipping nor the areas under- or overflow at any scale.
-        factor, pts = scaled(self.delaunay, box if domain is None else domain.points)
-        with np.errstate(under="ignore"):
-            if factor != 1.0 and not np.array_equal(pts / factor, self.points):
-                factor, pts = 1.0, self.points  # subnormal points would round: as they are
-        if domain is not None:
-            return self._domain_cells(domain, factor, pts)
+        if box is None:
+            domain = polygon_domain(clip, "clip")
+            return self._domain_cells(domain, *self._scaled(domain.points))
+        factor, pts = self._scaled(box)
         rings = self._convex_cells(box * factor, pts)
         return VoronoiCells.from_rings(
             rings.offsets, _unscaled(rings.coords, factor), _unscaled(rings.areas, factor, 2)
         )
+
+    def _scaled(self, region: FloatArray) -> tuple[float, FloatArray]:
+        """A factor (a power of two: exact) that brings the sites and ``region`` near 1, so
+        that neither the clipping nor the areas under- or overflow, and the sites times it."""
+        factor, pts = scaled(self.delaunay, region)
+        with np.errstate(under="ignore"):
+            if factor != 1.0 and not np.array_equal(pts / factor, self.points):
+                return 1.0, self.points  # subnormal points would round: as they are
+        return factor, pts
 
     def _convex_cells(self, ring: FloatArray, pts: FloatArray) -> _core.Cells:
         """Each site's cell within a convex ring, for the sites at ``pts`` (the points, or
@@ -488,8 +492,9 @@ class VoronoiCells:
             local = coords - coords[starts[ring]] if len(ring) else coords
             nxt = np.arange(1, len(local) + 1)
             nxt[self.ring_offsets[1:] - 1] = starts
-            twice = local[:, 0] * local[nxt, 1] - local[nxt, 0] * local[:, 1]
-            ring_area = _unscaled(0.5 * np.bincount(ring, twice, len(starts)), factor, 2)
+            twice: FloatArray = local[:, 0] * local[nxt, 1] - local[nxt, 0] * local[:, 1]
+            sums = np.bincount(ring, twice, len(starts)).astype(np.float64, copy=False)
+            ring_area = _unscaled(0.5 * sums, factor, 2)
             part = _segment_ids(self.part_offsets)
             cell = _segment_ids(self.cell_offsets)
             part_area = np.bincount(part, ring_area, len(self.part_offsets) - 1)
