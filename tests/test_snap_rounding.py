@@ -54,7 +54,9 @@ def crossing(a, b, c, d) -> Pt | None:
     if exact_orient(c, d, a) * exact_orient(c, d, b) >= 0:
         return None
     ax, ay, bx, by, cx, cy, dx, dy = (rational(v) for v in (*a, *b, *c, *d))
-    t = ((cx - ax) * (dy - cy) - (cy - ay) * (dx - cx)) / ((bx - ax) * (dy - cy) - (by - ay) * (dx - cx))
+    t = ((cx - ax) * (dy - cy) - (cy - ay) * (dx - cx)) / (
+        (bx - ax) * (dy - cy) - (by - ay) * (dx - cx)
+    )
     return ax + t * (bx - ax), ay + t * (by - ay)
 
 
@@ -167,8 +169,10 @@ def test_many_crossings_at_one_rounded_point_share_it() -> None:
     k = 6
     angles = np.linspace(0, np.pi, k, endpoint=False) + 0.1
     ends = np.concatenate(
-        [third + np.stack([np.cos(angles), np.sin(angles)], 1),
-         third - np.stack([np.cos(angles), np.sin(angles)], 1)]
+        [
+            third + np.stack([np.cos(angles), np.sin(angles)], 1),
+            third - np.stack([np.cos(angles), np.sin(angles)], 1),
+        ]
     )
     segments = np.stack([np.arange(k), np.arange(k) + k], axis=1)
     cdt = assert_snap_rounded(ends, segments)
