@@ -16,6 +16,14 @@ if(NOT CGAL_FOUND)
     "On Debian or Ubuntu install it with:  apt-get install libcgal-dev\n"
     "(or run scripts/setup.sh, which installs everything pydelaunay needs).")
 endif()
+# AddressSanitizer and UndefinedBehaviorSanitizer on the core and the extension (scripts/check.sh
+# sanitizers runs the test suite against such a build; Python itself is not instrumented, so
+# libasan is preloaded). Off for pip builds.
+option(PYDELAUNAY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(PYDELAUNAY_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g1)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 find_package(Python REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)

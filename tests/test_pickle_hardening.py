@@ -381,7 +381,8 @@ def _use(obj: Any) -> None:
 
 def _check(kind: str, path: tuple[str, ...], how: str, seed: int) -> str:
     """Tamper with one field of one object's state and unpickle it: "rejected" (ValueError or
-    TypeError), or "accepted" after every reader ran on it."""
+    TypeError), "refused on use" (one as clear from a reader), or "accepted" after every
+    reader ran on it."""
     obj = _objects()[kind]
     state = obj.__reduce_ex__(2)[2]
     value: Any = state
@@ -396,7 +397,12 @@ def _check(kind: str, path: tuple[str, ...], how: str, seed: int) -> str:
         fresh.__setstate__(tampered)
     except (ValueError, TypeError):
         return "rejected"
-    _use(fresh)
+    # A state whose damage only a later call meets (a polygon batch's point moved to 1e300,
+    # then refined) must be refused there as clearly: a ValueError or TypeError, no crash.
+    try:
+        _use(fresh)
+    except (ValueError, TypeError):
+        return "refused on use"
     return "accepted"
 
 
