@@ -67,8 +67,14 @@ def nearest(q: Fraction) -> float:
 
 def assert_snap_rounded(points: np.ndarray, segments: np.ndarray) -> pdl.ConstrainedDelaunay:
     cdt = pdl.ConstrainedDelaunay(points, segments)
-    assert_valid_cdt(cdt, points, segments)
+    # Everything but the chain walk of cdt_helpers, whose tolerance (NEAR) cannot tell apart
+    # near-parallel chains that share pieces a few ulps apart: the chains are checked exactly
+    # below, and each piece's source is a segment whose cells it joins.
+    assert_valid_cdt(cdt, points)
     p = cdt.points
+    for (u, v), s in zip(cdt.constraint_edges.tolist(), cdt.constraint_source.tolist()):
+        a, b = points[segments[s, 0]], points[segments[s, 1]]
+        assert meets_cell(a, b, p[u]) and meets_cell(a, b, p[v]), f"piece {u, v} is off segment {s}"
     n = len(points)
     crossings = {}
     for s, t in combinations(range(len(segments)), 2):
