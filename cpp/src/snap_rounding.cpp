@@ -183,18 +183,16 @@ SnapRounding snap_round(const double* xy, std::size_t n, const Index* vertex_of_
     std::sort(pairs.begin(), pairs.end());
     pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
     std::vector<Point> hot;  // the rounded crossings and extra points, then the added ones
+    // The cell of a rounded crossing holds the crossing: both segments pierce it, no test needed.
+    std::vector<std::pair<Index, Point>> known;
     for (const auto& [t, u] : pairs) {
         const Point a = at(segments[2 * t]), b = at(segments[2 * t + 1]);
         const Point c = at(segments[2 * u]), d = at(segments[2 * u + 1]);
         if (!cross_properly(a, b, c, d)) continue;
         const Point p = rounded_crossing(a, b, c, d);
-        out.crossings.push_back({t, u, p.x(), p.y()});
+        known.insert(known.end(), {{t, p}, {u, p}});
         hot.push_back(p);
     }
-    // The cell of a rounded crossing holds the crossing: both segments pierce it, no test needed.
-    std::vector<std::pair<Index, Point>> known;
-    for (const SnapRounding::Crossing& c : out.crossings)
-        known.insert(known.end(), {{c.first, Point(c.x, c.y)}, {c.second, Point(c.x, c.y)}});
     std::sort(known.begin(), known.end(), [](const auto& p, const auto& q) {
         return std::tuple{p.first, p.second.x(), p.second.y()} <
                std::tuple{q.first, q.second.x(), q.second.y()};

@@ -25,12 +25,6 @@ struct SnapRounding {
     // to its second.
     std::vector<Index> chain_offsets;
     std::vector<Index> chain;
-    // For each proper crossing, the two segments (in the order given) and the rounded point.
-    struct Crossing {
-        Index first, second;
-        double x, y;
-    };
-    std::vector<Crossing> crossings;
 };
 
 // The n points xy, with vertex_of_point naming each one's first copy; s segments as pairs of
