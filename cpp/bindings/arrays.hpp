@@ -87,6 +87,17 @@ inline std::function<void(std::size_t)> progress_reporter(const py::object& prog
     };
 }
 
+// The same for work reported with its (estimated) total: progress(done, total).
+inline std::function<void(std::size_t, std::size_t)> progress_total_reporter(const py::object& progress,
+                                                                             bool check_interrupts) {
+    if (progress.is_none() && !check_interrupts) return {};
+    return [&progress](std::size_t done, std::size_t total) {
+        py::gil_scoped_acquire gil;
+        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+        if (!progress.is_none()) progress(done, total);
+    };
+}
+
 // Runs f with the GIL released; what it returns is plain C++, handed back with the GIL held.
 template <class F>
 auto without_gil(F&& f) {

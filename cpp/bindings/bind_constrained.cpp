@@ -11,7 +11,8 @@ namespace {
 using IndexArray = py::array_t<Index, py::array::c_style>;
 
 CdtResult triangulate(const PointArray& points, const IndexArray& segments, const ConstrainedOptions& options,
-                      const std::optional<IndexArray>& sources) {
+                      const std::optional<IndexArray>& sources, const py::object& progress,
+                      bool check_interrupts) {
     require_points(points, "points");
     if (segments.ndim() != 2 || segments.shape(1) != 2)
         throw std::invalid_argument("segments must have shape (s, 2)");
@@ -22,9 +23,10 @@ CdtResult triangulate(const PointArray& points, const IndexArray& segments, cons
             throw std::invalid_argument("segments: index out of range in row " + std::to_string(k / 2));
     if (sources && (sources->ndim() != 1 || static_cast<std::size_t>(sources->shape(0)) != s))
         throw std::invalid_argument("sources must have one entry per segment");
+    const PipelineProgress report = progress_total_reporter(progress, check_interrupts);
     py::gil_scoped_release release;
     return triangulate_constrained(points.data(), n, segments.data(), s, sources ? sources->data() : nullptr,
-                                   options);
+                                   options, report);
 }
 
 py::array_t<Index> find_simplex(const CdtQueries& self, const PointArray& xi) {
@@ -96,6 +98,7 @@ void bind_results(py::module_& m) {
     def_array(result, "holes_outside_domain", &CdtResult::holes_outside_domain, 1);
     result.def_readonly("conforming_complete", &CdtResult::conforming_complete)
         .def_readonly("refinement_complete", &CdtResult::refinement_complete)
+        .def_readonly("refinement_stalled", &CdtResult::refinement_stalled)
         .def_readonly("refine_failure", &CdtResult::refine_failure);
 }
 
@@ -114,6 +117,7 @@ void bind_constrained(py::module_& m) {
     bind_results(m);
     m.def("triangulate_constrained", &triangulate, py::arg("points").noconvert(),
           py::arg("segments").noconvert(), py::arg("options"), py::arg("sources").noconvert() = py::none(),
+          py::arg("progress") = py::none(), py::arg("check_interrupts") = false,
           "The constrained pipeline: build, crossing check, conforming, domain, refinement.");
 }
 

@@ -23,13 +23,18 @@ PolygonBatch triangulate_polygons(const RaggedSets& polygons, const Index* segme
     RaggedBuilder<std::uint8_t> constrained(polygons.count, block_size, 3);
 
     out.errors =
-        for_each_set(polygons, block_size, workers, poll, [&](std::size_t k, const std::atomic<bool>&) {
+        for_each_set(polygons, block_size, workers, poll, [&](std::size_t k, const std::atomic<bool>& stop) {
             const Offset first_segment = segment_offsets[k];
+            // A long refinement checks every few milliseconds whether the batch is being abandoned.
+            const PipelineProgress check_stop = [&stop](std::size_t, std::size_t) {
+                if (stop) throw BatchStopped{};
+            };
             CdtResult result;
             try {
-                result = triangulate_constrained(
-                    polygons.set(k), polygons.size(k), segments + 2 * first_segment,
-                    static_cast<std::size_t>(segment_offsets[k + 1] - first_segment), nullptr, options);
+                result =
+                    triangulate_constrained(polygons.set(k), polygons.size(k), segments + 2 * first_segment,
+                                            static_cast<std::size_t>(segment_offsets[k + 1] - first_segment),
+                                            nullptr, options, check_stop);
             } catch (const IntersectingConstraints& e) {
                 SetError error;
                 error.kind = ErrorKind::intersection;

@@ -58,13 +58,13 @@ Vertex_handle next_on_segment(const Cdt& t, Vertex_handle v, Vertex_handle b) {
 // Inserts the points as into a Delaunay triangulation, then swaps them into `target` (the data
 // structures and their infinite vertices: the two triangulations' traits differ).
 void insert_delaunay(Cdt& target, const double* xy, std::size_t n, Index* vertex_of_point,
-                     std::vector<Vertex_handle>& vertex) {
+                     std::vector<Vertex_handle>& vertex, const Progress& progress) {
     CdtDelaunay dt;
     {
         Extent extent;
         extent.add(xy, n);
         BoundPredicates bound(dt, extent);
-        insert_points(dt, xy, n, 0, vertex_of_point, Progress(),
+        insert_points(dt, xy, n, 0, vertex_of_point, progress,
                       [&](std::size_t i, Vertex_handle v, bool) { vertex[i] = v; });
     }
     target.clear();
@@ -155,13 +155,13 @@ ConstrainedCore::ConstrainedCore(const ConstrainedCore& other) {
 }
 
 void ConstrainedCore::build(const double* xy, std::size_t n, const Index* segments, std::size_t s,
-                            Index* vertex_of_point, const Index* sources) {
+                            Index* vertex_of_point, const Index* sources, const Progress& progress) {
     if (n > static_cast<std::size_t>(std::numeric_limits<Index>::max()))
         throw std::invalid_argument("points: too many points for int32 indices");
     std::unique_lock lock(mutex_);
     input_points_ = next_index_ = static_cast<Index>(n);
     input_vertex_.assign(n, Vertex_handle());
-    insert_delaunay(plain_, xy, n, vertex_of_point, input_vertex_);
+    insert_delaunay(plain_, xy, n, vertex_of_point, input_vertex_, progress);
     // A repeated segment is inserted once: again, it would cross the crossings of its first
     // copy and add a second, slightly different crossing point. Its first copy is the source.
     // Sorted by end points (packed in one key), then by input order.
@@ -184,8 +184,11 @@ void ConstrainedCore::build(const double* xy, std::size_t n, const Index* segmen
 
     plus_ = false;
     plain_.clear_crossed();
+    const SegmentPoll poll{progress, n};
     if (plain_.dimension() == 2) {
-        for (std::size_t t : order) {
+        for (std::size_t q = 0; q < order.size(); ++q) {
+            poll(q);
+            const std::size_t t = order[q];
             const Vertex_handle a = input_vertex_[segments[2 * t]], b = input_vertex_[segments[2 * t + 1]];
             Face_handle f;
             int i;
@@ -198,11 +201,11 @@ void ConstrainedCore::build(const double* xy, std::size_t n, const Index* segmen
             }
             plain_.insert_constraint(a, b);
             // The pieces of crossing constraints need the hierarchy to be told apart.
-            if (plain_.crossed()) return build_snapped(xy, n, segments, order, vertex_of_point);
+            if (plain_.crossed()) return build_snapped(xy, n, segments, order, vertex_of_point, poll);
         }
         return;
     }
-    build_plus(xy, n, segments, order, vertex_of_point);
+    build_plus(xy, n, segments, order, vertex_of_point, poll);
 }
 
 // Constraints that cross: their arrangement is snap rounded first (snap_rounding.hpp), and each
@@ -210,7 +213,8 @@ void ConstrainedCore::build(const double* xy, std::size_t n, const Index* segmen
 // chains meet only at shared vertices, so CGAL computes no crossing; should it ever, its points
 // become hot pixels too and the arrangement is rounded again.
 void ConstrainedCore::build_snapped(const double* xy, std::size_t n, const Index* segments,
-                                    const std::vector<std::size_t>& order, Index* vertex_of_point) {
+                                    const std::vector<std::size_t>& order, Index* vertex_of_point,
+                                    const SegmentPoll& poll) {
     std::vector<Index> ends;
     ends.reserve(2 * order.size());
     for (std::size_t t : order)
@@ -226,12 +230,14 @@ void ConstrainedCore::build_snapped(const double* xy, std::size_t n, const Index
         all.insert(all.end(), snapped.added.begin(), snapped.added.end());
         std::vector<Index> vertex_of(n + added);
         input_vertex_.assign(n + added, Vertex_handle());
-        insert_delaunay(ct_, all.data(), n + added, vertex_of.data(), input_vertex_);
+        // Inserted again, with the snapped points: the progress stays at the points (n).
+        insert_delaunay(ct_, all.data(), n + added, vertex_of.data(), input_vertex_, poll.again());
         // Numbered later, with any point CGAL adds (number_added_points); marked until then.
         constexpr Index kSnapped = -2;
         for (std::size_t j = n; j < n + added; ++j) input_vertex_[j]->info().index = kSnapped;
         const std::size_t vertices = ct_.number_of_vertices();
         for (std::size_t q = 0; q < order.size(); ++q) {
+            poll(q);
             chain.clear();
             for (Index k = snapped.chain_offsets[q]; k < snapped.chain_offsets[q + 1]; ++k)
                 chain.push_back(input_vertex_[snapped.chain[k]]);
@@ -250,12 +256,16 @@ void ConstrainedCore::build_snapped(const double* xy, std::size_t n, const Index
 }
 
 void ConstrainedCore::build_plus(const double* xy, std::size_t n, const Index* segments,
-                                 const std::vector<std::size_t>& order, Index* vertex_of_point) {
+                                 const std::vector<std::size_t>& order, Index* vertex_of_point,
+                                 const SegmentPoll& poll) {
     plain_.clear();
     plus_ = true;
-    insert_delaunay(ct_, xy, n, vertex_of_point, input_vertex_);
-    for (std::size_t t : order)
+    insert_delaunay(ct_, xy, n, vertex_of_point, input_vertex_, poll.again());
+    for (std::size_t q = 0; q < order.size(); ++q) {
+        poll(q);
+        const std::size_t t = order[q];
         ct_.insert_constraint(input_vertex_[segments[2 * t]], input_vertex_[segments[2 * t + 1]]);
+    }
     input_vertex_.clear();
 }
 

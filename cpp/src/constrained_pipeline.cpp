@@ -1,5 +1,7 @@
 // The one constrained pipeline: build, crossing check, conforming, domain, refinement.
+#include <algorithm>
 #include <charconv>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 
@@ -50,14 +52,34 @@ void raise_on_crossings(const ConstrainedCore& core) {
     throw IntersectingConstraints(message);
 }
 
+// The refusal of bounds that need more points than the default budget, naming the bound that
+// asks for the smaller triangles.
+[[noreturn]] void throw_beyond_budget(const ConstrainedOptions& options, double estimate,
+                                      std::size_t budget) {
+    const bool by_area =
+        options.max_area > 0 &&
+        !(options.max_edge > 0 && 0.433 * options.max_edge < options.max_area / options.max_edge);
+    const std::string bound =
+        by_area ? "max_area=" + python_repr(options.max_area) : "max_edge=" + python_repr(options.max_edge);
+    char digits[32];
+    std::snprintf(digits, sizeof digits, "%.2g", estimate);
+    throw std::invalid_argument(bound + " asks for about " + digits +
+                                " points, more than the default point budget (" + std::to_string(budget) +
+                                "): pass max_points to refine up to a budget, or choose a larger bound");
+}
+
 }  // namespace
 
 CdtResult triangulate_constrained(const double* xy, std::size_t n, const Index* segments, std::size_t s,
-                                  const Index* sources, const ConstrainedOptions& options) {
+                                  const Index* sources, const ConstrainedOptions& options,
+                                  const PipelineProgress& progress) {
     auto core = std::make_unique<ConstrainedCore>();
     CdtResult out;
     out.vertex_of_point.resize(n);
-    core->build(xy, n, segments, s, out.vertex_of_point.data(), sources);
+    const std::size_t input = n + s;
+    Progress build_progress;
+    if (progress) build_progress = [&](std::size_t done) { progress(done, input); };
+    core->build(xy, n, segments, s, out.vertex_of_point.data(), sources, build_progress);
     if (options.on_intersection == IntersectionPolicy::raise_) raise_on_crossings(*core);
     // Refinement starts from the unconformed triangulation: its meshes conform anyway (the mesher
     // leaves no constrained edge encroached), and CGAL 5.5's mesher can crash on split points
@@ -71,12 +93,26 @@ CdtResult triangulate_constrained(const double* xy, std::size_t n, const Index* 
         // Crossings first, then the mesher's points: a refined mesh starts with the points of
         // the triangulation it refines.
         core->number_new_points();
-        const std::size_t budget =
-            options.max_points.value_or(static_cast<std::size_t>(core->number_of_points()) + kMaxAddedPoints);
+        const auto built = static_cast<std::size_t>(core->number_of_points());
+        RefineParameters parameters;
+        parameters.min_angle = options.min_angle;
+        parameters.max_area = options.max_area;
+        parameters.max_edge = options.max_edge;
+        parameters.max_points = options.max_points.value_or(built + kMaxAddedPoints);
+        parameters.refuse_beyond_budget = !options.max_points;
+        parameters.lloyd_iterations = options.lloyd_iterations;
+        RefinePoll poll;
+        if (progress)
+            poll = [&](std::size_t points, std::size_t estimate) {
+                const std::size_t added = points > built ? points - built : 0;
+                progress(input + added, input + std::max(added, estimate > built ? estimate - built : 0));
+            };
         RefineResult refined;
-        core = refined_copy(*core, options.min_angle, options.max_area, options.max_edge, budget,
-                            options.lloyd_iterations, refined);
+        core = refined_copy(*core, parameters, poll, refined);
+        if (refined.beyond_budget)
+            throw_beyond_budget(options, refined.estimated_points, parameters.max_points);
         out.refinement_complete = refined.refinement_complete;
+        out.refinement_stalled = refined.stalled;
         out.refine_failure = std::move(refined.failure);
     }
     out.arrays = core->arrays();

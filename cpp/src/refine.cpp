@@ -13,6 +13,8 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <functional>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -40,12 +42,19 @@ class Criteria : public CGAL::Delaunay_mesh_size_criteria_2<ConstrainedTriangula
     class Is_bad : public Base::Is_bad {
       public:
         Is_bad(double b, double max_edge, double max_area, const Kernel& k)
-            : Base::Is_bad(b, max_edge, k), max_area_(max_area) {}
+            : Base::Is_bad(b, max_edge, k),
+              max_area_(max_area),
+              edge_bound_underflows_(max_edge > 0 && max_edge * max_edge == 0) {}
         using Base::Is_bad::operator();
         CGAL::Mesh_2::Face_badness operator()(const ConstrainedTriangulation::Face_handle& f,
                                               Quality& q) const {
             const CGAL::Mesh_2::Face_badness badness = Base::Is_bad::operator()(f, q);
-            if (max_area_ <= 0 || badness == CGAL::Mesh_2::IMPERATIVELY_BAD) return badness;
+            if (badness == CGAL::Mesh_2::IMPERATIVELY_BAD) return badness;
+            if (edge_bound_underflows_) {  // its square is 0, which CGAL reads as no bound
+                q.second = HUGE_VAL;
+                return CGAL::Mesh_2::IMPERATIVELY_BAD;
+            }
+            if (max_area_ <= 0) return badness;
             const double area =
                 std::abs(CGAL::area(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point()));
             if (area <= max_area_) return badness;
@@ -56,6 +65,7 @@ class Criteria : public CGAL::Delaunay_mesh_size_criteria_2<ConstrainedTriangula
 
       private:
         double max_area_;
+        bool edge_bound_underflows_;
     };
 
     Is_bad is_bad_object() const { return Is_bad(this->bound(), this->size_bound(), max_area_, Kernel()); }
@@ -198,7 +208,10 @@ void ConstrainedCore::constrain_hull() {
 
 // Rows of a triangular lattice over the domain's bounding box, kept where they fall in the
 // domain and at least half a spacing from its constrained edges, inserted in Hilbert order.
-void ConstrainedCore::seed_lattice(double spacing, std::size_t max_points) {
+// Coarser where max_points would not hold them all: most of the budget's points then go in as
+// cheap lattice points rather than one by one through the mesher's queue.
+void ConstrainedCore::seed_lattice(double spacing, std::size_t max_points,
+                                   const std::function<void()>& poll) {
     double xmin = HUGE_VAL, ymin = HUGE_VAL, xmax = -HUGE_VAL, ymax = -HUGE_VAL;
     for (auto f = ct_.finite_faces_begin(); f != ct_.finite_faces_end(); ++f) {
         if (!f->is_in_domain()) continue;
@@ -208,33 +221,49 @@ void ConstrainedCore::seed_lattice(double spacing, std::size_t max_points) {
             ymin = std::min(ymin, p.y()), ymax = std::max(ymax, p.y());
         }
     }
-    const double row_height = spacing * std::sqrt(3.0) / 2, clearance = 0.25 * spacing * spacing;
-    // Not beyond the point budget: then the mesher alone refines, up to the budget.
-    const double lattice_points = (xmax - xmin) / spacing * (ymax - ymin) / row_height;
-    if (!(xmax > xmin) || lattice_points + ct_.number_of_vertices() > static_cast<double>(max_points)) return;
+    const double room = static_cast<double>(max_points) - static_cast<double>(ct_.number_of_vertices());
+    if (!(xmax > xmin) || !(ymax > ymin) || room < 1) return;
+    // The candidates over the box: at most a few times the room (the domain may fill little of
+    // its box; the passes below thin the lattice until what is kept fits).
+    const double box_points = (xmax - xmin) * (ymax - ymin) / (spacing * spacing * std::sqrt(3.0) / 2);
+    if (!(box_points <= 4 * room))
+        spacing = std::sqrt((xmax - xmin) * (ymax - ymin) / (4 * room * std::sqrt(3.0) / 2));
+    const double far = std::max({std::abs(xmin), std::abs(xmax), std::abs(ymin), std::abs(ymax)});
+    if (!(far + 0.25 * spacing > far)) return;  // steps below the doubles' resolution
     std::vector<double> xy;
-    Face_handle hint;
-    for (std::size_t row = 0; ymin + row * row_height < ymax; ++row) {
-        const double y = ymin + (row + 0.5) * row_height;
-        for (double x = xmin + (row % 2 ? 0.5 : 0.0) * spacing + 0.25 * spacing; x < xmax; x += spacing) {
-            const Point p(x, y);
-            const Face_handle f = ct_.locate(p, hint);
-            if (ct_.is_infinite(f)) continue;
-            hint = f;
-            if (!f->is_in_domain()) continue;
-            bool clear = true;
-            for (int i = 0; i < 3 && clear; ++i)
-                clear = !f->is_constrained(i) || CGAL::squared_distance(p, ct_.segment(f, i)) >= clearance;
-            if (!clear) continue;
-            xy.push_back(x);
-            xy.push_back(y);
+    std::size_t candidates = 0;
+    for (int pass = 0; pass < 4; ++pass) {
+        const double row_height = spacing * std::sqrt(3.0) / 2, clearance = 0.25 * spacing * spacing;
+        xy.clear();
+        Face_handle hint;
+        for (std::size_t row = 0; ymin + row * row_height < ymax; ++row) {
+            const double y = ymin + (row + 0.5) * row_height;
+            for (double x = xmin + (row % 2 ? 0.5 : 0.0) * spacing + 0.25 * spacing; x < xmax; x += spacing) {
+                if (poll && ++candidates % (1 << 16) == 0) poll();
+                const Point p(x, y);
+                const Face_handle f = ct_.locate(p, hint);
+                if (ct_.is_infinite(f)) continue;
+                hint = f;
+                if (!f->is_in_domain()) continue;
+                bool clear = true;
+                for (int i = 0; i < 3 && clear; ++i)
+                    clear =
+                        !f->is_constrained(i) || CGAL::squared_distance(p, ct_.segment(f, i)) >= clearance;
+                if (!clear) continue;
+                xy.push_back(x);
+                xy.push_back(y);
+            }
         }
+        const double kept = static_cast<double>(xy.size() / 2);
+        if (kept <= room) break;
+        spacing *= std::sqrt(kept / (0.95 * room));
+        xy.clear();
     }
     // Each point goes into a face of the domain, and flips never cross a constraint: the faces
     // around it lie in its region, which is in the domain, and no other face changes. So they
     // are marked here rather than by marking the whole domain again. (A point on a vertex adds
     // none: that vertex may be on the boundary.)
-    hint = Face_handle();
+    Face_handle hint;
     for (std::uint32_t k : hilbert_order(xy.data(), xy.size() / 2)) {
         const std::size_t before = ct_.number_of_vertices();
         const Vertex_handle v = ct_.insert(point_at(xy.data(), k), hint);
@@ -246,70 +275,182 @@ void ConstrainedCore::seed_lattice(double spacing, std::size_t max_points) {
     }
 }
 
-RefineResult ConstrainedCore::refine(double min_angle, double max_area, double max_edge,
-                                     std::size_t max_points, int lloyd_iterations, std::size_t max_steps) {
+namespace {
+
+// Multiplies every finite vertex's coordinates by 2^k. Exact where no coordinate under- or
+// overflows, and then every predicate, and so the triangulation, is unchanged. Returns
+// whether it was exact.
+bool scale_vertices(ConstrainedTriangulation& ct, int k) {
+    bool exact = true;
+    for (auto v = ct.finite_vertices_begin(); v != ct.finite_vertices_end(); ++v) {
+        const double x = std::ldexp(v->point().x(), k), y = std::ldexp(v->point().y(), k);
+        exact = exact && std::ldexp(x, -k) == v->point().x() && std::ldexp(y, -k) == v->point().y();
+        v->set_point(Point(x, y));
+    }
+    return exact;
+}
+
+// The k that scales the domain's largest coordinate into [0.5, 1) by 2^-k, or as near as
+// keeping the smallest nonzero coordinate a normal double allows (so the scaling is exact).
+int normalizing_exponent(const ConstrainedTriangulation& ct) {
+    double big = 0, small = HUGE_VAL;
+    for (auto v = ct.finite_vertices_begin(); v != ct.finite_vertices_end(); ++v)
+        for (const double c : {std::abs(v->point().x()), std::abs(v->point().y())}) {
+            big = std::max(big, c);
+            if (c > 0) small = std::min(small, c);
+        }
+    if (!(big > 0)) return 0;
+    int k, ks;
+    std::frexp(big, &k);
+    std::frexp(small, &ks);  // small >= 2^(ks - 1): times 2^-k it stays >= 2^-1022 for k <= ks + 1021
+    return std::min(k, ks + 1021);
+}
+
+// A bound (> 0) scaled by 2^k: where that underflows, the smallest double, so that the bound
+// still binds (the size estimate has refused it or capped the work by then).
+double scaled_bound(double bound, int k) {
+    if (!(bound > 0)) return 0;
+    const double scaled = std::ldexp(bound, k);
+    return scaled > 0 ? scaled : std::numeric_limits<double>::denorm_min();
+}
+
+double domain_area(const ConstrainedTriangulation& ct) {
+    double area = 0;
+    for (auto f = ct.finite_faces_begin(); f != ct.finite_faces_end(); ++f)
+        if (f->is_in_domain())
+            area += std::abs(CGAL::area(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point()));
+    return area;
+}
+
+// Mesher steps without a new point: each pops one element (an encroached edge or a bad
+// face), and elements come from points added, so the steps are bounded by the points. Near a
+// point closer to an edge than doubles can split, steps may add no point at all.
+constexpr std::size_t kStepsPerPoint = 8, kStepsBase = 1000;
+// The poll's period, in mesher steps (a few milliseconds).
+constexpr std::size_t kStepsPerPoll = 2048;
+
+}  // namespace
+
+RefineResult ConstrainedCore::refine(const RefineParameters& p, const RefinePoll& poll) {
     std::unique_lock lock(mutex_);
     promote();
     if (ct_.dimension() < 2) return {};  // no triangles to refine
     if (rule_ == DomainRule::hull) constrain_hull();
-    // Equilateral triangles of side s have area s^2 sqrt(3) / 4; a margin keeps the lattice's
-    // triangles inside the bounds.
-    double spacing = max_edge > 0 ? max_edge : HUGE_VAL;
-    if (max_area > 0) spacing = std::min(spacing, std::sqrt(4 * max_area / std::sqrt(3.0)));
-    if (spacing < HUGE_VAL) seed_lattice(0.9 * spacing, max_points);
-    const Criteria criteria(min_angle, max_edge, max_area);
+    // The domain is refined scaled by a power of two to coordinates near 1, exactly: so the
+    // mesh of a scaled domain is the scaled mesh, and squared lengths and areas neither
+    // underflow nor overflow.
+    const int k = p.normalize ? normalizing_exponent(ct_) : 0;
+    scale_vertices(ct_, -k);
+    const double max_area = scaled_bound(p.max_area, -2 * k), max_edge = scaled_bound(p.max_edge, -k);
+    // The size bounds' triangle: equilateral, of side `side` (a margin inside the bounds, so that
+    // the lattice below meets them). Its number of points over the domain estimates the mesh.
+    double side = max_edge > 0 ? max_edge : HUGE_VAL;
+    if (max_area > 0) side = std::min(side, std::sqrt(4 * max_area / std::sqrt(3.0)));
+    side *= 0.9;
+    const double row_height = side * std::sqrt(3.0) / 2;
+    RefineResult result;
+    const auto now = static_cast<double>(ct_.number_of_vertices());
+    result.estimated_points = now + (side < HUGE_VAL ? domain_area(ct_) / (side * row_height) : 0.0);
+    if (result.estimated_points > static_cast<double>(p.max_points) && p.refuse_beyond_budget) {
+        scale_vertices(ct_, k);
+        result.refinement_complete = false;
+        result.beyond_budget = true;
+        return result;
+    }
+    const auto estimate = static_cast<std::size_t>(std::min(result.estimated_points, 1e18));
+    // (An interruption from poll leaves this core scaled: the caller drops it.)
+    std::function<void()> lattice_poll;
+    if (poll) lattice_poll = [&] { poll(ct_.number_of_vertices(), estimate); };
+    if (side < HUGE_VAL) seed_lattice(side, p.max_points, lattice_poll);
+    const Criteria criteria(p.min_angle, max_edge, max_area);
     CGAL::Delaunay_mesher_2<ConstrainedTriangulation, Criteria> mesher(ct_, criteria);
     mesher.init(/*domain_specified=*/true);
-    // Mesher's own refine_mesh() is this loop without the budgets. One step is one element
-    // (an encroached edge or a bad face); near a point closer to an edge than floating point
-    // can split, steps may add no point, so they have a budget of their own.
-    if (max_steps == 0) max_steps = 8 * max_points + 1000;
+    // Mesher's own refine_mesh() is this loop without the budgets (one step is one element).
     std::size_t step = 0;
     try {
-        for (; !mesher.is_refinement_done() && ct_.number_of_vertices() < max_points && step < max_steps;
-             ++step)
+        for (; !mesher.is_refinement_done() && ct_.number_of_vertices() < p.max_points; ++step) {
+            if (p.max_steps ? step >= p.max_steps
+                            : step >= kStepsPerPoint * ct_.number_of_vertices() + kStepsBase) {
+                result.stalled = p.max_steps == 0;
+                break;
+            }
+            if (poll && step % kStepsPerPoll == 0) poll(ct_.number_of_vertices(), estimate);
             mesher.try_one_step_refine_mesh();
+        }
     } catch (const CGAL::Failure_exception& failure) {
         // CGAL 5.5's mesher fails assertions next to angles near 1e-200 radians, sometimes
         // before it changes anything (the mesh so far is then the result), sometimes after
         // (the caller can replay the refinement up to the step before).
-        bool valid = false;
-        try {
-            valid = ct_.is_valid();
-        } catch (const CGAL::Failure_exception&) {
-        }
-        if (!valid) {
+        result.refinement_complete = false;
+        result.failure = failure.what();
+        if (!valid_unlocked()) {
             ct_.clear();
-            return {false, failure.what(), static_cast<long long>(step)};
+            result.broken_at = static_cast<long long>(step);
+            return result;
+        }
+        if (!scale_vertices(ct_, k) && !valid_unlocked()) {
+            result.unscalable = true;
+            return result;
         }
         mark_domain_again();
-        return {false, failure.what()};
+        return result;
     }
-    const bool done = mesher.is_refinement_done();
-    if (lloyd_iterations > 0) {
+    result.refinement_complete = mesher.is_refinement_done() && !result.stalled;
+    if (p.lloyd_iterations > 0) {
         // Lloyd re-marks the domain after each move, from seeds: give it a point inside each
         // region of the domain as it stands (constrained vertices do not move, so each point
         // stays in its region).
         const std::vector<Point> seeds = domain_seeds();
-        CGAL::lloyd_optimize_mesh_2(ct_, CGAL::parameters::max_iteration_number = lloyd_iterations,
+        CGAL::lloyd_optimize_mesh_2(ct_, CGAL::parameters::max_iteration_number = p.lloyd_iterations,
                                     CGAL::parameters::seeds_begin = seeds.begin(),
                                     CGAL::parameters::seeds_end = seeds.end(), CGAL::parameters::mark = true);
     }
-    return {done && step < max_steps, {}};
+    // Back to the input's scale: exact unless a point the mesher added falls below the normal
+    // doubles there; then the mesh must still be valid (or the caller refines unscaled).
+    if (!scale_vertices(ct_, k) && !valid_unlocked()) result.unscalable = true;
+    return result;
 }
 
-std::unique_ptr<ConstrainedCore> refined_copy(const ConstrainedCore& base, double min_angle, double max_area,
-                                              double max_edge, std::size_t max_points, int lloyd_iterations,
-                                              RefineResult& result) {
-    auto core = std::make_unique<ConstrainedCore>(base);
-    result = core->refine(min_angle, max_area, max_edge, max_points, lloyd_iterations);
-    if (result.broken_at < 0) return core;
-    result.refinement_complete = false;
-    core = std::make_unique<ConstrainedCore>(base);
-    const auto steps = static_cast<std::size_t>(result.broken_at);
-    if (steps > 0 && core->refine(min_angle, max_area, max_edge, max_points, 0, steps).broken_at < 0)
-        return core;
-    return std::make_unique<ConstrainedCore>(base);
+bool ConstrainedCore::is_valid() const {
+    std::shared_lock lock(mutex_);
+    return valid_unlocked();
+}
+
+bool ConstrainedCore::valid_unlocked() const {
+    for (auto v = ct_.finite_vertices_begin(); v != ct_.finite_vertices_end(); ++v)
+        if (!std::isfinite(v->point().x()) || !std::isfinite(v->point().y())) return false;
+    try {
+        return ct_.is_valid();
+    } catch (const CGAL::Failure_exception&) {
+        return false;
+    }
+}
+
+std::unique_ptr<ConstrainedCore> refined_copy(const ConstrainedCore& base, const RefineParameters& p,
+                                              const RefinePoll& poll, RefineResult& result) {
+    // Normalized first; where scaling back breaks the mesh (points it added fall among the
+    // subnormal doubles at the input's scale), again at the input's own scale.
+    for (const bool normalize : {true, false}) {
+        RefineParameters q = p;
+        q.normalize = normalize;
+        auto core = std::make_unique<ConstrainedCore>(base);
+        result = core->refine(q, poll);
+        if (result.unscalable) continue;
+        if (result.broken_at < 0) return core;
+        // The steps before the failure, on a fresh copy: checked valid too, or the copy stays
+        // unrefined.
+        q.max_steps = static_cast<std::size_t>(result.broken_at);
+        q.lloyd_iterations = 0;
+        q.refuse_beyond_budget = false;
+        core = std::make_unique<ConstrainedCore>(base);
+        if (q.max_steps > 0) {
+            const RefineResult again = core->refine(q, poll);
+            if (again.unscalable) continue;
+            if (again.broken_at < 0 && again.failure.empty() && core->is_valid()) return core;
+        }
+        return std::make_unique<ConstrainedCore>(base);
+    }
+    return std::make_unique<ConstrainedCore>(base);  // not reached: unscaled, nothing breaks
 }
 
 }  // namespace pydelaunay

@@ -42,6 +42,32 @@ def _query_points(xi: Any) -> tuple[NDArray[np.float64], tuple[int, ...]]:
     return flat, (len(flat),) if shape is None else shape[:-1]
 
 
+def _scaled_to_unit(v: NDArray[np.float64], axes: tuple[int, ...]) -> NDArray[np.float64]:
+    """``v`` times a power of two per slice (exact), so that its largest entry is in [0.5, 1)."""
+    big = np.abs(v).max(axis=axes, keepdims=True)
+    _, exponent = np.frexp(np.where(big > 0, big, 1.0))
+    return np.ldexp(v, -exponent)
+
+
+def triangle_angles(points: NDArray[np.float64], simplices: IndexArray) -> NDArray[np.float64]:
+    """Interior angles in degrees, shape (m, 3), at each triangle's vertices in order.
+
+    The same at every scale: each triangle, and then each pair of edge vectors, is scaled by
+    a power of two to entries near 1 (exactly) before the products, which would otherwise
+    underflow to 0 for a triangle of size 1e-200 and overflow to inf at 1e200.
+    """
+    p = _scaled_to_unit(points[simplices], (1, 2))
+    out = np.empty((len(p), 3))
+    for i in range(3):
+        uv = _scaled_to_unit(
+            np.stack([p[:, (i + 1) % 3] - p[:, i], p[:, (i + 2) % 3] - p[:, i]], axis=1), (1, 2)
+        )
+        u, v = uv[:, 0], uv[:, 1]
+        cross = u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]
+        out[:, i] = np.degrees(np.arctan2(np.abs(cross), (u * v).sum(axis=1)))
+    return out
+
+
 def triangle_areas(points: NDArray[np.float64], simplices: IndexArray) -> NDArray[np.float64]:
     """Signed area of each triangle (positive for counter-clockwise ones)."""
     p = points[simplices]

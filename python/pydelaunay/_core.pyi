@@ -251,7 +251,8 @@ class ConstrainedOptions(metaclass=_pybind11_type):
     min_angle: float
     max_area: float  # <= 0: no bound
     max_edge: float  # <= 0: no bound
-    max_points: int | None  # None: the points built + MAX_ADDED_POINTS
+    # None: the points built + MAX_ADDED_POINTS, and bounds that need more are a ValueError
+    max_points: int | None
     lloyd_iterations: int
 
 MAX_ADDED_POINTS: int
@@ -303,6 +304,8 @@ class CdtResult(_Result):
     @property
     def refinement_complete(self) -> bool: ...
     @property
+    def refinement_stalled(self) -> bool: ...
+    @property
     def refine_failure(self) -> str: ...
 
 def triangulate_constrained(
@@ -310,6 +313,8 @@ def triangulate_constrained(
     segments: NDArray[np.int32],
     options: ConstrainedOptions,
     sources: NDArray[np.int32] | None = None,
+    progress: Callable[[int, int], object] | None = None,
+    check_interrupts: bool = False,
 ) -> CdtResult:
     """The constrained pipeline: build, crossing check, conforming, domain, refinement."""
 

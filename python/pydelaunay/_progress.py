@@ -43,7 +43,12 @@ class Progress:
     def enabled(self) -> bool:
         return self._callback is not None or self._bar is not None
 
-    def __call__(self, done: int) -> None:
+    def __call__(self, done: int, total: int | None = None) -> None:
+        """Report ``done``; work whose size is an estimate also gives its current ``total``."""
+        if total is not None and total != self.total:
+            self.total = total
+            if self._bar is not None:
+                self._bar.total = total
         if self._bar is not None:
             self._bar.update(done - self._bar.n)
         elif self._callback is not None:

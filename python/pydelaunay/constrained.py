@@ -12,8 +12,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _core
-from ._arrays import IndexArray, _frozen, _query_points, triangle_areas
+from ._arrays import IndexArray, _frozen, _query_points, triangle_angles, triangle_areas
 from ._polygons import polygon_input
+from ._progress import Progress, ProgressArg, on_main_thread
 from ._validation import (
     as_bound,
     as_count,
@@ -127,6 +128,11 @@ class ConstrainedDelaunay:
         "enclosed" when hole seeds are given and "hull" otherwise.
     on_intersection : {"split", "raise"}
         "raise" makes crossing or overlapping segments an :class:`IntersectingConstraintsError`.
+    progress : bool or callable, optional
+        Report progress as ``progress(done, total)`` in points and segments inserted (True: a
+        tqdm bar, or a line on stderr without tqdm), every few milliseconds of work. Ctrl-C
+        stops the call within a fraction of a second (on the main thread), as does an
+        exception raised by the callable.
 
     Attributes
     ----------
@@ -171,6 +177,7 @@ class ConstrainedDelaunay:
         conforming: Literal["delaunay", "gabriel"] | None = None,
         domain: Domain | None = None,
         on_intersection: Literal["split", "raise"] = "split",
+        progress: ProgressArg = False,
     ) -> None:
         pts = as_points(points)
         segs = as_segments(segments, pts)
@@ -182,7 +189,10 @@ class ConstrainedDelaunay:
             on_intersection=on_intersection,
             holes=seeds,
         )
-        result = _core.triangulate_constrained(pts, segs, options)
+        with Progress(progress, len(pts) + len(segs), "ConstrainedDelaunay", "items") as report:
+            result = _core.triangulate_constrained(
+                pts, segs, options, None, report if report.enabled else None, on_main_thread()
+            )
         if not result.conforming_complete:
             budget = _core.conforming_budget(len(pts), len(segs))
             warnings.warn(
@@ -343,14 +353,7 @@ class ConstrainedDelaunay:
     @property
     def angles(self) -> NDArray[np.float64]:
         """Interior angles in degrees, shape (m, 3): ``angles[j, i]`` is at ``simplices[j, i]``."""
-        p = self._points[self.simplices]
-        out = np.empty((len(p), 3))
-        for i in range(3):
-            u = p[:, (i + 1) % 3] - p[:, i]
-            v = p[:, (i + 2) % 3] - p[:, i]
-            cross = u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]
-            out[:, i] = np.degrees(np.arctan2(np.abs(cross), (u * v).sum(axis=1)))
-        return out
+        return triangle_angles(self._points, self.simplices)
 
     @property
     def smallest_angle(self) -> float:
@@ -421,6 +424,7 @@ class ConstrainedDelaunay:
         *,
         lloyd_iterations: int = 0,
         max_points: int | None = None,
+        progress: ProgressArg = False,
     ) -> ConstrainedDelaunay:
         """A quality mesh of the domain: a new ConstrainedDelaunay (CGAL's Delaunay_mesher_2).
 
@@ -436,8 +440,19 @@ class ConstrainedDelaunay:
         lloyd_iterations : int
             Rounds of Lloyd smoothing afterwards (CGAL's ``lloyd_optimize_mesh_2``).
         max_points : int, optional
-            Stop once the mesh has this many points (default: 10 million more than now).
+            Stop once the mesh has this many points (quickly: a budget below what the bounds
+            need gives a coarser mesh, not a slower one). Without it, refinement may add up to
+            10 million points, and bounds that need more (estimated from the domain's area
+            before any work) are a ValueError naming the bound and the estimate.
             ``refinement_complete`` tells whether the criteria were all met.
+        progress : bool or callable, optional
+            As for the constructor: ``progress(done, total)``, counting the input's points and
+            segments and then the points added, against the size bounds' estimate. Ctrl-C
+            stops within a fraction of a second; this mesh is left as it was.
+
+        The mesh is the same at every scale: refinement works on the domain scaled by a power
+        of two to coordinates near 1 (exactly), so that no squared length or area under- or
+        overflows, and a domain scaled by 2**k gives the mesh scaled by 2**k.
 
         Where CGAL's mesher fails one of its assertions (next to angles of about 1e-200
         radians), refinement stops with a warning and the valid mesh reached before the
@@ -447,23 +462,37 @@ class ConstrainedDelaunay:
         holes and regions are kept. When the domain is the whole hull, its unconstrained hull
         edges are constrained first (as Triangle's ``-c``), with ``constraint_source`` -1.
         """
-        if max_points is None:
-            budget = self.npoints + _core.MAX_ADDED_POINTS
-        else:
-            budget = as_count(max_points, "max_points")
         built = self._whole()._options
         options = _options(domain=built.domain.name, holes=built.holes)
-        _refinement(options, min_angle, max_area, max_edge, lloyd_iterations, budget)
-        _warn_above_guarantee(options.min_angle, f"{budget} points", stacklevel=3)
+        _refinement(options, min_angle, max_area, max_edge, lloyd_iterations, max_points)
+        budget = options.max_points
+        shown = f"{budget} points" if budget is not None else "the point budget"
+        _warn_above_guarantee(options.min_angle, shown, stacklevel=3)
         points, segments, sources = self._refine_input()
-        result = _core.triangulate_constrained(points, segments, options, sources)
+        with Progress(progress, len(points) + len(segments), "refine", "items") as report:
+            result = _core.triangulate_constrained(
+                points,
+                segments,
+                options,
+                sources,
+                report if report.enabled else None,
+                on_main_thread(),
+            )
         mesh = object.__new__(ConstrainedDelaunay)
         mesh._init(result, options, (points, segments, sources), self._vertex_of_point)
+        if budget is None:
+            budget = len(points) + _core.MAX_ADDED_POINTS
         if result.refine_failure:
             warnings.warn(
                 "refinement stopped where CGAL's mesher failed on a near-degenerate triangle "
                 "(the mesh so far is valid; lloyd_iterations were skipped): "
                 + result.refine_failure,
+                stacklevel=2,
+            )
+        elif result.refinement_stalled:
+            warnings.warn(
+                "refinement stopped after many mesher steps that added no point (next to a "
+                "point closer to an edge than doubles can split); the mesh is valid",
                 stacklevel=2,
             )
         elif not result.refinement_complete:

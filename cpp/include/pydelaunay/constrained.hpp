@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <shared_mutex>
 #include <string>
@@ -26,6 +27,7 @@
 
 #include "pydelaunay/constrained_pipeline.hpp"
 #include "pydelaunay/exact.hpp"
+#include "pydelaunay/insertion.hpp"
 #include "pydelaunay/kernel.hpp"
 
 namespace CGAL {
@@ -152,11 +154,33 @@ struct Crossing {
     double x, y;
 };
 
+// What ConstrainedCore::refine is asked for: the smallest angle in degrees; where positive,
+// bounds on areas and edge lengths; at most max_points points in all (and, when
+// refuse_beyond_budget, no refinement at all if the bounds need more); then lloyd_iterations of
+// Lloyd smoothing. At most max_steps mesher steps (0: a bound from the points added).
+struct RefineParameters {
+    double min_angle = 20.0, max_area = 0.0, max_edge = 0.0;
+    std::size_t max_points = 0;
+    bool refuse_beyond_budget = false;
+    int lloyd_iterations = 0;
+    std::size_t max_steps = 0;
+    // Refine the domain scaled by a power of two to coordinates near 1 (exactly), then scale back.
+    bool normalize = true;
+};
+
+// Called every few milliseconds of refinement with the mesh's number of points and the estimate
+// of its final size; it may throw to stop (a Ctrl-C).
+using RefinePoll = std::function<void(std::size_t points, std::size_t estimate)>;
+
 struct RefineResult {
     bool refinement_complete = true;  // every criterion met (false: a budget ran out, or a failure)
     std::string failure;              // CGAL's message where the mesher failed an assertion, else empty
     // The step at which the failure left the triangulation invalid (it is then cleared), or -1.
     long long broken_at = -1;
+    bool stalled = false;         // stopped by the step bound: steps that added no point
+    bool beyond_budget = false;   // refused: the estimate is beyond max_points (nothing done)
+    bool unscalable = false;      // scaled back, the mesh broke (added points fell among subnormals)
+    double estimated_points = 0;  // the size bounds' estimate of the final number of points
 };
 
 // An input segment by its end points (vertex indices, lower first) and the source it reports.
@@ -173,8 +197,10 @@ class ConstrainedCore {
     // Inserts the n points and the s segments (pairs of indices into the points, already
     // checked). vertex_of_point as for DelaunayCore. Segment t is reported as the source of
     // its pieces as sources[t], or t when sources is null.
+    // progress, when set, is called with the points and segments inserted so far, every few
+    // milliseconds; it may throw to stop (the core must then be discarded).
     void build(const double* xy, std::size_t n, const Index* segments, std::size_t s, Index* vertex_of_point,
-               const Index* sources = nullptr);
+               const Index* sources = nullptr, const Progress& progress = {});
 
     // Pairs of segments that cross or overlap (distinct segments only), lowest first.
     std::vector<Crossing> crossings() const;
@@ -202,14 +228,13 @@ class ConstrainedCore {
     // to max_points points. Returns whether every constrained edge conforms.
     bool make_conforming(bool gabriel, std::size_t max_points);
 
-    // Refines the domain with CGAL's Delaunay_mesher_2: smallest angle at least min_angle
-    // degrees, and where bounds are positive, areas and edge lengths below them. Stops after
-    // max_points points in all. Then lloyd_iterations of Lloyd smoothing. With a size bound,
-    // the domain is first seeded with a triangular lattice just inside the bound, so the
-    // mesher only has to repair what the lattice leaves near the boundary. At most max_steps
-    // mesher steps (0: a bound from max_points).
-    RefineResult refine(double min_angle, double max_area, double max_edge, std::size_t max_points,
-                        int lloyd_iterations, std::size_t max_steps = 0);
+    // Refines the domain with CGAL's Delaunay_mesher_2 (RefineParameters says to what). With a
+    // size bound, the domain is first seeded with a triangular lattice just inside the bound (or
+    // as fine as the point budget allows), so the mesher only has to repair what the lattice
+    // leaves near the boundary.
+    RefineResult refine(const RefineParameters& parameters, const RefinePoll& poll = {});
+    // CGAL's validity check (structure, counter-clockwise faces), and every point finite.
+    bool is_valid() const;
 
   private:
     using Vertex_handle = Cdt::Vertex_handle;
@@ -218,18 +243,34 @@ class ConstrainedCore {
     const Cdt& tri() const { return plus_ ? static_cast<const Cdt&>(ct_) : plain_; }
     // Moves the triangulation into ct_ and registers its constraints in the hierarchy.
     void promote();
+    // Reports segment q of the insertion order as progress n + q, every kSegmentsPerPoll.
+    struct SegmentPoll {
+        static constexpr std::size_t kSegmentsPerPoll = 4096;
+        const Progress& progress;
+        std::size_t n;
+        void operator()(std::size_t q) const {
+            if (progress && q % kSegmentsPerPoll == 0 && q > 0) progress(n + q);
+        }
+        // For inserting the points a second time: polls, reporting n.
+        Progress again() const {
+            if (!progress) return {};
+            return [this](std::size_t) { progress(n); };
+        }
+    };
     void build_plus(const double* xy, std::size_t n, const Index* segments,
-                    const std::vector<std::size_t>& order, Index* vertex_of_point);
+                    const std::vector<std::size_t>& order, Index* vertex_of_point, const SegmentPoll& poll);
     void build_snapped(const double* xy, std::size_t n, const Index* segments,
-                       const std::vector<std::size_t>& order, Index* vertex_of_point);
+                       const std::vector<std::size_t>& order, Index* vertex_of_point,
+                       const SegmentPoll& poll);
     void pieces(std::vector<std::tuple<Index, Index, Index>>& out) const;
     // mark_domain without the lock, and again with the rule and seeds it was given.
     std::vector<Index> mark_domain_unlocked(DomainRule rule, const double* seeds, std::size_t h);
     void mark_domain_again() { mark_domain_unlocked(rule_, hole_seeds_.data(), hole_seeds_.size() / 2); }
     void number_rows();
     void number_added_points();
-    void seed_lattice(double spacing, std::size_t max_points);
+    void seed_lattice(double spacing, std::size_t max_points, const std::function<void()>& poll);
     void constrain_hull();
+    bool valid_unlocked() const;  // CGAL's check (structure, counter-clockwise faces), finite points
     std::vector<Point> domain_seeds() const;  // a point inside each region of the domain
     Index source_of_constraint(Vertex_handle front, Vertex_handle back) const;
     std::vector<Index> sources_of_edge(Vertex_handle a, Vertex_handle b) const;
@@ -258,8 +299,8 @@ class ConstrainedCore {
 // assertion after it has broken the triangulation: then the steps before are replayed on a fresh
 // copy (the mesher is deterministic), or, should that break too, the copy stays unrefined.
 // result.failure then holds CGAL's message and result.refinement_complete is false.
-std::unique_ptr<ConstrainedCore> refined_copy(const ConstrainedCore& base, double min_angle, double max_area,
-                                              double max_edge, std::size_t max_points, int lloyd_iterations,
-                                              RefineResult& result);
+// What is returned is checked valid after a failure.
+std::unique_ptr<ConstrainedCore> refined_copy(const ConstrainedCore& base, const RefineParameters& parameters,
+                                              const RefinePoll& poll, RefineResult& result);
 
 }  // namespace pydelaunay

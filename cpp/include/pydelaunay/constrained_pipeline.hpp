@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -51,7 +52,9 @@ struct ConstrainedOptions {
     std::vector<double> holes;  // hole seeds, (x, y) interleaved
     bool refine = false;        // then ConstrainedCore::refine with the parameters below
     double min_angle = 20.0, max_area = 0.0, max_edge = 0.0;  // bounds <= 0: none
-    std::optional<std::size_t> max_points;  // in all; none: the points built + kMaxAddedPoints
+    // In all. None: the points built + kMaxAddedPoints, and bounds that need more are refused
+    // (std::invalid_argument naming the bound and the estimate) before any work.
+    std::optional<std::size_t> max_points;
     int lloyd_iterations = 0;
 };
 
@@ -106,14 +109,21 @@ struct CdtResult {
     std::vector<Index> holes_outside_domain;  // hole seeds that removed nothing
     bool conforming_complete = true;          // every constrained edge conforms (when asked)
     bool refinement_complete = true;          // every criterion met within the budget
+    bool refinement_stalled = false;          // stopped after steps that added no point
     std::string refine_failure;               // CGAL's message where its mesher failed, else empty
 };
+
+// Called every few milliseconds of the pipeline with the work done and the work estimated, in
+// points and segments inserted plus points added by refinement; it may throw to stop (a Ctrl-C):
+// the exception leaves the pipeline, and nothing it made survives.
+using PipelineProgress = std::function<void(std::size_t done, std::size_t total)>;
 
 // The constrained pipeline, for ConstrainedDelaunay and the polygon batch alike: builds the n
 // points and s segments (index pairs, already checked; segment t reported as the source of its
 // pieces as sources[t], or t without sources), raises IntersectingConstraints on crossings when
 // asked, makes the edges conforming, marks the domain, and refines it.
 CdtResult triangulate_constrained(const double* xy, std::size_t n, const Index* segments, std::size_t s,
-                                  const Index* sources, const ConstrainedOptions& options);
+                                  const Index* sources, const ConstrainedOptions& options,
+                                  const PipelineProgress& progress = {});
 
 }  // namespace pydelaunay

@@ -243,8 +243,8 @@ class _StreamProgress(Progress):
 
     chunk_start = 0
 
-    def __call__(self, done: int) -> None:
-        super().__call__(self.chunk_start + done)
+    def __call__(self, done: int, total: int | None = None) -> None:
+        super().__call__(self.chunk_start + done, total)
 
 
 def iter_triangulate_many(
