@@ -498,3 +498,31 @@ def assert_valid_cdt(
 def region_areas(cdt: pdl.ConstrainedDelaunay) -> np.ndarray:
     """Total area of each region, sorted."""
     return np.sort(np.bincount(cdt.region, weights=cdt.areas))
+
+
+# -- comparing meshes ------------------------------------------------------------------------------
+
+CDT_ARRAYS = (
+    "points",
+    "simplices",
+    "neighbors",
+    "is_constrained",
+    "constraint_edges",
+    "constraint_source",
+    "region",
+    "vertex_of_point",
+    "points_outside_domain",
+    "areas",
+)
+
+
+def assert_same_arrays(a: Any, b: Any, names: tuple[str, ...]) -> None:
+    for name in names:
+        x, y = np.asarray(getattr(a, name)), np.asarray(getattr(b, name))
+        assert x.dtype == y.dtype and x.shape == y.shape, name
+        np.testing.assert_array_equal(x, y, err_msg=name)
+
+
+def assert_same_cdt(a: pdl.ConstrainedDelaunay, b: pdl.ConstrainedDelaunay) -> None:
+    assert_same_arrays(a, b, CDT_ARRAYS)
+    assert a.refinement_complete == b.refinement_complete

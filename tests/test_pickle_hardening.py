@@ -20,20 +20,8 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 import pydelaunay as pdl
-from cdt_helpers import run_isolated
+from cdt_helpers import CDT_ARRAYS, assert_same_arrays, assert_same_cdt, run_isolated
 
-CDT_ARRAYS = (
-    "points",
-    "simplices",
-    "neighbors",
-    "is_constrained",
-    "constraint_edges",
-    "constraint_source",
-    "region",
-    "vertex_of_point",
-    "points_outside_domain",
-    "areas",
-)
 DELAUNAY_ARRAYS = (
     "points",
     "simplices",
@@ -51,18 +39,6 @@ VORONOI_ARRAYS = ("points", "vertices", "ridge_points", "ridge_vertices", "point
 
 def round_trip(x: Any) -> Any:
     return pickle.loads(pickle.dumps(x))
-
-
-def assert_same_arrays(a: Any, b: Any, names: tuple[str, ...]) -> None:
-    for name in names:
-        x, y = np.asarray(getattr(a, name)), np.asarray(getattr(b, name))
-        assert x.dtype == y.dtype and x.shape == y.shape, name
-        np.testing.assert_array_equal(x, y, err_msg=name)
-
-
-def assert_same_cdt(a: pdl.ConstrainedDelaunay, b: pdl.ConstrainedDelaunay) -> None:
-    assert_same_arrays(a, b, CDT_ARRAYS)
-    assert a.refinement_complete == b.refinement_complete
 
 
 # -- the objects ---------------------------------------------------------------------------------

@@ -52,6 +52,13 @@ void raise_on_crossings(const ConstrainedCore& core) {
     throw IntersectingConstraints(message);
 }
 
+// n with a comma between groups of three digits, as Python's f"{n:,}".
+std::string grouped(std::size_t n) {
+    std::string digits = std::to_string(n);
+    for (std::size_t at = digits.size(); at > 3; at -= 3) digits.insert(at - 3, ",");
+    return digits;
+}
+
 // The refusal of bounds that need more points than the default budget, naming the bound that
 // asks for the smaller triangles.
 [[noreturn]] void throw_beyond_budget(const ConstrainedOptions& options, double estimate,
@@ -64,7 +71,7 @@ void raise_on_crossings(const ConstrainedCore& core) {
     char digits[32];
     std::snprintf(digits, sizeof digits, "%.2g", estimate);
     throw std::invalid_argument(bound + " asks for about " + digits +
-                                " points, more than the default point budget (" + std::to_string(budget) +
+                                " points, more than the default point budget (" + grouped(budget) +
                                 "): pass max_points to refine up to a budget, or choose a larger bound");
 }
 

@@ -26,6 +26,8 @@ namespace pydelaunay {
 namespace {
 
 using Face_handle = ConstrainedTriangulation::Face_handle;
+// The lattice's poll period, in points located or inserted (a few milliseconds).
+constexpr std::size_t kLatticePerPoll = 8192;
 using Vertex_handle = ConstrainedTriangulation::Vertex_handle;
 
 // CGAL's angle-and-edge-length criteria with an area bound on top: a triangle larger than
@@ -239,7 +241,7 @@ void ConstrainedCore::seed_lattice(double spacing, std::size_t max_points,
         for (std::size_t row = 0; ymin + row * row_height < ymax; ++row) {
             const double y = ymin + (row + 0.5) * row_height;
             for (double x = xmin + (row % 2 ? 0.5 : 0.0) * spacing + 0.25 * spacing; x < xmax; x += spacing) {
-                if (poll && ++candidates % (1 << 16) == 0) poll();
+                if (poll && ++candidates % kLatticePerPoll == 0) poll();
                 const Point p(x, y);
                 const Face_handle f = ct_.locate(p, hint);
                 if (ct_.is_infinite(f)) continue;
@@ -265,6 +267,7 @@ void ConstrainedCore::seed_lattice(double spacing, std::size_t max_points,
     // none: that vertex may be on the boundary.)
     Face_handle hint;
     for (std::uint32_t k : hilbert_order(xy.data(), xy.size() / 2)) {
+        if (poll && ++candidates % kLatticePerPoll == 0) poll();
         const std::size_t before = ct_.number_of_vertices();
         const Vertex_handle v = ct_.insert(point_at(xy.data(), k), hint);
         hint = v->face();

@@ -201,6 +201,7 @@ def triangulate_many_polygons(
     min_angle: float | None = None,
     max_area: float | None = None,
     max_edge: float | None = None,
+    max_points: int | None = None,
     workers: int | None = None,
     errors: Errors = "raise",
     progress: ProgressArg = False,
@@ -230,8 +231,13 @@ def triangulate_many_polygons(
     min_angle, max_area, max_edge : float, optional
         Refine every mesh (CGAL's Delaunay mesher) when any is given; ``min_angle`` is then
         20 degrees unless given.
+    max_points : int, optional
+        The point budget of each polygon's refinement, as ``refine(max_points=...)``: without
+        it, a polygon whose bounds need more than 10 million added points is a ValueError for
+        that polygon (collected with ``errors="collect"``).
     workers, errors, progress
-        As for :func:`triangulate_many`; error messages name ``polygons[k]``.
+        As for :func:`triangulate_many`; error messages name ``polygons[k]``. Ctrl-C stops
+        within a fraction of a second, refinements included.
 
     Examples
     --------
@@ -246,12 +252,18 @@ def triangulate_many_polygons(
     nworkers = _workers(workers)
     options = _options(domain="nesting", conforming=conforming, on_intersection=on_intersection)
     if (min_angle, max_area, max_edge) != (None, None, None):
-        _refinement(options, 20.0 if min_angle is None else min_angle, max_area, max_edge)
+        _refinement(
+            options, 20.0 if min_angle is None else min_angle, max_area, max_edge, 0, max_points
+        )
         _warn_above_guarantee(
             options.min_angle,
-            f"{_core.MAX_ADDED_POINTS:,} added points per polygon",
+            f"{_core.MAX_ADDED_POINTS:,} added points per polygon"
+            if max_points is None
+            else f"{options.max_points:,} points per polygon",
             stacklevel=3,
         )
+    elif max_points is not None:
+        raise ValueError("max_points bounds refinement: give min_angle, max_area or max_edge too")
     rings = pack_rings(polygons, polygon_parts, lambda k: f"polygons[{k}]: ")
     packed = _Packed(rings.points, rings.offsets, 0, errors)
     for k, error in rings.bad.items():
