@@ -10,6 +10,7 @@ from __future__ import annotations
 import re
 import warnings
 from fractions import Fraction
+from typing import Any
 
 import numpy as np
 import pytest
@@ -397,11 +398,7 @@ def test_multipolygons_agree_with_shapely(parts) -> None:
 # -- ConstrainedDelaunay with segments -------------------------------------------------------------
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="the nesting domain keeps a segment given twice once (issue 11): a hole that shares "
-    "edges with the exterior vanishes; the domain marking is ConstrainedCore's C++",
-)
+@pytest.mark.filterwarnings("ignore:points:UserWarning")  # the corner hole takes a corner
 @pytest.mark.parametrize(
     "hole",
     [SHARED["corner hole"], SHARED["one edge shared"]],
@@ -413,6 +410,120 @@ def test_nesting_domain_counts_shared_segments(hole) -> None:
     points, segments = pslg([np.asarray(r, dtype=float) for r in (SQUARE2, hole)])
     cdt = pdl.ConstrainedDelaunay(points, segments, domain="nesting")
     assert cdt.areas.sum() == pytest.approx(4.0 - shapely.Polygon(hole).area)
+
+
+def even_odd(rings: list[np.ndarray]) -> shapely.Geometry:
+    """What the nesting rule means for closed rings: the points inside an odd number of them
+    (each ring as often as it is given), the symmetric difference of their polygons. Built from
+    the faces of the rings' arrangement (shapely's noding, then polygonize), each kept when a
+    point inside it is in an odd number of rings: GEOS's overlay of a symmetric difference can
+    come out invalid, with a negative area, for rings crossing at many points."""
+    polygons = [shapely.Polygon(r) for r in rings]
+    noded = shapely.union_all([shapely.LinearRing(r) for r in rings])
+    faces = shapely.get_parts(shapely.polygonize(shapely.get_parts(noded)))
+    odd = [
+        face
+        for face in faces
+        if sum(p.contains(face.point_on_surface()) for p in polygons) % 2 == 1
+    ]
+    return shapely.MultiPolygon(odd)
+
+
+def nesting(rings: list[np.ndarray], **kwargs: Any) -> pdl.ConstrainedDelaunay:
+    points, segments = pslg(rings)
+    with warnings.catch_warnings():
+        # Ring points outside the domain (a ring given twice is no boundary), crossings split.
+        warnings.simplefilter("ignore", UserWarning)
+        return pdl.ConstrainedDelaunay(points, segments, domain="nesting", **kwargs)
+
+
+def assert_nesting_is_even_odd(rings: list[np.ndarray], rel: float = 1e-12) -> None:
+    reference = even_odd(rings)
+    cdt = nesting(rings)
+    assert cdt.areas.sum() == pytest.approx(reference.area, rel=rel, abs=1e-12)
+    # Triangle by triangle: each lies in the even-odd region (its centroid does).
+    if cdt.nsimplex:
+        centroids = cdt.points[cdt.simplices].mean(axis=1)
+        inside = shapely.contains_xy(reference.buffer(1e-9), centroids[:, 0], centroids[:, 1])
+        assert inside.all(), centroids[~inside][:3]
+
+
+_CELL = st.integers(0, 6)
+_RECTANGLE = st.tuples(_CELL, _CELL, st.integers(1, 4), st.integers(1, 4), st.booleans())
+
+
+def rectangle(x: int, y: int, w: int, h: int, clockwise: bool) -> np.ndarray:
+    ring = np.array([[x, y], [x + w, y], [x + w, y + h], [x, y + h]], dtype=float)
+    return ring[::-1] if clockwise else ring
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.lists(_RECTANGLE, min_size=1, max_size=6), st.data())
+def test_nesting_domain_of_grid_rectangles_is_even_odd(rectangles, data) -> None:
+    """Integer rectangles share edges, pieces of edges and corners, cross at integer points,
+    and some are given twice: the domain is their even-odd region, exactly."""
+    rings = [rectangle(*r) for r in rectangles]
+    repeats = data.draw(st.lists(st.sampled_from(range(len(rings))), max_size=3))
+    rings += [rings[k][::-1] if k % 2 else rings[k] for k in repeats]
+    assert_nesting_is_even_odd(rings)
+
+
+@settings(max_examples=100, deadline=None)
+@given(
+    st.tuples(st.integers(2, 8), st.integers(2, 8)),
+    st.lists(
+        st.tuples(st.integers(0, 7), st.integers(0, 7), st.integers(1, 3), st.integers(1, 3)),
+        min_size=1,
+        max_size=4,
+    ),
+)
+def test_nesting_domain_holes_sharing_edges_with_the_exterior(size, holes) -> None:
+    """Holes inside an exterior rectangle, pushed against its sides: shared edges and pieces."""
+    w, h = size
+    rings = [rectangle(0, 0, w, h, False)]
+    for x, y, hw, hh in holes:
+        hw, hh = min(hw, w), min(hh, h)
+        # Snapped to the nearest side, so that every hole touches the exterior along an edge.
+        x = 0 if x < w / 2 else w - hw
+        y = min(y, h - hh)
+        rings.append(rectangle(x, y, hw, hh, True))
+    assert_nesting_is_even_odd(rings)
+
+
+_VERTEX = st.tuples(st.integers(-5, 5), st.integers(-5, 5))
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.lists(st.lists(_VERTEX, min_size=3, max_size=3, unique=True), min_size=1, max_size=5))
+def test_nesting_domain_of_triangles_is_even_odd(triangles) -> None:
+    """Random triangles (simple rings) that cross anywhere, share edges or repeat: the domain is
+    their even-odd region, to the rounding of the crossings."""
+    rings = [np.array(t, dtype=float) for t in triangles]
+    rings = [r for r in rings if shapely.Polygon(r).area > 0]
+    if not rings:
+        return
+    rings += rings[:1]  # the first one twice: it is no boundary
+    assert_nesting_is_even_odd(rings, rel=1e-9)
+
+
+def test_nesting_domain_counts_shared_segments_after_refinement() -> None:
+    """Refinement splits the shared edges and marks the domain again: the hole stays a hole."""
+    rings = [np.array(SQUARE2, dtype=float), np.array(SHARED["corner hole"], dtype=float)]
+    for mesh in (nesting(rings).refine(20.0, max_area=0.05), nesting(rings, conforming="gabriel")):
+        assert mesh.areas.sum() == pytest.approx(3.0)
+        assert mesh.find_simplex([0.5, 0.5]) == -1 and mesh.find_simplex([1.5, 1.5]) >= 0
+
+
+@pytest.mark.parametrize("times", [1, 2, 3, 4, 5])
+def test_a_ring_given_m_times_changes_the_level_by_m(times) -> None:
+    """The square given `times` times, a hole in it once: crossing the square's sides goes
+    `times` levels in, the hole one more. Odd levels are the domain."""
+    hole = np.array([[0.5, 0.5], [1, 0.5], [1, 1]])
+    cdt = nesting([np.array(SQUARE2, dtype=float)] * times + [hole])
+    square_in, hole_in = times % 2 == 1, times % 2 == 0
+    assert cdt.areas.sum() == pytest.approx(square_in * (4.0 - 0.125) + hole_in * 0.125)
+    assert (cdt.find_simplex([1.5, 1.5]) >= 0) == square_in
+    assert (cdt.find_simplex([0.8, 0.6]) >= 0) == hole_in
 
 
 # -- hole seeds on a constraint --------------------------------------------------------------------

@@ -6,6 +6,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <tuple>
+#include <unordered_map>
 
 #include "pydelaunay/insertion.hpp"
 #include "pydelaunay/snap_rounding.hpp"
@@ -37,22 +38,36 @@ Vertex_handle other_end(const Cdt::Edge& e, Vertex_handle v) {
     return a == v ? e.first->vertex(Cdt::ccw(e.second)) : a;
 }
 
-// The next vertex after v on its segment towards b, along a constrained edge: b itself, or the
+// The constrained edge from v to the next vertex on its segment towards b: b itself, or the
 // vertex strictly between them on the segment (exactly collinear while no crossing made one).
-Vertex_handle next_on_segment(const Cdt& t, Vertex_handle v, Vertex_handle b) {
-    Vertex_handle next;
+Cdt::Edge next_piece(const Cdt& t, Vertex_handle v, Vertex_handle b) {
+    Cdt::Edge next;
     auto e = t.incident_edges(v), done = e;
     do {
         if (t.is_infinite(e) || !e->first->is_constrained(e->second)) continue;
         const Vertex_handle w = other_end(*e, v);
-        if (w == b) return b;
-        if (next == Vertex_handle() &&
+        if (w == b) return *e;
+        if (next.first == Face_handle() &&
             CGAL::orientation(v->point(), w->point(), b->point()) == CGAL::COLLINEAR &&
             CGAL::collinear_are_strictly_ordered_along_line(v->point(), w->point(), b->point()))
-            next = w;
+            next = *e;
     } while (++e != done);
-    if (next == Vertex_handle()) throw std::logic_error("a segment's pieces are not on it");
+    if (next.first == Face_handle()) throw std::logic_error("a segment's pieces are not on it");
     return next;
+}
+
+Vertex_handle next_on_segment(const Cdt& t, Vertex_handle v, Vertex_handle b) {
+    return other_end(next_piece(t, v, b), v);
+}
+
+const SegmentEnds& segment_with_ends(const std::vector<SegmentEnds>& segments, Index a, Index b) {
+    const auto [lo, hi] = ordered(a, b);
+    const auto s = std::lower_bound(segments.begin(), segments.end(), std::pair{lo, hi},
+                                    [](const SegmentEnds& e, std::pair<Index, Index> key) {
+                                        return std::pair{e.lo, e.hi} < key;
+                                    });
+    if (s == segments.end() || s->lo != lo || s->hi != hi) throw std::logic_error("constraint of no segment");
+    return *s;
 }
 
 // Inserts the points as into a Delaunay triangulation, then swaps them into `target` (the data
@@ -97,15 +112,91 @@ void mark_enclosed(Cdt& tr) {
         f->set_in_domain(!f->is_in_domain() && !tr.is_infinite(f));
 }
 
-void mark_nesting(Cdt& tr) {
-    // Nesting levels, in the faces' row slot: each level is flooded from the faces that a
-    // constrained edge separates from the level before.
+// How many input segments cover each constrained edge, where that is not one: a segment given
+// twice, overlapping segments, or chains that share a piece. CGAL keeps each edge once.
+class EdgeMultiplicity {
+  public:
+    // Marks in the faces' row slot which edges were seen (mark_nesting numbers them after).
+    explicit EdgeMultiplicity(Cdt& tr) {
+        for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f) f->info().row = 0;
+    }
+
+    void add(const Cdt& tr, const Cdt::Edge& e, Index count) {
+        const Face_handle f = e.first, g = f->neighbor(e.second);
+        if ((f->info().row >> e.second & 1) == 0) {
+            f->info().row |= 1 << e.second;
+            g->info().row |= 1 << tr.mirror_index(f, e.second);
+            if (count != 1) extra_[key(e)] = count;
+        } else {
+            extra_.try_emplace(key(e), 1).first->second += count;
+        }
+    }
+
+    Index of(const Face_handle& f, int i) const {
+        if (extra_.empty()) return 1;
+        const auto it = extra_.find(key({f, i}));
+        return it == extra_.end() ? 1 : it->second;
+    }
+
+  private:
+    struct PairHash {
+        std::size_t operator()(const std::pair<const void*, const void*>& p) const {
+            const std::hash<const void*> h;
+            return h(p.first) * 0x9e3779b97f4a7c15ull ^ h(p.second);
+        }
+    };
+    static std::pair<const void*, const void*> key(const Cdt::Edge& e) {
+        const void* a = &*e.first->vertex(Cdt::cw(e.second));
+        const void* b = &*e.first->vertex(Cdt::ccw(e.second));
+        return a < b ? std::pair{a, b} : std::pair{b, a};
+    }
+    std::unordered_map<std::pair<const void*, const void*>, Index, PairHash> extra_;
+};
+
+// Plain triangulation: the pieces of each segment, found by walking along it.
+EdgeMultiplicity segment_multiplicity(Cdt& tr, const std::vector<SegmentEnds>& segments,
+                                      const std::vector<Vertex_handle>& vertex) {
+    EdgeMultiplicity out(tr);
+    for (const SegmentEnds& s : segments)
+        for (Vertex_handle v = vertex[s.lo], b = vertex[s.hi]; v != b;) {
+            const Cdt::Edge e = next_piece(tr, v, b);
+            out.add(tr, e, s.count);
+            v = other_end(e, v);
+        }
+    return out;
+}
+
+// The hierarchy: the pieces of each constraint (a segment, or its snap-rounded chain).
+EdgeMultiplicity chain_multiplicity(CT& ct, const std::vector<SegmentEnds>& segments) {
+    EdgeMultiplicity out(ct);
+    for (auto c = ct.constraints_begin(); c != ct.constraints_end(); ++c) {
+        auto v = ct.vertices_in_constraint_begin(*c), end = ct.vertices_in_constraint_end(*c);
+        auto last = end;
+        const Index count = segment_with_ends(segments, (*v)->info().index, (*--last)->info().index).count;
+        for (auto w = std::next(v); w != end; ++v, ++w) {
+            Face_handle f;
+            int i;
+            if (!ct.is_edge(*v, *w, f, i)) throw std::logic_error("a constraint's pieces are not edges");
+            out.add(ct, {f, i}, count);
+        }
+    }
+    return out;
+}
+
+// Nesting levels, in the faces' row slot: the fewest input segments crossed from outside, an edge
+// counting as often as segments cover it (so a hole sharing edges with its exterior is a hole).
+// Each level is flooded from the faces that constrained edges put there, in increasing order.
+void mark_nesting(Cdt& tr, const EdgeMultiplicity& multiplicity) {
     for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f) f->info().row = -1;
-    std::vector<Face_handle> level{tr.infinite_face()}, next, stack;
-    tr.infinite_face()->info().row = 0;
-    for (Index depth = 0; !level.empty(); ++depth) {
-        stack.swap(level);
-        next.clear();
+    std::vector<std::vector<Face_handle>> levels{{tr.infinite_face()}};
+    std::vector<Face_handle> stack;
+    for (std::size_t depth = 0; depth < levels.size(); ++depth) {
+        for (const Face_handle g : levels[depth])
+            if (g->info().row == -1) {
+                g->info().row = static_cast<Index>(depth);
+                stack.push_back(g);
+            }
+        std::vector<Face_handle>().swap(levels[depth]);
         while (!stack.empty()) {
             const Face_handle f = stack.back();
             stack.pop_back();
@@ -113,19 +204,15 @@ void mark_nesting(Cdt& tr) {
                 const Face_handle g = f->neighbor(i);
                 if (g->info().row != -1) continue;
                 if (f->is_constrained(i)) {
-                    next.push_back(g);
+                    const std::size_t to = depth + static_cast<std::size_t>(multiplicity.of(f, i));
+                    if (to >= levels.size()) levels.resize(to + 1);
+                    levels[to].push_back(g);
                 } else {
-                    g->info().row = depth;
+                    g->info().row = static_cast<Index>(depth);
                     stack.push_back(g);
                 }
             }
         }
-        level.clear();
-        for (const Face_handle g : next)
-            if (g->info().row == -1) {
-                g->info().row = depth + 1;
-                level.push_back(g);
-            }
     }
     // Every face has a level: the infinite ones are at 0, outside.
     for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f)
@@ -174,7 +261,10 @@ void ConstrainedCore::build(const double* xy, std::size_t n, const Index* segmen
     segments_.clear();
     std::vector<std::size_t> order;
     for (std::size_t k = 0; k < s; ++k) {
-        if (k > 0 && keys[k].first == keys[k - 1].first) continue;
+        if (k > 0 && keys[k].first == keys[k - 1].first) {
+            ++segments_.back().count;
+            continue;
+        }
         const std::size_t t = keys[k].second;
         order.push_back(t);
         segments_.push_back({Index(keys[k].first >> 32), Index(keys[k].first & 0xffffffffu),
@@ -270,14 +360,7 @@ void ConstrainedCore::promote() {
 }
 
 Index ConstrainedCore::source_of_constraint(Vertex_handle front, Vertex_handle back) const {
-    const auto [lo, hi] = ordered(front->info().index, back->info().index);
-    const auto s = std::lower_bound(segments_.begin(), segments_.end(), std::pair{lo, hi},
-                                    [](const SegmentEnds& e, std::pair<Index, Index> key) {
-                                        return std::pair{e.lo, e.hi} < key;
-                                    });
-    if (s == segments_.end() || s->lo != lo || s->hi != hi)
-        throw std::logic_error("constraint of no segment");
-    return s->source;
+    return segment_with_ends(segments_, front->info().index, back->info().index).source;
 }
 
 std::vector<Index> ConstrainedCore::sources_of_edge(Vertex_handle a, Vertex_handle b) const {
@@ -385,7 +468,8 @@ std::vector<Index> ConstrainedCore::mark_domain_unlocked(DomainRule rule, const 
             mark_enclosed(tr);
             break;
         case DomainRule::nesting:
-            mark_nesting(tr);
+            mark_nesting(tr, plus_ ? chain_multiplicity(ct_, segments_)
+                                   : segment_multiplicity(plain_, segments_, input_vertex_));
             break;
     }
     // Seeds are located first: one that lies in a hole another seed removes is not useless.

@@ -159,9 +159,11 @@ struct RefineResult {
     long long broken_at = -1;
 };
 
-// An input segment by its end points (vertex indices, lower first) and the source it reports.
+// An input segment by its end points (vertex indices, lower first) and the source it reports;
+// count: how many input segments have these ends (the nesting domain crosses each).
 struct SegmentEnds {
     Index lo, hi, source;
+    Index count = 1;
 };
 
 class ConstrainedCore {
