@@ -83,6 +83,38 @@ PolygonBatch triangulate_polygons_binding(const PointArray& points, const Offset
     return triangulate_polygons(polygons, segments.data(), segment_offsets.data(), options, workers, poll);
 }
 
+void check_batch_triangles_binding(const PointArray& points, const OffsetArray& point_offsets,
+                                   const std::optional<MaskArray>& skip, const IndexArray& simplices,
+                                   const OffsetArray& simplex_offsets, const IndexArray& neighbors) {
+    const RaggedSets sets = ragged_sets(points, point_offsets, skip);
+    if (simplices.ndim() != 2 || simplices.shape(1) != 3)
+        throw std::invalid_argument("simplices must have shape (r, 3)");
+    if (neighbors.ndim() != 2 || neighbors.shape(0) != simplices.shape(0) || neighbors.shape(1) != 3)
+        throw std::invalid_argument("neighbors must have the shape of simplices");
+    const Offset* offsets = simplex_offsets.data();
+    if (simplex_offsets.ndim() != 1 || static_cast<std::size_t>(simplex_offsets.shape(0)) != sets.count + 1 ||
+        offsets[0] != 0 || offsets[sets.count] != simplices.shape(0))
+        throw std::invalid_argument("simplex_offsets must run from 0 to len(simplices), one per set");
+    for (std::size_t k = 0; k < sets.count; ++k)
+        if (offsets[k + 1] < offsets[k]) throw std::invalid_argument("simplex_offsets must not decrease");
+    without_gil([&] { check_batch_triangles(sets, simplices.data(), offsets, neighbors.data()); });
+}
+
+void check_vertex_of_point_binding(const std::string& name, const IndexArray& vertex_of_point,
+                                   const OffsetArray& offsets, const std::optional<MaskArray>& skip) {
+    if (vertex_of_point.ndim() != 1 || offsets.ndim() != 1 || offsets.shape(0) < 1 ||
+        offsets.data()[0] != 0 || offsets.data()[offsets.shape(0) - 1] != vertex_of_point.shape(0))
+        throw std::invalid_argument(name + ": offsets must run from 0 to its length");
+    const auto sets = static_cast<std::size_t>(offsets.shape(0) - 1);
+    for (std::size_t k = 0; k < sets; ++k)
+        if (offsets.data()[k + 1] < offsets.data()[k])
+            throw std::invalid_argument("offsets must not decrease");
+    if (skip && (skip->ndim() != 1 || static_cast<std::size_t>(skip->shape(0)) != sets))
+        throw std::invalid_argument("skip must have one entry per set");
+    const std::uint8_t* skipped = skip ? skip->data() : nullptr;
+    without_gil([&] { check_vertex_of_point(name, vertex_of_point.data(), offsets.data(), sets, skipped); });
+}
+
 void bind_polygon_batch(py::module_& m) {
     py::class_<PolygonBatch> cls(m, "PolygonBatch");
     def_array(cls, "vertex_of_point", &PolygonBatch::vertex_of_point, 1,
@@ -127,6 +159,13 @@ void bind_batch(py::module_& m) {
           py::arg("segment_offsets").noconvert(), py::arg("skip").noconvert() = py::none(),
           py::arg("options"), py::arg("workers") = 0, py::arg("progress") = py::none(),
           py::arg("check_interrupts") = false);
+    m.def("check_batch_triangles", &check_batch_triangles_binding, py::arg("points").noconvert(),
+          py::arg("point_offsets").noconvert(), py::arg("skip").noconvert(), py::arg("simplices").noconvert(),
+          py::arg("simplex_offsets").noconvert(), py::arg("neighbors").noconvert(),
+          "Raises ValueError unless a pickled batch's triangles are as the batches make them.");
+    m.def("check_vertex_of_point", &check_vertex_of_point_binding, py::arg("name"),
+          py::arg("vertex_of_point").noconvert(), py::arg("offsets").noconvert(), py::arg("skip").noconvert(),
+          "Raises ValueError unless a pickled batch's vertex_of_point names kept points of its set.");
     m.def("worker_count", &worker_count, py::arg("requested"),
           "Threads a batch uses for `requested` workers: every core for 0.");
 }

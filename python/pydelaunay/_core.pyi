@@ -427,6 +427,23 @@ def triangulate_many(
     progress: Callable[[int], object] | None = None,
     check_interrupts: bool = False,
 ) -> DelaunayBatch: ...
+def check_batch_triangles(
+    points: NDArray[np.float64],
+    point_offsets: NDArray[np.int64],
+    skip: NDArray[np.uint8] | None,
+    simplices: NDArray[np.int32],
+    simplex_offsets: NDArray[np.int64],
+    neighbors: NDArray[np.int32],
+) -> None:
+    """Raises ValueError unless a pickled batch's triangles are as the batches make them."""
+
+def check_vertex_of_point(
+    name: str,
+    vertex_of_point: NDArray[np.int32],
+    offsets: NDArray[np.int64],
+    skip: NDArray[np.uint8] | None,
+) -> None:
+    """Raises ValueError unless a pickled batch's vertex_of_point names kept points of its set."""
 
 class ErrorKind(_Enum):
     # The member named value hides the enumerations' value property (as at runtime).

@@ -423,12 +423,13 @@ def as_index_array(
     x: Any,
     name: str,
     width: int | None,
-    low: int | NDArray[np.int64] = 0,
+    low: int | NDArray[np.int64] | None = 0,
     high: int | NDArray[np.int64] | None = None,
     dtype: type[np.integer[Any]] = np.int32,
 ) -> NDArray[Any]:
     """``x`` as a C-contiguous integer array of shape (r,) (``width`` None) or (r, width) whose
-    row i lies in ``[low[i], high[i])`` (bounds per row, or one for all)."""
+    row i lies in ``[low[i], high[i])`` (bounds per row, or one for all; ``low`` None: any
+    value of ``dtype``, the caller checks the rows)."""
     raw = np.asarray(x)
     if raw.dtype.kind not in "iu":
         raise TypeError(f"{name} must be an integer array, got {raw.dtype} values")
@@ -439,6 +440,8 @@ def as_index_array(
     if raw.size and (raw.min() < info.min or raw.max() > info.max):
         raise ValueError(f"{name} has a value beyond {dtype.__name__}")
     values = np.ascontiguousarray(raw, dtype=dtype)
+    if low is None:
+        return values
     lo = np.asarray(low) if width is None else np.asarray(low).reshape(-1, 1)
     bad = values < lo
     if high is not None:
@@ -476,34 +479,3 @@ def as_flags(x: Any, name: str, shape: tuple[int, ...]) -> NDArray[np.bool_]:
     if raw.shape != shape:
         raise ValueError(f"{name} must have shape {shape}, got shape {raw.shape}")
     return np.ascontiguousarray(raw)
-
-
-def check_triangles(
-    simplices: NDArray[np.int32], neighbors: NDArray[np.int32], name: str = "simplices"
-) -> None:
-    """Raise unless each triangle has three different corners and ``neighbors`` pairs up: the
-    triangle across each edge holds that edge, the other way round, and has this one across
-    it. The compiled helpers
-    walk the triangles by these two arrays, trusting both; the index ranges are checked
-    already."""
-    s, nb = simplices, neighbors
-    same = (s[:, 0] == s[:, 1]) | (s[:, 1] == s[:, 2]) | (s[:, 0] == s[:, 2])
-    if same.any():
-        raise ValueError(f"{name} has a triangle with a repeated corner at row {_first_row(same)}")
-    j, i = np.nonzero(nb >= 0)
-    j = j.astype(np.int32)
-    other = nb[j, i]
-    # Where this triangle is across from the other, the edge runs the other way round there
-    # (both counter-clockwise): the other's next corners are this one's b then a.
-    k = np.argmax(nb[other] == j[:, None], axis=1)
-    bad = (
-        (nb[other, k] != j)
-        | (s[other, (k + 1) % 3] != s[j, (i + 2) % 3])
-        | (s[other, (k + 2) % 3] != s[j, (i + 1) % 3])
-    )
-    if bad.any():
-        row = int(j[np.argmax(bad)])
-        raise ValueError(
-            f"neighbors does not match {name} at row {row} (the triangle across an edge must "
-            "share it and have this one across it)"
-        )

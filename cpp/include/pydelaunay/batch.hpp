@@ -54,6 +54,22 @@ struct DelaunayBatch {
 // every core); poll as for run_blocks, with the number of sets done.
 DelaunayBatch triangulate_many(const RaggedSets& sets, unsigned workers, const BatchPoll& poll);
 
+// Checks a pickled batch's triangles as triangulate_many and triangulate_polygons make them (the
+// compiled helpers index by them, trusting them): the points of every set not skipped are
+// finite; in every set, each triangle has three different corners among its points, and its
+// neighbours (-1 or its set's rows, local) pair up: the triangle across an edge holds that edge
+// the other way round and has this one across it. simplices and neighbors are (r, 3) with the
+// simplex_offsets (sets.count + 1 entries, from 0 to r, not decreasing: checked already). Throws
+// std::invalid_argument naming the array, its first bad row (batch-wide) and the set.
+void check_batch_triangles(const RaggedSets& sets, const Index* simplices, const Offset* simplex_offsets,
+                           const Index* neighbors);
+
+// Checks a pickled batch's vertex_of_point (local indices; set k is [offsets[k], offsets[k + 1])):
+// in a set not skipped, each point's entry is a kept point no higher than it; elsewhere -1 too.
+// Throws std::invalid_argument naming the array (`name`), the row and the set.
+void check_vertex_of_point(const std::string& name, const Index* vertex_of_point, const Offset* offsets,
+                           std::size_t sets, const std::uint8_t* skip);
+
 struct PolygonBatch {
     std::vector<Index> vertex_of_point;        // per input point, local to its polygon
     RaggedRows<double> added_points;           // width 2: the points CGAL added, per polygon

@@ -11,7 +11,7 @@ from numpy.typing import NDArray
 
 from .. import _core
 from .._arrays import IndexArray, OffsetArray, _frozen
-from .._validation import as_index_array, as_int, as_offsets, check_triangles, state_field
+from .._validation import as_index_array, as_int, as_offsets, state_field
 from ._packing import _Packed
 
 B = TypeVar("B", bound="_Batch")
@@ -150,29 +150,25 @@ class _Batch:
                 f"points must be a float64 array of shape (N, 2), got {points.dtype} of shape "
                 f"{points.shape}"
             )
+        points = np.ascontiguousarray(points)
         point_offsets = as_offsets(arrays["point_offsets"], "point_offsets", sets, len(points))
-        npoints = np.diff(point_offsets)
-        finite = np.isfinite(points).all(axis=1) | ~np.repeat(ok, npoints)
-        if not finite.all():
-            row = int(np.argmin(finite))
-            raise ValueError(f"points has a non-finite coordinate at row {row}")
         simplices = np.asarray(arrays["simplices"])
         simplex_offsets = as_offsets(
             arrays["simplex_offsets"], "simplex_offsets", sets, len(simplices)
         )
-        nsimplex = np.diff(simplex_offsets)
-        simplices = as_index_array(simplices, "simplices", 3, 0, np.repeat(npoints, nsimplex))
-        neighbors = as_index_array(
-            arrays["neighbors"], "neighbors", 3, -1, np.repeat(nsimplex, nsimplex)
-        )
+        # Types and shapes here; the rows (finite points, indices in their set's range, the
+        # neighbours' pairing) in one compiled pass, as the constructors make them.
+        simplices = as_index_array(simplices, "simplices", 3, None)
+        neighbors = as_index_array(arrays["neighbors"], "neighbors", 3, None)
         if neighbors.shape != simplices.shape:
             raise ValueError(f"neighbors must have shape {simplices.shape}, got {neighbors.shape}")
-        # One check over the whole batch, in batch-wide indices.
-        wide = np.int32 if max(len(points), len(simplices)) < 2**31 else np.int64
-        first_row = np.repeat(simplex_offsets[:-1].astype(wide), nsimplex)[:, None]
-        check_triangles(
-            simplices + np.repeat(point_offsets[:-1].astype(wide), nsimplex)[:, None],
-            np.where(neighbors >= 0, neighbors + first_row, -1),
+        _core.check_batch_triangles(
+            points,
+            point_offsets,
+            np.logical_not(ok).view(np.uint8),
+            simplices,
+            simplex_offsets,
+            neighbors,
         )
         return {
             **arrays,
@@ -238,14 +234,8 @@ def _checked_vertex_of_point(
 ) -> IndexArray:
     """A batch's pickled ``vertex_of_point`` (local indices, with ``offsets``): in a set with a
     result, each point's entry is a kept point no higher than it (-1 allowed elsewhere)."""
-    sizes = np.diff(offsets)
-    local = np.arange(offsets[-1]) - np.repeat(offsets[:-1], sizes)
-    row_ok = np.repeat(ok, sizes)
-    v = as_index_array(x, name, None, np.where(row_ok, 0, -1), local + 1)
+    v = as_index_array(x, name, None, None)
     if len(v) != offsets[-1]:
         raise ValueError(f"{name} must have {offsets[-1]} entries, got {len(v)}")
-    first = np.repeat(offsets[:-1], sizes)
-    kept = np.where(row_ok, v[np.maximum(v, 0) + first] == v, True)
-    if not kept.all():
-        raise ValueError(f"{name} names a point that is not kept at row {int(np.argmin(kept))}")
+    _core.check_vertex_of_point(name, v, offsets, np.logical_not(ok).view(np.uint8))
     return v
