@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import copy
 import pickle
+import re
 import warnings
 from pathlib import Path
 from typing import Any
@@ -492,3 +493,39 @@ def test_tampered_states_name_the_field_and_row(
     state[field] = value(state[field])
     with pytest.raises(ValueError, match=message):
         object.__new__(type(obj)).__setstate__(state)
+
+
+@pytest.mark.parametrize("kind", ["DelaunayBatch", "PolygonBatch"])
+@pytest.mark.parametrize(
+    ("field", "damage", "message"),
+    [
+        ("points", lambda a, row: a.__setitem__((row, 1), np.inf), "points has a non-finite"),
+        ("simplices", lambda a, row: a.__setitem__((row, 2), 10**6), "simplices has an index"),
+        ("simplices", lambda a, row: a.__setitem__((row, 2), a[row, 0]), "repeated corner"),
+        ("neighbors", lambda a, row: a.__setitem__((row, 0), 10**6), "neighbors has an index"),
+        ("neighbors", lambda a, row: a.__setitem__(row, a[row, [1, 2, 0]]), "does not match"),
+        ("vertex_of_point", lambda a, row: a.__setitem__(row, row + 5), "vertex_of_point has"),
+    ],
+)
+def test_a_tampered_batch_row_is_named_with_its_set(kind, field, damage, message) -> None:
+    """The compiled check names the batch-wide row it found and the set that row is in: a
+    row of the largest set, damaged one way at a time, the other sets good."""
+    batch = delaunay_batch() if kind == "DelaunayBatch" else polygon_batch()
+    state = batch.__getstate__()
+    offsets = state[
+        "simplex_offsets"
+        if field in ("simplices", "neighbors")
+        else "input_offsets"
+        if field == "vertex_of_point" and kind == "PolygonBatch"
+        else "point_offsets"
+    ]
+    k = int(np.argmax(np.diff(offsets)))
+    row = int(offsets[k]) + 1
+    values = np.array(state[field])
+    damage(values, row)
+    state[field] = values
+    fresh = object.__new__(type(batch))
+    with pytest.raises(ValueError, match=rf"{message}.* at row (\d+) \(set {k}\)") as info:
+        fresh.__setstate__(state)
+    found = re.search(r"at row (\d+)", str(info.value))
+    assert found is not None and offsets[k] <= int(found.group(1)) < offsets[k + 1]

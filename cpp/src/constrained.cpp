@@ -116,6 +116,8 @@ void mark_enclosed(Cdt& tr) {
 // twice, overlapping segments, or chains that share a piece. CGAL keeps each edge once.
 class EdgeMultiplicity {
   public:
+    // Every constrained edge is one segment's.
+    EdgeMultiplicity() = default;
     // Marks in the faces' row slot which edges were seen (mark_nesting numbers them after).
     explicit EdgeMultiplicity(Cdt& tr) {
         for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f) f->info().row = 0;
@@ -231,6 +233,7 @@ ConstrainedCore::ConstrainedCore(const ConstrainedCore& other) {
     hole_seeds_ = other.hole_seeds_;
     next_index_ = other.next_index_;
     segments_ = other.segments_;
+    single_edge_segments_ = other.single_edge_segments_;
     rows_.assign(other.rows_.size(), Face_handle());
     for (auto f = tri().finite_faces_begin(); f != tri().finite_faces_end(); ++f)
         if (f->info().row >= 0 && static_cast<std::size_t>(f->info().row) < rows_.size())
@@ -270,6 +273,7 @@ void ConstrainedCore::build(const double* xy, std::size_t n, const Index* segmen
         segments_.push_back({Index(keys[k].first >> 32), Index(keys[k].first & 0xffffffffu),
                              sources ? sources[t] : Index(t)});
     }
+    single_edge_segments_ = segments_.size() == s;
     std::sort(order.begin(), order.end());
 
     plus_ = false;
@@ -282,6 +286,8 @@ void ConstrainedCore::build(const double* xy, std::size_t n, const Index* segmen
             // Most segments of a fine ring are Delaunay edges already: marking them is 3x
             // faster than the general insertion.
             if (plain_.is_edge(a, b, f, i)) {
+                // Already constrained: a longer segment runs along it.
+                if (f->is_constrained(i)) single_edge_segments_ = false;
                 f->set_constraint(i, true);
                 f->neighbor(i)->set_constraint(plain_.mirror_index(f, i), true);
                 continue;
@@ -289,6 +295,8 @@ void ConstrainedCore::build(const double* xy, std::size_t n, const Index* segmen
             plain_.insert_constraint(a, b);
             // The pieces of crossing constraints need the hierarchy to be told apart.
             if (plain_.crossed()) return build_snapped(xy, n, segments, order, vertex_of_point);
+            // Through a vertex on it, or along constrained edges: it is more than one edge.
+            if (!plain_.is_edge(a, b)) single_edge_segments_ = false;
         }
         return;
     }
@@ -469,7 +477,9 @@ std::vector<Index> ConstrainedCore::mark_domain_unlocked(DomainRule rule, const 
             break;
         case DomainRule::nesting:
             mark_nesting(tr, plus_ ? chain_multiplicity(ct_, segments_)
-                                   : segment_multiplicity(plain_, segments_, input_vertex_));
+                             : single_edge_segments_
+                                 ? EdgeMultiplicity()
+                                 : segment_multiplicity(plain_, segments_, input_vertex_));
             break;
     }
     // Seeds are located first: one that lies in a hole another seed removes is not useless.

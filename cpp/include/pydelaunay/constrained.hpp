@@ -244,6 +244,9 @@ class ConstrainedCore {
     ConstrainedTriangulation ct_;
     bool plus_ = false;
     std::vector<Vertex_handle> input_vertex_;  // plain_: the vertex of each input point
+    // plain_: every segment is one edge and no two share one, so the nesting domain need not
+    // count how many segments cover each (build() knows at little cost; a walk would not).
+    bool single_edge_segments_ = false;
     Index input_points_ = 0;
     Index next_index_ = 0;
     // One per distinct pair of end points, sorted, with the lowest input segment's source: the
