@@ -1,6 +1,6 @@
 """Constrained benchmark: pydelaunay against CGAL in C++, Triangle and PythonCDT.
 
-Two tasks; every peer works on the same input in one run.
+Three tasks; every peer works on the same input in one run.
 
 Polygonal domain. A wavy polygon, r(θ) = 1 + 0.1 sin 7θ at 100,000 sorted random angles, with a
 2,000-vertex wavy hole and 100,000 random points inside the polygon and outside the hole. In:
@@ -13,6 +13,19 @@ the domain, as vertex indices.
 - PythonCDT: ``Triangulation(AUTO, TRY_RESOLVE, 0.0)``, ``insert_vertices``, ``insert_edges``,
   ``erase_outer_triangles_and_holes``, ``triangles_array()["vertices"]``.
 - CGAL C++: ``cgal_cdt_baseline.cpp domain`` (best of R, in process; see its header).
+
+Segment soups with crossings. s segments of length about L in the unit square (random end
+points a, and b = a + L (u - 0.5) for u uniform in [0, 1)^2): 10,000 of length 0.02 and 100,000
+of length 0.004. In: the 2 s end points and the segments; out: every triangle of the hull,
+crossing points included. Each peer inserts the crossings its own way:
+
+- pydelaunay: ``pdl.ConstrainedDelaunay(points, segments).simplices``: the crossings computed
+  exactly and the arrangement snap rounded (every piece within a rounding cell of its segment).
+- triangle: ``triangle.triangulate({"vertices", "segments"}, "pc")["triangles"]`` (``c`` keeps
+  the hull's triangles, which ``p`` alone eats): each crossing computed in floating point as a
+  segment meets it.
+- CGAL C++: ``cgal_cdt_baseline.cpp soup``, ``Constrained_Delaunay_triangulation_2`` with
+  ``Exact_predicates_tag``: each crossing computed in doubles as a constraint meets it.
 
 Refinement. The unit square meshed to a smallest angle of 20.6° and about 1.2 million
 triangles. Peers meet an area bound: pydelaunay
@@ -28,6 +41,9 @@ Python peers report the median of R runs. Usage::
     python benchmarks/bench_constrained.py                # 100k polygon, 2k hole, 100k points; 1.2M
     python benchmarks/bench_constrained.py --quick        # 10k polygon, 200 hole, 10k points; 100k
     python benchmarks/bench_constrained.py --repeat 3 --json constrained.json
+    python benchmarks/bench_constrained.py --tasks soup --json results_constrained.json
+
+With ``--tasks``, only those tasks run, and ``--json`` updates their entries of an existing file.
 """
 
 from __future__ import annotations
@@ -64,6 +80,7 @@ from _common import (
 )
 
 PACKAGES = ("pydelaunay", "triangle", "pythoncdt", "shapely", "numpy")
+TASKS = ("domain", "soup", "refine")
 BASELINE = "cgal_cdt_baseline"
 
 
@@ -246,6 +263,81 @@ def bench_domain(sizes: Sizes, repeats: int | None, binary: Path, workdir: Path)
     return result
 
 
+# -- segment soups ------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class SoupSize:
+    segments: int
+    length: float
+
+
+FULL_SOUPS = (SoupSize(10_000, 0.02), SoupSize(100_000, 0.004))
+QUICK_SOUPS = (SoupSize(2_000, 0.04), SoupSize(10_000, 0.02))
+SOUP_PEERS = (PYDELAUNAY, TRIANGLE, CGAL)
+Soup = Domain  # points and segments; no hole
+
+
+@dataclass
+class SoupResult:
+    name: str
+    points: int
+    segments: int
+    repeats: int
+    seconds: dict[str, float] = field(default_factory=dict)
+    triangles: dict[str, int] = field(default_factory=dict)
+    added_points: dict[str, int] = field(default_factory=dict)  # crossing points each inserted
+
+
+def make_soup(size: SoupSize) -> Soup:
+    rng = np.random.default_rng(SEED)
+    a = rng.random((size.segments, 2))
+    b = a + size.length * (rng.random((size.segments, 2)) - 0.5)
+    ends = np.arange(size.segments, dtype=np.int32)
+    return Soup(
+        np.concatenate([a, b]), np.column_stack([ends, ends + size.segments]), np.empty((0, 2))
+    )
+
+
+def soup_pydelaunay(soup: Soup) -> Triangles:
+    cdt = pdl.ConstrainedDelaunay(soup.points, soup.segments)
+    return cdt, cdt.simplices
+
+
+def soup_triangle(soup: Soup) -> Triangles:
+    # "c" keeps the hull: with "p" alone Triangle eats every triangle no segment encloses.
+    out = triangle.triangulate({"vertices": soup.points, "segments": soup.segments}, "pc")
+    return out, out["triangles"]
+
+
+SOUP_RUNS: dict[str, Callable[[Soup], Triangles]] = {
+    PYDELAUNAY: soup_pydelaunay,
+    TRIANGLE: soup_triangle,
+}
+
+
+def bench_soup(size: SoupSize, repeats: int | None, binary: Path, workdir: Path) -> SoupResult:
+    soup = make_soup(size)
+    n, s = len(soup.points), len(soup.segments)
+    name = f"soup {s // 1000}k, length {size.length:g}"
+    result = SoupResult(name, n, s, repeats or default_repeats(n))
+    for peer, run in SOUP_RUNS.items():
+        log(f"[soup] {name}: {peer} x{result.repeats} ...")
+        result.seconds[peer], result.triangles[peer] = time_median(
+            functools.partial(run, soup), result.repeats
+        )
+    cdt = soup_pydelaunay(soup)[0]
+    result.added_points[PYDELAUNAY] = len(cdt.points) - n  # type: ignore[attr-defined]
+    result.added_points[TRIANGLE] = len(soup_triangle(soup)[0]["vertices"]) - n  # type: ignore[index]
+    log(f"[soup] {name}: {CGAL} x{result.repeats} ...")
+    path = workdir / "soup.bin"
+    write_domain(soup, path)
+    cgal = json.loads(run_text([str(binary), "soup", str(path), str(result.repeats)]))
+    result.seconds[CGAL], result.triangles[CGAL] = float(cgal["seconds"]), int(cgal["triangles"])
+    result.added_points[CGAL] = int(cgal["vertices"]) - n
+    return result
+
+
 # -- refinement ----------------------------------------------------------------------------
 
 
@@ -343,6 +435,29 @@ def domain_table(r: DomainResult) -> str:
     return markdown_table(header, [row])
 
 
+def soup_table(results: Sequence[SoupResult]) -> str:
+    header = [
+        "input",
+        "segments",
+        "R",
+        *(f"{p} ms" for p in SOUP_PEERS),
+        *(f"pydelaunay / {p}" for p in SOUP_PEERS[1:]),
+        *(f"{p} triangles (crossing points)" for p in SOUP_PEERS),
+    ]
+    rows = [
+        [
+            r.name,
+            f"{r.segments:,}",
+            str(r.repeats),
+            *(milliseconds(r.seconds[p]) for p in SOUP_PEERS),
+            *(ratio(r.seconds[PYDELAUNAY], r.seconds[p]) for p in SOUP_PEERS[1:]),
+            *(f"{r.triangles[p]:,} ({r.added_points[p]:,})" for p in SOUP_PEERS),
+        ]
+        for r in results
+    ]
+    return markdown_table(header, rows)
+
+
 def mesh_table(results: Sequence[MeshResult]) -> str:
     ours = next(m for m in results if m.peer == PYDELAUNAY)
     header = ["peer", "bound", "triangles", "R", "seconds", "M triangles/s", "pydelaunay speed-up"]
@@ -369,35 +484,43 @@ def calibration_line(c: Calibration) -> str:
     )
 
 
-def report(
-    domain: DomainResult,
-    meshes: Sequence[MeshResult],
-    calibration: Calibration,
-    target: int,
-    env: str,
-) -> str:
+def domain_section(domain: DomainResult) -> list[str]:
     targets = ", ".join(f"<= {t:.2f}x of {p}" for p, t in DOMAIN_TARGETS.items())
-    return "\n".join(
-        [
-            env,
-            "",
-            "Polygon with a hole and interior points to the domain's triangles "
-            "(Python peers: median of R runs; CGAL C++: best of R in one process)",
-            "",
-            domain_table(domain),
-            "",
-            f"pydelaunay / peer: pydelaunay's time over the peer's. Targets: {targets}.",
-            "",
-            f"Unit square refined to a smallest angle of {MIN_ANGLE}° and about "
-            f"{target:,} triangles, each peer's bound scaled to "
-            "the target (times as above)",
-            "",
-            mesh_table(meshes),
-            "",
-            "pydelaunay speed-up: pydelaunay's triangles per second over the peer's. "
-            + calibration_line(calibration),
-        ]
-    )
+    return [
+        "Polygon with a hole and interior points to the domain's triangles "
+        "(Python peers: median of R runs; CGAL C++: best of R in one process)",
+        "",
+        domain_table(domain),
+        "",
+        f"pydelaunay / peer: pydelaunay's time over the peer's. Targets: {targets}.",
+    ]
+
+
+def soup_section(soups: Sequence[SoupResult]) -> list[str]:
+    return [
+        "Segment soups with crossings to the hull's triangles, crossing points inserted "
+        "(times as above)",
+        "",
+        soup_table(soups),
+        "",
+        "pydelaunay computes the crossings exactly and snap rounds the arrangement; Triangle and "
+        "CGAL C++ (Exact_predicates_tag) compute each crossing in floating point as they meet it.",
+    ]
+
+
+def refine_section(
+    meshes: Sequence[MeshResult], calibration: Calibration, target: int
+) -> list[str]:
+    return [
+        f"Unit square refined to a smallest angle of {MIN_ANGLE}° and about "
+        f"{target:,} triangles, each peer's bound scaled to "
+        "the target (times as above)",
+        "",
+        mesh_table(meshes),
+        "",
+        "pydelaunay speed-up: pydelaunay's triangles per second over the peer's. "
+        + calibration_line(calibration),
+    ]
 
 
 def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
@@ -411,6 +534,13 @@ def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
         "--repeat", type=positive_int, help="runs per peer (default 5, 3 from 1M triangles)"
     )
     parser.add_argument("--json", type=Path, metavar="PATH", help="save the results here")
+    parser.add_argument(
+        "--tasks",
+        nargs="+",
+        choices=TASKS,
+        default=list(TASKS),
+        help="the tasks to run (default: all); --json then updates only their entries",
+    )
     return parser.parse_args(argv)
 
 
@@ -418,18 +548,30 @@ def main(argv: Sequence[str] | None = None) -> None:
     args = parse_args(argv)
     sizes = QUICK if args.quick else FULL
     binary = build_baseline(BASELINE)
-    with tempfile.TemporaryDirectory(prefix="bench_constrained_") as tmp:
-        domain = bench_domain(sizes, args.repeat, binary, Path(tmp))
-    meshes, calibration = bench_refine(sizes.triangles, args.repeat, binary)
     env = environment(PACKAGES, baseline_cgal_version(binary))
-    print(report(domain, meshes, calibration, sizes.triangles, env))
+    sections: list[list[str]] = []
+    payload: dict[str, Any] = {"environment": env}
+    with tempfile.TemporaryDirectory(prefix="bench_constrained_") as tmp:
+        if "domain" in args.tasks:
+            domain = bench_domain(sizes, args.repeat, binary, Path(tmp))
+            sections.append(domain_section(domain))
+            payload["domain"] = asdict(domain)
+        if "soup" in args.tasks:
+            soups = [
+                bench_soup(size, args.repeat, binary, Path(tmp))
+                for size in (QUICK_SOUPS if args.quick else FULL_SOUPS)
+            ]
+            sections.append(soup_section(soups))
+            payload["soups"] = [asdict(r) for r in soups]
+    if "refine" in args.tasks:
+        meshes, calibration = bench_refine(sizes.triangles, args.repeat, binary)
+        sections.append(refine_section(meshes, calibration, sizes.triangles))
+        payload["refinement"] = [asdict(m) for m in meshes]
+        payload["calibration"] = asdict(calibration)
+    print("\n\n".join([env, *("\n".join(lines) for lines in sections)]))
     if args.json:
-        payload = {
-            "environment": env,
-            "domain": asdict(domain),
-            "refinement": [asdict(m) for m in meshes],
-            "calibration": asdict(calibration),
-        }
+        if set(args.tasks) != set(TASKS) and args.json.exists():
+            payload = {**json.loads(args.json.read_text()), **payload}
         args.json.write_text(json.dumps(payload, indent=2) + "\n")
         log(f"saved {args.json}")
 

@@ -10,6 +10,11 @@
 //                     triangles as vertex indices (std::vector<int>): the work of a binding.
 //                     FILE (little-endian): int64 n, int64 s, n (x, y) float64 pairs, then s
 //                     (i, j) int32 pairs indexing the points.
+//   soup FILE [R]     A segment soup with crossings (FILE as for domain): the same triangulation,
+//                     range insertion, then each segment as a constraint between its end
+//                     points' vertices; Exact_predicates_tag computes each crossing in doubles
+//                     as it meets it and inserts it as a vertex (no snap rounding). Out: every
+//                     finite triangle as vertex indices (crossing vertices numbered after the input).
 //   refine AREA EDGE ANGLE [R]
 //                     The unit square meshed by refine_Delaunay_mesh_2 (the 2D Conforming
 //                     Triangulations and Meshes manual) with a smallest angle of ANGLE degrees,
@@ -22,7 +27,7 @@
 // the points already in, that overload would locate every ring point again from an arbitrary face,
 // so the rings go in by vertex handle instead, as a binding holding the indices does. Reading the
 // file is not timed; building the input containers from it is, and the destruction is not.
-// Usage: cgal_cdt_baseline domain FILE [R=3] | refine AREA EDGE ANGLE [R=3] | --version
+// Usage: cgal_cdt_baseline domain FILE [R=3] | soup FILE [R=3] | refine AREA EDGE ANGLE [R=3] | --version
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Delaunay_mesh_face_base_2.h>
@@ -143,7 +148,8 @@ Domain read_domain(const std::string& path) {
 
 struct Run {
     double seconds;
-    std::size_t triangles;  // in the domain, so the work cannot be optimized away and can be checked
+    std::size_t triangles;     // in the domain, so the work cannot be optimized away and can be checked
+    std::size_t vertices = 0;  // soup: input points and crossing points
 };
 
 // From the polygon example: the faces reachable from `start` without crossing a constraint get
@@ -182,17 +188,39 @@ void mark_domains(DomainCdt& cdt) {
     }
 }
 
-Run triangulate_domain(const Domain& domain) {
-    const Clock::time_point start = Clock::now();
+// The points by range insertion, then the segments as constraints between their vertices;
+// returns the vertex of each point.
+std::vector<DomainCdt::Vertex_handle> insert_domain(const Domain& domain, DomainCdt& cdt) {
     std::vector<std::pair<Point, unsigned>> pairs;
     pairs.reserve(domain.points.size());
     for (std::size_t i = 0; i < domain.points.size(); ++i) pairs.emplace_back(domain.points[i], unsigned(i));
-    DomainCdt cdt;
     cdt.insert(pairs.begin(), pairs.end());
     std::vector<DomainCdt::Vertex_handle> vertex(domain.points.size());
     for (const DomainCdt::Vertex_handle v : cdt.finite_vertex_handles()) vertex[v->info()] = v;
     for (std::size_t k = 0; k < domain.segments.size(); k += 2)
         cdt.insert_constraint(vertex[domain.segments[k]], vertex[domain.segments[k + 1]]);
+    return vertex;
+}
+
+Run triangulate_soup(const Domain& soup) {
+    const Clock::time_point start = Clock::now();
+    DomainCdt cdt;
+    const std::vector<DomainCdt::Vertex_handle> vertex = insert_domain(soup, cdt);
+    // Crossing vertices have no index yet: they are numbered after the input points.
+    unsigned index = unsigned(soup.points.size());
+    for (const DomainCdt::Vertex_handle v : cdt.finite_vertex_handles()) v->info() = index++;
+    for (std::size_t i = 0; i < vertex.size(); ++i) vertex[i]->info() = unsigned(i);
+    std::vector<int> simplices;
+    simplices.reserve(3 * cdt.number_of_faces());
+    for (const DomainCdt::Face_handle f : cdt.finite_face_handles())
+        for (int i = 0; i < 3; ++i) simplices.push_back(int(f->vertex(i)->info()));
+    return {seconds_since(start), simplices.size() / 3, cdt.number_of_vertices()};
+}
+
+Run triangulate_domain(const Domain& domain) {
+    const Clock::time_point start = Clock::now();
+    DomainCdt cdt;
+    insert_domain(domain, cdt);
     mark_domains(cdt);
 
     std::vector<int> simplices;
@@ -253,6 +281,13 @@ void domain_command(int argc, char** argv) {
                 domain.points.size(), domain.segments.size() / 2, run.seconds, run.triangles);
 }
 
+void soup_command(int argc, char** argv) {
+    const Domain soup = read_domain(argv[2]);
+    const Run run = best_of(repeats_at(argc, argv, 3), [&] { return triangulate_soup(soup); });
+    std::printf("{\"n\": %zu, \"segments\": %zu, \"seconds\": %.6f, \"triangles\": %zu, \"vertices\": %zu}\n",
+                soup.points.size(), soup.segments.size() / 2, run.seconds, run.triangles, run.vertices);
+}
+
 void refine_command(int argc, char** argv) {
     const double area = std::atof(argv[2]), edge = std::atof(argv[3]),
                  bound = squared_sine(std::atof(argv[4]));
@@ -276,11 +311,14 @@ int main(int argc, char** argv) {
             std::printf("%s\n", CGAL_VERSION_STR);
         } else if (command == "domain" && (argc == 3 || argc == 4)) {
             domain_command(argc, argv);
+        } else if (command == "soup" && (argc == 3 || argc == 4)) {
+            soup_command(argc, argv);
         } else if (command == "refine" && (argc == 5 || argc == 6)) {
             refine_command(argc, argv);
         } else {
             std::cerr << "usage: " << argv[0]
-                      << " domain FILE [REPEATS=3] | refine AREA EDGE ANGLE [REPEATS=3] | --version\n";
+                      << " domain FILE [REPEATS=3] | soup FILE [REPEATS=3] | refine AREA EDGE ANGLE "
+                         "[REPEATS=3] | --version\n";
             return 2;
         }
         return 0;
