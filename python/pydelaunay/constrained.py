@@ -123,8 +123,10 @@ class ConstrainedDelaunay:
         Which triangles make the domain. "hull": the whole convex hull. "enclosed": what the
         segments enclose, as Triangle's ``-p`` (triangles reachable from outside the hull
         without crossing a segment are removed). "nesting": the odd nesting levels between
-        closed rings, as in CGAL's polygon example (a polygon minus its holes). The default is
-        "enclosed" when hole seeds are given and "hull" otherwise.
+        closed rings, as in CGAL's polygon example (a polygon minus its holes). An edge counts
+        once for each segment that covers it (a segment given twice, rings that share an
+        edge), so closed rings give their even-odd region. The default is "enclosed" when hole
+        seeds are given and "hull" otherwise.
     on_intersection : {"split", "raise"}
         "raise" makes crossing or overlapping segments an :class:`IntersectingConstraintsError`.
 
