@@ -119,13 +119,17 @@ def test_a_tiny_area_bound_at_a_tiny_scale_is_met() -> None:
 
 @settings(max_examples=60, deadline=None)
 @given(
-    corners=st.lists(st.floats(-1, 1), min_size=6, max_size=6),
+    # Coordinates 0 or at least 1e-3 in size: scaled by up to 2**-1000 they stay normal doubles.
+    corners=st.lists(
+        st.one_of(st.just(0.0), st.floats(1e-3, 1), st.floats(-1, -1e-3)), min_size=6, max_size=6
+    ),
     k=st.integers(-1020, 1020),
     decimal=st.sampled_from([1e-200, 1e-100, 1e100, 1e200]),
 )
 def test_angles_are_the_same_at_every_scale(corners: list[float], k: int, decimal: float) -> None:
     p = np.array(corners).reshape(3, 2)
-    if abs(pdl.orient2d(p[0], p[1], p[2])) < 1e-6:
+    d1, d2 = p[1] - p[0], p[2] - p[0]
+    if abs(d1[0] * d2[1] - d1[1] * d2[0]) < 1e-6:
         return
     tri = pdl.ConstrainedDelaunay(p)
     exact = pdl.ConstrainedDelaunay(np.ldexp(p, k))

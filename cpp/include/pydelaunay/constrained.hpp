@@ -183,9 +183,11 @@ struct RefineResult {
     double estimated_points = 0;  // the size bounds' estimate of the final number of points
 };
 
-// An input segment by its end points (vertex indices, lower first) and the source it reports.
+// An input segment by its end points (vertex indices, lower first) and the source it reports;
+// count: how many input segments have these ends (the nesting domain crosses each).
 struct SegmentEnds {
     Index lo, hi, source;
+    Index count = 1;
 };
 
 class ConstrainedCore {
@@ -283,6 +285,9 @@ class ConstrainedCore {
     ConstrainedTriangulation ct_;
     bool plus_ = false;
     std::vector<Vertex_handle> input_vertex_;  // plain_: the vertex of each input point
+    // plain_: every segment is one edge and no two share one, so the nesting domain need not
+    // count how many segments cover each (build() knows at little cost; a walk would not).
+    bool single_edge_segments_ = false;
     Index input_points_ = 0;
     Index next_index_ = 0;
     // One per distinct pair of end points, sorted, with the lowest input segment's source: the
