@@ -77,9 +77,15 @@ void def_ragged(py::class_<Owner>& cls, const char* values_name, const char* off
 // Reports progress(done) when `progress` is not None, and turns a pending Ctrl-C into
 // KeyboardInterrupt when `check_interrupts` (signals reach only the main thread), taking the GIL
 // back for that moment. Neither: no report at all, so other threads never wait for the GIL.
-// Serves both Progress (insertions) and BatchPoll (batches, done = sets).
+// Serves both Progress (insertions) and BatchPoll (batches, done = sets). Without a callback
+// it keeps no reference to `progress` (which may then be a temporary).
 inline std::function<void(std::size_t)> progress_reporter(const py::object& progress, bool check_interrupts) {
     if (progress.is_none() && !check_interrupts) return {};
+    if (progress.is_none())
+        return [](std::size_t) {
+            py::gil_scoped_acquire gil;
+            if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+        };
     return [&progress](std::size_t done) {
         py::gil_scoped_acquire gil;
         if (PyErr_CheckSignals() != 0) throw py::error_already_set();

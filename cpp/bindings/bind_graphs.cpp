@@ -17,9 +17,11 @@ Adjacency adjacency_of(const IndexArray& edges, std::size_t n) {
     return without_gil([&] { return adjacency(edges.data(), m, n); });
 }
 
-Adjacency triangle_adjacency_of(const IndexArray& simplices, const IndexArray& neighbors, std::size_t n) {
+Adjacency triangle_adjacency_of(const IndexArray& simplices, const IndexArray& neighbors, std::size_t n,
+                                bool check_interrupts) {
     const TriangulationView tri = triangulation(simplices, neighbors, n);
-    return without_gil([&] { return triangle_adjacency(tri); });
+    Watch watch(progress_reporter(py::none(), check_interrupts));
+    return without_gil([&] { return triangle_adjacency(tri, watch); });
 }
 
 py::array_t<Index> triangle_edges_of(const IndexArray& simplices, const IndexArray& neighbors) {
@@ -28,16 +30,20 @@ py::array_t<Index> triangle_edges_of(const IndexArray& simplices, const IndexArr
 }
 
 py::array_t<Index> tree_candidates_of(const PointArray& points, const IndexArray& simplices,
-                                      const IndexArray& neighbors) {
+                                      const IndexArray& neighbors, bool check_interrupts) {
     const TriangulationView tri = triangulation(points, simplices, neighbors);
-    return edge_array(without_gil([&] { return tree_candidates(tri); }));
+    Watch watch(progress_reporter(py::none(), check_interrupts));
+    return edge_array(without_gil([&] { return tree_candidates(tri, watch); }));
 }
 
-SpanningTree euclidean_mst_of(const PointArray& points, const IndexArray& edges) {
+SpanningTree euclidean_mst_of(const PointArray& points, const IndexArray& edges, const py::object& progress,
+                              bool check_interrupts) {
     require_points(points, "points");
     const std::size_t m = pairs(edges, "edges");
+    Watch watch(progress_reporter(progress, check_interrupts));
     return without_gil([&] {
-        return euclidean_mst(points.data(), edges.data(), m, static_cast<std::size_t>(points.shape(0)));
+        return euclidean_mst(points.data(), edges.data(), m, static_cast<std::size_t>(points.shape(0)),
+                             watch);
     });
 }
 
@@ -71,12 +77,14 @@ void bind_graphs(py::module_& m) {
 
     m.def("adjacency", &adjacency_of, py::arg("edges").noconvert(), py::arg("n"));
     m.def("triangle_adjacency", &triangle_adjacency_of, py::arg("simplices").noconvert(),
-          py::arg("neighbors").noconvert(), py::arg("n"));
+          py::arg("neighbors").noconvert(), py::arg("n"), py::arg("check_interrupts") = false);
     m.def("triangle_edges", &triangle_edges_of, py::arg("simplices").noconvert(),
           py::arg("neighbors").noconvert());
     m.def("tree_candidates", &tree_candidates_of, py::arg("points").noconvert(),
-          py::arg("simplices").noconvert(), py::arg("neighbors").noconvert());
-    m.def("euclidean_mst", &euclidean_mst_of, py::arg("points").noconvert(), py::arg("edges").noconvert());
+          py::arg("simplices").noconvert(), py::arg("neighbors").noconvert(),
+          py::arg("check_interrupts") = false);
+    m.def("euclidean_mst", &euclidean_mst_of, py::arg("points").noconvert(), py::arg("edges").noconvert(),
+          py::arg("progress") = py::none(), py::arg("check_interrupts") = false);
     m.def("relative_neighborhood_graph", &relative_neighborhood_graph_of, py::arg("points").noconvert(),
           py::arg("indptr").noconvert(), py::arg("indices").noconvert(), py::arg("edges").noconvert());
 }

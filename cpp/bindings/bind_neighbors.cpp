@@ -16,7 +16,7 @@ KnnResult knn_of(const PointArray& points, const IndexArray& indptr, const Index
                  const std::optional<IndexArray>& group_indices, const PointArray& queries,
                  const IndexArray& start, const std::optional<IndexArray>& exclude,
                  const std::optional<IndexArray>& order, std::size_t k,
-                 const std::optional<IndexArray>& labels) {
+                 const std::optional<IndexArray>& labels, const py::object& progress, bool check_interrupts) {
     require_points(points, "points");
     require_points(queries, "queries");
     const std::size_t n = static_cast<std::size_t>(points.shape(0)),
@@ -32,9 +32,10 @@ KnnResult knn_of(const PointArray& points, const IndexArray& indptr, const Index
     const Graph groups = group_indptr ? graph(*group_indptr, *group_indices) : Graph{};
     const KnnQuery query{queries.data(), start.data(), exclude ? exclude->data() : nullptr,
                          order ? order->data() : nullptr, q};
+    Watch watch(progress_reporter(progress, check_interrupts));
     return without_gil([&] {
         return knn(points.data(), n, g, groups, labels ? labels->data() : nullptr, query, k,
-                   std::thread::hardware_concurrency());
+                   std::thread::hardware_concurrency(), watch);
     });
 }
 
@@ -74,7 +75,8 @@ void bind_neighbors(py::module_& m) {
           py::arg("indices").noconvert(), py::arg("group_indptr").noconvert(),
           py::arg("group_indices").noconvert(), py::arg("queries").noconvert(), py::arg("start").noconvert(),
           py::arg("exclude").noconvert(), py::arg("order").noconvert(), py::arg("k"),
-          py::arg("labels").noconvert() = py::none());
+          py::arg("labels").noconvert() = py::none(), py::arg("progress") = py::none(),
+          py::arg("check_interrupts") = false);
     m.def("nearest_by_edges", &nearest_by_edges_of, py::arg("points").noconvert(),
           py::arg("edges").noconvert());
     m.def("nearest_by_triangles", &nearest_by_triangles_of, py::arg("points").noconvert(),

@@ -15,31 +15,38 @@ VoronoiTopology voronoi_topology_of(const PointArray& points, const IndexArray& 
 
 Cells convex_cells_of(const PointArray& points, const IndexArray& neighbor_offsets,
                       const IndexArray& neighbor_indices, const IndexArray& region_offsets,
-                      const IndexArray& region_vertices, const PointArray& vertices, const PointArray& clip) {
+                      const IndexArray& region_vertices, const PointArray& vertices, const PointArray& clip,
+                      const py::object& progress, bool check_interrupts) {
     require_points(points, "points");
     require_points(clip, "clip");
     const CellInput in{points.data(), static_cast<std::size_t>(points.shape(0)),
                        graph(neighbor_offsets, neighbor_indices), graph(region_offsets, region_vertices),
                        vertices.data()};
+    Watch watch(progress_reporter(progress, check_interrupts));
     return without_gil(
-        [&] { return convex_cells(in, clip.data(), static_cast<std::size_t>(clip.shape(0))); });
+        [&] { return convex_cells(in, clip.data(), static_cast<std::size_t>(clip.shape(0)), watch); });
 }
 
 Cells triangulation_cells_of(const PointArray& points, const IndexArray& simplices,
-                             const IndexArray& neighbors, const PointArray& clip) {
+                             const IndexArray& neighbors, const PointArray& clip, const py::object& progress,
+                             bool check_interrupts) {
     const TriangulationView tri = triangulation(points, simplices, neighbors);
     require_points(clip, "clip");
-    return without_gil(
-        [&] { return triangulation_cells(tri, clip.data(), static_cast<std::size_t>(clip.shape(0))); });
+    Watch watch(progress_reporter(progress, check_interrupts));
+    return without_gil([&] {
+        return triangulation_cells(tri, clip.data(), static_cast<std::size_t>(clip.shape(0)), watch);
+    });
 }
 
 MultiPolygons clip_cells_to_domain_of(const IndexArray& offsets, const PointArray& coords,
                                       const PointArray& domain_points, const IndexArray& edges,
-                                      const py::array_t<std::uint8_t, py::array::c_style>& probe_inside) {
+                                      const py::array_t<std::uint8_t, py::array::c_style>& probe_inside,
+                                      const py::object& progress, bool check_interrupts) {
     const Domain domain{domain_points.data(), edges.data(), pairs(edges, "edges")};
     const RaggedView<double> cells{offsets.data(), coords.data()};
     const auto n = static_cast<std::size_t>(offsets.shape(0) - 1);
-    return without_gil([&] { return clip_cells_to_domain(cells, n, domain, probe_inside.data()); });
+    Watch watch(progress_reporter(progress, check_interrupts));
+    return without_gil([&] { return clip_cells_to_domain(cells, n, domain, probe_inside.data(), watch); });
 }
 
 }  // namespace
@@ -75,12 +82,15 @@ void bind_voronoi(py::module_& m) {
     m.def("convex_cells", &convex_cells_of, py::arg("points").noconvert(),
           py::arg("neighbor_offsets").noconvert(), py::arg("neighbor_indices").noconvert(),
           py::arg("region_offsets").noconvert(), py::arg("region_vertices").noconvert(),
-          py::arg("vertices").noconvert(), py::arg("clip").noconvert());
+          py::arg("vertices").noconvert(), py::arg("clip").noconvert(), py::arg("progress") = py::none(),
+          py::arg("check_interrupts") = false);
     m.def("triangulation_cells", &triangulation_cells_of, py::arg("points").noconvert(),
-          py::arg("simplices").noconvert(), py::arg("neighbors").noconvert(), py::arg("clip").noconvert());
+          py::arg("simplices").noconvert(), py::arg("neighbors").noconvert(), py::arg("clip").noconvert(),
+          py::arg("progress") = py::none(), py::arg("check_interrupts") = false);
     m.def("clip_cells_to_domain", &clip_cells_to_domain_of, py::arg("offsets").noconvert(),
           py::arg("coords").noconvert(), py::arg("domain_points").noconvert(), py::arg("edges").noconvert(),
-          py::arg("probe_inside").noconvert());
+          py::arg("probe_inside").noconvert(), py::arg("progress") = py::none(),
+          py::arg("check_interrupts") = false);
 }
 
 }  // namespace pydelaunay

@@ -15,8 +15,8 @@ std::size_t max_threads() { return worker_count(0); }
 
 // On every core, in slices as TriangulationView's.
 template <class Work>
-void on_all_cores(std::size_t n, Work work) {
-    parallel_for(n, TriangulationView::kMinPerSlice, max_threads(), work);
+void on_all_cores(std::size_t n, Work work, Watch& watch) {
+    parallel_for(n, TriangulationView::kMinPerSlice, max_threads(), work, watch);
 }
 
 Ring ring_of(const double* xy, std::size_t k) {
@@ -102,23 +102,28 @@ bool is_box(const Ring& ring, Vec& lo, Vec& hi) {
 
 }  // namespace
 
-Cells convex_cells(const CellInput& in, const double* clip, std::size_t k) {
+Cells convex_cells(const CellInput& in, const double* clip, std::size_t k, Watch& watch) {
     const Ring clip_ring = ring_of(clip, k);
     Cells cells;
     std::vector<double>& areas = cells.areas;
     areas.resize(in.n);
     // Each thread clips a slice of the sites into rows of its own; the slices are joined after.
     std::vector<Ragged<double>> slices(max_threads(), Ragged<double>{{0}, {}});
-    on_all_cores(in.n, [&](std::size_t t, std::size_t begin, std::size_t end) {
-        Ragged<double>& out = slices[t];
-        Ring cell, scratch, corners;
-        for (std::size_t s = begin; s < end; ++s) {
-            convex_cell(in, clip_ring, s, cell, scratch, corners);
-            areas[s] = cell.empty() ? 0.0 : signed_area(cell);
-            append_ring(cell, out.values);
-            out.offsets.push_back(static_cast<Index>(out.values.size() / 2));
-        }
-    });
+    on_all_cores(
+        in.n,
+        [&](std::size_t t, std::size_t begin, std::size_t end) {
+            Ragged<double>& out = slices[t];
+            Ring cell, scratch, corners;
+            WatchTally tally(watch, 1024);
+            for (std::size_t s = begin; s < end; ++s) {
+                tally.step();
+                convex_cell(in, clip_ring, s, cell, scratch, corners);
+                areas[s] = cell.empty() ? 0.0 : signed_area(cell);
+                append_ring(cell, out.values);
+                out.offsets.push_back(static_cast<Index>(out.values.size() / 2));
+            }
+        },
+        watch);
     Ragged<double>& out = cells.rings;
     if (slices[0].offsets.size() == in.n + 1) {
         out = std::move(slices[0]);
@@ -134,7 +139,7 @@ Cells convex_cells(const CellInput& in, const double* clip, std::size_t k) {
     return cells;
 }
 
-Cells triangulation_cells(const TriangulationView& tri, const double* clip, std::size_t k) {
+Cells triangulation_cells(const TriangulationView& tri, const double* clip, std::size_t k, Watch& watch) {
     const Ring clip_ring = ring_of(clip, k);
     // For a box, a region is inside when its corners' bounding box is (strictly): the same
     // verdict as region_inside, for four comparisons instead of four cross products a corner.
@@ -144,15 +149,20 @@ Cells triangulation_cells(const TriangulationView& tri, const double* clip, std:
     // fan walk is one dependent load a step instead of two; these loads are independent.
     Buffer<Vec> centers(tri.m);
     Buffer<Index> next(3 * tri.m);
-    on_all_cores(tri.m, [&](std::size_t, std::size_t begin, std::size_t end) {
-        for (std::size_t j = begin; j < end; ++j) {
-            centers[j] = tri.circumcenter(static_cast<Index>(j));
-            for (std::size_t i = 0; i < 3; ++i) {
-                const Index k = tri.neighbors[3 * j + (i + 1) % 3];
-                next[3 * j + i] = k < 0 ? -1 : 3 * k + tri.corner_of(k, tri.simplices[3 * j + i]);
+    on_all_cores(
+        tri.m,
+        [&](std::size_t, std::size_t begin, std::size_t end) {
+            WatchTally tally(watch);
+            for (std::size_t j = begin; j < end; ++j) {
+                tally.step(0);
+                centers[j] = tri.circumcenter(static_cast<Index>(j));
+                for (std::size_t i = 0; i < 3; ++i) {
+                    const Index k = tri.neighbors[3 * j + (i + 1) % 3];
+                    next[3 * j + i] = k < 0 ? -1 : 3 * k + tri.corner_of(k, tri.simplices[3 * j + i]);
+                }
             }
-        }
-    });
+        },
+        watch);
     const std::vector<Index> start = tri.fan_starts();
     // Fans are visited in triangle order: each thread writes its cells to its own buffer, and
     // they are put in point order after. (One cache line or more per thread's scratch, so that
@@ -175,54 +185,63 @@ Cells triangulation_cells(const TriangulationView& tri, const double* clip, std:
     Cells cells;
     std::vector<double>& areas = cells.areas;
     areas.assign(tri.n, 0.0);
-    tri.for_each_fan(start, [&](std::size_t t, std::size_t c) {
-        Scratch& my = scratch[t];
-        const Index v = tri.simplices[c];
-        my.corners.clear();
-        bool unbounded = false;
-        Vec lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
-        Vec hi{-lo.x, -lo.y};
-        for (auto corner = static_cast<Index>(c);;) {
-            const Vec x = centers[corner / 3];
-            my.corners.push_back(x);
-            lo = {std::min(lo.x, x.x), std::min(lo.y, x.y)};
-            hi = {std::max(hi.x, x.x), std::max(hi.y, x.y)};
-            corner = next[corner];
-            if (corner < 0) unbounded = true;
-            if (corner < 0 || corner == static_cast<Index>(c)) break;
-        }
-        // Cocircular triangles give one corner twice (to rounding, a few ulps apart, which can
-        // make the ring turn back there): tidy_convex drops the repeat.
-        const bool bounded = !unbounded && tidy_convex(my.corners);
-        const bool inside =
-            box ? bounded && box_lo.x < lo.x && hi.x < box_hi.x && box_lo.y < lo.y && hi.y < box_hi.y
-                : region_inside(my.corners, bounded, clip_ring);
-        const Ring* cell = &my.corners;
-        if (!inside) {  // the neighbours only for cells that are cut
-            my.around.clear();
-            tri.walk_fan(
-                c, [](Index) {}, [&](Index u) { my.around.push_back(u); });
-            clip_cell([&] { return at(tri.xy, v); }, my.corners, bounded, my.around.size(),
-                      [&](std::size_t u) { return at(tri.xy, my.around[u]); }, clip_ring, my.cell, my.spare);
-            cell = &my.cell;
-        }
-        areas[v] = cell->empty() ? 0.0 : signed_area(*cell);
-        rows[v] = {static_cast<Index>(t), static_cast<Index>(my.buffer.size()),
-                   static_cast<Index>(cell->size())};
-        my.buffer.insert(my.buffer.end(), cell->begin(), cell->end());
-    });
+    tri.for_each_fan(
+        start,
+        [&](std::size_t t, std::size_t c) {
+            Scratch& my = scratch[t];
+            const Index v = tri.simplices[c];
+            my.corners.clear();
+            bool unbounded = false;
+            Vec lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+            Vec hi{-lo.x, -lo.y};
+            for (auto corner = static_cast<Index>(c);;) {
+                const Vec x = centers[corner / 3];
+                my.corners.push_back(x);
+                lo = {std::min(lo.x, x.x), std::min(lo.y, x.y)};
+                hi = {std::max(hi.x, x.x), std::max(hi.y, x.y)};
+                corner = next[corner];
+                if (corner < 0) unbounded = true;
+                if (corner < 0 || corner == static_cast<Index>(c)) break;
+            }
+            // Cocircular triangles give one corner twice (to rounding, a few ulps apart, which can
+            // make the ring turn back there): tidy_convex drops the repeat.
+            const bool bounded = !unbounded && tidy_convex(my.corners);
+            const bool inside =
+                box ? bounded && box_lo.x < lo.x && hi.x < box_hi.x && box_lo.y < lo.y && hi.y < box_hi.y
+                    : region_inside(my.corners, bounded, clip_ring);
+            const Ring* cell = &my.corners;
+            if (!inside) {  // the neighbours only for cells that are cut
+                my.around.clear();
+                tri.walk_fan(
+                    c, [](Index) {}, [&](Index u) { my.around.push_back(u); });
+                clip_cell([&] { return at(tri.xy, v); }, my.corners, bounded, my.around.size(),
+                          [&](std::size_t u) { return at(tri.xy, my.around[u]); }, clip_ring, my.cell,
+                          my.spare);
+                cell = &my.cell;
+            }
+            areas[v] = cell->empty() ? 0.0 : signed_area(*cell);
+            rows[v] = {static_cast<Index>(t), static_cast<Index>(my.buffer.size()),
+                       static_cast<Index>(cell->size())};
+            my.buffer.insert(my.buffer.end(), cell->begin(), cell->end());
+        },
+        watch);
     Ragged<double>& out = cells.rings;
     out.offsets.assign(tri.n + 1, 0);
     for (std::size_t v = 0; v < tri.n; ++v) out.offsets[v + 1] = out.offsets[v] + rows[v].length;
     out.values.resize(2 * static_cast<std::size_t>(out.offsets.back()));
     // Gathering the rows in point order reads the buffers at random: on all cores too.
-    on_all_cores(tri.n, [&](std::size_t, std::size_t begin, std::size_t end) {
-        for (std::size_t v = begin; v < end; ++v) {
-            const Row& row = rows[v];
-            std::memcpy(out.values.data() + 2 * static_cast<std::size_t>(out.offsets[v]),
-                        scratch[row.thread].buffer.data() + row.start, sizeof(Vec) * row.length);
-        }
-    });
+    on_all_cores(
+        tri.n,
+        [&](std::size_t, std::size_t begin, std::size_t end) {
+            WatchTally tally(watch);
+            for (std::size_t v = begin; v < end; ++v) {
+                tally.step(0);
+                const Row& row = rows[v];
+                std::memcpy(out.values.data() + 2 * static_cast<std::size_t>(out.offsets[v]),
+                            scratch[row.thread].buffer.data() + row.start, sizeof(Vec) * row.length);
+            }
+        },
+        watch);
     return cells;
 }
 

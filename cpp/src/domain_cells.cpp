@@ -341,13 +341,15 @@ void clip_cell_to_domain(const Ring& cell, const std::vector<Piece>& pieces, boo
 }  // namespace
 
 MultiPolygons clip_cells_to_domain(RaggedView<double> cells, std::size_t n, const Domain& domain,
-                                   const std::uint8_t* probe_inside) {
+                                   const std::uint8_t* probe_inside, Watch& watch) {
     const EdgeGrid grid(domain);
     MultiPolygons out;
     std::vector<Index> stamp(domain.e, -1);
     std::vector<Piece> pieces;
     Ring cell;
+    WatchTally tally(watch, 256);
     for (std::size_t c = 0; c < n; ++c) {
+        tally.step();
         out.areas.push_back(0.0);
         cell.clear();
         for (Index i = cells.offsets[c]; i < cells.offsets[c + 1]; ++i) cell.push_back(at(cells.values, i));

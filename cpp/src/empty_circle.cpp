@@ -7,21 +7,24 @@
 
 namespace pydelaunay {
 
-Circumcircles circumcircles(const TriangulationView& tri) {
+Circumcircles circumcircles(const TriangulationView& tri, Watch& watch) {
     Circumcircles out;
     out.centers.resize(2 * tri.m);
     out.radii.resize(tri.m);
-    parallel_for(tri.m, TriangulationView::kMinPerSlice, worker_count(0),
-                 [&](std::size_t, std::size_t begin, std::size_t end) {
-                     for (std::size_t j = begin; j < end; ++j) {
-                         const TriangulationView::Circumcircle circle =
-                             tri.circumcircle(static_cast<Index>(j));
-                         const Vec c = circle.center();
-                         out.centers[2 * j] = c.x;
-                         out.centers[2 * j + 1] = c.y;
-                         out.radii[j] = circle.radius();
-                     }
-                 });
+    parallel_for(
+        tri.m, TriangulationView::kMinPerSlice, worker_count(0),
+        [&](std::size_t, std::size_t begin, std::size_t end) {
+            WatchTally tally(watch);
+            for (std::size_t j = begin; j < end; ++j) {
+                tally.step();
+                const TriangulationView::Circumcircle circle = tri.circumcircle(static_cast<Index>(j));
+                const Vec c = circle.center();
+                out.centers[2 * j] = c.x;
+                out.centers[2 * j + 1] = c.y;
+                out.radii[j] = circle.radius();
+            }
+        },
+        watch);
     return out;
 }
 
@@ -42,7 +45,7 @@ void Stars::for_each(Index v, F&& visit) const {
 }
 
 Crossings voronoi_crossings(const double* xy, const Stars& stars, const double* a, const double* b,
-                            const Index* start, std::size_t segments) {
+                            const Index* start, std::size_t segments, Watch& watch) {
     Crossings out;
     auto emit = [&](double x, double y, Index v, Index w) {
         const double p[2] = {x, y};
@@ -50,6 +53,7 @@ Crossings voronoi_crossings(const double* xy, const Stars& stars, const double* 
         out.radii.push_back(pair_distance(p, xy + 2 * static_cast<std::size_t>(v)));
         out.sites.insert(out.sites.end(), {v, w});
     };
+    WatchTally tally(watch, 256);
     for (std::size_t s = 0; s < segments; ++s) {
         const double ax = a[2 * s], ay = a[2 * s + 1];
         const double dx = b[2 * s] - ax, dy = b[2 * s + 1] - ay;
@@ -64,6 +68,7 @@ Crossings voronoi_crossings(const double* xy, const Stars& stars, const double* 
             const double vx = xy[2 * v], vy = xy[2 * v + 1];
             double exit = kInf;
             Index next = -1;
+            tally.step(0);  // a long segment crosses many cells
             stars.for_each(v, [&](Index w) {
                 const double wx = xy[2 * w] - vx, wy = xy[2 * w + 1] - vy;
                 const double toward = 2.0 * (dx * wx + dy * wy);

@@ -45,28 +45,42 @@ Side compare(const double* a, const double* b, double ab2, const double* c, cons
 
 // The adjacency of the directed edges a -> b that for_each_arc(arc) passes to arc(a, b), once
 // each (both directions of every undirected edge), as a counting sort; each row ascending.
+// The watch counts nothing, it only checks.
 template <class ForEachArc>
-Adjacency adjacency_of_arcs(std::size_t n, ForEachArc for_each_arc) {
+Adjacency adjacency_of_arcs(std::size_t n, ForEachArc for_each_arc, Watch& watch) {
     Adjacency out;
     std::vector<Index>& indptr = out.neighbors.offsets;
     indptr.assign(n + 1, 0);
-    for_each_arc([&](Index a, Index) { ++indptr[static_cast<std::size_t>(a) + 1]; });
+    WatchTally tally(watch, 1 << 14);
+    for_each_arc([&](Index a, Index) {
+        ++indptr[static_cast<std::size_t>(a) + 1];
+        tally.step(0);
+    });
     std::partial_sum(indptr.begin(), indptr.end(), indptr.begin());
     std::vector<Index> fill(indptr.begin(), indptr.end() - 1);
     Buffer<Index>& indices = out.neighbors.values;
     indices.resize(static_cast<std::size_t>(indptr.back()));
-    for_each_arc([&](Index a, Index b) { indices[fill[a]++] = b; });
+    for_each_arc([&](Index a, Index b) {
+        indices[fill[a]++] = b;
+        tally.step(0);
+    });
     // Rows hold six neighbours on average: insertion sort beats a second counting pass, which
     // would scatter over all of memory again. On every core: rows are independent.
     const unsigned threads = n < 200000 ? 1u : worker_count(0);
-    parallel_for(n, 100000, threads, [&](std::size_t, std::size_t begin, std::size_t end) {
-        for (std::size_t v = begin; v < end; ++v) {
-            Index* row = indices.data() + indptr[v];
-            const std::ptrdiff_t size = indptr[v + 1] - indptr[v];
-            for (std::ptrdiff_t i = 1; i < size; ++i)
-                for (std::ptrdiff_t j = i; j > 0 && row[j - 1] > row[j]; --j) std::swap(row[j - 1], row[j]);
-        }
-    });
+    parallel_for(
+        n, 100000, threads,
+        [&](std::size_t, std::size_t begin, std::size_t end) {
+            WatchTally rows(watch, 1 << 12);
+            for (std::size_t v = begin; v < end; ++v) {
+                rows.step(0);
+                Index* row = indices.data() + indptr[v];
+                const std::ptrdiff_t size = indptr[v + 1] - indptr[v];
+                for (std::ptrdiff_t i = 1; i < size; ++i)
+                    for (std::ptrdiff_t j = i; j > 0 && row[j - 1] > row[j]; --j)
+                        std::swap(row[j - 1], row[j]);
+            }
+        },
+        watch);
     return out;
 }
 
@@ -79,26 +93,34 @@ void push_edge(std::vector<Index>& edges, const TriangleEdge& e) {
 }  // namespace
 
 Adjacency adjacency(const Index* edges, std::size_t m, std::size_t n) {
-    return adjacency_of_arcs(n, [&](auto arc) {
-        for (std::size_t e = 0; e < m; ++e) {
-            arc(edges[2 * e], edges[2 * e + 1]);
-            arc(edges[2 * e + 1], edges[2 * e]);
-        }
-    });
+    Watch unwatched;
+    return adjacency_of_arcs(
+        n,
+        [&](auto arc) {
+            for (std::size_t e = 0; e < m; ++e) {
+                arc(edges[2 * e], edges[2 * e + 1]);
+                arc(edges[2 * e + 1], edges[2 * e]);
+            }
+        },
+        unwatched);
 }
 
-Adjacency triangle_adjacency(const TriangulationView& tri) {
+Adjacency triangle_adjacency(const TriangulationView& tri, Watch& watch) {
     // Each triangle's sides run counter-clockwise, so the triangle across a side runs it the
     // other way: every side once gives each interior edge both ways; a hull side is added
     // reversed as well.
-    return adjacency_of_arcs(tri.n, [&](auto arc) {
-        for (std::size_t j = 0; j < tri.m; ++j)
-            for (std::size_t i = 0; i < 3; ++i) {
-                const Index a = tri.simplices[3 * j + (i + 1) % 3], b = tri.simplices[3 * j + (i + 2) % 3];
-                arc(a, b);
-                if (tri.neighbors[3 * j + i] < 0) arc(b, a);
-            }
-    });
+    return adjacency_of_arcs(
+        tri.n,
+        [&](auto arc) {
+            for (std::size_t j = 0; j < tri.m; ++j)
+                for (std::size_t i = 0; i < 3; ++i) {
+                    const Index a = tri.simplices[3 * j + (i + 1) % 3],
+                                b = tri.simplices[3 * j + (i + 2) % 3];
+                    arc(a, b);
+                    if (tri.neighbors[3 * j + i] < 0) arc(b, a);
+                }
+        },
+        watch);
 }
 
 std::vector<Index> triangle_edges(const TriangulationView& tri) {
@@ -108,12 +130,14 @@ std::vector<Index> triangle_edges(const TriangulationView& tri) {
     return edges;
 }
 
-std::vector<Index> tree_candidates(const TriangulationView& tri) {
+std::vector<Index> tree_candidates(const TriangulationView& tri, Watch& watch) {
     // The longest edge of a cycle is in no minimum spanning tree: so no edge that is strictly
     // the longest of one of its triangles is, which leaves about half of the Delaunay edges.
     // Triangles are stored in insertion (spatial) order, so their corners are mostly in cache.
     std::vector<std::int8_t> longest(tri.m, -1);
+    WatchTally tally(watch);
     for (std::size_t j = 0; j < tri.m; ++j) {
+        tally.step(0);
         const Index* c = tri.simplices + 3 * j;
         double d[3];
         for (int i = 0; i < 3; ++i) d[i] = squared_distance(tri.xy, c[(i + 1) % 3], c[(i + 2) % 3]);
@@ -122,6 +146,7 @@ std::vector<Index> tree_candidates(const TriangulationView& tri) {
     }
     std::vector<Index> edges;
     tri.for_each_edge([&](const TriangleEdge& e) {
+        tally.step(0);
         if (longest[e.triangle] == e.side) return;
         if (e.across >= 0) {
             const Index* back = tri.neighbors + 3 * static_cast<std::size_t>(e.across);
@@ -133,7 +158,7 @@ std::vector<Index> tree_candidates(const TriangulationView& tri) {
     return edges;
 }
 
-SpanningTree euclidean_mst(const double* xy, const Index* edges, std::size_t m, std::size_t n) {
+SpanningTree euclidean_mst(const double* xy, const Index* edges, std::size_t m, std::size_t n, Watch& watch) {
     // Edges are ordered by (squared length, input position), which makes all weights distinct:
     // then the lightest edge out of each component, all taken at once, form no cycle.
     struct Edge {
@@ -150,8 +175,10 @@ SpanningTree euclidean_mst(const double* xy, const Index* edges, std::size_t m, 
         if (rank[v] < 0) rank[v] = static_cast<Index>(vertex.size()), vertex.push_back(v);
         return rank[v];
     };
+    WatchTally tally(watch);
     std::vector<Edge> live(m);
     for (std::size_t e = 0; e < m; ++e) {
+        tally.step(0);
         const Index a = edges[2 * e], b = edges[2 * e + 1];
         live[e] = {squared_distance(xy, a, b), static_cast<Index>(e), renumbered(a), renumbered(b)};
     }
@@ -163,6 +190,7 @@ SpanningTree euclidean_mst(const double* xy, const Index* edges, std::size_t m, 
     while (!live.empty()) {
         std::size_t kept = 0;
         for (const Edge& e : live) {
+            tally.step(0);
             const Index ra = components.find(e.a), rb = components.find(e.b);
             if (ra == rb) continue;  // inside a component for good
             live[kept++] = e;
@@ -171,11 +199,15 @@ SpanningTree euclidean_mst(const double* xy, const Index* edges, std::size_t m, 
         }
         live.resize(kept);
         for (std::size_t v = 0; v < n; ++v) {
-            if (best[v].a < 0) continue;
+            if (best[v].a < 0) {
+                tally.step(0);
+                continue;
+            }
             const Edge e = best[v];
             best[v] = kNone;
             const Index ra = components.find(e.a), rb = components.find(e.b);
-            if (ra == rb) continue;  // both components chose the same edge
+            tally.step(ra == rb ? 0 : 1);  // counts the tree's edges
+            if (ra == rb) continue;        // both components chose the same edge
             components.join(ra, rb);
             chosen.push_back(e);
         }
@@ -184,7 +216,9 @@ SpanningTree euclidean_mst(const double* xy, const Index* edges, std::size_t m, 
         const Index a = vertex[e.a], b = vertex[e.b];
         e.a = std::min(a, b), e.b = std::max(a, b);
     }
-    std::sort(chosen.begin(), chosen.end(), [](const Edge& e, const Edge& f) {
+    // Checked between comparisons: a throw leaves `chosen` some permutation, discarded with it.
+    std::sort(chosen.begin(), chosen.end(), [&tally](const Edge& e, const Edge& f) {
+        tally.step(0);
         return std::tie(e.d2, e.a, e.b) < std::tie(f.d2, f.a, f.b);
     });
     SpanningTree tree;

@@ -102,7 +102,7 @@ KnnResult nearest_by_triangles(const TriangulationView& tri) {
 }
 
 KnnResult knn(const double* xy, std::size_t n, Graph graph, Graph groups, const Index* label,
-              const KnnQuery& query, std::size_t k, unsigned threads) {
+              const KnnQuery& query, std::size_t k, unsigned threads, Watch& watch) {
     const std::size_t q = query.count;
     KnnResult out;
     out.indices.resize(q * k);
@@ -110,13 +110,16 @@ KnnResult knn(const double* xy, std::size_t n, Graph graph, Graph groups, const 
     // Below a thousand queries or so a slice, starting a thread costs more than it saves.
     auto work = [&](std::size_t lo, std::size_t hi) {
         KnnSearch search(xy, graph, groups, label, n, k);
+        WatchTally tally(watch, 64);  // a query takes a microsecond or two
         for (std::size_t j = lo; j < hi; ++j) {
+            tally.step();
             const std::size_t i = query.order ? static_cast<std::size_t>(query.order[j]) : j;
             search.run(query.xy + 2 * i, query.start[i], query.exclude ? query.exclude[i] : -1,
                        out.indices.data() + i * k, out.distances.data() + i * k);
         }
     };
-    parallel_for(q, 1024, threads, [&](std::size_t, std::size_t lo, std::size_t hi) { work(lo, hi); });
+    parallel_for(
+        q, 1024, threads, [&](std::size_t, std::size_t lo, std::size_t hi) { work(lo, hi); }, watch);
     return out;
 }
 

@@ -115,7 +115,10 @@ class RelativeNeighborhood(_Result):
 
 def adjacency(edges: NDArray[np.int32], n: int) -> Adjacency: ...
 def triangle_adjacency(
-    simplices: NDArray[np.int32], neighbors: NDArray[np.int32], n: int
+    simplices: NDArray[np.int32],
+    neighbors: NDArray[np.int32],
+    n: int,
+    check_interrupts: bool = False,
 ) -> Adjacency:
     """As adjacency, for the edges of the triangles (dimension 2)."""
 
@@ -123,11 +126,21 @@ def triangle_edges(simplices: NDArray[np.int32], neighbors: NDArray[np.int32]) -
     """Each edge once, lower index first, in the order met row by row."""
 
 def tree_candidates(
-    points: NDArray[np.float64], simplices: NDArray[np.int32], neighbors: NDArray[np.int32]
+    points: NDArray[np.float64],
+    simplices: NDArray[np.int32],
+    neighbors: NDArray[np.int32],
+    check_interrupts: bool = False,
 ) -> NDArray[np.int32]:
     """The Delaunay edges not strictly longest in a triangle: the candidates for an MST."""
 
-def euclidean_mst(points: NDArray[np.float64], edges: NDArray[np.int32]) -> SpanningTree: ...
+def euclidean_mst(
+    points: NDArray[np.float64],
+    edges: NDArray[np.int32],
+    progress: Callable[[int], object] | None = None,
+    check_interrupts: bool = False,
+) -> SpanningTree:
+    """progress(done) with the tree's edges found so far."""
+
 def relative_neighborhood_graph(
     points: NDArray[np.float64],
     indptr: NDArray[np.int32],
@@ -157,8 +170,11 @@ def knn(
     order: NDArray[np.int32] | None,
     k: int,
     labels: NDArray[np.int32] | None = None,
+    progress: Callable[[int], object] | None = None,
+    check_interrupts: bool = False,
 ) -> KnnResult:
-    """With labels (no groups), vertex v is reported, and ties decided, as labels[v]."""
+    """With labels (no groups), vertex v is reported, and ties decided, as labels[v];
+    progress(done) with the queries answered so far."""
 
 def nearest_by_edges(points: NDArray[np.float64], edges: NDArray[np.int32]) -> KnnResult: ...
 def nearest_by_triangles(
@@ -191,7 +207,14 @@ class Crossings(_Result):
     def sites(self) -> NDArray[np.int32]:
         """(c, 2) the two points equidistant there (-1 for a start)."""
 
-def circumcircles(points: NDArray[np.float64], simplices: NDArray[np.int32]) -> Circumcircles: ...
+def circumcircles(
+    points: NDArray[np.float64],
+    simplices: NDArray[np.int32],
+    progress: Callable[[int], object] | None = None,
+    check_interrupts: bool = False,
+) -> Circumcircles:
+    """progress(done) with the triangles done so far."""
+
 def voronoi_crossings(
     points: NDArray[np.float64],
     simplices: NDArray[np.int32],
@@ -201,6 +224,7 @@ def voronoi_crossings(
     a: NDArray[np.float64],
     b: NDArray[np.float64],
     start: NDArray[np.int32],
+    check_interrupts: bool = False,
 ) -> Crossings:
     """Walks the triangles when there are any, else the compressed rows."""
 
@@ -378,16 +402,21 @@ def convex_cells(
     region_vertices: NDArray[np.int32],
     vertices: NDArray[np.float64],
     clip: NDArray[np.float64],
+    progress: Callable[[int], object] | None = None,
+    check_interrupts: bool = False,
 ) -> Cells:
-    """Each site's cell within the convex CCW ring clip."""
+    """Each site's cell within the convex CCW ring clip; progress(done) with the cells done."""
 
 def triangulation_cells(
     points: NDArray[np.float64],
     simplices: NDArray[np.int32],
     neighbors: NDArray[np.int32],
     clip: NDArray[np.float64],
+    progress: Callable[[int], object] | None = None,
+    check_interrupts: bool = False,
 ) -> Cells:
-    """Each point's cell within the convex CCW ring clip, straight from the triangles."""
+    """Each point's cell within the convex CCW ring clip, straight from the triangles;
+    progress(done) with the cells done."""
 
 def clip_cells_to_domain(
     offsets: NDArray[np.int32],
@@ -395,8 +424,11 @@ def clip_cells_to_domain(
     domain_points: NDArray[np.float64],
     edges: NDArray[np.int32],
     probe_inside: NDArray[np.uint8],
+    progress: Callable[[int], object] | None = None,
+    check_interrupts: bool = False,
 ) -> MultiPolygons:
-    """The convex cells (offsets, coords) intersected with the domain."""
+    """The convex cells (offsets, coords) intersected with the domain; progress(done) with the
+    cells done."""
 
 def worker_count(requested: int) -> int: ...
 

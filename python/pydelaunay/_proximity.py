@@ -5,17 +5,24 @@ from __future__ import annotations
 
 import contextlib
 import math
-from collections.abc import Iterator
-from typing import Any
+from collections.abc import Callable, Iterator
+from typing import Any, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ._arrays import IndexArray, _frozen
+from ._core import Adjacency
+from ._core import triangle_adjacency as _triangle_adjacency
+from ._progress import Progress, ProgressArg, on_main_thread
+from ._validation import as_points
 from .delaunay import Delaunay
 
 __all__ = [
+    "Watch",
+    "adjacency",
     "bounds",
+    "chunked",
     "duplicate_groups",
     "point_bounds",
     "reading",
@@ -24,23 +31,102 @@ __all__ = [
     "triangulation",
 ]
 
+T = TypeVar("T")
 
-def triangulation(points: Any) -> Delaunay:
+#: Queries handed to an uninterruptible core call at a time, from the main thread: a few tens
+#: of milliseconds of point location, so that Ctrl-C is seen between them.
+CHUNK = 1 << 15
+
+
+class Watch:
+    """What a call's core work is told: a progress callback that reports to ``report`` from
+    ``offset`` on, and whether Ctrl-C can reach this thread (``check_interrupts``). Use as a
+    context manager, as :class:`Progress`.
+    """
+
+    def __init__(self, report: Progress, offset: int = 0, points: Any = None) -> None:
+        self.report, self.offset, self.points = report, offset, points
+        self.check_interrupts = on_main_thread()
+
+    @classmethod
+    def over(
+        cls, progress: ProgressArg, points: Any, desc: str, work: Callable[[int], int]
+    ) -> Watch:
+        """For a call on points or on a :class:`Delaunay`: ``done`` counts the points inserted
+        (only when given points, which are triangulated first: ``watch.points``, validated),
+        then the call's own ``work(n)`` items, for n points."""
+        if isinstance(points, Delaunay):
+            return cls(Progress(progress, work(points.npoints), desc, unit="items"), 0, points)
+        pts = as_points(points)
+        return cls(Progress(progress, len(pts) + work(len(pts)), desc, unit="items"), len(pts), pts)
+
+    def __enter__(self) -> Watch:
+        self.report.__enter__()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.report.__exit__(*exc)
+
+    def built(self) -> Delaunay:
+        """The triangulation of the points given, its insertions reported as the first n."""
+        report = self.report
+        return Delaunay(self.points, progress=(lambda d, t: report(d)) if report.enabled else False)
+
+    def core(self, start: int = 0, per_item: float = 1.0) -> Callable[[int], None] | None:
+        """The core's progress callback for items counted from ``start`` into the work, each
+        core item worth ``per_item`` of them; None when nobody watches."""
+        report = self.report
+        if not report.enabled:
+            return None
+        base = self.offset + start
+        if per_item == 1.0:
+            return lambda done: report(base + done)
+        return lambda done: report(base + int(done * per_item))
+
+
+def triangulation(points: Any, watch: Watch | None = None) -> Delaunay:
     """A snapshot of ``points`` when it is a :class:`Delaunay` (its arrays as they are now,
     unchanged by another thread's insert() while the caller reads them), else the
-    triangulation of ``points``."""
-    return points._snapshot() if isinstance(points, Delaunay) else Delaunay(points)
+    triangulation of ``points`` (built as ``watch`` reports, when given one: pass it
+    ``watch.points``)."""
+    if isinstance(points, Delaunay):
+        return points._snapshot()
+    return Delaunay(points) if watch is None else watch.built()
 
 
 @contextlib.contextmanager
-def reading(points: Any) -> Iterator[Delaunay]:
+def reading(points: Any, watch: Watch | None = None) -> Iterator[Delaunay]:
     """As :func:`triangulation`, with insert() on a given :class:`Delaunay` held off until the
     block ends, for readers that query its core too (a query must see the snapshot's state)."""
     if isinstance(points, Delaunay):
         with points._reading() as snapshot:
             yield snapshot
     else:
-        yield Delaunay(points)
+        yield triangulation(points, watch)
+
+
+def chunked(
+    query: Callable[[NDArray[np.float64]], IndexArray], xi: NDArray[np.float64]
+) -> IndexArray:
+    """``query(xi)`` for (q, 2) points, in chunks of :data:`CHUNK` rows from the main thread (so
+    that a Ctrl-C stops it between them), in one call from any other."""
+    if len(xi) <= CHUNK or not on_main_thread():
+        return query(xi)
+    return np.concatenate([query(xi[i : i + CHUNK]) for i in range(0, len(xi), CHUNK)])
+
+
+def adjacency(tri: Delaunay) -> tuple[IndexArray, IndexArray]:
+    """``tri.vertex_neighbor_vertices``, built (once: the same cache) with Ctrl-C checked."""
+    if tri.dimension != 2:
+        return tri.vertex_neighbor_vertices
+
+    def compute(t: Delaunay) -> tuple[IndexArray, IndexArray]:
+        graph: Adjacency = _triangle_adjacency(
+            t.simplices, t.neighbors, t.npoints, check_interrupts=on_main_thread()
+        )
+        return graph.indptr, graph.indices
+
+    return tri._cached("vertex_neighbor_vertices", compute)
 
 
 def duplicate_groups(tri: Delaunay) -> tuple[IndexArray, IndexArray]:

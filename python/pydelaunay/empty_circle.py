@@ -20,7 +20,8 @@ from numpy.typing import NDArray
 from . import _core
 from ._arrays import IndexArray, _frozen
 from ._polygons import PolygonDomain, polygon_domain
-from ._proximity import Box, bounds, point_bounds, reading, scaled
+from ._progress import ProgressArg
+from ._proximity import Box, Watch, bounds, chunked, point_bounds, reading, scaled
 from .delaunay import Delaunay
 
 __all__ = ["LargestEmptyCircle", "largest_empty_circle"]
@@ -50,7 +51,9 @@ class LargestEmptyCircle:
     sites: IndexArray
 
 
-def largest_empty_circle(points: Any, within: Any = None) -> LargestEmptyCircle:
+def largest_empty_circle(
+    points: Any, within: Any = None, *, progress: ProgressArg = False
+) -> LargestEmptyCircle:
     """The largest circle with no input point inside, centred in the hull or in ``within``.
 
     Parameters
@@ -64,6 +67,13 @@ def largest_empty_circle(points: Any, within: Any = None) -> LargestEmptyCircle:
         whose first is the exterior and the rest holes. The points may lie anywhere.
         Self-intersecting rings, and rings that are no valid polygon (as
         :func:`~pydelaunay.triangulate_polygon` checks them), are a ValueError.
+    progress : bool or callable, optional
+        Report progress: True shows a tqdm bar (a line on stderr without tqdm), a callable is
+        called as ``progress(done, total)``, and an exception it raises stops the call. ``done``
+        counts the points inserted when ``points`` are points (not a Delaunay), then the
+        triangles' circumcircles computed, scaled to n: ``total`` is 2n, or n for a Delaunay.
+        Ctrl-C stops the call within milliseconds from the main thread, with or without it,
+        and leaves a given Delaunay as it was.
 
     Returns
     -------
@@ -82,11 +92,12 @@ def largest_empty_circle(points: Any, within: Any = None) -> LargestEmptyCircle:
     >>> pdl.largest_empty_circle(square, within=[[0, 0], [4, 0], [4, 4], [0, 4]]).center.tolist()
     [4.0, 4.0]
     """
-    with reading(points) as tri:  # its core finds the nearest vertices
-        return _largest_empty_circle(tri, within)
+    watch = Watch.over(progress, points, "largest_empty_circle", lambda n: n)
+    with watch, reading(watch.points, watch) as tri:  # its core finds the nearest vertices
+        return _largest_empty_circle(tri, within, watch)
 
 
-def _largest_empty_circle(tri: Delaunay, within: Any) -> LargestEmptyCircle:
+def _largest_empty_circle(tri: Delaunay, within: Any, watch: Watch) -> LargestEmptyCircle:
     if tri.npoints == 0:
         raise ValueError("points must have at least one point")
     if within is None:
@@ -98,12 +109,13 @@ def _largest_empty_circle(tri: Delaunay, within: Any) -> LargestEmptyCircle:
     else:
         domain = polygon_domain(within, "within")
         segments, corners = domain.constraint_edges, domain.points
-        start = tri.nearest_vertex(corners[segments[:, 0]])
+        start = chunked(tri.nearest_vertex, np.ascontiguousarray(corners[segments[:, 0]]))
         contains = _in(domain)
-    center, radius = _on_boundary(tri, corners[segments[:, 0]], corners[segments[:, 1]], start)
+    a, b = corners[segments[:, 0]], corners[segments[:, 1]]
+    center, radius = _on_boundary(tri, a, b, start, watch)
     if tri.dimension == 2:
         box = point_bounds(tri) if within is None else bounds(corners)
-        center, radius = _at_voronoi_vertex(tri, box, contains, center, radius)
+        center, radius = _at_voronoi_vertex(tri, box, contains, center, radius, watch)
     return _circle(tri, center)
 
 
@@ -112,7 +124,7 @@ def _in(domain: Delaunay | PolygonDomain) -> Callable[[NDArray[np.float64]], NDA
 
 
 def _on_boundary(
-    tri: Delaunay, a: NDArray[np.float64], b: NDArray[np.float64], start: IndexArray
+    tri: Delaunay, a: NDArray[np.float64], b: NDArray[np.float64], start: IndexArray, watch: Watch
 ) -> tuple[NDArray[np.float64], float]:
     """The best centre on the boundary segments a-b: a corner or a crossing of a Voronoi edge."""
     factor, pts = scaled(tri, a, b)
@@ -129,11 +141,12 @@ def _on_boundary(
         np.ascontiguousarray(a * factor),
         np.ascontiguousarray(b * factor),
         np.ascontiguousarray(start, dtype=np.int32),
+        check_interrupts=watch.check_interrupts,
     )
     xy, radius = crossings.centers, crossings.radii
     # Segments may run either way round a corner: a corner that starts none is an end.
     ends = np.ascontiguousarray(b)
-    nearest = tri.nearest_vertex(ends)
+    nearest = chunked(tri.nearest_vertex, ends)
     gap = (ends - tri.points[nearest]) * factor
     xy = np.concatenate([xy / factor, ends])
     radius = np.concatenate([radius, np.hypot(gap[:, 0], gap[:, 1])]) / factor
@@ -147,6 +160,7 @@ def _at_voronoi_vertex(
     contains: Callable[[NDArray[np.float64]], NDArray[np.bool_]],
     center: NDArray[np.float64],
     radius: float,
+    watch: Watch,
 ) -> tuple[NDArray[np.float64], float]:
     """The largest circumcircle centred in the domain, if it beats ``radius``.
 
@@ -155,7 +169,10 @@ def _at_voronoi_vertex(
     if box is None:
         return center, radius
     factor, pts = scaled(tri)
-    circles = _core.circumcircles(pts, tri.simplices)
+    per_triangle = tri.npoints / max(tri.nsimplex, 1)  # reported as a share of the points
+    circles = _core.circumcircles(
+        pts, tri.simplices, watch.core(per_item=per_triangle), watch.check_interrupts
+    )
     cc, r = circles.centers, circles.radii
     if factor != 1.0:
         cc, r = cc / factor, r / factor

@@ -16,7 +16,8 @@ from numpy.typing import NDArray
 
 from . import _core
 from ._arrays import IndexArray, _frozen
-from ._proximity import scaled, triangulation
+from ._progress import ProgressArg
+from ._proximity import Watch, scaled, triangulation
 from .delaunay import Delaunay
 
 __all__ = [
@@ -202,7 +203,7 @@ def _exact_squared_distance(a: NDArray[np.float64], b: NDArray[np.float64]) -> F
     return dx * dx + dy * dy
 
 
-def euclidean_mst(points: Any) -> SpanningTree:
+def euclidean_mst(points: Any, *, progress: ProgressArg = False) -> SpanningTree:
     """The Euclidean minimum spanning tree, from the Delaunay edges (EMST ⊆ Delaunay graph).
 
     Duplicates join the point kept in their place by zero-length edges, so the tree spans all
@@ -214,6 +215,13 @@ def euclidean_mst(points: Any) -> SpanningTree:
     ----------
     points : array_like, shape (n, 2), or Delaunay
         The points, or a triangulation of them (reused, not rebuilt).
+    progress : bool or callable, optional
+        Report progress: True shows a tqdm bar (a line on stderr without tqdm), a callable is
+        called as ``progress(done, total)``, and an exception it raises stops the call. ``done``
+        counts the points inserted when ``points`` are points (not a Delaunay), then the
+        tree's edges found: ``total`` is 2n, or n for a Delaunay. Ctrl-C stops the call
+        within milliseconds from the main thread, with or without it, and leaves a given
+        Delaunay as it was.
 
     Returns
     -------
@@ -227,15 +235,19 @@ def euclidean_mst(points: Any) -> SpanningTree:
     >>> tree.edges.tolist(), tree.total_length
     ([[1, 3], [0, 1], [1, 2]], 3.0)
     """
-    tri = triangulation(points)
-    factor, pts = scaled(tri)
-    twins = np.flatnonzero(tri.vertex_of_point != np.arange(tri.npoints)).astype(np.int32)
-    joins = np.stack([tri.vertex_of_point[twins], twins], axis=1)
-    if tri.dimension == 2:  # without the edges that are longest in a triangle: half as many
-        edges = _core.tree_candidates(pts, tri.simplices, tri.neighbors)
-    else:
-        edges = tri.edges
-    candidates = np.ascontiguousarray(np.concatenate([joins, edges]), dtype=np.int32)
-    tree = _core.euclidean_mst(pts, candidates)
-    lengths = tree.lengths if factor == 1.0 else _frozen(tree.lengths / factor)
-    return SpanningTree(tree.edges, lengths, tri.npoints)
+    watch = Watch.over(progress, points, "euclidean_mst", lambda n: n)
+    with watch:
+        tri = triangulation(watch.points, watch)
+        factor, pts = scaled(tri)
+        twins = np.flatnonzero(tri.vertex_of_point != np.arange(tri.npoints)).astype(np.int32)
+        joins = np.stack([tri.vertex_of_point[twins], twins], axis=1)
+        if tri.dimension == 2:  # without the edges that are longest in a triangle: half as many
+            edges = _core.tree_candidates(
+                pts, tri.simplices, tri.neighbors, check_interrupts=watch.check_interrupts
+            )
+        else:
+            edges = tri.edges
+        candidates = np.ascontiguousarray(np.concatenate([joins, edges]), dtype=np.int32)
+        tree = _core.euclidean_mst(pts, candidates, watch.core(), watch.check_interrupts)
+        lengths = tree.lengths if factor == 1.0 else _frozen(tree.lengths / factor)
+        return SpanningTree(tree.edges, lengths, tri.npoints)

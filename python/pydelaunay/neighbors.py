@@ -16,7 +16,8 @@ from numpy.typing import NDArray
 
 from . import _core
 from ._arrays import IndexArray, _frozen
-from ._proximity import duplicate_groups, reading, scaled, triangulation
+from ._progress import ProgressArg
+from ._proximity import Watch, adjacency, chunked, duplicate_groups, reading, scaled, triangulation
 from ._validation import ArgumentTypeError, as_count, as_points
 from .delaunay import Delaunay
 
@@ -79,7 +80,9 @@ def nearest_neighbors(points: Any) -> tuple[IndexArray, NDArray[np.float64]]:
     return _frozen(index), _frozen(distance)
 
 
-def knn(points: Any, k: int, queries: Any = None) -> tuple[IndexArray, NDArray[np.float64]]:
+def knn(
+    points: Any, k: int, queries: Any = None, *, progress: ProgressArg = False
+) -> tuple[IndexArray, NDArray[np.float64]]:
     """The k nearest points of each point, or of each query point.
 
     Parameters
@@ -91,6 +94,13 @@ def knn(points: Any, k: int, queries: Any = None) -> tuple[IndexArray, NDArray[n
         count, as in :class:`scipy.spatial.cKDTree`).
     queries : array_like, shape (q, 2), optional
         Query points. Without them each input point is a query and is not its own neighbour.
+    progress : bool or callable, optional
+        Report progress: True shows a tqdm bar (a line on stderr without tqdm), a callable is
+        called as ``progress(done, total)``, and an exception it raises stops the call. ``done``
+        counts the points inserted when ``points`` are points (not a Delaunay), then the
+        queries answered: ``total`` is n + q, or q for a Delaunay (q = n without queries).
+        Ctrl-C stops the call within milliseconds from the main thread, with or without it,
+        and leaves a given Delaunay as it was.
 
     Returns
     -------
@@ -112,19 +122,24 @@ def knn(points: Any, k: int, queries: Any = None) -> tuple[IndexArray, NDArray[n
     >>> pdl.knn(pts, 1, queries=[[2.9, 0.1]])[0].tolist()
     [[3]]
     """
-    with reading(points) as tri:  # the start vertices come from its core
-        return _knn(tri, k, queries)
+    xi = None if queries is None else as_points(queries, "queries")
+    watch = Watch.over(progress, points, "knn", lambda n: n if xi is None else len(xi))
+    with watch, reading(watch.points, watch) as tri:  # the start vertices come from its core
+        return _knn(tri, k, xi, watch)
 
 
-def _knn(tri: Delaunay, k: Any, queries: Any) -> tuple[IndexArray, NDArray[np.float64]]:
+def _knn(
+    tri: Delaunay, k: Any, xi: NDArray[np.float64] | None, watch: Watch
+) -> tuple[IndexArray, NDArray[np.float64]]:
     k = _checked_k(k, tri)
-    if queries is None:
-        return _self_search(tri, k)
-    xi = as_points(queries, "queries")
+    if xi is None:
+        return _self_search(tri, k, watch)
     factor, pts = scaled(tri, xi)
-    start = tri._with_core(lambda core: core.nearest_vertex(xi))
+    start = chunked(lambda part: tri._with_core(lambda core: core.nearest_vertex(part)), xi)
     order = _core.spatial_order(xi)
-    return _search(tri, pts, factor, np.ascontiguousarray(xi * factor), start, None, k, order)
+    return _search(
+        tri, pts, factor, np.ascontiguousarray(xi * factor), start, None, k, watch, order
+    )
 
 
 def _checked_k(k: Any, tri: Delaunay) -> int:
@@ -142,17 +157,17 @@ def _checked_k(k: Any, tri: Delaunay) -> int:
     return value
 
 
-def _self_search(tri: Delaunay, k: int) -> tuple[IndexArray, NDArray[np.float64]]:
+def _self_search(tri: Delaunay, k: int, watch: Watch) -> tuple[IndexArray, NDArray[np.float64]]:
     factor, pts = scaled(tri)
     order = tri._cached("spatial_order", lambda t: _frozen(_core.spatial_order(t.points)))
     if tri.dimension == 2 and tri.npoints == len(tri.vertices):
-        return _spatial_self_search(tri, pts, factor, order, k)
+        return _spatial_self_search(tri, pts, factor, order, k, watch)
     self_index = np.arange(tri.npoints, dtype=np.int32)
-    return _search(tri, pts, factor, pts, tri.vertex_of_point, self_index, k, order)
+    return _search(tri, pts, factor, pts, tri.vertex_of_point, self_index, k, watch, order)
 
 
 def _spatial_self_search(
-    tri: Delaunay, pts: NDArray[np.float64], factor: float, order: IndexArray, k: int
+    tri: Delaunay, pts: NDArray[np.float64], factor: float, order: IndexArray, k: int, watch: Watch
 ) -> tuple[IndexArray, NDArray[np.float64]]:
     """k-NN of every point (no duplicates) over the graph renumbered in ``order`` (space order):
     the search then reads the graph and the coordinates where it read them last, about twice
@@ -160,7 +175,12 @@ def _spatial_self_search(
     and answers each query in its own row, so the results are those of the plain search."""
     new_index = np.empty(tri.npoints, dtype=np.int32)
     new_index[order] = np.arange(tri.npoints, dtype=np.int32)
-    graph = _core.triangle_adjacency(new_index[tri.simplices], tri.neighbors, tri.npoints)
+    graph = _core.triangle_adjacency(
+        new_index[tri.simplices],
+        tri.neighbors,
+        tri.npoints,
+        check_interrupts=watch.check_interrupts,
+    )
     found = _core.knn(
         np.ascontiguousarray(pts[order]),
         graph.indptr,
@@ -173,6 +193,8 @@ def _spatial_self_search(
         order,
         k,
         order,
+        watch.core(),
+        watch.check_interrupts,
     )
     return _unscaled(found, k, factor)
 
@@ -185,16 +207,29 @@ def _search(
     start: IndexArray,
     exclude: IndexArray | None,
     k: int,
+    watch: Watch,
     order: IndexArray | None = None,
 ) -> tuple[IndexArray, NDArray[np.float64]]:
     """The k nearest points of the (scaled) queries, answered in ``order``; distances unscaled."""
-    indptr, indices = tri.vertex_neighbor_vertices
+    indptr, indices = adjacency(tri)
     group_indptr: IndexArray | None = None
     group_indices: IndexArray | None = None
     if tri.npoints > len(tri.vertices):  # duplicates: each kept vertex stands for its group
         group_indptr, group_indices = duplicate_groups(tri)
     found = _core.knn(
-        pts, indptr, indices, group_indptr, group_indices, queries, start, exclude, order, k
+        pts,
+        indptr,
+        indices,
+        group_indptr,
+        group_indices,
+        queries,
+        start,
+        exclude,
+        order,
+        k,
+        None,
+        watch.core(),
+        watch.check_interrupts,
     )
     return _unscaled(found, k, factor)
 

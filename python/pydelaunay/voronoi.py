@@ -16,7 +16,8 @@ from numpy.typing import NDArray
 from . import _core
 from ._arrays import IndexArray, _frozen
 from ._polygons import PolygonDomain, box_ring, polygon_domain
-from ._proximity import bounds, scale_factor, scaled
+from ._progress import Progress, ProgressArg
+from ._proximity import Watch, bounds, chunked, scale_factor, scaled
 from .delaunay import Delaunay
 
 __all__ = ["Voronoi", "VoronoiCells"]
@@ -213,7 +214,7 @@ class Voronoi:
                 self._regions = [flat[bounds[k] : bounds[k + 1]] for k in kept.tolist()]
         return self._regions
 
-    def cells(self, clip: Any) -> VoronoiCells:
+    def cells(self, clip: Any, *, progress: ProgressArg = False) -> VoronoiCells:
         """Each site's Voronoi cell intersected with a box or a polygon: finite polygons.
 
         Parameters
@@ -223,6 +224,14 @@ class Voronoi:
             first the exterior and the rest holes; or a shapely Polygon or MultiPolygon. The
             rings must make a valid polygon, as :func:`pydelaunay.triangulate_polygon` checks
             it, and not cross themselves (decided exactly).
+        progress : bool or callable, optional
+            Report progress: True shows a tqdm bar (a line on stderr without tqdm), a callable
+            is called as ``progress(done, total)``, and an exception it raises stops the call.
+            ``done`` counts the sites' cells cut to the box; for a polygon, each cell is
+            counted twice, once cut to a box around the polygon and once clipped to the
+            polygon: ``total`` is n for a box, 2n for a polygon. Ctrl-C stops the call within
+            milliseconds from the main thread, with or without it; the diagram stays as it
+            was.
 
         Returns
         -------
@@ -260,14 +269,19 @@ class Voronoi:
         [3.0, 4.0]
         """
         box = _clip_box(clip)
-        if box is None:
-            domain = polygon_domain(clip, "clip")
-            return self._domain_cells(domain, *self._scaled(domain.points))
-        factor, pts = self._scaled(box)
-        rings = self._convex_cells(box * factor, pts)
-        return VoronoiCells.from_rings(
-            rings.offsets, _unscaled(rings.coords, factor), _unscaled(rings.areas, factor, 2)
-        )
+        n = len(self.points)
+        with Progress(
+            progress, n if box is not None else 2 * n, "Voronoi.cells", "cells"
+        ) as report:
+            watch = Watch(report)
+            if box is None:
+                domain = polygon_domain(clip, "clip")
+                return self._domain_cells(domain, *self._scaled(domain.points), watch)
+            factor, pts = self._scaled(box)
+            rings = self._convex_cells(box * factor, pts, watch)
+            return VoronoiCells.from_rings(
+                rings.offsets, _unscaled(rings.coords, factor), _unscaled(rings.areas, factor, 2)
+            )
 
     def _scaled(self, region: FloatArray) -> tuple[float, FloatArray]:
         """A factor (a power of two: exact) that brings the sites and ``region`` near 1, so
@@ -278,12 +292,15 @@ class Voronoi:
                 return 1.0, self.points  # subnormal points would round: as they are
         return factor, pts
 
-    def _convex_cells(self, ring: FloatArray, pts: FloatArray) -> _core.Cells:
+    def _convex_cells(self, ring: FloatArray, pts: FloatArray, watch: Watch) -> _core.Cells:
         """Each site's cell within a convex ring, for the sites at ``pts`` (the points, or
         the points scaled)."""
         tri = self._tri
+        progress, check = watch.core(), watch.check_interrupts
         if tri.dimension == 2:
-            return _core.triangulation_cells(pts, tri.simplices, tri.neighbors, ring)
+            return _core.triangulation_cells(
+                pts, tri.simplices, tri.neighbors, ring, progress, check
+            )
         self._build()  # collinear sites: no Voronoi vertices to scale
         return _core.convex_cells(
             np.ascontiguousarray(pts),
@@ -293,9 +310,13 @@ class Voronoi:
             self._region_vertices,
             np.ascontiguousarray(self.vertices),
             ring,
+            progress,
+            check,
         )
 
-    def _domain_cells(self, cdt: PolygonDomain, factor: float, pts: FloatArray) -> VoronoiCells:
+    def _domain_cells(
+        self, cdt: PolygonDomain, factor: float, pts: FloatArray, watch: Watch
+    ) -> VoronoiCells:
         j, i = np.nonzero(cdt.neighbors < 0)
         s = cdt.simplices
         # A domain triangle is counter-clockwise, so its boundary edges have the domain on the
@@ -307,7 +328,7 @@ class Voronoi:
         # extreme edges and corners off the cells' sides, where they would run along them.
         lo, hi = ends.min(axis=0), ends.max(axis=0)
         pad = 0.125 * (hi - lo)
-        rings = self._convex_cells(_box_ring(*(lo - pad), *(hi + pad)), pts)
+        rings = self._convex_cells(_box_ring(*(lo - pad), *(hi + pad)), pts, watch)
         offsets, coords = rings.offsets, rings.coords
         counts = np.diff(offsets)
         sums = np.stack(
@@ -315,8 +336,11 @@ class Voronoi:
             axis=1,
         )
         centroids = sums / np.maximum(counts, 1)[:, None]
-        probe = (cdt.find_simplex(_unscaled(centroids, factor)) >= 0).astype(np.uint8)
-        parts = _core.clip_cells_to_domain(offsets, coords, corners, edges, probe)
+        inside = chunked(cdt.find_simplex, np.ascontiguousarray(_unscaled(centroids, factor)))
+        probe = (inside >= 0).astype(np.uint8)
+        parts = _core.clip_cells_to_domain(
+            offsets, coords, corners, edges, probe, watch.core(len(counts)), watch.check_interrupts
+        )
         return VoronoiCells(
             parts.cell_offsets,
             parts.part_offsets,

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "pydelaunay/index.hpp"
+#include "pydelaunay/parallel.hpp"
 #include "pydelaunay/triangulation_view.hpp"
 
 namespace pydelaunay {
@@ -27,11 +28,11 @@ struct Cells {
 };
 
 // Each site's Voronoi cell intersected with the convex counter-clockwise polygon `clip` (k
-// vertices).
-Cells convex_cells(const CellInput& cells, const double* clip, std::size_t k);
+// vertices). `watch` counts the cells done.
+Cells convex_cells(const CellInput& cells, const double* clip, std::size_t k, Watch& watch);
 
 // The same cells straight from a triangulation (dimension 2), without the Voronoi topology:
 // each fan's circumcentres are its corners. The cells of duplicates are empty.
-Cells triangulation_cells(const TriangulationView& tri, const double* clip, std::size_t k);
+Cells triangulation_cells(const TriangulationView& tri, const double* clip, std::size_t k, Watch& watch);
 
 }  // namespace pydelaunay

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "pydelaunay/index.hpp"
+#include "pydelaunay/parallel.hpp"
 
 namespace pydelaunay {
 
@@ -29,8 +30,8 @@ struct Domain {
 
 // Intersects each of n convex cells (rings of (x, y) points, as convex_cells makes them) with
 // the domain. `probe_inside[c]` says whether the centroid of cell c's vertices lies in the
-// domain: it decides the cells whose boundary no domain edge crosses.
+// domain: it decides the cells whose boundary no domain edge crosses. `watch` counts the cells.
 MultiPolygons clip_cells_to_domain(RaggedView<double> cells, std::size_t n, const Domain& domain,
-                                   const std::uint8_t* probe_inside);
+                                   const std::uint8_t* probe_inside, Watch& watch);
 
 }  // namespace pydelaunay

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "pydelaunay/index.hpp"
+#include "pydelaunay/parallel.hpp"
 #include "pydelaunay/triangulation_view.hpp"
 
 namespace pydelaunay {
@@ -16,7 +17,8 @@ struct Circumcircles {
     std::vector<double> radii;
 };
 
-Circumcircles circumcircles(const TriangulationView& tri);
+// `watch` counts the triangles.
+Circumcircles circumcircles(const TriangulationView& tri, Watch& watch);
 
 // The neighbours of each vertex: from compressed rows, or by walking its fan in a triangulation
 // (which needs no adjacency built first).
@@ -42,7 +44,8 @@ struct Crossings {
     std::vector<Index> sites;     // (c, 2): the two points equidistant there (-1 for a start)
 };
 
+// `watch` counts nothing, it only checks.
 Crossings voronoi_crossings(const double* xy, const Stars& stars, const double* a, const double* b,
-                            const Index* start, std::size_t segments);
+                            const Index* start, std::size_t segments, Watch& watch);
 
 }  // namespace pydelaunay

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "pydelaunay/index.hpp"
+#include "pydelaunay/parallel.hpp"
 #include "pydelaunay/triangulation_view.hpp"
 
 namespace pydelaunay {
@@ -20,14 +21,15 @@ struct Adjacency {
 // The symmetric adjacency of m undirected edges over n vertices.
 Adjacency adjacency(const Index* edges, std::size_t m, std::size_t n);
 // The same for the edges of the triangles (dimension 2), without an edge list first.
-Adjacency triangle_adjacency(const TriangulationView& tri);
+// `watch` counts nothing here, it only checks (as in tree_candidates).
+Adjacency triangle_adjacency(const TriangulationView& tri, Watch& watch);
 
 // The edges of a triangulation, each once, lower index first, in for_each_edge's order.
 std::vector<Index> triangle_edges(const TriangulationView& tri);
 
 // The Delaunay edges that may be in a minimum spanning tree: all but those strictly longest in
 // one of their triangles. Same layout and order as triangle_edges.
-std::vector<Index> tree_candidates(const TriangulationView& tri);
+std::vector<Index> tree_candidates(const TriangulationView& tri, Watch& watch);
 
 struct SpanningTree {
     std::vector<Index> edges;  // (n - 1) x 2, lower index first, by length then indices
@@ -36,8 +38,8 @@ struct SpanningTree {
 
 // The minimum spanning tree of m candidate edges (the Delaunay edges and the zero-length edges
 // joining duplicates) over n points, by Borůvka's algorithm with ties broken by edge indices.
-// A forest when the candidates do not connect all points.
-SpanningTree euclidean_mst(const double* xy, const Index* edges, std::size_t m, std::size_t n);
+// A forest when the candidates do not connect all points. `watch` counts the tree's edges.
+SpanningTree euclidean_mst(const double* xy, const Index* edges, std::size_t m, std::size_t n, Watch& watch);
 
 struct RelativeNeighborhood {
     std::vector<std::uint8_t> keep;  // per candidate edge

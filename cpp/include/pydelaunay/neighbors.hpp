@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "pydelaunay/index.hpp"
+#include "pydelaunay/parallel.hpp"
 #include "pydelaunay/triangulation_view.hpp"
 
 namespace pydelaunay {
@@ -38,8 +39,8 @@ struct KnnQuery {
 // (empty: no duplicates). Ties are decided on the distances reported, square roots.
 // n is the number of points. Runs on `threads` threads. With `label` (and no groups), vertex v
 // is reported, and ties are decided, as label[v]: the graph and xy may then be renumbered (in
-// space order, for the cache).
+// space order, for the cache). `watch` counts the queries answered.
 KnnResult knn(const double* xy, std::size_t n, Graph graph, Graph groups, const Index* label,
-              const KnnQuery& query, std::size_t k, unsigned threads);
+              const KnnQuery& query, std::size_t k, unsigned threads, Watch& watch);
 
 }  // namespace pydelaunay

@@ -5,7 +5,9 @@
 #include <atomic>
 #include <chrono>
 #include <cstddef>
+#include <exception>
 #include <functional>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -38,6 +40,125 @@ void parallel_for(std::size_t n, std::size_t min_per_slice, unsigned threads, Wo
     for (std::size_t t = 1; t < slices; ++t) pool.emplace_back(work, t, n * t / slices, n * (t + 1) / slices);
     work(std::size_t{0}, std::size_t{0}, n / slices);
     for (std::thread& thread : pool) thread.join();
+}
+
+// How often a Watch polls: a Ctrl-C stops the work within a few of these.
+constexpr std::chrono::milliseconds kPollInterval{5};
+
+// Watches a call's long loops, on any of its threads, for a reason to stop: `poll(done)` runs on
+// the thread that made the Watch, every kPollInterval at most, with the number of items the
+// loops have counted, and may throw (a Ctrl-C, a progress callback's exception); the other
+// threads then see the stop at their next check, and the exception reaches the caller once they
+// are joined (see parallel_for below). Without a poll it never stops anyone and costs a counter.
+class Watch {
+  public:
+    struct Stopped {};  // thrown on the other threads, so that their loops unwind
+
+    explicit Watch(BatchPoll poll = {})
+        : poll_(std::move(poll)), owner_(std::this_thread::get_id()), next_(Clock::now() + kPollInterval) {}
+    Watch(const Watch&) = delete;
+    Watch& operator=(const Watch&) = delete;
+
+    // Adds `items` done; polls when on the owner's thread and the interval has passed; throws
+    // (the poll's exception, or Stopped on another thread) when the work is being abandoned.
+    void check(std::size_t items) {
+        if (!poll_) return;
+        done_.fetch_add(items, std::memory_order_relaxed);
+        if (std::this_thread::get_id() == owner_) {
+            const Clock::time_point now = Clock::now();
+            if (now < next_) return;
+            next_ = now + kPollInterval;
+            poll_now();
+        } else if (stop_.load(std::memory_order_relaxed)) {
+            throw Stopped{};
+        }
+    }
+
+    // Polls now (the owner's thread only), keeping what it throws for rethrow() and rethrowing it.
+    void poll_now() {
+        if (!poll_) return;
+        try {
+            poll_(done_.load(std::memory_order_relaxed));
+        } catch (...) {
+            fail(std::current_exception());
+            throw;
+        }
+    }
+
+    // Keeps the first error and stops every thread.
+    void fail(std::exception_ptr error) {
+        std::lock_guard lock(mutex_);
+        if (!error_) error_ = error;
+        stop_.store(true);
+    }
+    bool stopping() const { return stop_.load(std::memory_order_relaxed); }
+    bool polls() const { return static_cast<bool>(poll_); }
+    void rethrow() {
+        std::lock_guard lock(mutex_);
+        if (error_) std::rethrow_exception(error_);
+    }
+
+  private:
+    using Clock = std::chrono::steady_clock;
+    BatchPoll poll_;
+    std::thread::id owner_;
+    Clock::time_point next_;
+    std::atomic<std::size_t> done_{0};
+    std::atomic<bool> stop_{false};
+    std::mutex mutex_;
+    std::exception_ptr error_;
+};
+
+// A loop's counter for a Watch: step() per item, and every `stride` steps the items counted go
+// to watch.check() (choose the stride so that that is a few hundred microseconds of work).
+class WatchTally {
+  public:
+    explicit WatchTally(Watch& watch, std::size_t stride = 4096) : watch_(watch), stride_(stride) {}
+    void step(std::size_t items = 1) {
+        items_ += items;
+        if (++steps_ < stride_) return;
+        steps_ = 0;
+        const std::size_t items_done = items_;
+        items_ = 0;
+        watch_.check(items_done);
+    }
+
+  private:
+    Watch& watch_;
+    std::size_t stride_, steps_ = 0, items_ = 0;
+};
+
+// parallel_for whose slices are watched: slice 0 on the calling thread (the Watch's owner), and
+// when it is through, that thread keeps polling until the others are. If the watch stops them
+// (or any slice throws), every thread is joined before the first exception is rethrown.
+template <class Work>
+void parallel_for(std::size_t n, std::size_t min_per_slice, unsigned threads, Work work, Watch& watch) {
+    const std::size_t slices =
+        std::clamp<std::size_t>(n / std::max<std::size_t>(min_per_slice, 1), 1, std::max(1u, threads));
+    std::atomic<std::size_t> finished{0};
+    auto run = [&](std::size_t t, std::size_t begin, std::size_t end) {
+        try {
+            work(t, begin, end);
+        } catch (const Watch::Stopped&) {
+        } catch (...) {
+            watch.fail(std::current_exception());
+        }
+        finished.fetch_add(1);
+    };
+    std::vector<std::thread> pool;
+    try {
+        for (std::size_t t = 1; t < slices; ++t)
+            pool.emplace_back(run, t, n * t / slices, n * (t + 1) / slices);
+        run(0, 0, n / slices);
+        while (watch.polls() && !watch.stopping() && finished.load() < slices) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(1));
+            watch.check(0);
+        }
+    } catch (...) {  // the poll threw, or no more threads
+        watch.fail(std::current_exception());
+    }
+    for (std::thread& thread : pool) thread.join();
+    watch.rethrow();
 }
 
 }  // namespace pydelaunay

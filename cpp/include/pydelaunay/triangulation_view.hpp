@@ -123,17 +123,29 @@ struct TriangulationView {
     // Runs visit(t, c) for the corner c that starts each point's fan (`start`, from fan_starts),
     // on all threads (t is the thread's slice), in triangle order: neighbouring triangles are
     // near each other in memory, points in input order are not, and cache misses would dominate.
+    // With `watch`, each fan is counted as one item done (see parallel.hpp).
     template <class Visit>
-    void for_each_fan(const std::vector<Index>& start, Visit visit) const {
+    void for_each_fan(const std::vector<Index>& start, Visit visit, Watch& watch) const {
         // Marked by corner first: reading start[] by vertex for every corner missed the cache.
         std::vector<std::uint8_t> starts_fan(3 * m, 0);
         for (const Index c : start)
             if (c >= 0) starts_fan[c] = 1;
-        parallel_for(3 * m, kMinPerSlice, worker_count(0),
-                     [&](std::size_t t, std::size_t begin, std::size_t end) {
-                         for (std::size_t c = begin; c < end; ++c)
-                             if (starts_fan[c]) visit(t, c);
-                     });
+        parallel_for(
+            3 * m, kMinPerSlice, worker_count(0),
+            [&](std::size_t t, std::size_t begin, std::size_t end) {
+                WatchTally tally(watch, 1024);
+                for (std::size_t c = begin; c < end; ++c)
+                    if (starts_fan[c]) {
+                        visit(t, c);
+                        tally.step();
+                    }
+            },
+            watch);
+    }
+    template <class Visit>
+    void for_each_fan(const std::vector<Index>& start, Visit visit) const {
+        Watch unwatched;
+        for_each_fan(start, visit, unwatched);
     }
 
     // Loops over a triangulation's items go on every core in slices of at least this many.
