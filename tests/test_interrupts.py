@@ -314,7 +314,7 @@ def test_largest_empty_circle_stopped_by_its_callback_leaves_the_triangulation_i
 
 
 LEC = """
-points = np.random.default_rng(0).random((2_000_000, 2))
+points = np.random.default_rng(0).random((1_000_000, 2))
 tri = pdl.Delaunay(points)
 call = lambda: pdl.largest_empty_circle(tri)
 same = lambda a, b: np.array_equal(a.center, b.center) and a.radius == b.radius

@@ -35,7 +35,7 @@ T = TypeVar("T")
 
 #: Queries handed to an uninterruptible core call at a time, from the main thread: a few tens
 #: of milliseconds of point location, so that Ctrl-C is seen between them.
-CHUNK = 1 << 15
+CHUNK = 1 << 13
 
 
 class Watch:
@@ -44,8 +44,9 @@ class Watch:
     context manager, as :class:`Progress`.
     """
 
-    def __init__(self, report: Progress, offset: int = 0, points: Any = None) -> None:
-        self.report, self.offset, self.points = report, offset, points
+    def __init__(self, report: Progress | None = None, offset: int = 0, points: Any = None) -> None:
+        self.report = Progress(False, 0, "") if report is None else report  # default: silent
+        self.offset, self.points = offset, points
         self.check_interrupts = on_main_thread()
 
     @classmethod

@@ -138,7 +138,7 @@ def _knn(
     start = chunked(lambda part: tri._with_core(lambda core: core.nearest_vertex(part)), xi)
     order = _core.spatial_order(xi)
     return _search(
-        tri, pts, factor, np.ascontiguousarray(xi * factor), start, None, k, watch, order
+        tri, pts, factor, np.ascontiguousarray(xi * factor), start, None, k, order, watch
     )
 
 
@@ -163,16 +163,22 @@ def _self_search(tri: Delaunay, k: int, watch: Watch) -> tuple[IndexArray, NDArr
     if tri.dimension == 2 and tri.npoints == len(tri.vertices):
         return _spatial_self_search(tri, pts, factor, order, k, watch)
     self_index = np.arange(tri.npoints, dtype=np.int32)
-    return _search(tri, pts, factor, pts, tri.vertex_of_point, self_index, k, watch, order)
+    return _search(tri, pts, factor, pts, tri.vertex_of_point, self_index, k, order, watch)
 
 
 def _spatial_self_search(
-    tri: Delaunay, pts: NDArray[np.float64], factor: float, order: IndexArray, k: int, watch: Watch
+    tri: Delaunay,
+    pts: NDArray[np.float64],
+    factor: float,
+    order: IndexArray,
+    k: int,
+    watch: Watch | None = None,
 ) -> tuple[IndexArray, NDArray[np.float64]]:
     """k-NN of every point (no duplicates) over the graph renumbered in ``order`` (space order):
     the search then reads the graph and the coordinates where it read them last, about twice
     as fast at 1M points. The core reports, and breaks ties by, the input indices (``labels``),
     and answers each query in its own row, so the results are those of the plain search."""
+    watch = watch or Watch()
     new_index = np.empty(tri.npoints, dtype=np.int32)
     new_index[order] = np.arange(tri.npoints, dtype=np.int32)
     graph = _core.triangle_adjacency(
@@ -207,10 +213,12 @@ def _search(
     start: IndexArray,
     exclude: IndexArray | None,
     k: int,
-    watch: Watch,
     order: IndexArray | None = None,
+    watch: Watch | None = None,
 ) -> tuple[IndexArray, NDArray[np.float64]]:
-    """The k nearest points of the (scaled) queries, answered in ``order``; distances unscaled."""
+    """The k nearest points of the (scaled) queries, answered in ``order``; distances unscaled
+    (``watch``: silent by default)."""
+    watch = watch or Watch()
     indptr, indices = adjacency(tri)
     group_indptr: IndexArray | None = None
     group_indices: IndexArray | None = None
