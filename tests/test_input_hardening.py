@@ -486,3 +486,49 @@ def test_dask_options_are_checked_when_the_graph_is_built(workers: object) -> No
 
     with pytest.raises((ValueError, TypeError), match="workers"):
         pdask.triangulate_bag(db.from_sequence([SQUARE]), workers=workers)  # type: ignore[arg-type]
+
+
+# -- found by the fuzz harness (tests/fuzz/fuzz_pydelaunay.py) ----------------------------------
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="C++ (refine): CGAL's Refine_edges_base converts a Gabriel test's overflowed (inf) "
+    "value to an exact Gmpq, and GMP raises SIGFPE (__gmpq_set_d: invalid operation)",
+)
+@pytest.mark.parametrize("x", [-1e308, -1.7976931344601946e308])
+def test_refining_a_polygon_with_a_huge_coordinate_does_not_crash(x: float) -> None:
+    # A quadrilateral with one corner near -DBL_MAX: the mesh must come out, or a ValueError
+    # say the coordinates are out of the range refinement can work in.
+    from cdt_helpers import run_isolated
+
+    done = run_isolated(
+        f"""
+        try:
+            pdl.triangulate_polygon([[0, 0], [4, 0], [4, 4], [{x!r}, 4]]).refine(20.0)
+        except (ValueError, TypeError) as exc:
+            print("refused:", exc)
+        """,
+        timeout=120,
+    )
+    assert done.returncode == 0, (done.returncode, done.stderr[-2000:])
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="C++ (refine): a 1e200-wide, 4-high quadrilateral refined with the default point "
+    "budget gives no answer within 15 s (the fuzz harness's 30 s timeout caught it)",
+)
+def test_refining_a_polygon_of_extreme_aspect_ratio_answers_quickly() -> None:
+    from cdt_helpers import run_isolated
+
+    done = run_isolated(
+        """
+        try:
+            pdl.triangulate_polygon([[0, 0], [4, 0], [4, 4], [-1e200, 4]]).refine(20.0)
+        except (ValueError, TypeError) as exc:
+            print("refused:", exc)
+        """,
+        timeout=15,
+    )
+    assert done.returncode == 0, (done.returncode, done.stderr[-2000:])

@@ -1,10 +1,11 @@
 """Repeated small calls of each entry point do not grow the process: no leak per call (issue
 11, section 7).
 
-Each group of entry points runs in a child interpreter, so that what other tests allocate and
-cache does not count. There, each entry point is warmed up (``WARMUP`` calls: imports, caches,
-numpy's and the allocator's pools), then called ``CALLS`` times, and the growth of the resident
-set (``/proc/self/statm``, read after ``malloc_trim`` hands freed heap back) must stay below
+Each group of entry points runs in a child interpreter (all groups side by side), so that what
+other tests allocate and cache does not count. There, each entry point is warmed up (``WARMUP``
+calls: imports, caches, numpy's and the allocator's pools), then called ``CALLS`` times, and the
+growth of the resident set (``/proc/self/statm``, read after ``malloc_trim`` hands freed heap
+back) must stay below
 
     BOUND = SLACK + PER_CALL * CALLS = 256 KiB + 64 bytes per call
 
@@ -20,14 +21,13 @@ from __future__ import annotations
 
 import json
 import os
+import subprocess
 import sys
 import textwrap
 from pathlib import Path
 from typing import Any, Callable
 
 import pytest
-
-from cdt_helpers import run_isolated
 
 CALLS = int(os.environ.get("PYDELAUNAY_MEMORY_CALLS", "2000"))
 WARMUP = 300
@@ -192,20 +192,38 @@ def measure(group: str, calls: int) -> dict[str, int]:
     return growth
 
 
+_children: dict[str, subprocess.Popen[str]] = {}
+
+
+def _child(group: str) -> subprocess.Popen[str]:
+    """The child interpreter measuring ``group``. All groups start at the first request and
+    run side by side (the run is CPU-bound and each child is single-threaded)."""
+    if not _children:
+        here = Path(__file__).parent
+        for name in GROUPS:
+            code = (
+                f"import json, sys; sys.path.insert(0, {str(here)!r}); import test_memory; "
+                f"print('GROWTH', json.dumps(test_memory.measure({name!r}, {CALLS})))"
+            )
+            _children[name] = subprocess.Popen(
+                [sys.executable, "-X", "faulthandler", "-W", "ignore", "-c", code],
+                stdout=subprocess.PIPE,
+                stderr=subprocess.PIPE,
+                text=True,
+            )
+    return _children[group]
+
+
 @pytest.mark.parametrize("group", GROUPS)
 def test_repeated_calls_do_not_grow_the_process(group: str) -> None:
-    here = Path(__file__).parent
-    done = run_isolated(
-        f"""
-        import json, sys
-        sys.path.insert(0, {str(here)!r})
-        import test_memory
-        print("GROWTH", json.dumps(test_memory.measure({group!r}, {CALLS})))
-        """,
-        timeout=600,
-    )
-    assert done.returncode == 0, done.stderr[-3000:]
-    line = next(x for x in done.stdout.splitlines() if x.startswith("GROWTH "))
+    child = _child(group)
+    try:
+        stdout, stderr = child.communicate(timeout=900)
+    except subprocess.TimeoutExpired:
+        child.kill()
+        stdout, stderr = child.communicate()
+    assert child.returncode == 0, stderr[-3000:]
+    line = next(x for x in stdout.splitlines() if x.startswith("GROWTH "))
     growth: dict[str, int] = json.loads(line.split(" ", 1)[1])
     assert set(growth) == set(_entry_points(group))
     report = textwrap.indent("\n".join(f"{k}: {v} bytes" for k, v in growth.items()), "  ")
