@@ -21,6 +21,9 @@ import pydelaunay._core as core
 
 # Bound for Python's protocols or for pickling, not called by pydelaunay's Python layer.
 IGNORED = {"__init__", "__new__", "__repr__", "__getstate__", "__setstate__"}
+# Bound and typed in _core.pyi, but read by nothing in python/pydelaunay, so that no test of the
+# public API reaches them (reported; a binding added unused fails the run).
+UNUSED = {"DelaunayCore.number_of_vertices", "Crossings.sites", "VoronoiTopology.triangle_vertex"}
 
 called: set[str] = set()
 bindings: list[str] = []
@@ -36,8 +39,11 @@ def _recording(name: str, function: Any) -> Any:
 
 
 def _wrap_class(cls: type) -> None:
+    enum = hasattr(cls, "__members__")  # pybind11's py::enum_: name and value are its own
     for attr, value in list(vars(cls).items()):
         if attr in IGNORED or (attr.startswith("_") and attr != "__call__"):
+            continue
+        if enum and attr in ("name", "value"):
             continue
         name = f"{cls.__name__}.{attr}"
         if type(value) is property:
@@ -65,7 +71,7 @@ def pytest_configure(config: pytest.Config) -> None:
 
 
 def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
-    missed = [name for name in bindings if name not in called]
+    missed = [name for name in bindings if name not in called and name not in UNUSED]
     reporter = session.config.pluginmanager.get_plugin("terminalreporter")
     if reporter is not None:
         reporter.write_line(

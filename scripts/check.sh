@@ -7,9 +7,12 @@
 # Checks: ruff (lint), format (ruff format --check), mypy (strict), clang-format, stubtest
 # (_core.pyi against the compiled module), doctests (every module's Examples), cpp-tests (the
 # C++ core through its headers, without Python, by ctest), assertion-scope (CGAL's assertions
-# on for the mesher's templates only: scripts/assertion_scope.py), pytest. Not in the default
-# run (it takes about 15 minutes): sanitizers (the test files that cover every binding against an
-# AddressSanitizer and UndefinedBehaviorSanitizer build of the extension; zero reports).
+# on for the mesher's templates only: scripts/assertion_scope.py), pytest, memory (20,000 small
+# calls of each entry point grow the process by less than tests/test_memory.py's bound), fuzz
+# (tests/fuzz/fuzz_pydelaunay.py under atheris for FUZZ_SECONDS, 60 by default, seed FUZZ_SEED,
+# 1 by default; corpus and findings in build/fuzz), sanitizers (the test files that reach every
+# binding against an AddressSanitizer and UndefinedBehaviorSanitizer build of the extension;
+# zero reports).
 #
 # It uses the tools of the virtual environment that `bash scripts/setup.sh --dev` makes (.venv,
 # or $VENV): ruff, mypy, pytest, cmake and ninja from the [dev] extra, pydelaunay installed into
@@ -21,16 +24,35 @@ cd "$(dirname "$0")/.."
 VENV=$(realpath -m "${VENV:-.venv}")  # absolute: CMake runs its tools from its build tree
 BIN=$VENV/bin
 PY=$BIN/python
-ALL=(ruff format mypy clang-format stubtest doctests cpp-tests assertion-scope pytest)
+ALL=(ruff format mypy clang-format stubtest doctests cpp-tests assertion-scope pytest memory fuzz
+    sanitizers)
 
-# The test files that reach every binding, for the sanitizer build (the others test docs, the
-# build, dask's plumbing, progress bars and plotting, which add no compiled path).
-SANITIZER_TESTS=(tests/test_batch.py tests/test_constrained.py tests/test_degenerate.py
-    tests/test_delaunay.py tests/test_empty_circle.py tests/test_errors.py tests/test_graphs.py
-    tests/test_input_hardening.py tests/test_neighbors.py tests/test_pickle_hardening.py
-    tests/test_polygon_validity.py tests/test_predicates.py tests/test_refine.py
-    tests/test_refine_robustness.py tests/test_snap_rounding.py tests/test_threads.py
-    tests/test_voronoi.py tests/test_voronoi_cells.py)
+# The test files that reach every binding, for the sanitizer build, checked by
+# scripts/binding_coverage.py in the same run (it fails the run if a binding is never called):
+#   test_delaunay        DelaunayCore (insert, copy, find_simplex, nearest_vertex), FaceArrays
+#   test_constrained     triangulate_constrained, ConstrainedOptions, CdtResult, CdtArrays,
+#                        CdtFaceArrays, CdtPieces, CdtQueries, conforming_budget, check_rings
+#   test_refine          the refinement options and results of triangulate_constrained
+#   test_batch           triangulate_many, triangulate_polygons, worker_count, DelaunayBatch,
+#                        PolygonBatch, SetError
+#   test_voronoi         voronoi_topology, VoronoiTopology
+#   test_voronoi_cells   convex_cells, triangulation_cells, clip_cells_to_domain, Cells,
+#                        MultiPolygons
+#   test_empty_circle    circumcircles, voronoi_crossings, Circumcircles, Crossings
+#   test_graphs          adjacency, triangle_adjacency, triangle_edges, tree_candidates,
+#                        euclidean_mst, relative_neighborhood_graph and their results
+#   test_neighbors       knn, nearest_by_edges, nearest_by_triangles, spatial_order, KnnResult
+#   test_predicates      orient2d, incircle, in_diametral_circle
+#   test_errors          the registered exceptions (CGALError, IntersectingConstraintsError)
+#   test_pickle_hardening, test_input_hardening   every __setstate__ on tampered states and
+#                        the argument checks in front of each binding
+# Left out for time (they add inputs, not bindings): test_degenerate, test_polygon_validity,
+# test_refine_robustness, test_snap_rounding, test_threads, and the tests of docs, the build,
+# dask, progress bars and plotting.
+SANITIZER_TESTS=(tests/test_delaunay.py tests/test_constrained.py tests/test_refine.py
+    tests/test_batch.py tests/test_voronoi.py tests/test_voronoi_cells.py tests/test_empty_circle.py
+    tests/test_graphs.py tests/test_neighbors.py tests/test_predicates.py tests/test_errors.py
+    tests/test_pickle_hardening.py tests/test_input_hardening.py)
 
 # Tracked and new (not ignored) files, so that build trees are never checked.
 cpp_files() { git ls-files --cached --others --exclude-standard -- 'cpp/*.cpp' 'cpp/*.hpp'; }
@@ -74,10 +96,20 @@ run_check() {
                 # would make leak reports noise, so they are off.
                 LD_PRELOAD="$(g++ -print-file-name=libasan.so) $(g++ -print-file-name=libubsan.so)" \
                     ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 \
-                    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 PYTHONPATH="$pkg" \
-                    "$PY" -m pytest -q -p no:cacheprovider "${SANITIZER_TESTS[@]}"
+                    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 PYTHONPATH="$pkg:scripts" \
+                    "$PY" -m pytest -q -p no:cacheprovider -p binding_coverage "${SANITIZER_TESTS[@]}"
             ;;
         pytest) "$PY" -m pytest -p no:cacheprovider ;;
+        memory) PYDELAUNAY_MEMORY_CALLS=20000 "$PY" -m pytest -q -p no:cacheprovider tests/test_memory.py ;;
+        fuzz)
+            # A fixed seed and a fresh corpus (build/ is not committed) make the run repeatable;
+            # a finding is saved as build/fuzz/crash-* (or timeout-*): replay it with
+            # `FUZZ_DEBUG=1 python tests/fuzz/fuzz_pydelaunay.py build/fuzz/crash-...`.
+            mkdir -p build/fuzz/corpus &&
+                "$PY" tests/fuzz/fuzz_pydelaunay.py -seed="${FUZZ_SEED:-1}" \
+                    -max_total_time="${FUZZ_SECONDS:-60}" -timeout=30 -rss_limit_mb=2048 \
+                    -print_final_stats=1 -artifact_prefix=build/fuzz/ build/fuzz/corpus
+            ;;
         *)
             echo "check: unknown check '$1' (known: ${ALL[*]} sanitizers)" >&2
             return 2

@@ -516,8 +516,9 @@ def test_refining_a_polygon_with_a_huge_coordinate_does_not_crash(x: float) -> N
 
 @pytest.mark.xfail(
     strict=True,
-    reason="C++ (refine): a 1e200-wide, 4-high quadrilateral refined with the default point "
-    "budget gives no answer within 15 s (the fuzz harness's 30 s timeout caught it)",
+    reason="C++ (refine): a 1e200-wide, 4-high quadrilateral needs about 1e200 points for "
+    "min_angle 20; refine runs to the default budget (10 million points, 8 minutes on 2 busy "
+    "cores) instead of refusing up front or stopping quickly (the fuzz harness's timeout)",
 )
 def test_refining_a_polygon_of_extreme_aspect_ratio_answers_quickly() -> None:
     from cdt_helpers import run_isolated
