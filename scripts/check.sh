@@ -53,6 +53,10 @@ SANITIZER_TESTS=(tests/test_delaunay.py tests/test_constrained.py tests/test_ref
     tests/test_batch.py tests/test_voronoi.py tests/test_voronoi_cells.py tests/test_empty_circle.py
     tests/test_graphs.py tests/test_neighbors.py tests/test_predicates.py tests/test_errors.py
     tests/test_pickle_hardening.py tests/test_input_hardening.py)
+# Bound by time, which the sanitizers' slowdown breaks (they reach no binding the others miss):
+# the tampered-state search (its child's 600 s) and Ctrl-C during a batch (the batch ends first).
+SANITIZER_DESELECT=(tests/test_pickle_hardening.py::test_tampered_states_are_errors_not_crashes
+    tests/test_batch.py::test_ctrl_c_stops_the_batch_and_joins_the_pool)
 
 # Tracked and new (not ignored) files, so that build trees are never checked.
 cpp_files() { git ls-files --cached --others --exclude-standard -- 'cpp/*.cpp' 'cpp/*.hpp'; }
@@ -97,7 +101,8 @@ run_check() {
                 LD_PRELOAD="$(g++ -print-file-name=libasan.so) $(g++ -print-file-name=libubsan.so)" \
                     ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 \
                     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 PYTHONPATH="$pkg:scripts" \
-                    "$PY" -m pytest -q -p no:cacheprovider -p binding_coverage "${SANITIZER_TESTS[@]}"
+                    "$PY" -m pytest -q -p no:cacheprovider -p binding_coverage "${SANITIZER_TESTS[@]}" \
+                    "${SANITIZER_DESELECT[@]/#/--deselect=}"
             ;;
         pytest) "$PY" -m pytest -p no:cacheprovider ;;
         memory) PYDELAUNAY_MEMORY_CALLS=20000 "$PY" -m pytest -q -p no:cacheprovider tests/test_memory.py ;;
