@@ -91,7 +91,9 @@ run_check() {
         sanitizers)
             local build=build/sanitizers pkg
             pkg=$(mktemp -d)
+            # -O1 and no link-time optimization: the build is most of the step's time.
             "$BIN/cmake" -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPYDELAUNAY_SANITIZE=ON \
+                -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" -DCMAKE_INTERPROCEDURAL_OPTIMIZATION=OFF \
                 -DCMAKE_MAKE_PROGRAM="$BIN/ninja" -DPython_EXECUTABLE="$PY" \
                 -Dpybind11_DIR="$("$PY" -m pybind11 --cmakedir)" >/dev/null &&
                 nice "$BIN/cmake" --build "$build" --target _core &&

@@ -491,15 +491,12 @@ def test_dask_options_are_checked_when_the_graph_is_built(workers: object) -> No
 # -- found by the fuzz harness (tests/fuzz/fuzz_pydelaunay.py) ----------------------------------
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="C++ (refine): CGAL's Refine_edges_base converts a Gabriel test's overflowed (inf) "
-    "value to an exact Gmpq, and GMP raises SIGFPE (__gmpq_set_d: invalid operation)",
-)
 @pytest.mark.parametrize("x", [-1e308, -1.7976931344601946e308])
 def test_refining_a_polygon_with_a_huge_coordinate_does_not_crash(x: float) -> None:
     # A quadrilateral with one corner near -DBL_MAX: the mesh must come out, or a ValueError
-    # say the coordinates are out of the range refinement can work in.
+    # say the coordinates are out of the range refinement can work in. (CGAL's Gabriel test
+    # overflowed to inf, and GMP raised SIGFPE converting it to an exact Gmpq; refinement in
+    # coordinates near 1 computes no such value.)
     from cdt_helpers import run_isolated
 
     done = run_isolated(
@@ -517,8 +514,8 @@ def test_refining_a_polygon_with_a_huge_coordinate_does_not_crash(x: float) -> N
 @pytest.mark.xfail(
     strict=True,
     reason="C++ (refine): a 1e200-wide, 4-high quadrilateral needs about 1e200 points for "
-    "min_angle 20; refine runs to the default budget (10 million points, 8 minutes on 2 busy "
-    "cores) instead of refusing up front or stopping quickly (the fuzz harness's timeout)",
+    "min_angle 20; without a size bound refine has no estimate to refuse it by, and runs to the "
+    "default budget (10 million points, 80-200 s; it shows progress and stops on Ctrl-C)",
 )
 def test_refining_a_polygon_of_extreme_aspect_ratio_answers_quickly() -> None:
     from cdt_helpers import run_isolated
@@ -533,3 +530,14 @@ def test_refining_a_polygon_of_extreme_aspect_ratio_answers_quickly() -> None:
         timeout=15,
     )
     assert done.returncode == 0, (done.returncode, done.stderr[-2000:])
+
+
+def test_voronoi_cells_of_points_spanning_every_magnitude_are_refused() -> None:
+    """Sites near 1e-301 and one near 1e308 (the fuzz harness's find): scaled to units near 1,
+    the small ones round; unscaled, squared distances overflow and the rings came out open
+    (shapely refused them). A ValueError says so instead."""
+    rng = np.random.default_rng(4)
+    points = np.concatenate([rng.random((20, 2)) * 1e-300, [[4e-301, 1.05e308]]])
+    vor = pdl.Voronoi(points)
+    with pytest.raises(ValueError, match="span too many powers of two"):
+        vor.cells((0.0, 0.0, 1.0, 1.0))

@@ -289,6 +289,15 @@ class Voronoi:
         factor, pts = scaled(self._tri, region)
         with np.errstate(under="ignore"):
             if factor != 1.0 and not np.array_equal(pts / factor, self.points):
+                # Scaled down, tiny coordinates would round; as they are, the squared distances
+                # of the large ones overflow: no cells in doubles.
+                if factor < 2.0**-500:
+                    lo, hi = np.abs(self.points[self.points != 0]).min(), np.abs(region).max()
+                    raise ValueError(
+                        f"points: coordinates from {lo:.3g} to {max(hi, np.abs(pts).max() / factor):.3g} "
+                        "in size span too many powers of two for Voronoi cells in doubles "
+                        "(squared distances overflow, and scaled, the small ones round)"
+                    )
                 return 1.0, self.points  # subnormal points would round: as they are
         return factor, pts
 
