@@ -505,3 +505,18 @@ def test_a_tampered_batch_row_is_named_with_its_set(kind, field, damage, message
         fresh.__setstate__(state)
     found = re.search(r"at row (\d+)", str(info.value))
     assert found is not None and offsets[k] <= int(found.group(1)) < offsets[k + 1]
+
+
+def test_a_polygon_batch_whose_points_were_moved_is_refused_when_its_pieces_are_asked_for() -> None:
+    """Points moved in the state (the fuzz harness's find): the triangles still index the right
+    rows, but the input no longer triangulates to them, and the pieces rebuilt from the input
+    indexed points beyond the mesh's (IndexError in plot)."""
+    square = [[0, 0], [4, 0], [4, 4], [0, 4]]
+    hole = [[1, 1], [1, 3], [3, 3], [3, 1]]
+    batch = pdl.triangulate_many_polygons([(square, [hole]), square], max_area=1.0)
+    state = batch.__getstate__()
+    state["points"] = np.random.default_rng(0).random(state["points"].shape)
+    fresh = object.__new__(type(batch))
+    fresh.__setstate__(state)
+    with pytest.raises(ValueError, match="not the triangulation of its input"):
+        fresh[0].constraint_edges  # noqa: B018

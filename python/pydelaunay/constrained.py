@@ -555,7 +555,18 @@ class _GivenArrays(ConstrainedDelaunay):
     def _whole(self) -> ConstrainedDelaunay:
         with self._lock:
             if self._rebuilt is None:
-                self._rebuilt = self._rebuild()
+                rebuilt = self._rebuild()
+                # The same triangulation, unless the arrays were not made from this input (a
+                # tampered pickle): then its pieces and regions would not fit them.
+                if not (
+                    np.array_equal(rebuilt._points, self._points)
+                    and np.array_equal(rebuilt.simplices, self.simplices)
+                ):
+                    raise ValueError(
+                        "the mesh's arrays are not the triangulation of its input points and "
+                        "segments (a tampered state?)"
+                    )
+                self._rebuilt = rebuilt
             return self._rebuilt
 
     @property

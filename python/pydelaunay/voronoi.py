@@ -292,11 +292,12 @@ class Voronoi:
                 # Scaled down, tiny coordinates would round; as they are, the squared distances
                 # of the large ones overflow: no cells in doubles.
                 if factor < 2.0**-500:
-                    lo, hi = np.abs(self.points[self.points != 0]).min(), np.abs(region).max()
+                    lo = np.abs(self.points[self.points != 0]).min()
+                    hi = max(np.abs(region).max(), np.abs(self.points).max())
                     raise ValueError(
-                        f"points: coordinates from {lo:.3g} to {max(hi, np.abs(pts).max() / factor):.3g} "
-                        "in size span too many powers of two for Voronoi cells in doubles "
-                        "(squared distances overflow, and scaled, the small ones round)"
+                        f"points: coordinates from {lo:.3g} to {hi:.3g} in size span too many "
+                        "powers of two for Voronoi cells in doubles (squared distances "
+                        "overflow, and scaled, the small ones round)"
                     )
                 return 1.0, self.points  # subnormal points would round: as they are
         return factor, pts
