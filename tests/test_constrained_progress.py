@@ -3,8 +3,6 @@ the polygon batch with refinement."""
 
 from __future__ import annotations
 
-import subprocess
-import sys
 import warnings
 
 import numpy as np
@@ -12,6 +10,7 @@ import pytest
 
 import pydelaunay as pdl
 from cdt_helpers import assert_same_cdt
+from signal_helpers import INTERRUPTED, interrupted, signals_handled_during
 
 SQUARE = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=float)
 RING = [[0, 1], [1, 2], [2, 3], [3, 0]]
@@ -93,76 +92,42 @@ def test_progress_true_reports_on_stderr(capsys: pytest.CaptureFixture[str]) -> 
     assert "refine" in capsys.readouterr().err
 
 
-def run_child(script: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-c", script], capture_output=True, text=True, timeout=600
-    )
-
-
-# As tests/test_progress.py: a stream of SIGINTs reaches a Python handler many times only if the
-# compiled work checks for signals while it works (Python runs a pending handler once per check).
-FLOOD = """
-import os, signal, threading, time, warnings
-import numpy as np, pydelaunay as pdl
+# Each defines call() (the long call, returning its triangles) and same(a, b) for
+# tests/signal_helpers.py.
+SETUP = """
+import warnings
 warnings.simplefilter("ignore")
 square = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=float)
 ring = [[0, 1], [1, 2], [2, 3], [3, 0]]
-{setup}
-handled = []
-signal.signal(signal.SIGINT, lambda *args: handled.append(1))
-stop = threading.Event()
-def send():
-    while not stop.is_set():
-        os.kill(os.getpid(), signal.SIGINT)
-        time.sleep(0.02)
-sender = threading.Thread(target=send)
-sender.start()
-{call}
-stop.set()
-sender.join()
-print(len(handled))
+same = np.array_equal
 """
-
 CALLS = {
-    "constructor": (
-        "points = np.random.default_rng(0).random((2_000_000, 2))",
-        "pdl.ConstrainedDelaunay(points, [[0, 1], [2, 3]])",
-    ),
-    "refine": ("cdt = pdl.ConstrainedDelaunay(square, ring)", "cdt.refine(max_area=5e-7)"),
-    "polygon batch": (
-        "polygons = [square + k for k in range(4)]",
-        "pdl.triangulate_many_polygons(polygons, max_area=1e-6, workers=2)",
-    ),
+    "constructor": """
+points = np.random.default_rng(0).random((2_000_000, 2))
+def call():
+    return pdl.ConstrainedDelaunay(points, [[0, 1], [2, 3]]).simplices
+""",
+    "refine": """
+cdt = pdl.ConstrainedDelaunay(square, ring)
+def call():
+    return cdt.refine(max_area=1e-6).simplices
+""",
+    "polygon batch": """
+polygons = [square + k for k in range(4)]
+def call():
+    return pdl.triangulate_many_polygons(polygons, max_area=2e-6, workers=2).simplices
+""",
 }
 
 
 @pytest.mark.parametrize("name", list(CALLS))
 def test_signals_are_handled_while_the_pipeline_works(name: str) -> None:
-    setup, call = CALLS[name]
-    result = run_child(FLOOD.format(setup=setup, call=call))
-    assert result.returncode == 0, result.stderr[-2000:]
-    assert int(result.stdout) >= 5, result.stdout
-
-
-CTRL_C = """
-import os, signal, threading, time, warnings
-import numpy as np, pydelaunay as pdl
-square = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=float)
-ring = [[0, 1], [1, 2], [2, 3], [3, 0]]
-{setup}
-threading.Thread(target=lambda: (time.sleep(0.3), os.kill(os.getpid(), signal.SIGINT))).start()
-try:
-    {call}
-except KeyboardInterrupt:
-    print("interrupted")
-"""
+    assert signals_handled_during(SETUP + CALLS[name]) >= 5
 
 
 @pytest.mark.parametrize("name", list(CALLS))
-def test_ctrl_c_raises_keyboard_interrupt(name: str) -> None:
-    setup, call = CALLS[name]
-    result = run_child(CTRL_C.format(setup=setup, call=call))
-    assert result.stdout.strip() == "interrupted", result.stderr[-2000:]
+def test_ctrl_c_raises_keyboard_interrupt_and_leaves_things_as_they_were(name: str) -> None:
+    assert interrupted(SETUP + CALLS[name], delay=0.3) == INTERRUPTED
 
 
 def test_an_interrupted_polygon_batch_can_run_again() -> None:

@@ -2,15 +2,13 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
-
 import numpy as np
 import pytest
 
 import pydelaunay as pdl
 from conftest import assert_same_triangulation
 from pydelaunay import _core
+from signal_helpers import interrupted, signals_handled_during
 
 EVERY = _core.DelaunayCore.progress_every
 
@@ -58,52 +56,19 @@ def test_interrupted_insert_leaves_the_object_as_it_was() -> None:
     assert_same_triangulation(tri, reference)
 
 
-def run_child(script: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-c", script], capture_output=True, text=True, timeout=300
-    )
-
-
 # Signals that arrive while the core works are handled inside the call: the core checks for
-# them every `progress_every` points. Python runs a handler at most once per check however
-# often the signal came, and after the call a pending signal is handled once: so a stream of
-# signals reaches the handler many times only if the core checks for them while it works.
-SIGNALS_DURING_CALL = """
-import os, signal, threading, time
-import numpy as np, pydelaunay as pdl
-points = np.random.default_rng(0).random((4_000_000, 2))
-handled = []
-signal.signal(signal.SIGINT, lambda *args: handled.append(1))
-stop = threading.Event()
-def send():
-    while not stop.is_set():
-        os.kill(os.getpid(), signal.SIGINT)
-        time.sleep(0.02)
-sender = threading.Thread(target=send)
-sender.start()
-pdl.Delaunay(points)
-stop.set()
-sender.join()
-print(len(handled))
+# them every `progress_every` points (tests/signal_helpers.py says how the child counts them).
+DELAUNAY = """
+points = np.random.default_rng(0).random(({n}, 2))
+def call():
+    return pdl.Delaunay(points).simplices
+same = np.array_equal
 """
 
 
 def test_signals_are_handled_while_the_core_works() -> None:
-    result = run_child(SIGNALS_DURING_CALL)
-    assert int(result.stdout) >= 5, result.stderr
-
-
-CTRL_C = """
-import os, signal, threading, time
-import numpy as np, pydelaunay as pdl
-points = np.random.default_rng(0).random((2_000_000, 2))
-threading.Thread(target=lambda: (time.sleep(0.2), os.kill(os.getpid(), signal.SIGINT))).start()
-try:
-    pdl.Delaunay(points)
-except KeyboardInterrupt:
-    print("interrupted")
-"""
+    assert signals_handled_during(DELAUNAY.format(n=4_000_000)) >= 5
 
 
 def test_ctrl_c_raises_keyboard_interrupt() -> None:
-    assert run_child(CTRL_C).stdout.strip() == "interrupted"
+    assert interrupted(DELAUNAY.format(n=2_000_000), delay=0.2)[0] == "interrupted"
