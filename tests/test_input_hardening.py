@@ -541,3 +541,11 @@ def test_voronoi_cells_of_points_spanning_every_magnitude_are_refused() -> None:
     vor = pdl.Voronoi(points)
     with pytest.raises(ValueError, match="span too many powers of two"):
         vor.cells((0.0, 0.0, 1.0, 1.0))
+
+
+@pytest.mark.parametrize("progress", ["yes", 3, 1.0, [1]])
+def test_progress_must_be_a_flag_or_a_callable(progress) -> None:
+    with pytest.raises(TypeError, match="progress must be True, False or a callable"):
+        pdl.Delaunay([[0, 0], [1, 0], [0, 1]], progress=progress)
+    with pytest.raises(TypeError, match="progress must be True, False or a callable"):
+        pdl.ConstrainedDelaunay([[0, 0], [1, 0], [0, 1]], progress=progress)

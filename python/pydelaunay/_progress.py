@@ -7,6 +7,8 @@ import threading
 import time
 from typing import Any, Callable, Union
 
+import numpy as np
+
 __all__ = ["Progress", "ProgressArg", "on_main_thread"]
 
 #: ``progress=`` takes False (silent), True (a tqdm bar, or a line on stderr without tqdm), or a
@@ -27,6 +29,11 @@ class Progress:
         self._callback: Callable[[int, int], Any] | None = None
         self._bar: Any = None
         self._last_line = 0.0
+        if not (progress is None or isinstance(progress, (bool, np.bool_)) or callable(progress)):
+            raise TypeError(
+                "progress must be True, False or a callable f(done, total), got "
+                f"{type(progress).__name__}"
+            )
         if callable(progress):
             self._callback = progress
         elif progress:
