@@ -55,8 +55,13 @@ SANITIZER_TESTS=(tests/test_delaunay.py tests/test_constrained.py tests/test_ref
     tests/test_pickle_hardening.py tests/test_input_hardening.py)
 # Bound by time, which the sanitizers' slowdown breaks (they reach no binding the others miss):
 # the tampered-state search (its child's 600 s) and Ctrl-C during a batch (the batch ends first).
+# And the sliver CGAL's mesher fails on: the steps it takes depend on vertex addresses (its
+# clusters are ordered by them), and under ASan's allocator every replay before the failure
+# breaks too, so refine() returns the valid unrefined copy, which the test's "points were added"
+# refuses (no sanitizer report; the Release build adds 821 and 105 points).
 SANITIZER_DESELECT=(tests/test_pickle_hardening.py::test_tampered_states_are_errors_not_crashes
-    tests/test_batch.py::test_ctrl_c_stops_the_batch_and_joins_the_pool)
+    tests/test_batch.py::test_ctrl_c_stops_the_batch_and_joins_the_pool
+    tests/test_refine.py::test_refine_a_sliver_with_a_tiny_angle)
 
 # Tracked and new (not ignored) files, so that build trees are never checked.
 cpp_files() { git ls-files --cached --others --exclude-standard -- 'cpp/*.cpp' 'cpp/*.hpp'; }

@@ -440,17 +440,24 @@ std::unique_ptr<ConstrainedCore> refined_copy(const ConstrainedCore& base, const
         result = core->refine(q, poll);
         if (result.unscalable) continue;
         if (result.broken_at < 0) return core;
-        // The steps before the failure, on a fresh copy: checked valid too, or the copy stays
-        // unrefined.
-        q.max_steps = static_cast<std::size_t>(result.broken_at);
+        // The steps before the failure, on a fresh copy. The mesher keeps some of its bookkeeping
+        // (its clusters) ordered by vertex address, so a copy need not take the same steps:
+        // replayed until a replay ends valid (failure or not), each time stopping earlier.
         q.lloyd_iterations = 0;
         q.refuse_beyond_budget = false;
-        core = std::make_unique<ConstrainedCore>(base);
-        if (q.max_steps > 0) {
+        q.max_steps = static_cast<std::size_t>(result.broken_at);
+        bool unscalable = false;
+        for (int attempt = 0; attempt < 8 && q.max_steps > 0; ++attempt) {
+            core = std::make_unique<ConstrainedCore>(base);
             const RefineResult again = core->refine(q, poll);
-            if (again.unscalable) continue;
-            if (again.broken_at < 0 && again.failure.empty() && core->is_valid()) return core;
+            if ((unscalable = again.unscalable)) break;
+            if (again.broken_at < 0 && core->is_valid()) return core;
+            // Half as far each time: a replay that breaks again may break anywhere before.
+            if (again.broken_at >= 0)
+                q.max_steps = std::min(q.max_steps, static_cast<std::size_t>(again.broken_at));
+            q.max_steps /= 2;
         }
+        if (unscalable) continue;
         return std::make_unique<ConstrainedCore>(base);
     }
     return std::make_unique<ConstrainedCore>(base);  // not reached: unscaled, nothing breaks
