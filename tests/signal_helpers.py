@@ -63,7 +63,13 @@ try:
 except KeyboardInterrupt:
     print("interrupted")
 timer.join()
-print("threads", len(os.listdir("/proc/self/task")) == threads)
+# No thread left behind. (A joined thread can stay listed for a moment after pthread_join
+# returns, here or in the count before: wait up to 1 s.)
+for _ in range(100):
+    if len(os.listdir("/proc/self/task")) <= threads:
+        break
+    time.sleep(0.01)
+print("threads", len(os.listdir("/proc/self/task")) <= threads)
 print("same", same(before, call()))
 """
 
