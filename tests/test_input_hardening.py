@@ -549,3 +549,59 @@ def test_progress_must_be_a_flag_or_a_callable(progress) -> None:
         pdl.Delaunay([[0, 0], [1, 0], [0, 1]], progress=progress)
     with pytest.raises(TypeError, match="progress must be True, False or a callable"):
         pdl.ConstrainedDelaunay([[0, 0], [1, 0], [0, 1]], progress=progress)
+
+
+# Points 1e15 apart by a few ulps (the fuzz harness's find).
+AT_RESOLUTION = (
+    [
+        [1000000000000000.2, 1000000000000000.1],
+        [1000000000000000.6, 1000000000000000.2],
+        [1000000000000001.0, 1000000000000000.4],
+        [1000000000000000.5, 1000000000000000.6],
+        [1000000000000000.2, 1000000000000000.1],
+        [1000000000000000.6, 1000000000000000.1],
+        [1000000000000000.8, 1000000000000000.2],
+        [1000000000000000.4, 1000000000000000.1],
+        [1000000000000000.1, 1000000000000000.8],
+        [1000000000000000.4, 1000000000000000.9],
+        [1000000000000000.6, 1000000000000000.5],
+        [1000000000000000.8, 1000000000000000.4],
+        [1000000000000000.6, 1000000000000000.1],
+        [1000000000000000.8, 1000000000000000.6],
+        [1000000000000000.4, 1000000000000000.8],
+        [1000000000000000.6, 1000000000000000.0],
+        [1000000000000000.9, 1000000000000000.4],
+        [1000000000000000.0, 1000000000000000.6],
+        [1000000000000000.1, 1000000000000000.4],
+        [1000000000000000.2, 1000000000000001.0],
+        [1000000000000000.4, 1000000000000000.8],
+        [1000000000000000.2, 1000000000000000.1],
+        [1000000000000001.0, 1000000000000000.9],
+        [1000000000000000.8, 1000000000000000.1],
+        [1000000000000000.5, 1000000000000000.9],
+        [1000000000000000.1, 1000000000000000.1],
+        [1000000000000000.6, 1000000000000000.0],
+        [1000000000000000.8, 1000000000000000.8],
+        [1000000000000000.0, 1000000000000000.5],
+        [1000000000000000.5, 1000000000000000.9],
+    ],
+    [[22, 8], [6, 4], [15, 4], [28, 5], [9, 4], [8, 27]],
+)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="C++ (CGAL's Delaunay_mesher_2): on points 1e15 apart by a few ulps (0.125), one "
+    "mesher step does not return (the step bound cannot help); found by the fuzz harness, and "
+    "the same before this release",
+)
+def test_refining_points_at_the_resolution_of_doubles_answers() -> None:
+    from cdt_helpers import run_isolated
+
+    points, segments = AT_RESOLUTION
+    done = run_isolated(
+        f"cdt = pdl.ConstrainedDelaunay({points!r}, {segments!r}, domain='enclosed')\n"
+        "cdt.refine(20.0, max_points=82)\n",
+        timeout=20,
+    )
+    assert done.returncode == 0, (done.returncode, done.stderr[-2000:])
