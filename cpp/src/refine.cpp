@@ -284,6 +284,7 @@ namespace {
 // overflows, and then every predicate, and so the triangulation, is unchanged. Returns
 // whether it was exact.
 bool scale_vertices(ConstrainedTriangulation& ct, int k) {
+    if (k == 0) return true;  // (most domains: no pass over the vertices)
     bool exact = true;
     for (auto v = ct.finite_vertices_begin(); v != ct.finite_vertices_end(); ++v) {
         const double x = std::ldexp(v->point().x(), k), y = std::ldexp(v->point().y(), k);
