@@ -77,6 +77,28 @@ def test_a_raising_callback_stops_refine_and_leaves_the_mesh_as_it_was() -> None
     assert_same_cdt(cdt.refine(max_area=1e-4), fresh.refine(max_area=1e-4))
 
 
+def test_lloyd_smoothing_polls_and_stops_on_a_raising_callback() -> None:
+    cdt = pdl.ConstrainedDelaunay(SQUARE, RING)
+    calls: list[tuple[int, int]] = []
+    cdt.refine(max_area=1e-5, progress=lambda done, total: calls.append((done, total)))
+    mesher_calls = len(calls)
+    calls.clear()
+    smooth = cdt.refine(max_area=1e-5, lloyd_iterations=3, progress=lambda *a: calls.append(a))
+    # The mesher's polls, then Lloyd's: one per 1024 vertices moving (at first, nearly all).
+    assert len(calls) >= mesher_calls + smooth.npoints // 1024
+
+    def stop_in_lloyd(done: int, total: int) -> None:
+        calls.append((done, total))
+        if len(calls) > mesher_calls + 2:
+            raise Stop
+
+    calls.clear()
+    with pytest.raises(Stop):
+        cdt.refine(max_area=1e-5, lloyd_iterations=3, progress=stop_in_lloyd)
+    assert len(calls) == mesher_calls + 3
+    assert_same_cdt(cdt.refine(max_area=1e-5, lloyd_iterations=3), smooth)
+
+
 def test_a_raising_callback_stops_the_constructor() -> None:
     points, segments = ring_input(200_000, seed=2)
 
@@ -112,6 +134,11 @@ cdt = pdl.ConstrainedDelaunay(square, ring)
 def call():
     return cdt.refine(max_area=1e-6).simplices
 """,
+    "lloyd": """
+cdt = pdl.ConstrainedDelaunay(square, ring).refine(max_area=2e-6)
+def call():
+    return cdt.refine(max_area=2e-6, lloyd_iterations=20).simplices
+""",
     "polygon batch": """
 polygons = [square + k for k in range(4)]
 def call():
@@ -127,7 +154,9 @@ def test_signals_are_handled_while_the_pipeline_works(name: str) -> None:
 
 @pytest.mark.parametrize("name", list(CALLS))
 def test_ctrl_c_raises_keyboard_interrupt_and_leaves_things_as_they_were(name: str) -> None:
-    assert interrupted(SETUP + CALLS[name], delay=0.3) == INTERRUPTED
+    # Lloyd's Ctrl-C comes after the mesher's second or so.
+    delay = 2.0 if name == "lloyd" else 0.3
+    assert interrupted(SETUP + CALLS[name], delay=delay) == INTERRUPTED
 
 
 def test_an_interrupted_polygon_batch_can_run_again() -> None:

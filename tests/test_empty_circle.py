@@ -154,6 +154,25 @@ def test_a_triangulation_is_reused(
     assert circle.sites.tolist() == expected.sites.tolist()
 
 
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), first=st.integers(3, 200))
+def test_the_answer_does_not_depend_on_how_the_triangulation_was_built(
+    seed: int, first: int
+) -> None:
+    # Inserted after the first points, the triangles list other corners first than a fresh
+    # triangulation's: circumcircles computed from the first corner differed in the last bits
+    # (and the circle's radius with them, in about 4% of these sets).
+    points = np.random.default_rng(seed).random((300, 2))
+    grown = pdl.Delaunay(points[:first])
+    grown.insert(points[first:])
+    fresh = pdl.Delaunay(points)
+    assert pdl.largest_empty_circle(grown).radius == pdl.largest_empty_circle(fresh).radius
+    by_corners = {tuple(sorted(t)): tuple(c) for t, c in zip(fresh.simplices, fresh.circumcenters)}
+    assert {
+        tuple(sorted(t)): tuple(c) for t, c in zip(grown.simplices, grown.circumcenters)
+    } == by_corners
+
+
 def test_extreme_scales(rng: np.random.Generator) -> None:
     pts = rng.random((100, 2))
     base = pdl.largest_empty_circle(pts)

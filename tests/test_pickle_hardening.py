@@ -123,16 +123,12 @@ def test_a_refined_hull_mesh_keeps_its_triangles() -> None:
     assert_same_cdt(back, mesh)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="CGAL's lloyd_optimize_mesh_2 moves the vertices in the order of a "
-    "std::set<Vertex_handle> (by address), so two runs on the same input differ in the last "
-    "bits: a lloyd mesh is rebuilt by running the pipeline again, valid but not identical",
-)
 def test_a_lloyd_mesh_comes_back_identical() -> None:
     rng = np.random.default_rng(1)
     cdt = pdl.ConstrainedDelaunay(rng.random((40, 2)), [[0, 1], [2, 3], [4, 5]])
-    mesh = cdt.refine(25.0, max_area=0.01, lloyd_iterations=3)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # min_angle 25 is above the mesher's guarantee
+        mesh = cdt.refine(25.0, max_area=0.01, lloyd_iterations=3)
     assert_same_cdt(round_trip(mesh), mesh)
 
 

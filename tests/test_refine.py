@@ -198,6 +198,22 @@ def test_lloyd_keeps_the_domain_and_the_segments() -> None:
     assert not np.array_equal(smooth.points, plain.points)
 
 
+def test_lloyd_moves_only_the_points_the_refinement_added() -> None:
+    # CGAL's lloyd_optimize_mesh_2 moved input points too, and a moved one left the mesh: its
+    # row in points was no triangle's vertex, and not among points_outside_domain either.
+    square = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=float)
+    points = np.concatenate([square, np.random.default_rng(3).random((30, 2)) * 0.9 + 0.05])
+    cdt = pdl.ConstrainedDelaunay(points, [[0, 1], [1, 2], [2, 3], [3, 0]])
+    plain = cdt.refine(20.0, max_area=0.002)
+    smooth = cdt.refine(20.0, max_area=0.002, lloyd_iterations=5)
+    np.testing.assert_array_equal(smooth.points[: len(points)], points)
+    np.testing.assert_array_equal(np.unique(smooth.simplices), np.arange(smooth.npoints))
+    assert smooth.npoints == plain.npoints
+    moved = np.linalg.norm(smooth.points - plain.points, axis=1) > 0
+    assert moved[len(points) :].mean() > 0.5
+    assert smooth.areas.sum() == pytest.approx(1.0, rel=1e-12)
+
+
 def test_pickle_and_copy_of_a_refined_mesh() -> None:
     points, segments, cdt = annulus()
     mesh = cdt.refine(20.0, max_area=0.1)

@@ -5,10 +5,12 @@
 // Then CGAL's assertions on, for the mesher's own templates only (see the header).
 #include "pydelaunay/mesher_assertions.hpp"
 //
+#include <CGAL/Constrained_voronoi_diagram_2.h>
 #include <CGAL/Delaunay_mesh_size_criteria_2.h>
 #include <CGAL/Delaunay_mesher_2.h>
+#include <CGAL/Mesh_2/Lloyd_move_2.h>
+#include <CGAL/Mesh_2/Mesh_sizing_field.h>
 #include <CGAL/Triangulation_conformer_2.h>
-#include <CGAL/lloyd_optimize_mesh_2.h>
 
 #include <algorithm>
 #include <cmath>
@@ -333,6 +335,92 @@ constexpr std::size_t kStepsPerPoint = 8, kStepsBase = 1000;
 // The poll's period, in mesher steps (a few milliseconds).
 constexpr std::size_t kStepsPerPoll = 2048;
 
+// The smallest squared circumradius of v's finite faces (CGAL's optimizer's local size).
+double min_sq_circumradius(const ConstrainedTriangulation& ct, Vertex_handle v) {
+    double smallest = std::numeric_limits<double>::max();
+    auto face = ct.incident_faces(v);
+    const auto end = face;
+    do {
+        if (!ct.is_infinite(face)) {
+            const Point centre = ct.circumcenter(face);
+            smallest = std::min(smallest, CGAL::squared_distance(centre, face->vertex(0)->point()));
+        }
+    } while (++face != end);
+    return smallest;
+}
+
+// The vertices' poll period in Lloyd smoothing (a few milliseconds).
+constexpr std::size_t kLloydPerPoll = 1024;
+
+// CGAL's lloyd_optimize_mesh_2 (its Mesh_global_optimizer_2 with Lloyd_move_2 and its defaults:
+// convergence 0.001, freeze bound 0.001), but for three things. The vertices move in the order
+// of the triangulation's vertex container, not of a std::set of handles (by address, so two runs
+// on the same mesh differed in the last bits, and a pickled mesh, rebuilt by running again, did
+// not come back identical). Only the points the refinement added move: CGAL moved every
+// unconstrained vertex, and an input point it moved left the mesh (its index was no vertex's).
+// And it polls.
+void lloyd_smooth(ConstrainedTriangulation& ct, int iterations, const std::vector<Point>& seeds,
+                  const std::function<void()>& poll) {
+    using Sizing = CGAL::Mesh_2::Mesh_sizing_field<ConstrainedTriangulation>;
+    using Mesher = CGAL::Delaunay_mesher_2<ConstrainedTriangulation,
+                                           CGAL::Delaunay_mesh_size_criteria_2<ConstrainedTriangulation>>;
+    constexpr double kConvergence = 0.001, kSqFreeze = 0.001 * 0.001;
+    std::vector<Vertex_handle> moving;  // not frozen yet
+    for (auto v = ct.finite_vertices_begin(); v != ct.finite_vertices_end(); ++v)
+        if (v->info().index < 0 && !ct.are_there_incident_constraints(v)) moving.push_back(v);
+    if (moving.empty()) return;
+    const auto initial = static_cast<double>(moving.size());
+    const Sizing sizing(ct);
+    const CGAL::Mesh_2::Lloyd_move_2<ConstrainedTriangulation, Sizing> lloyd_move;
+    // The largest squared moves of an iteration, relative to the local size, largest first.
+    std::vector<double> big(std::max<std::size_t>(1, moving.size() / 100));
+    std::size_t moved = std::numeric_limits<std::size_t>::max();
+    std::vector<std::pair<Vertex_handle, Point>> moves;
+    for (int iteration = 0; iteration < iterations; ++iteration) {
+        CGAL::Constrained_voronoi_diagram_2<ConstrainedTriangulation>(ct).tag_faces_blind();
+        moves.clear();
+        std::fill(big.begin(), big.end(), 0.0);
+        std::size_t kept = 0;
+        for (std::size_t j = 0; j < moving.size(); ++j) {
+            if (poll && j % kLloydPerPoll == 0) poll();
+            const Vertex_handle v = moving[j];
+            const Kernel::Vector_2 move = lloyd_move(v, ct, sizing);
+            const double size = move == CGAL::NULL_VECTOR ? 0.0 : min_sq_circumradius(ct, v);
+            const double ratio = size > 0 ? move.squared_length() / size : 0.0;
+            if (size == 0 || ratio < kSqFreeze) continue;  // frozen
+            if (ratio > big.back()) {
+                big.pop_back();
+                big.insert(std::find_if(big.begin(), big.end(), [&](double b) { return b < ratio; }), ratio);
+            }
+            moves.emplace_back(v, v->point() + move);
+            moving[kept++] = v;
+        }
+        // A few vertices can keep moving for ever: stop once fewer than 1% move and none froze.
+        if (moved < 0.01 * initial && moved == kept) break;
+        moving.resize(kept);
+        double sum = 0;
+        for (const double b : big) sum += std::sqrt(b);
+        if (sum / static_cast<double>(big.size()) < kConvergence) break;
+        kept = 0;
+        for (std::size_t j = 0; j < moves.size(); ++j) {
+            if (poll && j % kLloydPerPoll == 0) poll();
+            const auto& [v, to] = moves[j];
+            const double size = v->sizing_info();
+            const std::size_t before = ct.number_of_vertices();
+            ct.remove(v);
+            const Vertex_handle now = ct.insert(to);
+            // Onto an existing vertex: the point is gone (it was one the refinement added).
+            if (ct.number_of_vertices() != before) continue;
+            now->set_sizing_info(size);
+            moving[kept++] = now;
+        }
+        moving.resize(kept);
+        moved = kept;
+        Mesher::mark_facets(ct, seeds.begin(), seeds.end(), /*mark=*/true);
+    }
+    CGAL::Constrained_voronoi_diagram_2<ConstrainedTriangulation>(ct).tag_faces_blind();
+}
+
 }  // namespace
 
 RefineResult ConstrainedCore::refine(const RefineParameters& p, const RefinePoll& poll) {
@@ -404,10 +492,9 @@ RefineResult ConstrainedCore::refine(const RefineParameters& p, const RefinePoll
         // Lloyd re-marks the domain after each move, from seeds: give it a point inside each
         // region of the domain as it stands (constrained vertices do not move, so each point
         // stays in its region).
-        const std::vector<Point> seeds = domain_seeds();
-        CGAL::lloyd_optimize_mesh_2(ct_, CGAL::parameters::max_iteration_number = p.lloyd_iterations,
-                                    CGAL::parameters::seeds_begin = seeds.begin(),
-                                    CGAL::parameters::seeds_end = seeds.end(), CGAL::parameters::mark = true);
+        std::function<void()> lloyd_poll;
+        if (poll) lloyd_poll = [&] { poll(ct_.number_of_vertices(), estimate); };
+        lloyd_smooth(ct_, p.lloyd_iterations, domain_seeds(), lloyd_poll);
     }
     // Back to the input's scale: exact unless a point the mesher added falls below the normal
     // doubles there; then the mesh must still be valid (or the caller refines unscaled).

@@ -161,8 +161,12 @@ struct TriangulationView {
         double radius() const { return 2.0 * scale * std::sqrt(ux * ux + uy * uy); }
     };
 
+    // Computed from the corner of lowest index on, so that the circle is the same to the last bit
+    // whichever corner the triangulation lists first (a triangulation built in another order).
     Circumcircle circumcircle(Index j) const {
-        const Index* t = simplices + 3 * j;
+        const Index* s = simplices + 3 * j;
+        const int first = s[1] < s[0] ? (s[2] < s[1] ? 2 : 1) : (s[2] < s[0] ? 2 : 0);
+        const Index t[3] = {s[first], s[(first + 1) % 3], s[(first + 2) % 3]};
         const double ax = 0.5 * xy[2 * t[0]], ay = 0.5 * xy[2 * t[0] + 1];
         double d1x = 0.5 * xy[2 * t[1]] - ax, d1y = 0.5 * xy[2 * t[1] + 1] - ay;
         double d2x = 0.5 * xy[2 * t[2]] - ax, d2y = 0.5 * xy[2 * t[2] + 1] - ay;
