@@ -589,12 +589,6 @@ AT_RESOLUTION = (
 )
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="C++ (CGAL's Delaunay_mesher_2): on points 1e15 apart by a few ulps (0.125), one "
-    "mesher step does not return (the step bound cannot help); found by the fuzz harness, and "
-    "the same before this release",
-)
 def test_refining_points_at_the_resolution_of_doubles_answers() -> None:
     from cdt_helpers import run_isolated
 

@@ -183,3 +183,29 @@ def test_many_crossings_at_one_rounded_point_share_it() -> None:
     segments = np.stack([np.arange(k), np.arange(k) + k], axis=1)
     cdt = assert_snap_rounded(ends, segments)
     assert cdt.npoints <= 2 * k + k * (k - 1) // 2
+
+
+def test_segments_among_the_subnormal_doubles_are_snap_rounded() -> None:
+    # The fuzz harness's find: the crossing grid's cells were 0 wide (halved subnormals round
+    # to 0), and listing each segment's cells ran out of memory.
+    from cdt_helpers import run_isolated
+
+    done = run_isolated(
+        """
+        import resource
+        resource.setrlimit(resource.RLIMIT_AS, (2 << 30, 2 << 30))
+        t = 5e-324
+        ring = [[t, t], [0, t], [t, t], [0, 0], [0, t], [t, 0]]
+        segments = [[k, (k + 1) % 6] for k in range(6)]
+        cdt = pdl.ConstrainedDelaunay(ring, segments, domain="nesting")
+        print(cdt.npoints, len(cdt.constraint_edges))
+        try:
+            pdl.Voronoi([[0, 0], [1, 0], [0, 1]]).cells(ring)
+        except pdl.IntersectingConstraintsError as exc:
+            print("refused:", exc)
+        """,
+        timeout=60,
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.stdout.split("\n")[0] == "6 5"
+    assert "refused: clip must not intersect itself" in done.stdout

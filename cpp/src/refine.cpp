@@ -24,6 +24,37 @@
 
 #include "pydelaunay/spatial_sort.hpp"
 
+// CGAL 5.5's split point for an edge from the apex va of a cluster (constrained edges meeting at
+// a small angle), with one change: where va and vb are adjacent doubles, their midpoint rounds
+// onto va and CGAL's loop, doubling a zero vector until it passes the midpoint, never ended
+// (points a few ulps apart at 1e15 hung the mesher inside one step). The midpoint is returned
+// instead, as for an edge outside any cluster: the step adds no point, and the step bound
+// ends the refinement. Declared before the mesher is instantiated, in the one file that
+// instantiates it (see mesher_assertions.hpp).
+template <>
+auto CGAL::Mesh_2::Refine_edges_base_with_clusters<pydelaunay::ConstrainedTriangulation>::split_cluster_point(
+    Vertex_handle va, Vertex_handle vb, const Cluster& c) const -> Point {
+    const auto& traits = this->tr.geom_traits();
+    cluster_splitted = true;
+    const Point& a = va->point();
+    const Point& b = vb->point();
+    const Point m = traits.construct_midpoint_2_object()(a, b);
+    if (c.is_reduced()) return m;
+    auto scaled = traits.construct_scaled_vector_2_object();
+    auto translate = traits.construct_translated_point_2_object();
+    auto squared_distance = traits.compute_squared_distance_2_object();
+    auto v = scaled(traits.construct_vector_2_object()(a, m),
+                    std::sqrt(CGAL::to_double(c.minimum_squared_length / squared_distance(a, b))));
+    if (v == CGAL::NULL_VECTOR) return m;
+    Point i = translate(a, v), i2(i);
+    do {
+        i = translate(a, v);
+        v = scaled(v, 2.0);
+        i2 = translate(a, v);
+    } while (squared_distance(a, i2) <= squared_distance(a, m));
+    return squared_distance(i, m) > squared_distance(m, i2) ? i2 : i;
+}
+
 namespace pydelaunay {
 namespace {
 
@@ -384,7 +415,16 @@ void lloyd_smooth(ConstrainedTriangulation& ct, int iterations, const std::vecto
         for (std::size_t j = 0; j < moving.size(); ++j) {
             if (poll && j % kLloydPerPoll == 0) poll();
             const Vertex_handle v = moving[j];
-            const Kernel::Vector_2 move = lloyd_move(v, ct, sizing);
+            Kernel::Vector_2 move = CGAL::NULL_VECTOR;
+            try {
+                move = lloyd_move(v, ct, sizing);
+            } catch (const CGAL::Failure_exception&) {
+                // A cell of no area at the doubles' resolution (sum_masses != 0): CGAL's own
+                // check, before any change; the vertex stays where it is.
+            }
+            // (A cell's mass can also come out infinite, and the move NaN: stays too.)
+            const Point to = v->point() + move;
+            if (!std::isfinite(to.x()) || !std::isfinite(to.y())) continue;
             const double size = move == CGAL::NULL_VECTOR ? 0.0 : min_sq_circumradius(ct, v);
             const double ratio = size > 0 ? move.squared_length() / size : 0.0;
             if (size == 0 || ratio < kSqFreeze) continue;  // frozen
@@ -392,7 +432,7 @@ void lloyd_smooth(ConstrainedTriangulation& ct, int iterations, const std::vecto
                 big.pop_back();
                 big.insert(std::find_if(big.begin(), big.end(), [&](double b) { return b < ratio; }), ratio);
             }
-            moves.emplace_back(v, v->point() + move);
+            moves.emplace_back(v, to);
             moving[kept++] = v;
         }
         // A few vertices can keep moving for ever: stop once fewer than 1% move and none froze.

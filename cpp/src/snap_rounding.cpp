@@ -28,9 +28,12 @@ class Grid {
             static_cast<std::size_t>(std::clamp(std::sqrt(static_cast<double>(items)), 1.0, 2048.0));
         nx_ = xmax > xmin ? side : 1;
         ny_ = ymax > ymin ? side : 1;
-        // In halves: the extent of the box may overflow where its coordinates do not.
-        wx_ = xmax > xmin ? (0.5 * xmax - 0.5 * xmin) / static_cast<double>(nx_) : 1.0;
-        wy_ = ymax > ymin ? (0.5 * ymax - 0.5 * ymin) / static_cast<double>(ny_) : 1.0;
+        // In halves: the extent of the box may overflow where its coordinates do not. At least
+        // the smallest double, which the halves of subnormal coordinates round to (they are
+        // then a few cells: width 0 made every segment's walk infinitely long).
+        constexpr double tiny = std::numeric_limits<double>::denorm_min();
+        wx_ = xmax > xmin ? std::max((0.5 * xmax - 0.5 * xmin) / static_cast<double>(nx_), tiny) : 1.0;
+        wy_ = ymax > ymin ? std::max((0.5 * ymax - 0.5 * ymin) / static_cast<double>(ny_), tiny) : 1.0;
         const double scale = std::max({std::abs(xmin), std::abs(xmax), std::abs(ymin), std::abs(ymax)});
         margin_ = 16 * DBL_EPSILON * scale + 16 * std::numeric_limits<double>::denorm_min();
     }

@@ -347,11 +347,6 @@ def refine(d: Draw, cdt: pdl.ConstrainedDelaunay) -> pdl.ConstrainedDelaunay:
     if isinstance(budget, int) and cdt.npoints + 10_000 < budget < 2**63:
         budget = cdt.npoints + 10_000
     kwargs["max_points"] = budget
-    # Known and open: CGAL's mesher can hang in one step on points a few ulps apart
-    # (test_input_hardening.py::test_refining_points_at_the_resolution_of_doubles_answers).
-    p = cdt.points
-    if len(p) and np.ptp(p, axis=0).max() < 4096 * np.spacing(np.abs(p).max()):
-        kwargs["max_points"] = cdt.npoints  # checks the arguments, refines nothing
     angle = d.pick((20.0, 0.0, 25.0, 33.0, 40.0, -5.0, np.nan, "20", d.scalar()))
     max_area, max_edge = d.positive(), d.positive()
     note("refine", cdt, angle, max_area, max_edge, kwargs)
