@@ -511,12 +511,6 @@ def test_refining_a_polygon_with_a_huge_coordinate_does_not_crash(x: float) -> N
     assert done.returncode == 0, (done.returncode, done.stderr[-2000:])
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="C++ (refine): a 1e200-wide, 4-high quadrilateral needs about 1e200 points for "
-    "min_angle 20; without a size bound refine has no estimate to refuse it by, and runs to the "
-    "default budget (10 million points, 80-200 s; it shows progress and stops on Ctrl-C)",
-)
 def test_refining_a_polygon_of_extreme_aspect_ratio_answers_quickly() -> None:
     from cdt_helpers import run_isolated
 

@@ -361,7 +361,8 @@ def test_the_meshers_assertions_are_compiled_in() -> None:
     """The sliver's failure is the check v == V[2] of the face's index(), thrown as CGAL's
     assertion (CGAL::Failure_exception) because the face base compiles it in everywhere
     (CheckedFaceBase): without it, the mesher would go on on a broken triangulation. Both the
-    class and the batch report it."""
+    class and the batch report it. (With a point budget: without one, the angle of 1e-200
+    radians is refused up front, as asking for about 1e200 points.)"""
     result = run_isolated(
         "cdt = pdl.triangulate_polygon([[0.0, 0.0], [1.0, 0.0], [1.0, 1e-200]])\n"
         "import warnings\n"
@@ -369,7 +370,7 @@ def test_the_meshers_assertions_are_compiled_in() -> None:
         "    warnings.simplefilter('always')\n"
         "    mesh = cdt.refine(20.0, max_points=1000)\n"
         "    batch = pdl.triangulate_many_polygons([[[0.0, 0.0], [1.0, 0.0], [1.0, 1e-200]]],"
-        " min_angle=20.0)\n"
+        " min_angle=20.0, max_points=1000)\n"
         "messages = [str(w.message) for w in caught]\n"
         'assert any("CGAL ERROR: assertion violation" in m and "v == V[2]" in m'
         " for m in messages), messages\n"

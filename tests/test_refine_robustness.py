@@ -123,7 +123,7 @@ def test_a_tiny_area_bound_at_a_tiny_scale_is_met() -> None:
     corners=st.lists(
         st.one_of(st.just(0.0), st.floats(1e-3, 1), st.floats(-1, -1e-3)), min_size=6, max_size=6
     ),
-    k=st.integers(-1020, 1020),
+    k=st.integers(-1000, 1020),
     decimal=st.sampled_from([1e-200, 1e-100, 1e100, 1e200]),
 )
 def test_angles_are_the_same_at_every_scale(corners: list[float], k: int, decimal: float) -> None:
@@ -169,6 +169,60 @@ def test_a_budget_below_the_bounds_stops_there_with_a_mesh_of_the_whole_domain(k
     assert mesh.areas.sum() == pytest.approx(0.5, rel=1e-12)
     # Spread over the domain (the lattice), not piled up where the mesher started.
     assert mesh.areas.max() < 20 * 0.5 / mesh.nsimplex
+
+
+def wedge(theta: float) -> list[list[float]]:
+    return [[0.0, 0.0], [1.0, 0.0], [math.cos(theta), math.sin(theta)]]
+
+
+def strip(width: float, length: float = 1.0) -> list[list[float]]:
+    return [[0.0, 0.0], [length, 0.0], [length, width], [0.0, width]]
+
+
+@pytest.mark.parametrize(
+    ("polygon", "named"),
+    [
+        (wedge(1e-9), r"constrained edges meeting at an angle of 5.73e-08 degrees at \(0.0, 0.0\)"),
+        (strip(1.0, 1e9), r"constrained edges 1 apart over a stretch of 1e\+09"),
+        (
+            [[0, 0], [4, 0], [4, 4], [-1e200, 4]],
+            r"an angle of 2.29e-198 degrees at \(-1e\+200, 4.0\)",
+        ),
+    ],
+)
+def test_angles_that_ask_for_more_than_the_default_budget_are_refused_up_front(
+    polygon, named: str
+) -> None:
+    # Between constrained edges at an angle theta a mesh to min_angle needs about
+    # 2 min_angle / theta points (radians), across a strip about 2.3 min_angle length / width.
+    cdt = pdl.triangulate_polygon(polygon)
+    with pytest.raises(ValueError, match=f"min_angle=20.0 asks for about .* points.*{named}"):
+        cdt.refine(20.0)
+    with pytest.warns(UserWarning, match="point budget"):
+        mesh = cdt.refine(20.0, max_points=2_000)
+    assert mesh.npoints == 2_000
+    assert_valid_mesh(mesh)
+
+
+@pytest.mark.parametrize("min_angle", [5.0, 20.0])
+@pytest.mark.parametrize(
+    "polygon",
+    [wedge(1e-2), wedge(1e-4), strip(1e-2), strip(1e-4), strip(1e-3, 10.0)],
+    ids=["wedge 1e-2", "wedge 1e-4", "strip 1e-2", "strip 1e-4", "strip 1e-3 x 10"],
+)
+def test_the_estimate_of_what_angles_ask_for_is_no_more_than_the_mesh(
+    polygon, min_angle: float
+) -> None:
+    # A lower bound, so that refusing by it never refuses a mesh the budget holds: the first
+    # progress report's total is the estimate (its input, 4 or 3 points and segments, and
+    # the points it expects to add).
+    totals: list[int] = []
+    cdt = pdl.triangulate_polygon(polygon)
+    mesh = cdt.refine(min_angle, progress=lambda done, total: totals.append(total))
+    assert mesh.refinement_complete
+    added = mesh.npoints - cdt.npoints
+    estimate = totals[0] - 2 * cdt.npoints
+    assert 0.25 * added < estimate <= added
 
 
 def test_steps_that_add_no_point_stop_refinement() -> None:

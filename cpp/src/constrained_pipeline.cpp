@@ -8,7 +8,6 @@
 #include "pydelaunay/constrained.hpp"
 
 namespace pydelaunay {
-namespace {
 
 // x as Python's repr() prints it (the shortest digits that read back as x, in positional
 // notation for decimal exponents -4 to 15, as 1e-05 or 1.5e+16 beyond): the crossing message
@@ -42,6 +41,8 @@ std::string python_repr(double x) {
     return out;
 }
 
+namespace {
+
 void raise_on_crossings(const ConstrainedCore& core) {
     const std::vector<Crossing> crossings = core.crossings();
     if (crossings.empty()) return;
@@ -61,8 +62,8 @@ std::string grouped(std::size_t n) {
 
 // The refusal of bounds that need more points than the default budget, naming the bound that
 // asks for the smaller triangles.
-[[noreturn]] void throw_beyond_budget(const ConstrainedOptions& options, double estimate,
-                                      std::size_t budget) {
+[[noreturn]] void throw_beyond_budget(const ConstrainedOptions& options, double estimate, std::size_t budget,
+                                      const std::string& reason) {
     const bool by_area =
         options.max_area > 0 &&
         !(options.max_edge > 0 && 0.433 * options.max_edge < options.max_area / options.max_edge);
@@ -70,6 +71,11 @@ std::string grouped(std::size_t n) {
         by_area ? "max_area=" + python_repr(options.max_area) : "max_edge=" + python_repr(options.max_edge);
     char digits[32];
     std::snprintf(digits, sizeof digits, "%.2g", estimate);
+    if (!reason.empty())
+        throw std::invalid_argument("min_angle=" + python_repr(options.min_angle) + " asks for about " +
+                                    digits + " points, more than the default point budget (" +
+                                    grouped(budget) + "), for " + reason +
+                                    ": pass max_points to refine up to a budget, or a smaller min_angle");
     throw std::invalid_argument(bound + " asks for about " + digits +
                                 " points, more than the default point budget (" + grouped(budget) +
                                 "): pass max_points to refine up to a budget, or choose a larger bound");
@@ -117,7 +123,8 @@ CdtResult triangulate_constrained(const double* xy, std::size_t n, const Index* 
         RefineResult refined;
         core = refined_copy(*core, parameters, poll, refined);
         if (refined.beyond_budget)
-            throw_beyond_budget(options, refined.estimated_points, parameters.max_points);
+            throw_beyond_budget(options, refined.estimated_points, parameters.max_points,
+                                refined.estimate_reason);
         out.refinement_complete = refined.refinement_complete;
         out.refinement_stalled = refined.stalled;
         out.refine_failure = std::move(refined.failure);

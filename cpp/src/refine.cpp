@@ -13,13 +13,16 @@
 #include <CGAL/Triangulation_conformer_2.h>
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <functional>
 #include <limits>
 #include <memory>
 #include <mutex>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "pydelaunay/spatial_sort.hpp"
@@ -359,6 +362,124 @@ double domain_area(const ConstrainedTriangulation& ct) {
     return area;
 }
 
+// Points that min_angle alone asks for where constrained edges come close: the bound's sine
+// (in [0, 1]) times, for two constrained edges meeting at an angle theta inside the domain,
+// 1 / theta, and for a constrained edge facing another (an edge of a domain triangle, and an
+// edge at its opposite corner, on the same side) across a gap growing from g0 to g1 over a
+// stretch l, the integral of 1 / gap: l ln(g1 / g0) / (g1 - g0). Measured with CGAL's mesher at
+// 1 to 20 degrees, wedges take about 2 (bound in radians) / theta points and strips about
+// 2.3 (bound) l / gap: this is about half of either, a lower bound to refuse by. `where`
+// describes the largest term, at the input's scale (2**k times the coordinates here).
+std::string short_repr(double x) {
+    char digits[32];
+    std::snprintf(digits, sizeof digits, "%.3g", x);
+    return digits;
+}
+
+struct FeatureEstimate {
+    double points = 0, largest = 0;
+    std::string where;
+};
+
+FeatureEstimate feature_estimate(const ConstrainedTriangulation& ct, double min_angle, int k) {
+    FeatureEstimate out;
+    if (!(min_angle > 0) || ct.dimension() < 2) return out;
+    const double sine = std::sin(std::min(min_angle, 90.0) * M_PI / 180);
+    const auto angle_at = [](const Point& v, const Point& a, const Point& b) {
+        const double ux = a.x() - v.x(), uy = a.y() - v.y(), wx = b.x() - v.x(), wy = b.y() - v.y();
+        return std::atan2(std::abs(ux * wy - uy * wx), ux * wx + uy * wy);
+    };
+    const auto at = [k](const Point& p) {
+        return "(" + python_repr(std::ldexp(p.x(), k)) + ", " + python_repr(std::ldexp(p.y(), k)) + ")";
+    };
+    // Sixteen ulps of a point's larger coordinate.
+    const auto resolution = [](const Point& p) {
+        return 16 * DBL_EPSILON * std::max({std::abs(p.x()), std::abs(p.y()), DBL_MIN});
+    };
+    const auto add = [&](double points, const auto& describe) {
+        out.points += points;
+        if (points > out.largest) out.largest = points, out.where = describe();
+    };
+    for (auto v = ct.finite_vertices_begin(); v != ct.finite_vertices_end(); ++v) {
+        // Faces around v counter-clockwise: face g spans from edge (v, a) to edge (v, b).
+        // From a face that begins at a constrained edge, once around.
+        auto g = ct.incident_faces(v);
+        const auto first = g;
+        while (!g->is_constrained(ct.cw(g->index(v))) && ++g != first) {
+        }
+        if (!g->is_constrained(ct.cw(g->index(v)))) continue;  // no constrained edge at v
+        const auto end = g;
+        bool open = false;  // inside a sector that began at a constrained edge, through the domain
+        double theta = 0;
+        Point a;
+        do {
+            const int i = g->index(v);
+            if (g->is_constrained(ct.cw(i))) open = true, theta = 0, a = g->vertex(ct.ccw(i))->point();
+            if (open && (ct.is_infinite(g) || !g->is_in_domain())) open = false;
+            if (!open) continue;
+            const Point& b = g->vertex(ct.cw(i))->point();
+            theta += angle_at(v->point(), g->vertex(ct.ccw(i))->point(), b);
+            if (!g->is_constrained(ct.ccw(i))) continue;
+            // Edge (v, b) closes the sector. Its far end (at the shorter edge's end) must be wider
+            // than the doubles there resolve: a sliver a rounding error wide (a refined hull's
+            // boundary points, refined again) takes no points, the mesher cannot split it.
+            const double la = CGAL::squared_distance(v->point(), a),
+                         lb = CGAL::squared_distance(v->point(), b);
+            const Point& end = la < lb ? a : b;
+            const double width = std::sqrt(std::min(la, lb)) * std::sin(std::min(theta, M_PI / 2));
+            if (theta > 0 && theta < M_PI / 3 && width > resolution(end))
+                add(sine / theta, [&] {
+                    return "constrained edges meeting at an angle of " + short_repr(theta * 180 / M_PI) +
+                           " degrees at " + at(v->point());
+                });
+            open = false;
+        } while (++g != end);
+    }
+    for (auto f = ct.finite_faces_begin(); f != ct.finite_faces_end(); ++f) {
+        if (!f->is_in_domain()) continue;
+        for (int i = 0; i < 3; ++i) {
+            if (!f->is_constrained(i)) continue;
+            const Point &p = f->vertex(ct.ccw(i))->point(), &q = f->vertex(ct.cw(i))->point();
+            const double length = std::sqrt(CGAL::squared_distance(p, q));
+            if (!(length > 0)) continue;
+            const double dx = (q.x() - p.x()) / length, dy = (q.y() - p.y()) / length;
+            const auto v = f->vertex(i);
+            const double h0 = dx * (v->point().y() - p.y()) - dy * (v->point().x() - p.x());
+            const double t0 = dx * (v->point().x() - p.x()) + dy * (v->point().y() - p.y());
+            auto g = ct.incident_faces(v);
+            const auto end = g;
+            do {
+                const int j = g->index(v);
+                const auto u = g->vertex(ct.ccw(j));  // edge (v, u), once per face
+                if (!g->is_constrained(ct.cw(j)) || ct.is_infinite(u) || u->point() == p || u->point() == q)
+                    continue;
+                const double h1 = dx * (u->point().y() - p.y()) - dy * (u->point().x() - p.x());
+                const double t1 = dx * (u->point().x() - p.x()) + dy * (u->point().y() - p.y());
+                if (!(h0 * h1 > 0) || t0 == t1) continue;
+                // The stretch of (v, u) over the edge, and the gaps at its ends.
+                const double lo = std::max(std::min(t0, t1), 0.0), hi = std::min(std::max(t0, t1), length);
+                if (!(hi > lo)) continue;
+                const auto gap = [&](double t) { return std::abs(h0 + (h1 - h0) * (t - t0) / (t1 - t0)); };
+                // A gap the doubles do not resolve takes no points: the mesher cannot split it.
+                const double floor = resolution(v->point());
+                const double g0 = std::max(gap(lo), floor), g1 = std::max(gap(hi), floor);
+                if (g0 == floor && g1 == floor) continue;
+                const double stretch = hi - lo;
+                const double integral = std::abs(g1 - g0) > 1e-9 * std::max(g0, g1)
+                                            ? stretch * std::log(g1 / g0) / (g1 - g0)
+                                            : stretch / g0;
+                // Each facing pair is seen from both sides: half from each.
+                add(0.5 * sine * integral, [&] {
+                    return "constrained edges " + short_repr(std::ldexp(std::min(g0, g1), k)) +
+                           " apart over a stretch of " + short_repr(std::ldexp(stretch, k)) + " near " +
+                           at(v->point());
+                });
+            } while (++g != end);
+        }
+    }
+    return out;
+}
+
 // Mesher steps without a new point: each pops one element (an encroached edge or a bad
 // face), and elements come from points added, so the steps are bounded by the points. Near a
 // point closer to an edge than doubles can split, steps may add no point at all.
@@ -483,6 +604,11 @@ RefineResult ConstrainedCore::refine(const RefineParameters& p, const RefinePoll
     RefineResult result;
     const auto now = static_cast<double>(ct_.number_of_vertices());
     result.estimated_points = now + (side < HUGE_VAL ? domain_area(ct_) / (side * row_height) : 0.0);
+    const FeatureEstimate features = feature_estimate(ct_, p.min_angle, k);
+    if (now + features.points > result.estimated_points) {
+        result.estimated_points = now + features.points;
+        result.estimate_reason = features.where;
+    }
     if (result.estimated_points > static_cast<double>(p.max_points) && p.refuse_beyond_budget) {
         scale_vertices(ct_, k);
         result.refinement_complete = false;

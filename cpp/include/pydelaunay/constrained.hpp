@@ -154,6 +154,9 @@ struct Crossing {
     double x, y;
 };
 
+// x as Python's repr() prints it (for messages that name input values).
+std::string python_repr(double x);
+
 // What ConstrainedCore::refine is asked for: the smallest angle in degrees; where positive,
 // bounds on areas and edge lengths; at most max_points points in all (and, when
 // refuse_beyond_budget, no refinement at all if the bounds need more); then lloyd_iterations of
@@ -180,7 +183,10 @@ struct RefineResult {
     bool stalled = false;         // stopped by the step bound: steps that added no point
     bool beyond_budget = false;   // refused: the estimate is beyond max_points (nothing done)
     bool unscalable = false;      // scaled back, the mesh broke (added points fell among subnormals)
-    double estimated_points = 0;  // the size bounds' estimate of the final number of points
+    double estimated_points = 0;  // the bounds' estimate of the final number of points
+    // Where min_angle alone asks for more than the size bounds (constrained edges close to each
+    // other, at the input's scale), else empty.
+    std::string estimate_reason;
 };
 
 // An input segment by its end points (vertex indices, lower first) and the source it reports;
