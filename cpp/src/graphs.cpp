@@ -28,6 +28,18 @@ inline bool exact_squared_distance(const double* p, const double* q) {
            std::fma(dy, dy, -sy) == 0.0 && exact_sum(sx, sy, sx + sy);
 }
 
+// Loops for long work, checking `watch` between blocks of `block` items (a few hundred
+// microseconds of work) rather than counting each item: body(begin, end) does items
+// [begin, end) and returns how many items of progress they were.
+constexpr std::size_t kBlock = 1 << 14;
+template <class Body>
+void watched_blocks(std::size_t n, Watch& watch, Body body) {
+    for (std::size_t begin = 0; begin < n; begin += kBlock) {
+        const std::size_t done = body(begin, std::min(n, begin + kBlock));
+        watch.check(done);
+    }
+}
+
 enum class Side { nearer, farther, doubtful };
 
 // Whether |ab| < |cd|, from the squared distances ab2 and cd2 in double precision. Each carries
@@ -135,25 +147,28 @@ std::vector<Index> tree_candidates(const TriangulationView& tri, Watch& watch) {
     // the longest of one of its triangles is, which leaves about half of the Delaunay edges.
     // Triangles are stored in insertion (spatial) order, so their corners are mostly in cache.
     std::vector<std::int8_t> longest(tri.m, -1);
-    WatchTally tally(watch);
-    for (std::size_t j = 0; j < tri.m; ++j) {
-        tally.step(0);
-        const Index* c = tri.simplices + 3 * j;
-        double d[3];
-        for (int i = 0; i < 3; ++i) d[i] = squared_distance(tri.xy, c[(i + 1) % 3], c[(i + 2) % 3]);
-        for (int i = 0; i < 3; ++i)
-            if (d[i] > d[(i + 1) % 3] && d[i] > d[(i + 2) % 3]) longest[j] = static_cast<std::int8_t>(i);
-    }
-    std::vector<Index> edges;
-    tri.for_each_edge([&](const TriangleEdge& e) {
-        tally.step(0);
-        if (longest[e.triangle] == e.side) return;
-        if (e.across >= 0) {
-            const Index* back = tri.neighbors + 3 * static_cast<std::size_t>(e.across);
-            const int i2 = back[0] == e.triangle ? 0 : back[1] == e.triangle ? 1 : 2;
-            if (longest[e.across] == i2) return;
+    watched_blocks(tri.m, watch, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t j = begin; j < end; ++j) {
+            const Index* c = tri.simplices + 3 * j;
+            double d[3];
+            for (int i = 0; i < 3; ++i) d[i] = squared_distance(tri.xy, c[(i + 1) % 3], c[(i + 2) % 3]);
+            for (int i = 0; i < 3; ++i)
+                if (d[i] > d[(i + 1) % 3] && d[i] > d[(i + 2) % 3]) longest[j] = static_cast<std::int8_t>(i);
         }
-        push_edge(edges, e);
+        return std::size_t{0};
+    });
+    std::vector<Index> edges;
+    watched_blocks(tri.m, watch, [&](std::size_t begin, std::size_t end) {
+        tri.for_each_edge(begin, end, [&](const TriangleEdge& e) {
+            if (longest[e.triangle] == e.side) return;
+            if (e.across >= 0) {
+                const Index* back = tri.neighbors + 3 * static_cast<std::size_t>(e.across);
+                const int i2 = back[0] == e.triangle ? 0 : back[1] == e.triangle ? 1 : 2;
+                if (longest[e.across] == i2) return;
+            }
+            push_edge(edges, e);
+        });
+        return std::size_t{0};
     });
     return edges;
 }
@@ -175,13 +190,14 @@ SpanningTree euclidean_mst(const double* xy, const Index* edges, std::size_t m, 
         if (rank[v] < 0) rank[v] = static_cast<Index>(vertex.size()), vertex.push_back(v);
         return rank[v];
     };
-    WatchTally tally(watch);
     std::vector<Edge> live(m);
-    for (std::size_t e = 0; e < m; ++e) {
-        tally.step(0);
-        const Index a = edges[2 * e], b = edges[2 * e + 1];
-        live[e] = {squared_distance(xy, a, b), static_cast<Index>(e), renumbered(a), renumbered(b)};
-    }
+    watched_blocks(m, watch, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t e = begin; e < end; ++e) {
+            const Index a = edges[2 * e], b = edges[2 * e + 1];
+            live[e] = {squared_distance(xy, a, b), static_cast<Index>(e), renumbered(a), renumbered(b)};
+        }
+        return std::size_t{0};
+    });
     n = vertex.size();
     constexpr Edge kNone{kInf, std::numeric_limits<Index>::max(), -1, -1};
     UnionFind components(n);
@@ -189,38 +205,53 @@ SpanningTree euclidean_mst(const double* xy, const Index* edges, std::size_t m, 
     chosen.reserve(n);
     while (!live.empty()) {
         std::size_t kept = 0;
-        for (const Edge& e : live) {
-            tally.step(0);
-            const Index ra = components.find(e.a), rb = components.find(e.b);
-            if (ra == rb) continue;  // inside a component for good
-            live[kept++] = e;
-            if (e < best[ra]) best[ra] = e;
-            if (e < best[rb]) best[rb] = e;
-        }
-        live.resize(kept);
-        for (std::size_t v = 0; v < n; ++v) {
-            if (best[v].a < 0) {
-                tally.step(0);
-                continue;
+        watched_blocks(live.size(), watch, [&](std::size_t begin, std::size_t end) {
+            for (std::size_t k = begin; k < end; ++k) {
+                const Edge e = live[k];
+                const Index ra = components.find(e.a), rb = components.find(e.b);
+                if (ra == rb) continue;  // inside a component for good
+                live[kept++] = e;
+                if (e < best[ra]) best[ra] = e;
+                if (e < best[rb]) best[rb] = e;
             }
-            const Edge e = best[v];
-            best[v] = kNone;
-            const Index ra = components.find(e.a), rb = components.find(e.b);
-            tally.step(ra == rb ? 0 : 1);  // counts the tree's edges
-            if (ra == rb) continue;        // both components chose the same edge
-            components.join(ra, rb);
-            chosen.push_back(e);
-        }
+            return std::size_t{0};
+        });
+        live.resize(kept);
+        watched_blocks(n, watch, [&](std::size_t begin, std::size_t end) {
+            const std::size_t before = chosen.size();
+            for (std::size_t v = begin; v < end; ++v) {
+                if (best[v].a < 0) continue;
+                const Edge e = best[v];
+                best[v] = kNone;
+                const Index ra = components.find(e.a), rb = components.find(e.b);
+                if (ra == rb) continue;  // both components chose the same edge
+                components.join(ra, rb);
+                chosen.push_back(e);
+            }
+            return chosen.size() - before;  // counts the tree's edges
+        });
     }
     for (Edge& e : chosen) {
         const Index a = vertex[e.a], b = vertex[e.b];
         e.a = std::min(a, b), e.b = std::max(a, b);
     }
-    // Checked between comparisons: a throw leaves `chosen` some permutation, discarded with it.
-    std::sort(chosen.begin(), chosen.end(), [&tally](const Edge& e, const Edge& f) {
-        tally.step(0);
+    // Sorted in blocks, then merged pairwise, checked between: a throw leaves `chosen` some
+    // permutation, discarded with it.
+    const auto by_length = [](const Edge& e, const Edge& f) {
         return std::tie(e.d2, e.a, e.b) < std::tie(f.d2, f.a, f.b);
-    });
+    };
+    const std::size_t count = chosen.size();
+    constexpr std::size_t kSortBlock = 1 << 16;
+    for (std::size_t begin = 0; begin < count; begin += kSortBlock) {
+        std::sort(chosen.begin() + begin, chosen.begin() + std::min(count, begin + kSortBlock), by_length);
+        watch.check(0);
+    }
+    for (std::size_t width = kSortBlock; width < count; width *= 2)
+        for (std::size_t begin = 0; begin + width < count; begin += 2 * width) {
+            std::inplace_merge(chosen.begin() + begin, chosen.begin() + begin + width,
+                               chosen.begin() + std::min(count, begin + 2 * width), by_length);
+            watch.check(0);
+        }
     SpanningTree tree;
     tree.edges.reserve(2 * chosen.size());
     tree.lengths.reserve(chosen.size());
