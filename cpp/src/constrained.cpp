@@ -320,7 +320,10 @@ void ConstrainedCore::build_snapped(const double* xy, std::size_t n, const Index
     std::vector<double> extra;
     std::vector<Vertex_handle> chain;
     for (int round = 0;; ++round) {
-        const SnapRounding snapped = snap_round(xy, n, vertex_of_point, ends.data(), order.size(), extra);
+        // Polled as the points are, reporting n.
+        const Progress again = poll.again();
+        const SnapRounding snapped = snap_round(xy, n, vertex_of_point, ends.data(), order.size(), extra,
+                                                again ? [&again] { again(0); } : std::function<void()>{});
         plain_.clear();
         plus_ = true;
         const std::size_t added = snapped.added.size() / 2;
@@ -563,24 +566,26 @@ CdtPieces ConstrainedCore::constraint_pieces() const {
     return out;
 }
 
-CdtArrays ConstrainedCore::arrays() {
+CdtArrays ConstrainedCore::arrays(const std::function<void()>& poll) {
     std::unique_lock lock(mutex_);
     Cdt& tr = tri();
     CdtArrays out;
+    Ticker tick(poll, 1 << 16);
     if (plus_) {  // only the hierarchy's triangulation can have points CGAL added
         number_added_points();
         out.added_points.resize(2 * static_cast<std::size_t>(next_index_ - input_points_));
         for (auto v = tr.finite_vertices_begin(); v != tr.finite_vertices_end(); ++v) {
+            tick();
             const Index k = v->info().index - input_points_;
             if (k < 0) continue;
             out.added_points[2 * k] = v->point().x();
             out.added_points[2 * k + 1] = v->point().y();
         }
     }
-    number_rows();
+    number_rows(poll);
     out.simplices.resize(3 * rows_.size());
     std::vector<std::uint8_t> used(static_cast<std::size_t>(next_index_));
-    for (std::size_t row = 0; row < rows_.size(); ++row)
+    for (std::size_t row = 0; row < rows_.size(); ++row, tick())
         for (int i = 0; i < 3; ++i) {
             const Index v = rows_[row]->vertex(i)->info().index;
             out.simplices[3 * row + i] = v;
@@ -593,12 +598,14 @@ CdtArrays ConstrainedCore::arrays() {
     return out;
 }
 
-void ConstrainedCore::number_rows() {
+void ConstrainedCore::number_rows(const std::function<void()>& poll) {
     Cdt& tr = tri();
     rows_.clear();
     if (tr.dimension() < 2) return;
     rows_.reserve(tr.number_of_faces());
+    Ticker tick(poll, 1 << 16);
     for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f) {
+        tick();
         const bool in = !tr.is_infinite(f) && f->is_in_domain();
         f->info().row = in ? static_cast<Index>(rows_.size()) : -1;
         if (in) rows_.push_back(f);

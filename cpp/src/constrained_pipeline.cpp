@@ -85,7 +85,15 @@ std::string grouped(std::size_t n) {
 
 CdtResult triangulate_constrained(const double* xy, std::size_t n, const Index* segments, std::size_t s,
                                   const Index* sources, const ConstrainedOptions& options,
-                                  const PipelineProgress& progress) {
+                                  const PipelineProgress& reported) {
+    // What was reported last, for the passes that poll without a count of their own.
+    std::pair<std::size_t, std::size_t> last{0, n + s};
+    PipelineProgress progress;
+    if (reported)
+        progress = [&](std::size_t done, std::size_t total) {
+            last = {done, total};
+            reported(done, total);
+        };
     auto core = std::make_unique<ConstrainedCore>();
     CdtResult out;
     out.vertex_of_point.resize(n);
@@ -129,7 +137,9 @@ CdtResult triangulate_constrained(const double* xy, std::size_t n, const Index* 
         out.refinement_stalled = refined.stalled;
         out.refine_failure = std::move(refined.failure);
     }
-    out.arrays = core->arrays();
+    // Polled as the last report said (the passes over a large mesh take a while).
+    out.arrays = core->arrays(progress ? std::function<void()>([&] { progress(last.first, last.second); })
+                                       : std::function<void()>());
     out.core = CdtQueries(std::move(core));
     return out;
 }

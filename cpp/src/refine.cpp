@@ -9,7 +9,6 @@
 #include <CGAL/Delaunay_mesh_size_criteria_2.h>
 #include <CGAL/Delaunay_mesher_2.h>
 #include <CGAL/Mesh_2/Lloyd_move_2.h>
-#include <CGAL/Mesh_2/Mesh_sizing_field.h>
 #include <CGAL/Triangulation_conformer_2.h>
 
 #include <algorithm>
@@ -23,6 +22,8 @@
 #include <mutex>
 #include <set>
 #include <string>
+#include <system_error>
+#include <thread>
 #include <vector>
 
 #include "pydelaunay/spatial_sort.hpp"
@@ -118,20 +119,36 @@ class Criteria : public CGAL::Delaunay_mesh_size_criteria_2<ConstrainedTriangula
 
 }  // namespace
 
-std::vector<Point> ConstrainedCore::domain_seeds() const {
+std::vector<Point> ConstrainedCore::domain_seeds(const std::function<void()>& poll) {
+    // A face is seen once its domain mark is off (a std::set of a million faces took a second);
+    // the marks are put back at the end, or on the way out of a poll's throw.
+    std::vector<Face_handle> seen;
+    struct Restore {
+        std::vector<Face_handle>& faces;
+        ~Restore() {
+            for (const Face_handle f : faces) f->set_in_domain(true);
+        }
+    } restore{seen};
     std::vector<Point> seeds;
-    std::set<Face_handle> seen;
+    std::vector<Face_handle> stack;
+    Ticker tick(poll, 1 << 16);
     for (auto f = ct_.finite_faces_begin(); f != ct_.finite_faces_end(); ++f) {
-        if (!f->is_in_domain() || seen.count(f)) continue;
+        tick();
+        if (!f->is_in_domain()) continue;
         seeds.push_back(CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point()));
-        std::vector<Face_handle> stack{f};
-        seen.insert(f);
+        f->set_in_domain(false);
+        seen.push_back(f);
+        stack.assign(1, f);
         while (!stack.empty()) {
+            tick();
             const Face_handle g = stack.back();
             stack.pop_back();
             for (int i = 0; i < 3; ++i) {
                 const Face_handle h = g->neighbor(i);
-                if (!g->is_constrained(i) && h->is_in_domain() && seen.insert(h).second) stack.push_back(h);
+                if (g->is_constrained(i) || !h->is_in_domain()) continue;
+                h->set_in_domain(false);
+                seen.push_back(h);
+                stack.push_back(h);
             }
         }
     }
@@ -319,10 +336,12 @@ namespace {
 // Multiplies every finite vertex's coordinates by 2^k. Exact where no coordinate under- or
 // overflows, and then every predicate, and so the triangulation, is unchanged. Returns
 // whether it was exact.
-bool scale_vertices(ConstrainedTriangulation& ct, int k) {
+bool scale_vertices(ConstrainedTriangulation& ct, int k, const std::function<void()>& poll = {}) {
     if (k == 0) return true;  // (most domains: no pass over the vertices)
     bool exact = true;
+    Ticker tick(poll, 1 << 16);
     for (auto v = ct.finite_vertices_begin(); v != ct.finite_vertices_end(); ++v) {
+        tick();
         const double x = std::ldexp(v->point().x(), k), y = std::ldexp(v->point().y(), k);
         exact = exact && std::ldexp(x, -k) == v->point().x() && std::ldexp(y, -k) == v->point().y();
         v->set_point(Point(x, y));
@@ -504,6 +523,110 @@ double min_sq_circumradius(const ConstrainedTriangulation& ct, Vertex_handle v) 
 // The vertices' poll period in Lloyd smoothing (a few milliseconds).
 constexpr std::size_t kLloydPerPoll = 1024;
 
+// CGAL's Constrained_voronoi_diagram_2::tag_faces_blind, polled: a face is blind when a
+// constrained edge separates it from its circumcentre (Lloyd's cells stop at constraints).
+void tag_faces_blind(ConstrainedTriangulation& ct, const std::function<void()>& poll) {
+    if (ct.dimension() < 2) return;
+    Ticker tick(poll, 1 << 16);
+    for (auto f = ct.all_faces_begin(); f != ct.all_faces_end(); ++f) tick(), f->set_blind(false);
+    const auto oriented_side = ct.geom_traits().oriented_side_2_object();
+    std::vector<Face_handle> stack;
+    for (auto e = ct.finite_edges_begin(); e != ct.finite_edges_end(); ++e) {
+        tick();
+        if (!ct.is_constrained(*e)) continue;
+        for (const ConstrainedTriangulation::Edge constraint : {*e, ct.mirror_edge(*e)}) {
+            const Face_handle seed = constraint.first;
+            if (ct.is_infinite(seed) || seed->is_blind() || ct.triangle(seed).is_degenerate()) continue;
+            const auto segment = ct.segment(constraint);
+            stack.assign(1, seed);
+            while (!stack.empty()) {
+                tick();
+                const Face_handle f = stack.back();
+                stack.pop_back();
+                if (oriented_side(segment, ct.triangle(f)) == CGAL::ON_POSITIVE_SIDE) continue;
+                f->set_blind(true);
+                f->set_blinding_constraint(constraint);
+                for (int i = 0; i < 3; ++i) {
+                    const Face_handle g = f->neighbor(i);
+                    if (!ct.is_constrained({f, i}) && !g->is_blind() && !ct.is_infinite(g))
+                        stack.push_back(g);
+                }
+            }
+        }
+    }
+}
+
+// Delaunay_mesher_2::mark_facets(ct, seeds, true), polled: the faces connected to a seed
+// without crossing a constraint are the domain, but those connected to the infinite face.
+void mark_from_seeds(ConstrainedTriangulation& ct, const std::vector<Point>& seeds,
+                     const std::function<void()>& poll) {
+    if (ct.dimension() < 2 || seeds.empty()) return;
+    Ticker tick(poll, 1 << 16);
+    for (auto f = ct.all_faces_begin(); f != ct.all_faces_end(); ++f) tick(), f->set_in_domain(false);
+    std::deque<Face_handle> queue;
+    const auto propagate = [&](Face_handle start, bool mark) {
+        start->set_in_domain(mark);
+        queue.assign(1, start);
+        while (!queue.empty()) {
+            tick();
+            const Face_handle f = queue.front();
+            queue.pop_front();
+            for (int i = 0; i < 3; ++i) {
+                const Face_handle g = f->neighbor(i);
+                if (!f->is_constrained(i) && mark != g->is_in_domain())
+                    g->set_in_domain(mark), queue.push_back(g);
+            }
+        }
+    };
+    for (const Point& seed : seeds) {
+        const Face_handle f = ct.locate(seed);
+        if (f != Face_handle()) propagate(f, true);
+    }
+    propagate(ct.infinite_face(), false);
+}
+
+// CGAL's Mesh_2::Mesh_sizing_field, whose sizes it computes in the same way, polled: each
+// vertex's size is the mean length of its edges that touch the domain (1 for none), and the size
+// at a point the mean of its face's vertices' sizes (of its edge's ends, outside the hull).
+class SizingField {
+  public:
+    using Sizing_field = SizingField;
+    SizingField(ConstrainedTriangulation& ct, const std::function<void()>& poll) : ct_(ct) {
+        Ticker tick(poll, 1 << 14);
+        for (auto v = ct.finite_vertices_begin(); v != ct.finite_vertices_end(); ++v) {
+            tick();
+            double sum = 0;
+            unsigned count = 0;
+            auto e = ct.incident_edges(v);
+            const auto end = e;
+            do {
+                if (ct.is_infinite(*e)) continue;
+                const Face_handle f = e->first, g = f->neighbor(e->second);
+                if (!f->is_in_domain() && !g->is_in_domain()) continue;
+                sum += std::sqrt(CGAL::squared_distance(f->vertex(ct.cw(e->second))->point(),
+                                                        f->vertex(ct.ccw(e->second))->point()));
+                ++count;
+            } while (++e != end);
+            v->set_sizing_info(count ? sum / count : 1.0);
+        }
+    }
+    double operator()(const Point& p) const {
+        const Face_handle f = ct_.locate(p, last_);
+        last_ = f;
+        if (!ct_.is_infinite(f))
+            return (f->vertex(0)->sizing_info() + f->vertex(1)->sizing_info() + f->vertex(2)->sizing_info()) /
+                   3.;
+        int finite = -1;
+        for (int i = 0; i < 3; ++i)
+            if (!ct_.is_infinite(f, i)) finite = i;
+        return 0.5 * (f->vertex(ct_.cw(finite))->sizing_info() + f->vertex(ct_.ccw(finite))->sizing_info());
+    }
+
+  private:
+    ConstrainedTriangulation& ct_;
+    mutable Face_handle last_;
+};
+
 // CGAL's lloyd_optimize_mesh_2 (its Mesh_global_optimizer_2 with Lloyd_move_2 and its defaults:
 // convergence 0.001, freeze bound 0.001), but for three things. The vertices move in the order
 // of the triangulation's vertex container, not of a std::set of handles (by address, so two runs
@@ -513,23 +636,20 @@ constexpr std::size_t kLloydPerPoll = 1024;
 // And it polls.
 void lloyd_smooth(ConstrainedTriangulation& ct, int iterations, const std::vector<Point>& seeds,
                   const std::function<void()>& poll) {
-    using Sizing = CGAL::Mesh_2::Mesh_sizing_field<ConstrainedTriangulation>;
-    using Mesher = CGAL::Delaunay_mesher_2<ConstrainedTriangulation,
-                                           CGAL::Delaunay_mesh_size_criteria_2<ConstrainedTriangulation>>;
     constexpr double kConvergence = 0.001, kSqFreeze = 0.001 * 0.001;
     std::vector<Vertex_handle> moving;  // not frozen yet
     for (auto v = ct.finite_vertices_begin(); v != ct.finite_vertices_end(); ++v)
         if (v->info().index < 0 && !ct.are_there_incident_constraints(v)) moving.push_back(v);
     if (moving.empty()) return;
     const auto initial = static_cast<double>(moving.size());
-    const Sizing sizing(ct);
-    const CGAL::Mesh_2::Lloyd_move_2<ConstrainedTriangulation, Sizing> lloyd_move;
+    const SizingField sizing(ct, poll);
+    const CGAL::Mesh_2::Lloyd_move_2<ConstrainedTriangulation, SizingField> lloyd_move;
     // The largest squared moves of an iteration, relative to the local size, largest first.
     std::vector<double> big(std::max<std::size_t>(1, moving.size() / 100));
     std::size_t moved = std::numeric_limits<std::size_t>::max();
     std::vector<std::pair<Vertex_handle, Point>> moves;
     for (int iteration = 0; iteration < iterations; ++iteration) {
-        CGAL::Constrained_voronoi_diagram_2<ConstrainedTriangulation>(ct).tag_faces_blind();
+        tag_faces_blind(ct, poll);
         moves.clear();
         std::fill(big.begin(), big.end(), 0.0);
         std::size_t kept = 0;
@@ -577,9 +697,9 @@ void lloyd_smooth(ConstrainedTriangulation& ct, int iterations, const std::vecto
         }
         moving.resize(kept);
         moved = kept;
-        Mesher::mark_facets(ct, seeds.begin(), seeds.end(), /*mark=*/true);
+        mark_from_seeds(ct, seeds, poll);
     }
-    CGAL::Constrained_voronoi_diagram_2<ConstrainedTriangulation>(ct).tag_faces_blind();
+    tag_faces_blind(ct, poll);
 }
 
 }  // namespace
@@ -593,7 +713,9 @@ RefineResult ConstrainedCore::refine(const RefineParameters& p, const RefinePoll
     // mesh of a scaled domain is the scaled mesh, and squared lengths and areas neither
     // underflow nor overflow.
     const int k = p.normalize ? normalizing_exponent(ct_) : 0;
-    scale_vertices(ct_, -k);
+    std::function<void()> scale_poll;
+    if (poll) scale_poll = [&] { poll(ct_.number_of_vertices(), 0); };
+    scale_vertices(ct_, -k, scale_poll);
     const double max_area = scaled_bound(p.max_area, -2 * k), max_edge = scaled_bound(p.max_edge, -k);
     // The size bounds' triangle: equilateral, of side `side` (a margin inside the bounds, so that
     // the lattice below meets them). Its number of points over the domain estimates the mesh.
@@ -660,11 +782,11 @@ RefineResult ConstrainedCore::refine(const RefineParameters& p, const RefinePoll
         // stays in its region).
         std::function<void()> lloyd_poll;
         if (poll) lloyd_poll = [&] { poll(ct_.number_of_vertices(), estimate); };
-        lloyd_smooth(ct_, p.lloyd_iterations, domain_seeds(), lloyd_poll);
+        lloyd_smooth(ct_, p.lloyd_iterations, domain_seeds(lloyd_poll), lloyd_poll);
     }
     // Back to the input's scale: exact unless a point the mesher added falls below the normal
     // doubles there; then the mesh must still be valid (or the caller refines unscaled).
-    if (!scale_vertices(ct_, k) && !valid_unlocked()) result.unscalable = true;
+    if (!scale_vertices(ct_, k, lattice_poll) && !valid_unlocked()) result.unscalable = true;
     return result;
 }
 
@@ -683,6 +805,26 @@ bool ConstrainedCore::valid_unlocked() const {
     }
 }
 
+namespace {
+
+// core->refine(p, poll); if poll throws (a Ctrl-C), the core is freed on a thread of its own:
+// the destructor of a mesh of millions of points takes a quarter of a second at 6 million,
+// which the caller need not wait for.
+RefineResult refine_or_discard(std::unique_ptr<ConstrainedCore>& core, const RefineParameters& p,
+                               const RefinePoll& poll) {
+    try {
+        return core->refine(p, poll);
+    } catch (...) {
+        try {
+            std::thread([doomed = std::move(core)]() mutable { doomed.reset(); }).detach();
+        } catch (const std::system_error&) {  // no thread to be had: freed here
+        }
+        throw;
+    }
+}
+
+}  // namespace
+
 std::unique_ptr<ConstrainedCore> refined_copy(const ConstrainedCore& base, const RefineParameters& p,
                                               const RefinePoll& poll, RefineResult& result) {
     // Normalized first; where scaling back breaks the mesh (points it added fall among the
@@ -691,7 +833,7 @@ std::unique_ptr<ConstrainedCore> refined_copy(const ConstrainedCore& base, const
         RefineParameters q = p;
         q.normalize = normalize;
         auto core = std::make_unique<ConstrainedCore>(base);
-        result = core->refine(q, poll);
+        result = refine_or_discard(core, q, poll);
         if (result.unscalable) continue;
         if (result.broken_at < 0) return core;
         // The steps before the failure, on a fresh copy. The mesher keeps some of its bookkeeping
@@ -703,7 +845,7 @@ std::unique_ptr<ConstrainedCore> refined_copy(const ConstrainedCore& base, const
         bool unscalable = false;
         for (int attempt = 0; attempt < 8 && q.max_steps > 0; ++attempt) {
             core = std::make_unique<ConstrainedCore>(base);
-            const RefineResult again = core->refine(q, poll);
+            const RefineResult again = refine_or_discard(core, q, poll);
             if ((unscalable = again.unscalable)) break;
             if (again.broken_at < 0 && core->is_valid()) return core;
             // Half as far each time: a replay that breaks again may break anywhere before.

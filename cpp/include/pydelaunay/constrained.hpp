@@ -154,6 +154,20 @@ struct Crossing {
     double x, y;
 };
 
+// Calls poll() every `every` calls: for the passes over millions of vertices and faces, which
+// take well under a microsecond each.
+class Ticker {
+  public:
+    Ticker(const std::function<void()>& poll, std::size_t every) : poll_(poll), every_(every) {}
+    void operator()() {
+        if (poll_ && ++count_ % every_ == 0) poll_();
+    }
+
+  private:
+    const std::function<void()>& poll_;
+    std::size_t every_, count_ = 0;
+};
+
 // x as Python's repr() prints it (for messages that name input values).
 std::string python_repr(double x);
 
@@ -220,7 +234,7 @@ class ConstrainedCore {
     // Gives the points CGAL added their indices, numbers the domain's faces, writes their
     // vertices. The rest waits until asked for: face_arrays() and constraint_pieces(), both
     // in the rows of the last arrays().
-    CdtArrays arrays();
+    CdtArrays arrays(const std::function<void()>& poll = {});  // poll: as refine's, may throw
     CdtFaceArrays face_arrays() const;
     // Pieces of constraint: consecutive vertices along each constraint, ends lower first.
     CdtPieces constraint_pieces() const;
@@ -253,7 +267,7 @@ class ConstrainedCore {
     void promote();
     // Reports segment q of the insertion order as progress n + q, every kSegmentsPerPoll.
     struct SegmentPoll {
-        static constexpr std::size_t kSegmentsPerPoll = 4096;
+        static constexpr std::size_t kSegmentsPerPoll = 1024;
         const Progress& progress;
         std::size_t n;
         void operator()(std::size_t q) const {
@@ -274,12 +288,13 @@ class ConstrainedCore {
     // mark_domain without the lock, and again with the rule and seeds it was given.
     std::vector<Index> mark_domain_unlocked(DomainRule rule, const double* seeds, std::size_t h);
     void mark_domain_again() { mark_domain_unlocked(rule_, hole_seeds_.data(), hole_seeds_.size() / 2); }
-    void number_rows();
+    void number_rows(const std::function<void()>& poll = {});
     void number_added_points();
     void seed_lattice(double spacing, std::size_t max_points, const std::function<void()>& poll);
     void constrain_hull();
     bool valid_unlocked() const;  // CGAL's check (structure, counter-clockwise faces), finite points
-    std::vector<Point> domain_seeds() const;  // a point inside each region of the domain
+    // A point inside each region of the domain (poll: as refine's).
+    std::vector<Point> domain_seeds(const std::function<void()>& poll);
     Index source_of_constraint(Vertex_handle front, Vertex_handle back) const;
     std::vector<Index> sources_of_edge(Vertex_handle a, Vertex_handle b) const;
 

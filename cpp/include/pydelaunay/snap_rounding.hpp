@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 #include "pydelaunay/index.hpp"
@@ -29,8 +30,10 @@ struct SnapRounding {
 
 // The n points xy, with vertex_of_point naming each one's first copy; s segments as pairs of
 // point indices (distinct ends, no zero-length segment). `extra` (e, 2) are further hot pixels
-// (added as points where they are no input point).
+// (added as points where they are no input point). `poll`, if given, is called every few
+// milliseconds of work and may throw to stop it (a Ctrl-C).
 SnapRounding snap_round(const double* xy, std::size_t n, const Index* vertex_of_point, const Index* segments,
-                        std::size_t s, const std::vector<double>& extra = {});
+                        std::size_t s, const std::vector<double>& extra = {},
+                        const std::function<void()>& poll = {});
 
 }  // namespace pydelaunay
