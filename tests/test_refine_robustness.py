@@ -213,15 +213,15 @@ def test_angles_that_ask_for_more_than_the_default_budget_are_refused_up_front(
 def test_the_estimate_of_what_angles_ask_for_is_no_more_than_the_mesh(
     polygon, min_angle: float
 ) -> None:
-    # A lower bound, so that refusing by it never refuses a mesh the budget holds: the first
-    # progress report's total is the estimate (its input, 4 or 3 points and segments, and
-    # the points it expects to add).
-    totals: list[int] = []
+    # A lower bound, so that refusing by it never refuses a mesh the budget holds: before any
+    # point is added, the progress reports' total is the estimate (on top of the input, 4 or 3
+    # points and as many segments).
+    reports: list[tuple[int, int]] = []
     cdt = pdl.triangulate_polygon(polygon)
-    mesh = cdt.refine(min_angle, progress=lambda done, total: totals.append(total))
+    mesh = cdt.refine(min_angle, progress=lambda done, total: reports.append((done, total)))
     assert mesh.refinement_complete
     added = mesh.npoints - cdt.npoints
-    estimate = totals[0] - 2 * cdt.npoints
+    estimate = max(total for done, total in reports if done == 2 * cdt.npoints) - 2 * cdt.npoints
     assert 0.25 * added < estimate <= added
 
 

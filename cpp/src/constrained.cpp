@@ -72,15 +72,20 @@ const SegmentEnds& segment_with_ends(const std::vector<SegmentEnds>& segments, I
 
 // Inserts the points as into a Delaunay triangulation, then swaps them into `target` (the data
 // structures and their infinite vertices: the two triangulations' traits differ).
+// (A Ctrl-C, a throw from progress, frees the points so far on a thread of their own.)
 void insert_delaunay(Cdt& target, const double* xy, std::size_t n, Index* vertex_of_point,
                      std::vector<Vertex_handle>& vertex, const Progress& progress) {
-    CdtDelaunay dt;
-    {
+    auto built = std::make_unique<CdtDelaunay>();
+    CdtDelaunay& dt = *built;
+    try {
         Extent extent;
         extent.add(xy, n);
         BoundPredicates bound(dt, extent);
         insert_points(dt, xy, n, 0, vertex_of_point, progress,
                       [&](std::size_t i, Vertex_handle v, bool) { vertex[i] = v; });
+    } catch (...) {
+        free_in_background(std::move(built));
+        throw;
     }
     target.clear();
     const Vertex_handle infinite = target.infinite_vertex();

@@ -83,9 +83,11 @@ std::string grouped(std::size_t n) {
 
 }  // namespace
 
-CdtResult triangulate_constrained(const double* xy, std::size_t n, const Index* segments, std::size_t s,
-                                  const Index* sources, const ConstrainedOptions& options,
-                                  const PipelineProgress& reported) {
+namespace {
+
+CdtResult pipeline(const double* xy, std::size_t n, const Index* segments, std::size_t s,
+                   const Index* sources, const ConstrainedOptions& options, const PipelineProgress& reported,
+                   std::unique_ptr<ConstrainedCore>& core) {
     // What was reported last, for the passes that poll without a count of their own.
     std::pair<std::size_t, std::size_t> last{0, n + s};
     PipelineProgress progress;
@@ -94,7 +96,7 @@ CdtResult triangulate_constrained(const double* xy, std::size_t n, const Index* 
             last = {done, total};
             reported(done, total);
         };
-    auto core = std::make_unique<ConstrainedCore>();
+    core = std::make_unique<ConstrainedCore>();
     CdtResult out;
     out.vertex_of_point.resize(n);
     const std::size_t input = n + s;
@@ -142,6 +144,21 @@ CdtResult triangulate_constrained(const double* xy, std::size_t n, const Index* 
                                        : std::function<void()>());
     out.core = CdtQueries(std::move(core));
     return out;
+}
+
+}  // namespace
+
+CdtResult triangulate_constrained(const double* xy, std::size_t n, const Index* segments, std::size_t s,
+                                  const Index* sources, const ConstrainedOptions& options,
+                                  const PipelineProgress& reported) {
+    // A Ctrl-C (a throw from a poll) frees the mesh so far on a thread of its own.
+    std::unique_ptr<ConstrainedCore> core;
+    try {
+        return pipeline(xy, n, segments, s, sources, options, reported, core);
+    } catch (...) {
+        free_in_background(std::move(core));
+        throw;
+    }
 }
 
 CdtFaceArrays CdtQueries::face_arrays() const { return core_->face_arrays(); }

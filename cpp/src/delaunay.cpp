@@ -42,12 +42,24 @@ FaceArrays DelaunayCore::insert(const double* xy, std::size_t n, Index first_ind
     BoundPredicates bound(dt_, extent_);
     // The sorted copy lives only in insert_points, so it is freed before the face arrays are
     // allocated.
-    insert_points(dt_, xy, n, first_index, vertex_of_point, progress,
-                  [this](std::size_t, Vertex_handle v, bool fresh) {
-                      if (fresh) v->info().rank = next_rank_++;
-                  });
+    try {
+        insert_points(dt_, xy, n, first_index, vertex_of_point, progress,
+                      [this](std::size_t, Vertex_handle v, bool fresh) {
+                          if (fresh) v->info().rank = next_rank_++;
+                      });
+    } catch (...) {
+        // A Ctrl-C: the caller drops this core, and need not wait for the points so far to be
+        // freed (a tenth of a second a million points).
+        auto doomed = std::make_unique<DelaunayTriangulation>();
+        doomed->swap(dt_);
+        free_in_background(std::move(doomed));
+        throw;
+    }
     order_line();
-    return number_faces();
+    // Polled as the insertion was, reporting all n in (numbering 8 million faces takes a while).
+    std::function<void()> poll;
+    if (progress) poll = [&] { progress(n); };
+    return number_faces(poll);
 }
 
 namespace {
@@ -79,7 +91,7 @@ void for_each_face_run(const DelaunayTriangulation& dt, std::size_t m, Visit vis
 // nearby triangles get nearby rows and walks over the arrays stay in cache. (In CGAL's own
 // face order the faces of the early rounds, which the later ones split and flip, lie far from
 // their neighbours.)
-FaceArrays DelaunayCore::number_faces() {
+FaceArrays DelaunayCore::number_faces(const std::function<void()>& poll) {
     FaceArrays out;
     if (dt_.dimension() < 2) return out;
     if (numbered_)  // a face that has turned infinite may still hold an old row
@@ -93,13 +105,20 @@ FaceArrays DelaunayCore::number_faces() {
                kBucketShift;
     };
     std::vector<Index> next_row((next_rank_ >> kBucketShift) + 2, 0);
-    for (auto f = dt_.finite_faces_begin(); f != dt_.finite_faces_end(); ++f) ++next_row[bucket_of(f) + 1];
+    constexpr std::size_t kFacesPerPoll = 1 << 16;
+    std::size_t counted = 0;
+    const auto tick = [&] {
+        if (poll && ++counted % kFacesPerPoll == 0) poll();
+    };
+    for (auto f = dt_.finite_faces_begin(); f != dt_.finite_faces_end(); ++f)
+        tick(), ++next_row[bucket_of(f) + 1];
     for (std::size_t b = 1; b < next_row.size(); ++b) next_row[b] += next_row[b - 1];
 
     out.simplices.resize(3 * m);
     out.neighbors.resize(3 * m);
     Index* simplices = out.simplices.data();
     for (auto f = dt_.finite_faces_begin(); f != dt_.finite_faces_end(); ++f) {
+        tick();
         const Index row = next_row[bucket_of(f)]++;
         f->info().row = row;
         for (int i = 0; i < 3; ++i) simplices[3 * row + i] = f->vertex(i)->info().index;

@@ -1,5 +1,7 @@
 #include "pydelaunay/insertion.hpp"
 
+#include <chrono>
+
 namespace pydelaunay {
 
 RoundPipeline::RoundPipeline(std::size_t rounds, bool pipelined, std::function<void(std::size_t)> prepare)
@@ -15,10 +17,16 @@ RoundPipeline::~RoundPipeline() {
     if (worker_.joinable()) worker_.join();
 }
 
-void RoundPipeline::wait_for(std::size_t round) {
+void RoundPipeline::wait_for(std::size_t round, const std::function<void()>& poll) {
     if (!worker_.joinable()) return prepare_(round);
     std::unique_lock lock(mutex_);
-    ready_cv_.wait(lock, [&] { return ready_ > round || error_; });
+    const auto ready = [&] { return ready_ > round || error_; };
+    while (!ready_cv_.wait_for(lock, std::chrono::milliseconds(5), ready)) {
+        if (!poll) continue;
+        lock.unlock();
+        poll();  // may throw: the destructor then stops and joins the worker
+        lock.lock();
+    }
     if (error_) std::rethrow_exception(error_);
 }
 

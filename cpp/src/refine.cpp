@@ -22,8 +22,6 @@
 #include <mutex>
 #include <set>
 #include <string>
-#include <system_error>
-#include <thread>
 #include <vector>
 
 #include "pydelaunay/spatial_sort.hpp"
@@ -319,7 +317,7 @@ void ConstrainedCore::seed_lattice(double spacing, std::size_t max_points,
     // are marked here rather than by marking the whole domain again. (A point on a vertex adds
     // none: that vertex may be on the boundary.)
     Face_handle hint;
-    for (std::uint32_t k : hilbert_order(xy.data(), xy.size() / 2)) {
+    for (std::uint32_t k : hilbert_order(xy.data(), xy.size() / 2, poll)) {
         if (poll && ++candidates % kLatticePerPoll == 0) poll();
         const std::size_t before = ct_.number_of_vertices();
         const Vertex_handle v = ct_.insert(point_at(xy.data(), k), hint);
@@ -807,18 +805,13 @@ bool ConstrainedCore::valid_unlocked() const {
 
 namespace {
 
-// core->refine(p, poll); if poll throws (a Ctrl-C), the core is freed on a thread of its own:
-// the destructor of a mesh of millions of points takes a quarter of a second at 6 million,
-// which the caller need not wait for.
+// core->refine(p, poll); if poll throws (a Ctrl-C), the core is freed on a thread of its own.
 RefineResult refine_or_discard(std::unique_ptr<ConstrainedCore>& core, const RefineParameters& p,
                                const RefinePoll& poll) {
     try {
         return core->refine(p, poll);
     } catch (...) {
-        try {
-            std::thread([doomed = std::move(core)]() mutable { doomed.reset(); }).detach();
-        } catch (const std::system_error&) {  // no thread to be had: freed here
-        }
+        free_in_background(std::move(core));
         throw;
     }
 }

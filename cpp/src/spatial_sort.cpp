@@ -75,7 +75,8 @@ unsigned brio_level(std::uint32_t i, unsigned max_level) {
 
 // Stable LSD radix sort of [first, last) on the keys, 11 bits per pass, through `scratch`
 // (room for as many keys).
-void radix_sort(HilbertKey* first, HilbertKey* last, HilbertKey* scratch) {
+void radix_sort(HilbertKey* first, HilbertKey* last, HilbertKey* scratch,
+                const std::function<void()>& poll = {}) {
     const std::size_t n = static_cast<std::size_t>(last - first);
     // Below this, clearing and scanning the 2048 counts of each pass costs more than comparing
     // (it dominated batches of small sets). A stable sort gives the very same order.
@@ -93,6 +94,7 @@ void radix_sort(HilbertKey* first, HilbertKey* last, HilbertKey* scratch) {
         for (std::size_t& c : count) total += std::exchange(c, total);
         for (std::size_t i = 0; i < n; ++i) to[count[(from[i].key >> shift) & 2047u]++] = from[i];
         std::swap(from, to);
+        if (poll) poll();
     }
     if (from != first) std::copy(from, from + n, first);  // an odd number of passes
 }
@@ -125,20 +127,26 @@ void median_hilbert_sort(const double* xy, std::uint32_t* begin, std::uint32_t* 
 }
 
 // Hilbert keys of the points on a 2^16 x 2^16 grid over their bounding box.
-std::vector<HilbertKey> hilbert_keys(const double* xy, std::size_t n) {
+constexpr std::size_t kPointsPerPoll = 1 << 16;
+
+std::vector<HilbertKey> hilbert_keys(const double* xy, std::size_t n,
+                                     const std::function<void()>& poll = {}) {
     Extent box;
     box.add(xy, n);
     const Quantizer qx(box.xmin, box.xmax), qy(box.ymin, box.ymax);
     std::vector<HilbertKey> items(n);
-    for (std::size_t i = 0; i < n; ++i)
-        items[i] = {hilbert_index(qx(xy[2 * i]), qy(xy[2 * i + 1])), static_cast<std::uint32_t>(i)};
+    for (std::size_t begin = 0; begin < n; begin += kPointsPerPoll) {
+        if (poll) poll();
+        for (std::size_t i = begin; i < std::min(n, begin + kPointsPerPoll); ++i)
+            items[i] = {hilbert_index(qx(xy[2 * i]), qy(xy[2 * i + 1])), static_cast<std::uint32_t>(i)};
+    }
     return items;
 }
 
 // Sorts [first, last) into Hilbert order and writes the point indices to `out`.
 void sort_along_curve(const double* xy, HilbertKey* first, HilbertKey* last, HilbertKey* scratch,
-                      std::uint32_t* out) {
-    radix_sort(first, last, scratch);
+                      std::uint32_t* out, const std::function<void()>& poll = {}) {
+    radix_sort(first, last, scratch, poll);
     std::size_t collisions = 0;
     for (HilbertKey* it = first; it != last; ++it) {
         collisions += it != first && it->key == (it - 1)->key;
@@ -150,22 +158,24 @@ void sort_along_curve(const double* xy, HilbertKey* first, HilbertKey* last, Hil
 
 }  // namespace
 
-std::vector<std::uint32_t> hilbert_order(const double* xy, std::size_t n) {
-    std::vector<HilbertKey> items = hilbert_keys(xy, n), scratch(n);
+std::vector<std::uint32_t> hilbert_order(const double* xy, std::size_t n, const std::function<void()>& poll) {
+    std::vector<HilbertKey> items = hilbert_keys(xy, n, poll), scratch(n);
     std::vector<std::uint32_t> order(n);
-    sort_along_curve(xy, items.data(), items.data() + n, scratch.data(), order.data());
+    sort_along_curve(xy, items.data(), items.data() + n, scratch.data(), order.data(), poll);
     return order;
 }
 
-BrioRounds::BrioRounds(const double* xy, std::size_t n) : xy_(xy), order_(n) {
+BrioRounds::BrioRounds(const double* xy, std::size_t n, const std::function<void()>& poll)
+    : xy_(xy), order_(n) {
     unsigned max_level = 0;
     for (std::size_t m = n; m >= 4 * kSmallestRound; m /= 4) ++max_level;
-    const std::vector<HilbertKey> keyed = hilbert_keys(xy, n);
+    const std::vector<HilbertKey> keyed = hilbert_keys(xy, n, poll);
 
     // A stable counting pass groups the points by round, highest level first.
     start_.assign(max_level + 2, 0);
     std::vector<unsigned char> round(n);
     for (std::size_t i = 0; i < n; ++i) {
+        if (poll && i % kPointsPerPoll == 0) poll();
         round[i] =
             static_cast<unsigned char>(max_level - brio_level(static_cast<std::uint32_t>(i), max_level));
         ++start_[round[i] + 1];

@@ -24,8 +24,18 @@ def on_main_thread() -> bool:
 class Progress:
     """Reports ``done`` of ``total`` items; use as a context manager, call with counts."""
 
-    def __init__(self, progress: ProgressArg, total: int, desc: str, unit: str = "points") -> None:
-        self.total, self.desc, self.unit = total, desc, unit
+    def __init__(
+        self,
+        progress: ProgressArg,
+        total: int,
+        desc: str,
+        unit: str = "points",
+        *,
+        rising: bool = False,
+    ) -> None:
+        # rising: pass on only counts above the last one (the core also calls between counts,
+        # to see a Ctrl-C while it sorts or numbers, with the count it reported last).
+        self.total, self.desc, self.unit, self._rising, self._done = total, desc, unit, rising, 0
         self._callback: Callable[[int, int], Any] | None = None
         self._bar: Any = None
         self._last_line = 0.0
@@ -52,6 +62,9 @@ class Progress:
 
     def __call__(self, done: int, total: int | None = None) -> None:
         """Report ``done``; work whose size is an estimate also gives its current ``total``."""
+        if self._rising and done <= self._done:
+            return
+        self._done = done
         if total is not None and total != self.total:
             self.total = total
             if self._bar is not None:

@@ -196,7 +196,7 @@ class Delaunay:
             if core is None:
                 core = _replayed(state)
             n = len(state.points)
-            with Progress(progress, len(pts), "Delaunay") as report:
+            with Progress(progress, len(pts), "Delaunay", rising=True) as report:
                 faces = core.insert(pts, n, report if report.enabled else None, on_main_thread())
             vertex_of_point = faces.vertex_of_point
             if n:

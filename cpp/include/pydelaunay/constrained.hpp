@@ -29,6 +29,7 @@
 #include "pydelaunay/exact.hpp"
 #include "pydelaunay/insertion.hpp"
 #include "pydelaunay/kernel.hpp"
+#include "pydelaunay/parallel.hpp"
 
 namespace CGAL {
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <shared_mutex>
 #include <vector>
 
@@ -50,7 +51,7 @@ class DelaunayCore {
     void nearest_vertex(const double* xy, std::size_t n, Index* out) const;
 
   private:
-    FaceArrays number_faces();
+    FaceArrays number_faces(const std::function<void()>& poll = {});  // poll: may throw
 
     void order_line();
     Index nearest_on_line(const Point& p) const;

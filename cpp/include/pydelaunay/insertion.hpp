@@ -36,7 +36,8 @@ class RoundPipeline {
     RoundPipeline(const RoundPipeline&) = delete;
     RoundPipeline& operator=(const RoundPipeline&) = delete;
 
-    void wait_for(std::size_t round);
+    // Until `round` is prepared, calling poll (if any) every few milliseconds meanwhile.
+    void wait_for(std::size_t round, const std::function<void()>& poll = {});
 
   private:
     void run();
@@ -78,7 +79,10 @@ class BoundPredicates {
 template <class Triangulation, class OnVertex>
 void insert_points(Triangulation& t, const double* xy, std::size_t n, Index first_index,
                    Index* vertex_of_point, const Progress& progress, OnVertex on_vertex) {
-    BrioRounds brio(xy, n);
+    std::size_t reported = 0;
+    std::function<void()> poll;  // while sorting, or waiting for a round's sort: the count reported last
+    if (progress) poll = [&] { progress(reported); };
+    BrioRounds brio(xy, n, poll);
     const std::vector<std::uint32_t>& order = brio.order();
     std::vector<Point> sorted(n);
     RoundPipeline rounds(brio.rounds(), n >= kPipelineFrom, [&](std::size_t r) {
@@ -92,9 +96,9 @@ void insert_points(Triangulation& t, const double* xy, std::size_t n, Index firs
     std::vector<Index> duplicates;
     typename Triangulation::Face_handle hint;
     for (std::size_t r = 0; r < brio.rounds(); ++r) {
-        rounds.wait_for(r);
+        rounds.wait_for(r, poll);
         for (std::size_t k = brio.begin(r); k < brio.end(r); ++k) {
-            if (progress && k % kProgressEvery == 0 && k > 0) progress(k);
+            if (progress && k % kProgressEvery == 0 && k > 0) progress(reported = k);
             const Index index = first_index + static_cast<Index>(order[k]);
             const std::size_t before = t.number_of_vertices();
             const auto v = t.insert(sorted[k], hint);

@@ -7,7 +7,9 @@
 #include <cstddef>
 #include <exception>
 #include <functional>
+#include <memory>
 #include <mutex>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -40,6 +42,17 @@ void parallel_for(std::size_t n, std::size_t min_per_slice, unsigned threads, Wo
     for (std::size_t t = 1; t < slices; ++t) pool.emplace_back(work, t, n * t / slices, n * (t + 1) / slices);
     work(std::size_t{0}, std::size_t{0}, n / slices);
     for (std::thread& thread : pool) thread.join();
+}
+
+// Frees `doomed` on a detached thread of its own (or here, if no thread can be had): after a
+// Ctrl-C, the caller need not wait for the destructor of a mesh of millions of points (a
+// quarter of a second at 6 million).
+template <class T>
+void free_in_background(std::unique_ptr<T> doomed) {
+    try {
+        std::thread([doomed = std::move(doomed)]() mutable { doomed.reset(); }).detach();
+    } catch (const std::system_error&) {  // freed here, by the lambda's destructor
+    }
 }
 
 // How often a Watch polls: a Ctrl-C stops the work within a few of these.

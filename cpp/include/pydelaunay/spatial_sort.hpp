@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace pydelaunay {
@@ -15,7 +16,8 @@ struct HilbertKey {
 
 // A permutation of [0, n) that visits the n points (x, y interleaved in `xy`) along a
 // Hilbert curve.
-std::vector<std::uint32_t> hilbert_order(const double* xy, std::size_t n);
+std::vector<std::uint32_t> hilbert_order(const double* xy, std::size_t n,
+                                         const std::function<void()>& poll = {});
 
 // Runs visit(k) for every query point k, in Hilbert order when the batch is large, so that
 // each point-location walk starts near its target instead of crossing the triangulation.
@@ -36,7 +38,8 @@ void for_each_query(const double* xy, std::size_t n, Visit visit) {
 // other thread: the rounds share one scratch buffer).
 class BrioRounds {
   public:
-    BrioRounds(const double* xy, std::size_t n);
+    // poll, if given, is called every 65,536 points and may throw (a Ctrl-C).
+    BrioRounds(const double* xy, std::size_t n, const std::function<void()>& poll = {});
 
     std::size_t rounds() const { return start_.size() - 1; }
     std::size_t begin(std::size_t round) const { return start_[round]; }
