@@ -46,11 +46,6 @@ py::array_t<T> rows(std::vector<T>&& values, py::ssize_t width) {
     return to_numpy(std::move(values), {n, width});
 }
 
-py::array_t<Offset> offsets_of(std::vector<Offset>&& offsets) {
-    const auto n = static_cast<py::ssize_t>(offsets.size());
-    return to_numpy(std::move(offsets), {n});
-}
-
 DelaunayBatch triangulate_many_binding(const PointArray& points, const OffsetArray& offsets,
                                        const std::optional<MaskArray>& skip, unsigned workers,
                                        const py::object& progress, bool check_interrupts) {

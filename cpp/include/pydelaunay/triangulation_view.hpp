@@ -165,8 +165,10 @@ struct TriangulationView {
     // whichever corner the triangulation lists first (a triangulation built in another order).
     Circumcircle circumcircle(Index j) const {
         const Index* s = simplices + 3 * j;
-        const int first = s[1] < s[0] ? (s[2] < s[1] ? 2 : 1) : (s[2] < s[0] ? 2 : 0);
-        const Index t[3] = {s[first], s[(first + 1) % 3], s[(first + 2) % 3]};
+        // Without branches: which corner is lowest is as good as random.
+        const int low01 = s[1] < s[0];
+        const int first = s[2] < s[low01] ? 2 : low01;
+        const Index t[3] = {s[first], s[first == 2 ? 0 : first + 1], s[first == 0 ? 2 : first - 1]};
         const double ax = 0.5 * xy[2 * t[0]], ay = 0.5 * xy[2 * t[0] + 1];
         double d1x = 0.5 * xy[2 * t[1]] - ax, d1y = 0.5 * xy[2 * t[1] + 1] - ay;
         double d2x = 0.5 * xy[2 * t[2]] - ax, d2y = 0.5 * xy[2 * t[2] + 1] - ay;
