@@ -642,14 +642,17 @@ void lloyd_smooth(ConstrainedTriangulation& ct, int iterations, const std::vecto
     const auto initial = static_cast<double>(moving.size());
     const SizingField sizing(ct, poll);
     const CGAL::Mesh_2::Lloyd_move_2<ConstrainedTriangulation, SizingField> lloyd_move;
-    // The largest squared moves of an iteration, relative to the local size, largest first.
-    std::vector<double> big(std::max<std::size_t>(1, moving.size() / 100));
+    // The largest squared moves of an iteration (1% of the vertices), relative to the local
+    // size: a min-heap (CGAL keeps a sorted list, whose insertions cost as much as the moves).
+    const std::size_t biggest = std::max<std::size_t>(1, moving.size() / 100);
+    std::vector<double> big;
+    big.reserve(biggest);
     std::size_t moved = std::numeric_limits<std::size_t>::max();
     std::vector<std::pair<Vertex_handle, Point>> moves;
     for (int iteration = 0; iteration < iterations; ++iteration) {
         tag_faces_blind(ct, poll);
         moves.clear();
-        std::fill(big.begin(), big.end(), 0.0);
+        big.assign(biggest, 0.0);  // a heap of equal values
         std::size_t kept = 0;
         for (std::size_t j = 0; j < moving.size(); ++j) {
             if (poll && j % kLloydPerPoll == 0) poll();
@@ -667,9 +670,10 @@ void lloyd_smooth(ConstrainedTriangulation& ct, int iterations, const std::vecto
             const double size = move == CGAL::NULL_VECTOR ? 0.0 : min_sq_circumradius(ct, v);
             const double ratio = size > 0 ? move.squared_length() / size : 0.0;
             if (size == 0 || ratio < kSqFreeze) continue;  // frozen
-            if (ratio > big.back()) {
-                big.pop_back();
-                big.insert(std::find_if(big.begin(), big.end(), [&](double b) { return b < ratio; }), ratio);
+            if (ratio > big.front()) {
+                std::pop_heap(big.begin(), big.end(), std::greater<>());
+                big.back() = ratio;
+                std::push_heap(big.begin(), big.end(), std::greater<>());
             }
             moves.emplace_back(v, to);
             moving[kept++] = v;
