@@ -53,11 +53,14 @@ KnnResult nearest_by_edges_of(const PointArray& points, const IndexArray& edges)
 
 // A permutation of the points that keeps near points near in the sequence (the insertion's
 // Hilbert order), so that consecutive searches reuse what the previous ones brought into cache.
-py::array_t<Index> spatial_order_of(const PointArray& points) {
+py::array_t<Index> spatial_order_of(const PointArray& points, bool check_interrupts) {
     require_points(points, "points");
+    const auto check = progress_reporter(py::none(), check_interrupts);
+    std::function<void()> poll;
+    if (check) poll = [&check] { check(0); };
     std::vector<Index> order = without_gil([&] {
         const std::vector<std::uint32_t> curve =
-            hilbert_order(points.data(), static_cast<std::size_t>(points.shape(0)));
+            hilbert_order(points.data(), static_cast<std::size_t>(points.shape(0)), poll);
         return std::vector<Index>(curve.begin(), curve.end());
     });
     const auto n = static_cast<py::ssize_t>(order.size());
@@ -81,7 +84,8 @@ void bind_neighbors(py::module_& m) {
           py::arg("edges").noconvert());
     m.def("nearest_by_triangles", &nearest_by_triangles_of, py::arg("points").noconvert(),
           py::arg("simplices").noconvert(), py::arg("neighbors").noconvert());
-    m.def("spatial_order", &spatial_order_of, py::arg("points").noconvert());
+    m.def("spatial_order", &spatial_order_of, py::arg("points").noconvert(),
+          py::arg("check_interrupts") = false);
 }
 
 }  // namespace pydelaunay

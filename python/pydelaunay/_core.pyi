@@ -182,7 +182,7 @@ def nearest_by_triangles(
 ) -> KnnResult:
     """As nearest_by_edges, along the triangles' edges (dimension 2)."""
 
-def spatial_order(points: NDArray[np.float64]) -> NDArray[np.int32]:
+def spatial_order(points: NDArray[np.float64], check_interrupts: bool = False) -> NDArray[np.int32]:
     """A Hilbert-order permutation of the points (as the insertion sorts them)."""
 
 # Candidates for the largest empty circle (cpp/src/empty_circle.cpp).

@@ -116,6 +116,16 @@ def chunked(
     return np.concatenate([query(xi[i : i + CHUNK]) for i in range(0, len(xi), CHUNK)])
 
 
+def gathered(values: NDArray[Any], index: NDArray[Any]) -> NDArray[Any]:
+    """``values[index]`` (rows of ``values``), in chunks of 262,144 rows: one fancy-indexing call
+    over millions of rows takes up to a second, in which Python sees no Ctrl-C."""
+    out = np.empty(index.shape + values.shape[1:], dtype=values.dtype)
+    step = 1 << 18
+    for i in range(0, len(index), step):
+        np.take(values, index[i : i + step], axis=0, out=out[i : i + step])
+    return out
+
+
 def adjacency(tri: Delaunay) -> tuple[IndexArray, IndexArray]:
     """``tri.vertex_neighbor_vertices``, built (once: the same cache) with Ctrl-C checked."""
     if tri.dimension != 2:

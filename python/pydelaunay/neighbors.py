@@ -17,7 +17,16 @@ from numpy.typing import NDArray
 from . import _core
 from ._arrays import IndexArray, _frozen
 from ._progress import ProgressArg
-from ._proximity import Watch, adjacency, chunked, duplicate_groups, reading, scaled, triangulation
+from ._proximity import (
+    Watch,
+    adjacency,
+    chunked,
+    duplicate_groups,
+    gathered,
+    reading,
+    scaled,
+    triangulation,
+)
 from ._validation import ArgumentTypeError, as_count, as_points
 from .delaunay import Delaunay
 
@@ -136,7 +145,7 @@ def _knn(
         return _self_search(tri, k, watch)
     factor, pts = scaled(tri, xi)
     start = chunked(lambda part: tri._with_core(lambda core: core.nearest_vertex(part)), xi)
-    order = _core.spatial_order(xi)
+    order = _core.spatial_order(xi, check_interrupts=watch.check_interrupts)
     return _search(
         tri, pts, factor, np.ascontiguousarray(xi * factor), start, None, k, order, watch
     )
@@ -159,7 +168,10 @@ def _checked_k(k: Any, tri: Delaunay) -> int:
 
 def _self_search(tri: Delaunay, k: int, watch: Watch) -> tuple[IndexArray, NDArray[np.float64]]:
     factor, pts = scaled(tri)
-    order = tri._cached("spatial_order", lambda t: _frozen(_core.spatial_order(t.points)))
+    order = tri._cached(
+        "spatial_order",
+        lambda t: _frozen(_core.spatial_order(t.points, check_interrupts=watch.check_interrupts)),
+    )
     if tri.dimension == 2 and tri.npoints == len(tri.vertices):
         return _spatial_self_search(tri, pts, factor, order, k, watch)
     self_index = np.arange(tri.npoints, dtype=np.int32)
@@ -182,13 +194,13 @@ def _spatial_self_search(
     new_index = np.empty(tri.npoints, dtype=np.int32)
     new_index[order] = np.arange(tri.npoints, dtype=np.int32)
     graph = _core.triangle_adjacency(
-        new_index[tri.simplices],
+        gathered(new_index, tri.simplices),
         tri.neighbors,
         tri.npoints,
         check_interrupts=watch.check_interrupts,
     )
     found = _core.knn(
-        np.ascontiguousarray(pts[order]),
+        gathered(pts, order),
         graph.indptr,
         graph.indices,
         None,
