@@ -191,9 +191,9 @@ BrioRounds::BrioRounds(const double* xy, std::size_t n, const std::function<void
     scratch_.resize(largest);
 }
 
-void BrioRounds::sort_round(std::size_t r) {
+void BrioRounds::sort_round(std::size_t r, const std::function<void()>& poll) {
     sort_along_curve(xy_, items_.data() + begin(r), items_.data() + end(r), scratch_.data(),
-                     order_.data() + begin(r));
+                     order_.data() + begin(r), poll);
 }
 
 }  // namespace pydelaunay

@@ -2,11 +2,13 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <condition_variable>
 #include <cstddef>
 #include <exception>
 #include <functional>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -85,11 +87,22 @@ void insert_points(Triangulation& t, const double* xy, std::size_t n, Index firs
     BrioRounds brio(xy, n, poll);
     const std::vector<std::uint32_t>& order = brio.order();
     std::vector<Point> sorted(n);
+    // Set when this function is left (by then every round was waited for, unless a poll threw):
+    // the worker's sort then stops at its next pass, so that joining it need not wait for a
+    // whole round (a tenth of a second for 3 million points).
+    std::atomic<bool> abandoned{false};
+    const std::function<void()> check_abandoned = [&abandoned] {
+        if (abandoned.load(std::memory_order_relaxed)) throw std::runtime_error("insertion abandoned");
+    };
     RoundPipeline rounds(brio.rounds(), n >= kPipelineFrom, [&](std::size_t r) {
-        brio.sort_round(r);
+        brio.sort_round(r, check_abandoned);
         for (std::size_t k = brio.begin(r); k < brio.end(r); ++k) sorted[k] = point_at(xy, order[k]);
     });
 
+    struct RaiseOnExit {
+        std::atomic<bool>& flag;
+        ~RaiseOnExit() { flag.store(true, std::memory_order_relaxed); }
+    } raise_on_exit{abandoned};  // destroyed before `rounds`, whose destructor joins
     for (std::size_t i = 0; i < n; ++i) vertex_of_point[i] = first_index + static_cast<Index>(i);
     // A duplicate is mapped to the index its vertex carries; if it has the lower index it
     // takes the vertex over. Chains this leaves are resolved once all points are in.

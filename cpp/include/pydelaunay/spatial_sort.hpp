@@ -47,7 +47,7 @@ class BrioRounds {
 
     // Sorts the round into Hilbert order; afterwards order()[begin(round) .. end(round)) holds
     // the indices of its points.
-    void sort_round(std::size_t round);
+    void sort_round(std::size_t round, const std::function<void()>& poll = {});  // poll: may throw
     const std::vector<std::uint32_t>& order() const { return order_; }
 
   private:
