@@ -440,12 +440,15 @@ class ConstrainedDelaunay:
         max_area, max_edge : float, optional
             Upper bounds on triangle area and edge length.
         lloyd_iterations : int
-            Rounds of Lloyd smoothing afterwards (CGAL's ``lloyd_optimize_mesh_2``).
+            Rounds of Lloyd smoothing afterwards (CGAL's ``lloyd_optimize_mesh_2``, in a fixed
+            order: the same input gives the same mesh). Only the points the refinement added
+            move; input points and constrained vertices stay where they are.
         max_points : int, optional
             Stop once the mesh has this many points (quickly: a budget below what the bounds
             need gives a coarser mesh, not a slower one). Without it, refinement may add up to
-            10 million points, and bounds that need more (estimated from the domain's area
-            before any work) are a ValueError naming the bound and the estimate.
+            10 million points, and bounds that need more (estimated before any work from the
+            domain's area, and for ``min_angle`` from small angles and narrow gaps between
+            constrained edges) are a ValueError naming the bound and the estimate.
             ``refinement_complete`` tells whether the criteria were all met.
         progress : bool or callable, optional
             As for the constructor: ``progress(done, total)``, counting the input's points and
