@@ -21,18 +21,6 @@ using Vertex_handle = CT::Vertex_handle;
 
 std::pair<Index, Index> ordered(Index a, Index b) { return {std::min(a, b), std::max(a, b)}; }
 
-// Visits every face reachable from the start faces without crossing a constrained edge, once
-// each: visit(f) returns whether f is to be entered (and marks it).
-template <class Enter>
-void flood(std::deque<Face_handle> queue, Enter enter) {
-    while (!queue.empty()) {
-        const Face_handle f = queue.front();
-        queue.pop_front();
-        for (int i = 0; i < 3; ++i)
-            if (!f->is_constrained(i) && enter(f->neighbor(i))) queue.push_back(f->neighbor(i));
-    }
-}
-
 Vertex_handle other_end(const Cdt::Edge& e, Vertex_handle v) {
     const Vertex_handle a = e.first->vertex(Cdt::cw(e.second));
     return a == v ? e.first->vertex(Cdt::ccw(e.second)) : a;

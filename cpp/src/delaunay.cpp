@@ -105,11 +105,7 @@ FaceArrays DelaunayCore::number_faces(const std::function<void()>& poll) {
                kBucketShift;
     };
     std::vector<Index> next_row((next_rank_ >> kBucketShift) + 2, 0);
-    constexpr std::size_t kFacesPerPoll = 1 << 16;
-    std::size_t counted = 0;
-    const auto tick = [&] {
-        if (poll && ++counted % kFacesPerPoll == 0) poll();
-    };
+    Ticker tick(poll, 1 << 16);
     for (auto f = dt_.finite_faces_begin(); f != dt_.finite_faces_end(); ++f)
         tick(), ++next_row[bucket_of(f) + 1];
     for (std::size_t b = 1; b < next_row.size(); ++b) next_row[b] += next_row[b - 1];

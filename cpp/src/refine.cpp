@@ -20,7 +20,6 @@
 #include <limits>
 #include <memory>
 #include <mutex>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -128,27 +127,18 @@ std::vector<Point> ConstrainedCore::domain_seeds(const std::function<void()>& po
         }
     } restore{seen};
     std::vector<Point> seeds;
-    std::vector<Face_handle> stack;
     Ticker tick(poll, 1 << 16);
-    for (auto f = ct_.finite_faces_begin(); f != ct_.finite_faces_end(); ++f) {
+    const auto see = [&](Face_handle f) {
         tick();
-        if (!f->is_in_domain()) continue;
-        seeds.push_back(CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point()));
+        if (!f->is_in_domain()) return false;
         f->set_in_domain(false);
         seen.push_back(f);
-        stack.assign(1, f);
-        while (!stack.empty()) {
-            tick();
-            const Face_handle g = stack.back();
-            stack.pop_back();
-            for (int i = 0; i < 3; ++i) {
-                const Face_handle h = g->neighbor(i);
-                if (g->is_constrained(i) || !h->is_in_domain()) continue;
-                h->set_in_domain(false);
-                seen.push_back(h);
-                stack.push_back(h);
-            }
-        }
+        return true;
+    };
+    for (auto f = ct_.finite_faces_begin(); f != ct_.finite_faces_end(); ++f) {
+        if (!see(f)) continue;
+        seeds.push_back(CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point()));
+        flood({f}, see);
     }
     return seeds;
 }
@@ -528,7 +518,6 @@ void tag_faces_blind(ConstrainedTriangulation& ct, const std::function<void()>& 
     Ticker tick(poll, 1 << 16);
     for (auto f = ct.all_faces_begin(); f != ct.all_faces_end(); ++f) tick(), f->set_blind(false);
     const auto oriented_side = ct.geom_traits().oriented_side_2_object();
-    std::vector<Face_handle> stack;
     for (auto e = ct.finite_edges_begin(); e != ct.finite_edges_end(); ++e) {
         tick();
         if (!ct.is_constrained(*e)) continue;
@@ -536,20 +525,17 @@ void tag_faces_blind(ConstrainedTriangulation& ct, const std::function<void()>& 
             const Face_handle seed = constraint.first;
             if (ct.is_infinite(seed) || seed->is_blind() || ct.triangle(seed).is_degenerate()) continue;
             const auto segment = ct.segment(constraint);
-            stack.assign(1, seed);
-            while (!stack.empty()) {
+            // Blind where the constraint hides the circumcentre, and so on across the faces
+            // behind it (CGAL tests a face when it takes it from its stack: the same faces).
+            const auto blind = [&](Face_handle f) {
                 tick();
-                const Face_handle f = stack.back();
-                stack.pop_back();
-                if (oriented_side(segment, ct.triangle(f)) == CGAL::ON_POSITIVE_SIDE) continue;
+                if (f->is_blind() || ct.is_infinite(f)) return false;
+                if (oriented_side(segment, ct.triangle(f)) == CGAL::ON_POSITIVE_SIDE) return false;
                 f->set_blind(true);
                 f->set_blinding_constraint(constraint);
-                for (int i = 0; i < 3; ++i) {
-                    const Face_handle g = f->neighbor(i);
-                    if (!ct.is_constrained({f, i}) && !g->is_blind() && !ct.is_infinite(g))
-                        stack.push_back(g);
-                }
-            }
+                return true;
+            };
+            if (blind(seed)) flood({seed}, blind);
         }
     }
 }
@@ -561,20 +547,14 @@ void mark_from_seeds(ConstrainedTriangulation& ct, const std::vector<Point>& see
     if (ct.dimension() < 2 || seeds.empty()) return;
     Ticker tick(poll, 1 << 16);
     for (auto f = ct.all_faces_begin(); f != ct.all_faces_end(); ++f) tick(), f->set_in_domain(false);
-    std::deque<Face_handle> queue;
     const auto propagate = [&](Face_handle start, bool mark) {
         start->set_in_domain(mark);
-        queue.assign(1, start);
-        while (!queue.empty()) {
+        flood({start}, [&](Face_handle g) {
             tick();
-            const Face_handle f = queue.front();
-            queue.pop_front();
-            for (int i = 0; i < 3; ++i) {
-                const Face_handle g = f->neighbor(i);
-                if (!f->is_constrained(i) && mark != g->is_in_domain())
-                    g->set_in_domain(mark), queue.push_back(g);
-            }
-        }
+            if (g->is_in_domain() == mark) return false;
+            g->set_in_domain(mark);
+            return true;
+        });
     };
     for (const Point& seed : seeds) {
         const Face_handle f = ct.locate(seed);

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "pydelaunay/exact.hpp"
+#include "pydelaunay/parallel.hpp"
 
 namespace pydelaunay {
 namespace {
@@ -154,11 +155,8 @@ bool cross_properly(const Point& a, const Point& b, const Point& c, const Point&
 
 SnapRounding snap_round(const double* xy, std::size_t n, const Index* vertex_of_point, const Index* segments,
                         std::size_t s, const std::vector<double>& extra, const std::function<void()>& poll) {
-    // poll() every `every` calls of tick(every) (segments, cells and pairs take microseconds).
-    std::size_t ticks = 0;
-    const auto tick = [&](std::size_t every) {
-        if (poll && ++ticks % every == 0) poll();
-    };
+    // Polls every so many segments, cells and pairs (each takes microseconds).
+    Ticker segment_tick(poll, 1024), cell_tick(poll, 4096), pair_tick(poll, 1024), chain_tick(poll, 256);
     const auto at = [&](Index i) { return Point(xy[2 * i], xy[2 * i + 1]); };
     SnapRounding out;
     double xmin = HUGE_VAL, ymin = HUGE_VAL, xmax = -HUGE_VAL, ymax = -HUGE_VAL;
@@ -173,7 +171,7 @@ SnapRounding snap_round(const double* xy, std::size_t n, const Index* vertex_of_
     std::vector<std::pair<std::size_t, Index>> listed;
     std::vector<std::size_t> cells;
     for (std::size_t t = 0; t < s; ++t) {
-        tick(1024);
+        segment_tick();
         cells.clear();
         grid.along(at(segments[2 * t]), at(segments[2 * t + 1]), cells);
         std::sort(cells.begin(), cells.end());
@@ -186,7 +184,7 @@ SnapRounding snap_round(const double* xy, std::size_t n, const Index* vertex_of_
     std::vector<std::pair<Index, Index>> pairs;
     for (std::size_t c = 0; c < grid.cells(); ++c)
         for (std::size_t i = by_cell.offsets[c]; i < by_cell.offsets[c + 1]; ++i)
-            for (std::size_t j = (tick(4096), i + 1); j < by_cell.offsets[c + 1]; ++j)
+            for (std::size_t j = (cell_tick(), i + 1); j < by_cell.offsets[c + 1]; ++j)
                 pairs.emplace_back(std::min(by_cell.items[i], by_cell.items[j]),
                                    std::max(by_cell.items[i], by_cell.items[j]));
     std::sort(pairs.begin(), pairs.end());
@@ -195,7 +193,7 @@ SnapRounding snap_round(const double* xy, std::size_t n, const Index* vertex_of_
     // The cell of a rounded crossing holds the crossing: both segments pierce it, no test needed.
     std::vector<std::pair<Index, Point>> known;
     for (const auto& [t, u] : pairs) {
-        tick(1024);
+        pair_tick();
         const Point a = at(segments[2 * t]), b = at(segments[2 * t + 1]);
         const Point c = at(segments[2 * u]), d = at(segments[2 * u + 1]);
         if (!cross_properly(a, b, c, d)) continue;
@@ -241,7 +239,7 @@ SnapRounding snap_round(const double* xy, std::size_t n, const Index* vertex_of_
     out.chain_offsets.assign(1, 0);
     std::vector<Index> pierced;
     for (std::size_t t = 0; t < s; ++t) {
-        tick(256);
+        chain_tick();
         const Point a = at(segments[2 * t]), b = at(segments[2 * t + 1]);
         cells.clear();
         grid.along(a, b, cells);

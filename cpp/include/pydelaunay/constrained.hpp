@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <shared_mutex>
@@ -127,6 +128,18 @@ class ConstrainedTriangulation : public CGAL::Constrained_triangulation_plus_2<C
         }
     }
 };
+// Visits every face reachable from the start faces without crossing a constrained edge, once
+// each: enter(f) returns whether f is to be entered (and marks it).
+template <class Enter>
+void flood(std::deque<ConstrainedTriangulation::Face_handle> queue, Enter enter) {
+    while (!queue.empty()) {
+        const auto f = queue.front();
+        queue.pop_front();
+        for (int i = 0; i < 3; ++i)
+            if (!f->is_constrained(i) && enter(f->neighbor(i))) queue.push_back(f->neighbor(i));
+    }
+}
+
 // A constrained triangulation that notes whether a constraint crossed another: CGAL may
 // resolve a crossing with an existing vertex near it, so counting vertices is not enough.
 class PlainCdt : public Cdt {
@@ -153,20 +166,6 @@ using CdtBase = CGAL::Triangulation_2<Kernel, CdtTds>;
 struct Crossing {
     Index first, second;
     double x, y;
-};
-
-// Calls poll() every `every` calls: for the passes over millions of vertices and faces, which
-// take well under a microsecond each.
-class Ticker {
-  public:
-    Ticker(const std::function<void()>& poll, std::size_t every) : poll_(poll), every_(every) {}
-    void operator()() {
-        if (poll_ && ++count_ % every_ == 0) poll_();
-    }
-
-  private:
-    const std::function<void()>& poll_;
-    std::size_t every_, count_ = 0;
 };
 
 // x as Python's repr() prints it (for messages that name input values).

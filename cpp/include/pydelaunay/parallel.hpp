@@ -141,6 +141,20 @@ class WatchTally {
     std::size_t stride_, steps_ = 0, items_ = 0;
 };
 
+// Calls poll() every `every` calls: for the passes over millions of vertices and faces, which
+// take well under a microsecond each.
+class Ticker {
+  public:
+    Ticker(const std::function<void()>& poll, std::size_t every) : poll_(poll), every_(every) {}
+    void operator()() {
+        if (poll_ && ++count_ % every_ == 0) poll_();
+    }
+
+  private:
+    const std::function<void()>& poll_;
+    std::size_t every_, count_ = 0;
+};
+
 // parallel_for whose slices are watched: slice 0 on the calling thread (the Watch's owner), and
 // when it is through, that thread keeps polling until the others are. If the watch stops them
 // (or any slice throws), every thread is joined before the first exception is rethrown.
