@@ -511,6 +511,31 @@ def test_refining_a_polygon_with_a_huge_coordinate_does_not_crash(x: float) -> N
     assert done.returncode == 0, (done.returncode, done.stderr[-2000:])
 
 
+@pytest.mark.parametrize("conforming", ["gabriel", "delaunay"])
+def test_conforming_a_polygon_with_a_huge_coordinate_does_not_crash(conforming: str) -> None:
+    # The split points' midpoints (a + b) / 2 overflowed to inf near DBL_MAX, and GMP raised
+    # SIGFPE on the first predicate that took one. Every point of the mesh must be finite,
+    # and every input point a vertex of it.
+    from cdt_helpers import run_isolated
+
+    done = run_isolated(
+        f"""
+        import warnings
+        polygon = [[-1.0, 1.1491136177162332e308], [1, -1], [-3, -1], [2, -2]]
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            mesh = pdl.triangulate_polygon(polygon, conforming={conforming!r})
+        assert np.isfinite(mesh.points).all()
+        assert (mesh.points[:4] == np.array(polygon)).all()
+        assert set(range(4)) <= set(np.unique(mesh.simplices))
+        print("ok")
+        """,
+        timeout=120,
+    )
+    assert done.returncode == 0, (done.returncode, done.stderr[-2000:])
+    assert "ok" in done.stdout
+
+
 def test_refining_a_polygon_of_extreme_aspect_ratio_answers_quickly() -> None:
     from cdt_helpers import run_isolated
 

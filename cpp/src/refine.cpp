@@ -114,6 +114,14 @@ class Criteria : public CGAL::Delaunay_mesh_size_criteria_2<ConstrainedTriangula
     double max_area_;
 };
 
+// The midpoint of a and b, also where a + b overflows (coordinates near the largest double):
+// CGAL's (a + b) / 2 is then infinite, and GMP raises SIGFPE on the predicates that take it.
+double midpoint(double a, double b) {
+    const double m = (a + b) / 2;
+    return std::isfinite(m) ? m : a / 2 + b / 2;
+}
+Point midpoint(const Point& a, const Point& b) { return {midpoint(a.x(), b.x()), midpoint(a.y(), b.y())}; }
+
 }  // namespace
 
 std::vector<Point> ConstrainedCore::domain_seeds(const std::function<void()>& poll) {
@@ -193,7 +201,7 @@ bool ConstrainedCore::make_conforming(bool gabriel, std::size_t max_points) {
         Face_handle f;
         int i;
         if (!ct_.is_edge(a, b, f, i) || !f->is_constrained(i) || conforms(f, i)) continue;
-        const Point m = CGAL::midpoint(a->point(), b->point());
+        const Point m = midpoint(a->point(), b->point());
         // A midpoint on an existing vertex (the edge is a piece bent by a rounded crossing) or
         // at an end point (doubles ran out) cannot split it.
         CT::Locate_type lt;
@@ -521,7 +529,7 @@ void tag_faces_blind(ConstrainedTriangulation& ct, const std::function<void()>& 
     for (auto e = ct.finite_edges_begin(); e != ct.finite_edges_end(); ++e) {
         tick();
         if (!ct.is_constrained(*e)) continue;
-        for (const ConstrainedTriangulation::Edge constraint : {*e, ct.mirror_edge(*e)}) {
+        for (const ConstrainedTriangulation::Edge& constraint : {*e, ct.mirror_edge(*e)}) {
             const Face_handle seed = constraint.first;
             if (ct.is_infinite(seed) || seed->is_blind() || ct.triangle(seed).is_degenerate()) continue;
             const auto segment = ct.segment(constraint);
