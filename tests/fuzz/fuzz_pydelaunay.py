@@ -619,7 +619,11 @@ def corrupt(d: Draw, value: Any) -> Any:
     if how == 5:
         return a.T.copy()
     if how == 6:
-        return a.astype(d.pick((np.float64, np.int32, np.int64, np.uint8, np.bool_, object)))
+        dtype = d.pick((np.float64, np.int32, np.int64, np.uint8, np.bool_, object))
+        try:
+            return a.astype(dtype)
+        except (OverflowError, ValueError, TypeError):  # an earlier damage put 10**30 in it
+            return a
     if how == 7:
         return np.concatenate([a, a[:1]])
     if how == 8:
