@@ -439,8 +439,8 @@ def segment_chain(cdt: pdl.ConstrainedDelaunay, segment: np.ndarray) -> list[int
 def assert_segments_are_chains(cdt: pdl.ConstrainedDelaunay, points, segments) -> None:
     """Every input segment is a chain of constraint edges through the points on it (input
     points exactly on the segment are on the chain); constraint_source is the lowest segment
-    each piece lies on, or -1 for the hull edges a refined hull domain constrains, which lie on
-    no segment and on the domain's boundary."""
+    each piece lies on, or NO_INDEX for the hull edges a refined hull domain constrains, which
+    lie on no segment and on the domain's boundary."""
     segments = np.asarray(segments, dtype=np.int64).reshape(-1, 2)
     n = len(points)
     lowest = np.full(len(cdt.constraint_edges), len(segments))
@@ -456,9 +456,9 @@ def assert_segments_are_chains(cdt: pdl.ConstrainedDelaunay, points, segments) -
             a, b = (cdt.points[cdt.vertex_of_point[e]] for e in seg)
             on = set(kept[on_segment(a, b, cdt.points[kept])].tolist())
             assert on <= through, f"segment {s} skips input points {sorted(on - through)} on it"
-    lowest[lowest == len(segments)] = -1
+    lowest[lowest == len(segments)] = pdl.NO_INDEX
     np.testing.assert_array_equal(cdt.constraint_source, lowest, err_msg="constraint_source")
-    hull = cdt.constraint_edges[lowest == -1]
+    hull = cdt.constraint_edges[lowest == pdl.NO_INDEX]
     open_edges = opposite_edges(cdt)[cdt.neighbors == -1]
     assert edge_set(hull) <= edge_set(open_edges), "a constraint edge lies on no input segment"
 

@@ -17,6 +17,8 @@ from .batch import (
 from .constrained import ConstrainedDelaunay, IntersectingConstraintsError, triangulate_polygon
 from .delaunay import Delaunay
 from .empty_circle import LargestEmptyCircle, largest_empty_circle
+from .mesh_data import NO_INDEX, BoundaryEdges, MeshInput, PointKind, QuadraticMesh
+from .mesh_files import MeshFile, read_mesh, write_mesh
 from .graphs import (
     Graph,
     SpanningTree,
@@ -31,6 +33,14 @@ from .voronoi import Voronoi, VoronoiCells
 __version__ = "0.1.0"
 
 __all__ = [
+    "NO_INDEX",
+    "BoundaryEdges",
+    "MeshFile",
+    "MeshInput",
+    "PointKind",
+    "QuadraticMesh",
+    "read_mesh",
+    "write_mesh",
     "CGALError",
     "ConstrainedDelaunay",
     "Delaunay",

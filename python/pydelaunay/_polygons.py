@@ -148,12 +148,14 @@ def _polygon_error(exterior: Any, holes: Sequence[Any], prefix: str) -> ValueErr
 class PackedRings:
     """Polygons as ragged points and segments: polygon k is ``points[offsets[k]:offsets[k +
     1]]`` with the segments ``segments[offsets[k]:offsets[k + 1]]`` (one per point, local
-    indices); ``bad`` maps the polygons left out (no points) to their error."""
+    indices), ``segment_ring`` the ring of each segment (numbered over all polygons, exterior
+    first, as listed); ``bad`` maps the polygons left out (no points) to their error."""
 
     points: NDArray[np.float64]
     offsets: OffsetArray
     segments: NDArray[np.int32]
     bad: dict[int, ValueError]
+    segment_ring: NDArray[np.int64]
 
 
 @dataclass
@@ -314,17 +316,19 @@ def pack_rings(
     nxt[last[ring_sizes > 0]] = ring_first[ring_sizes > 0]
     base = offsets[owners[kept_ring]]
     segments = np.stack([pos - base, nxt - base], axis=1).astype(np.int32)
-    return PackedRings(kept, offsets, segments, dict(sorted(bad.items())))
+    return PackedRings(kept, offsets, segments, dict(sorted(bad.items())), kept_ring)
 
 
 def polygon_input(
     exterior: Any, holes: Sequence[Any] = ()
-) -> tuple[NDArray[np.float64], NDArray[np.int32]]:
-    """The points and closing ring segments of one polygon (ValueError if it is none)."""
+) -> tuple[NDArray[np.float64], NDArray[np.int32], NDArray[np.int64], int]:
+    """The points and closing ring segments of one polygon (ValueError if it is none), the ring
+    of each segment, and the number of rings."""
     packed = pack_rings([(exterior, holes)], parts=lambda pair: pair)
     if packed.bad:
         raise packed.bad[0]
-    return packed.points, packed.segments
+    ring = packed.segment_ring
+    return packed.points, packed.segments, ring, int(ring.max(initial=-1)) + 1
 
 
 class PolygonDomain:
@@ -375,7 +379,7 @@ def polygon_domain(polygon: Any, name: str) -> PolygonDomain:
     options.on_intersection = _core.IntersectionPolicy.raise_
     try:
         exterior, holes = _exterior_and_holes(polygon)
-        points, segments = polygon_input(exterior, holes)
+        points, segments, _, _ = polygon_input(exterior, holes)
         return PolygonDomain(points, _core.triangulate_constrained(points, segments, options))
     except _core.IntersectingConstraintsError as exc:
         raise _core.IntersectingConstraintsError(

@@ -26,9 +26,12 @@ __all__ = [
     "ArgumentTypeError",
     "as_bound",
     "as_count",
+    "as_attributes",
     "as_indices",
+    "as_markers",
     "as_points",
     "as_real",
+    "as_regions",
     "as_segments",
     "as_workers",
     "check_exact_conversion",
@@ -388,6 +391,98 @@ def as_segments(x: Any, points: NDArray[np.float64], name: str = "segments") -> 
             f"{segs[row, 1]} coincide)"
         )
     return segs
+
+
+# -- markers, attributes, regions ------------------------------------------------------------------
+
+
+def as_markers(x: Any, name: str, n: int) -> NDArray[np.int32]:
+    """``x`` as (n,) int32 markers (any integers, negative ones included); ``None``: zeros.
+
+    Examples
+    --------
+    >>> as_markers([1, 0, 2], "vertex_markers", 3).tolist()
+    [1, 0, 2]
+    >>> as_markers([1, 0.5], "vertex_markers", 2)
+    Traceback (most recent call last):
+        ...
+    ValueError: vertex_markers must hold integer markers, got float64 values (0.5 at position 1)
+    """
+    if x is None:
+        return np.zeros(n, dtype=np.int32)
+    raw = np.asarray(x)
+    if raw.dtype.kind == "b":
+        raise ArgumentTypeError(f"{name} must hold integer markers, got bool values")
+    if raw.shape != (n,):
+        raise ValueError(f"{name} must have shape ({n},), one per row, got shape {raw.shape}")
+    raw = as_indices(raw, name, "integer markers")
+    info = np.iinfo(np.int32)
+    if raw.size and (raw.min() < info.min or raw.max() > info.max):
+        row = int(np.flatnonzero((raw < info.min) | (raw > info.max))[0])
+        raise ValueError(f"{name} has a marker beyond int32 ({_shown(raw[row])}) at row {row}")
+    return np.ascontiguousarray(raw.astype(np.int64), dtype=np.int32)
+
+
+def as_attributes(x: Any, name: str, n: int) -> NDArray[np.float64]:
+    """``x`` as (n, a) finite float64 attributes ((n,) is one attribute); ``None``: (n, 0)."""
+    if x is None:
+        return np.zeros((n, 0))
+    raw = np.asarray(x)
+    if raw.ndim == 1 and raw.shape[0] == n:
+        raw = raw.reshape(n, 1)
+    if raw.ndim != 2 or raw.shape[0] != n:
+        raise ValueError(f"{name} must have shape ({n}, a), one row per point, got {raw.shape}")
+    if raw.dtype.kind not in "iuf":
+        raise ArgumentTypeError(f"{name} must hold real numbers, got {raw.dtype} values")
+    out = np.ascontiguousarray(raw, dtype=np.float64)
+    finite = np.isfinite(out)
+    if not finite.all():
+        row = _first_row(~finite)
+        bad = out[row][~finite[row]][0]
+        raise ValueError(f"{name} has a non-finite value ({bad}) at row {row}")
+    return out
+
+
+def as_regions(x: Any, name: str = "regions") -> NDArray[np.float64]:
+    """Region seeds ``(x, y, attribute[, max_area])`` as (r, 4) float64, max_area NaN where
+    it is None, NaN or missing (no bound); a bound must otherwise be positive.
+
+    Examples
+    --------
+    >>> as_regions([(0.5, 0.5, 1), (2, 2, 7, 0.1)]).tolist()
+    [[0.5, 0.5, 1.0, nan], [2.0, 2.0, 7.0, 0.1]]
+    >>> as_regions([(0, 0, 1, -2)])
+    Traceback (most recent call last):
+        ...
+    ValueError: regions has a max_area that is not positive (-2.0) at row 0
+    """
+    if x is None:
+        return np.zeros((0, 4))
+    rows = list(x)
+    out = np.full((len(rows), 4), np.nan)
+    for i, row in enumerate(rows):
+        values = list(row) if np.ndim(row) == 1 else None
+        if values is None or len(values) not in (3, 4):
+            raise ValueError(
+                f"{name} rows must be (x, y, attribute) or (x, y, attribute, max_area), "
+                f"got {row!r} at row {i}"
+            )
+        for j, v in enumerate(values):
+            if j == 3 and v is None:
+                continue
+            if isinstance(v, bool) or not _is_real(v):
+                raise ArgumentTypeError(f"{name} must hold real numbers, got {v!r} at row {i}")
+            out[i, j] = float(v)
+    finite = np.isfinite(out[:, :3])
+    if not finite.all():
+        row = _first_row(~finite)
+        raise ValueError(f"{name} has a non-finite seed or attribute at row {row}")
+    area = out[:, 3]
+    bad = ~np.isnan(area) & ~((area > 0) & np.isfinite(area))
+    if bad.any():
+        row = int(np.flatnonzero(bad)[0])
+        raise ValueError(f"{name} has a max_area that is not positive ({area[row]}) at row {row}")
+    return out
 
 
 # -- pickled states ----------------------------------------------------------------------------

@@ -13,10 +13,12 @@ from numpy.typing import NDArray
 
 from . import _core
 from ._arrays import IndexArray, _frozen, _query_points, triangle_angles, triangle_areas
+from . import mesh_data
 from ._polygons import polygon_input
 from ._progress import Progress, ProgressArg, on_main_thread
 from ._validation import (
     as_bound,
+    as_markers,
     as_count,
     as_index_array,
     as_int,
@@ -130,6 +132,21 @@ class ConstrainedDelaunay:
         seeds are given and "hull" otherwise.
     on_intersection : {"split", "raise"}
         "raise" makes crossing or overlapping segments an :class:`IntersectingConstraintsError`.
+    vertex_markers : array_like of int, shape (n,), optional
+        A marker per input point (Triangle's boundary markers), carried to ``point_markers``.
+    segment_markers : array_like of int, shape (s,), optional
+        A marker per segment, carried to ``edge_markers``, ``boundary_edges`` and the
+        ``point_markers`` of points on the segment (see :mod:`pydelaunay.mesh_data` for
+        Triangle's rules, which these follow).
+    point_attributes : array_like of float, shape (n,) or (n, a), optional
+        Values per input point, interpolated linearly to the points the mesh adds
+        (``point_attributes``).
+    regions : sequence of (x, y, attribute) or (x, y, attribute, max_area), optional
+        Region seeds, as Triangle's ``-A``/``-a``: every triangle of the region around the
+        seed (up to the constraints) gets ``attribute`` in ``triangle_attributes`` (others
+        0), and :meth:`refine` keeps that region's triangles below ``max_area`` (None or NaN:
+        no bound of its own). A seed outside the domain warns; two seeds in one region that
+        disagree are a ValueError naming both.
     progress : bool or callable, optional
         Report progress as ``progress(done, total)`` in points and segments inserted (True: a
         tqdm bar, or a line on stderr without tqdm), every few milliseconds of work. Ctrl-C
@@ -150,8 +167,11 @@ class ConstrainedDelaunay:
     constraint_edges : ndarray of int32, shape (c, 2)
         The constrained edges (pieces of the input segments), each once, lower index first.
     constraint_source : ndarray of int32, shape (c,)
-        The input segment each piece came from (the lowest, where segments overlap); -1 for
-        the hull edges that :meth:`refine` constrains when the domain is the whole hull.
+        The input segment each piece came from (the lowest, where segments overlap);
+        ``pydelaunay.NO_INDEX`` (-2**31) for the hull edges that :meth:`refine` constrains
+        when the domain is the whole hull, so that ``segment_markers[cdt.constraint_source]``
+        raises an IndexError there instead of reading the last marker (use ``edge_markers``
+        or ``boundary_edges``, which give those edges their marker).
     region : ndarray of int32, shape (m,)
         The connected region between constraints that each triangle lies in.
     vertex_of_point : ndarray of int32, shape (n,)
@@ -160,6 +180,17 @@ class ConstrainedDelaunay:
         Input points (kept ones) that are in no triangle of the domain.
     refinement_complete : bool
         For a mesh from :meth:`refine`: whether every criterion was met within the budget.
+    point_markers, point_attributes, point_kind, point_segment, point_parameter
+        Per point (added ones included): its marker, its attributes, where it came from
+        (:class:`pydelaunay.PointKind`), the input segment it lies on and its parameter along
+        it (``NO_INDEX`` and NaN where none). See :mod:`pydelaunay.mesh_data`.
+    edges, edge_markers
+        Every edge once, lower index first, and its marker.
+    boundary_edges : BoundaryEdges
+        The domain's boundary and its constrained edges, with markers, sources, triangles
+        and sides: what a solver's boundary conditions select.
+    triangle_attributes : ndarray of float64, shape (m,)
+        The attribute of each triangle's region (``regions``), 0 where no seed marks it.
 
     Examples
     --------
@@ -179,12 +210,20 @@ class ConstrainedDelaunay:
         conforming: Literal["delaunay", "gabriel"] | None = None,
         domain: Domain | None = None,
         on_intersection: Literal["split", "raise"] = "split",
+        vertex_markers: Any = None,
+        segment_markers: Any = None,
+        point_attributes: Any = None,
+        regions: Any = None,
         progress: ProgressArg = False,
     ) -> None:
         pts = as_points(points)
         segs = as_segments(segments, pts)
         seeds = as_points([] if holes is None else holes, "holes")
         _check_seeds(pts, segs, seeds)
+        marks = mesh_data.MeshInput.checked(
+            pts, segs, vertex_markers, segment_markers, point_attributes, regions
+        )
+        _check_seeds(pts, segs, marks.regions[:, :2], "regions")
         options = _options(
             domain=domain or ("enclosed" if len(seeds) else "hull"),
             conforming=conforming,
@@ -208,7 +247,8 @@ class ConstrainedDelaunay:
                 "and remove nothing",
                 stacklevel=2,
             )
-        self._init(result, options, (pts, segs, None))
+        self._init(result, options, (pts, segs, None), marks=marks)
+        self._region_data(warn=True)
         if len(self.points_outside_domain):
             warnings.warn(
                 f"points: {len(self.points_outside_domain)} input points lie outside the domain "
@@ -222,11 +262,14 @@ class ConstrainedDelaunay:
         options: _core.ConstrainedOptions,
         built_from: tuple[NDArray[np.float64], IndexArray, IndexArray | None],
         vertex_of_point: IndexArray | None = None,
+        marks: mesh_data.MeshInput | None = None,
     ) -> None:
         """Read the pipeline's result. ``built_from`` is what it ran on (points, segments,
         sources), and what refine() runs it on again, unless this is a refined mesh (then
         ``_input`` is None: it refines as it stands). ``vertex_of_point`` defaults to the
-        result's."""
+        result's; ``marks`` (the original input's markers, attributes and regions) to none."""
+        self._marks = marks or mesh_data.MeshInput.checked(built_from[0], built_from[1])
+        self._cache: dict[str, Any] = {}
         self._result = result
         self._core = result.core
         self._options = options
@@ -325,7 +368,26 @@ class ConstrainedDelaunay:
 
     @property
     def constraint_source(self) -> IndexArray:
+        return self._cached(
+            "constraint_source",
+            lambda: _frozen(
+                np.where(
+                    self._raw_constraint_source() < 0,
+                    mesh_data.NO_INDEX,
+                    self._raw_constraint_source(),
+                ).astype(np.int32)
+            ),
+        )
+
+    def _raw_constraint_source(self) -> IndexArray:
+        """``constraint_source`` as the core gives it: -1 for hull pieces."""
         return self._constraint_pieces().constraint_source
+
+    def _cached(self, name: str, make: Callable[[], Any]) -> Any:
+        cache = self._whole()._cache if self._whole() is not self else self._cache
+        if name not in cache:
+            cache[name] = make()
+        return cache[name]
 
     @property
     def region(self) -> IndexArray:
@@ -377,6 +439,11 @@ class ConstrainedDelaunay:
             "sources": sources,
             "options": _options_state(whole._options),
             "vertex_of_point": self._vertex_of_point,
+            "marks": {
+                "points": whole._marks.points,
+                "segments": whole._marks.segments,
+                **whole._marks.state(),
+            },
         }
 
     def __setstate__(self, state: dict[str, Any]) -> None:
@@ -392,8 +459,9 @@ class ConstrainedDelaunay:
                 )
         options = _options_from_state(state_field(state, "options"))
         vertex_of_point = _checked_vertex_of_point(state_field(state, "vertex_of_point"), points)
+        marks = mesh_data.checked_marks_state(state, points)
         result = _core.triangulate_constrained(points, segments, options, sources)
-        self._init(result, options, (points, segments, sources), vertex_of_point)
+        self._init(result, options, (points, segments, sources), vertex_of_point, marks)
 
     def __copy__(self) -> ConstrainedDelaunay:
         # Everything is read-only, the core included: a copy shares it all.
@@ -484,7 +552,13 @@ class ConstrainedDelaunay:
                 on_main_thread(),
             )
         mesh = object.__new__(ConstrainedDelaunay)
-        mesh._init(result, options, (points, segments, sources), self._vertex_of_point)
+        mesh._init(
+            result,
+            options,
+            (points, segments, sources),
+            self._vertex_of_point,
+            marks=self._whole()._marks,
+        )
         if budget is None:
             budget = len(points) + _core.MAX_ADDED_POINTS
         if result.refine_failure:
@@ -510,7 +584,105 @@ class ConstrainedDelaunay:
         whole = self._whole()
         if whole._input is not None:
             return whole._input
-        return self._points, self.constraint_edges, self.constraint_source
+        return self._points, self.constraint_edges, self._raw_constraint_source()
+
+    # -- markers, attributes, provenance (mesh_data) --------------------------------------
+
+    def _provenance(self) -> mesh_data.Provenance:
+        return self._cached("provenance", lambda: mesh_data.provenance(self))
+
+    def _edge_table(self) -> tuple[IndexArray, IndexArray]:
+        return self._cached("edge_table", lambda: mesh_data.unique_edges(self))  # type: ignore[no-any-return]
+
+    def _region_data(self, warn: bool = False) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        return self._cached(  # type: ignore[no-any-return]
+            "regions", lambda: mesh_data.region_attributes(self, warn)
+        )
+
+    def _input_triangulation(self) -> ConstrainedDelaunay:
+        """The constrained triangulation of the original input over its whole hull: what added
+        points' attributes are interpolated on."""
+        marks = self._marks
+        if self._input is not None and self._options.domain == _core.DomainRule.hull and (
+            self._options.conforming == _core.Conforming.none
+        ):
+            return self
+        return self._cached(  # type: ignore[no-any-return]
+            "input_triangulation",
+            lambda: ConstrainedDelaunay._built(marks.points, marks.segments, _options()),
+        )
+
+    @property
+    def point_markers(self) -> IndexArray:
+        """Marker of every point (see :mod:`pydelaunay.mesh_data`)."""
+        return self._cached("point_markers", lambda: _frozen(mesh_data.point_markers(self)))  # type: ignore[no-any-return]
+
+    @property
+    def point_attributes(self) -> NDArray[np.float64]:
+        """Attributes of every point, shape (npoints, a): the input's, interpolated linearly
+        to the added points."""
+        return self._cached(  # type: ignore[no-any-return]
+            "point_attributes", lambda: _frozen(mesh_data.point_attributes(self))
+        )
+
+    @property
+    def point_kind(self) -> NDArray[np.int8]:
+        """:class:`pydelaunay.PointKind` of every point."""
+        return self._provenance().kind
+
+    @property
+    def point_segment(self) -> IndexArray:
+        """The input segment each added point lies on (the lowest at a crossing);
+        ``NO_INDEX`` for input points and points on no segment."""
+        return self._provenance().segment
+
+    @property
+    def point_parameter(self) -> NDArray[np.float64]:
+        """Where each point lies along ``point_segment``: 0 at its first end, 1 at its second
+        (NaN where ``point_segment`` is ``NO_INDEX``)."""
+        return self._provenance().parameter
+
+    @property
+    def edges(self) -> IndexArray:
+        """Every edge of the mesh once, lower index first, sorted."""
+        return self._edge_table()[0]
+
+    @property
+    def edge_markers(self) -> IndexArray:
+        """Marker of each of ``edges`` (see :mod:`pydelaunay.mesh_data`)."""
+        return self._cached(  # type: ignore[no-any-return]
+            "edge_markers", lambda: _frozen(mesh_data.edge_markers(self, *self._edge_table()))
+        )
+
+    @property
+    def boundary_edges(self) -> mesh_data.BoundaryEdges:
+        """The domain's boundary and constrained edges (:class:`~pydelaunay.BoundaryEdges`)."""
+        return self._cached("boundary_edges", lambda: mesh_data.boundary_edges(self))  # type: ignore[no-any-return]
+
+    @property
+    def triangle_attributes(self) -> NDArray[np.float64]:
+        """The ``regions`` attribute of each triangle (0 where no seed marks its region)."""
+        return _frozen(self._region_data()[0])
+
+    @property
+    def radius_edge_ratio(self) -> NDArray[np.float64]:
+        """Circumradius over shortest edge of each triangle (1/sqrt(3) when equilateral; a
+        smallest angle a gives 1 / (2 sin a))."""
+        return mesh_data.radius_edge_ratio(self._points, self.simplices)
+
+    def quadratic(self) -> mesh_data.QuadraticMesh:
+        """The 6-node (second-order) mesh: a midside node on every edge, markers carried
+        (:class:`~pydelaunay.QuadraticMesh`, Triangle's ``-o2``)."""
+        return self._cached("quadratic", lambda: mesh_data.quadratic(self))  # type: ignore[no-any-return]
+
+    def to_meshio(self, quadratic: bool = False) -> Any:
+        """A ``meshio.Mesh`` (needs the ``[io]`` extra) of the triangles (``triangle6`` when
+        ``quadratic``) and the boundary edges as ``line`` cells (``line3``), with Gmsh's
+        ``gmsh:physical`` (triangle attributes, edge markers) and ``gmsh:geometrical``
+        (regions, input segments) cell data and the point markers and attributes."""
+        from .mesh_files import to_meshio
+
+        return to_meshio(self, quadratic)
 
     def plot(self, ax: Any = None, **kwargs: Any) -> Any:
         """Draw the mesh with its constrained edges emphasised (matplotlib)."""
@@ -520,12 +692,16 @@ class ConstrainedDelaunay:
 
 
 def _check_seeds(
-    points: NDArray[np.float64], segments: IndexArray, seeds: NDArray[np.float64]
+    points: NDArray[np.float64],
+    segments: IndexArray,
+    seeds: NDArray[np.float64],
+    name: str = "holes",
 ) -> None:
-    """ValueError for the first hole seed that lies exactly on a segment: it would remove the
-    region on one side of the segment or the other, as point location happens to go."""
+    """ValueError for the first hole (or region) seed that lies exactly on a segment: it would
+    mean the region on one side of the segment or the other, as point location happens to go."""
     if not len(seeds) or not len(segments):
         return
+    verb = "removes" if name == "holes" else "marks"
     a, b = points[segments[:, 0]], points[segments[:, 1]]
     lo, hi = np.minimum(a, b), np.maximum(a, b)
     step = max(1, (1 << 22) // len(segments))  # seeds per chunk: bounded temporaries
@@ -541,8 +717,8 @@ def _check_seeds(
             k, j = first + int(seed[on[0]]), int(seg[on[0]])
             x, y = (float(v) for v in seeds[k])
             raise ValueError(
-                f"holes[{k}] at ({x!r}, {y!r}) lies on segment {j}: a seed must lie inside the "
-                "region it removes, not on a constraint (which side it removes is undefined)"
+                f"{name}[{k}] at ({x!r}, {y!r}) lies on segment {j}: a seed must lie inside the "
+                f"region it {verb}, not on a constraint (which side it {verb} is undefined)"
             )
 
 
@@ -625,7 +801,7 @@ def _warn_above_guarantee(min_angle: float, budget: str, stacklevel: int) -> Non
 
 
 def triangulate_polygon(
-    exterior: Any, holes: Sequence[Any] = (), **kwargs: Any
+    exterior: Any, holes: Sequence[Any] = (), *, ring_markers: Any = None, **kwargs: Any
 ) -> ConstrainedDelaunay:
     """Constrained Delaunay triangulation of a polygon with holes.
 
@@ -635,8 +811,14 @@ def triangulate_polygon(
         The outer ring (closed or not). A shapely geometry brings its own holes.
     holes : sequence of array_like (k, 2)
         Inner rings.
+    ring_markers : array_like of int, optional
+        A marker per ring, given to its segments (``segment_markers``): ring 0 is the exterior,
+        then the holes in order (for a MultiPolygon, part by part: each part's exterior, then
+        its holes). By default ring k gets marker k + 1, so the exterior's edges carry 1 and
+        each hole's its own number.
     **kwargs
-        Passed to :class:`ConstrainedDelaunay` (``conforming``, ``on_intersection``).
+        Passed to :class:`ConstrainedDelaunay` (``conforming``, ``on_intersection``,
+        ``vertex_markers``, ``point_attributes``, ``regions``, ``progress``).
 
     The domain is the polygon minus its holes. The rings must make a valid polygon as far as
     its area goes (OGC, as shapely's ``is_valid``; decided exactly): rings that cross each
@@ -654,8 +836,16 @@ def triangulate_polygon(
     >>> round(float(cdt.areas.sum()), 12)
     8.0
     """
-    points, segments = polygon_input(exterior, holes)
-    return ConstrainedDelaunay(points, segments, domain="nesting", **kwargs)
+    points, segments, ring, rings = polygon_input(exterior, holes)
+    if "segment_markers" in kwargs:
+        raise TypeError("triangulate_polygon takes ring_markers (one per ring), not segment_markers")
+    if ring_markers is None:
+        markers = np.arange(1, rings + 1, dtype=np.int32)
+    else:
+        markers = as_markers(ring_markers, "ring_markers", rings)
+    return ConstrainedDelaunay(
+        points, segments, domain="nesting", segment_markers=markers[ring], **kwargs
+    )
 
 
 _OPTION_FIELDS = ("min_angle", "max_area", "max_edge", "max_points", "lloyd_iterations")

@@ -1,0 +1,509 @@
+"""What a meshing pipeline needs beside the triangles: markers, attributes, regions, the
+provenance of every added point, the boundary facets, quality and second-order meshes.
+
+Everything here is computed from a :class:`~pydelaunay.ConstrainedDelaunay`'s arrays and the
+input it was built from (:class:`MeshInput`), with numpy. The conventions are Triangle's:
+
+- A point's marker is its own if nonzero; a point on input segments otherwise takes the
+  largest nonzero marker among them (Triangle takes the first inserted); a point on the
+  domain's boundary whose marker is still 0 gets 1. Points added inside get 0.
+- An edge's marker is its input segment's (the lowest-numbered one where segments overlap,
+  as ``constraint_source``); an edge on the domain's boundary whose marker is still 0 gets 1;
+  other edges 0.
+- Attributes of added points are the piecewise-linear interpolation of the input points'
+  over the constrained triangulation of the input (along a segment, between the input points
+  and crossings on it).
+- "None" is :data:`NO_INDEX` (``-2**31``), which no array shorter than ``2**31`` accepts as
+  an index: ``segment_markers[mesh.point_segment]`` raises an IndexError where a point lies on
+  no segment, instead of silently reading the last marker as ``-1`` would.
+"""
+
+from __future__ import annotations
+
+import enum
+import warnings
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ._arrays import IndexArray, _frozen
+from ._validation import as_attributes, as_markers, as_regions
+
+if TYPE_CHECKING:
+    from .constrained import ConstrainedDelaunay
+
+__all__ = ["NO_INDEX", "BoundaryEdges", "MeshInput", "PointKind", "QuadraticMesh"]
+
+#: "No segment", "no triangle": an int32 no array shorter than 2**31 accepts as an index.
+NO_INDEX = int(np.iinfo(np.int32).min)
+
+
+class PointKind(enum.IntEnum):
+    """Where a point of a mesh came from (``ConstrainedDelaunay.point_kind``)."""
+
+    INPUT = 0  #: one of the input points
+    CROSSING = 1  #: where two input segments cross
+    SEGMENT = 2  #: a split point on one input segment (conforming or refinement)
+    INTERIOR = 3  #: added inside the domain by refinement, on no constraint
+    HULL = 4  #: a split point on a hull edge that refinement constrained (no input segment)
+
+
+@dataclass(frozen=True)
+class MeshInput:
+    """The input's markers, attributes and regions, checked; carried by every mesh made from
+    it (refined ones too), in the input's rows."""
+
+    points: NDArray[np.float64]
+    segments: IndexArray
+    vertex_markers: IndexArray
+    segment_markers: IndexArray
+    point_attributes: NDArray[np.float64]
+    regions: NDArray[np.float64]
+
+    @classmethod
+    def checked(
+        cls,
+        points: NDArray[np.float64],
+        segments: IndexArray,
+        vertex_markers: Any = None,
+        segment_markers: Any = None,
+        point_attributes: Any = None,
+        regions: Any = None,
+    ) -> MeshInput:
+        # Views: the points and segments may be the caller's own arrays, left writeable.
+        return cls(
+            _frozen(points.view()),
+            _frozen(segments.view()),
+            _frozen(as_markers(vertex_markers, "vertex_markers", len(points))),
+            _frozen(as_markers(segment_markers, "segment_markers", len(segments))),
+            _frozen(as_attributes(point_attributes, "point_attributes", len(points))),
+            _frozen(as_regions(regions)),
+        )
+
+    def state(self) -> dict[str, Any]:
+        return {
+            "vertex_markers": self.vertex_markers,
+            "segment_markers": self.segment_markers,
+            "point_attributes": self.point_attributes,
+            "regions": self.regions,
+        }
+
+
+@dataclass(frozen=True)
+class BoundaryEdges:
+    """The facets a solver needs: the domain's boundary edges and the constrained edges
+    inside it, each once.
+
+    ``edges[f]`` joins two points (lower index first); ``triangles[f]`` holds the one or two
+    triangles it borders (:data:`NO_INDEX` in the second column on the boundary) and
+    ``sides[f]`` the local side in each (the edge is opposite ``simplices[t, side]``), the
+    first triangle the one on the edge's left when walking from ``edges[f, 0]`` where there are
+    two... or the only one. ``source`` is the input segment (:data:`NO_INDEX` for hull edges),
+    ``markers`` the edge marker, ``on_boundary`` whether the edge bounds the domain.
+    """
+
+    edges: IndexArray
+    markers: IndexArray
+    source: IndexArray
+    triangles: IndexArray
+    sides: IndexArray
+    on_boundary: NDArray[np.bool_]
+
+    def __len__(self) -> int:
+        return len(self.edges)
+
+
+@dataclass(frozen=True)
+class QuadraticMesh:
+    """A 6-node (second-order) version of a mesh, as Triangle's ``-o2``: the corners, then a
+    node at the midpoint of each edge, ordered as Gmsh, VTK and meshio's ``triangle6``
+    (nodes 3, 4, 5 on edges 0-1, 1-2, 2-0). Midside nodes carry their edge's marker and the
+    mean of its ends' attributes."""
+
+    points: NDArray[np.float64]
+    triangles: IndexArray
+    point_markers: IndexArray
+    point_attributes: NDArray[np.float64]
+
+
+# -- edges ---------------------------------------------------------------------------------------
+
+
+def _keys(edges: IndexArray, n: int) -> NDArray[np.int64]:
+    lo = np.minimum(edges[:, 0], edges[:, 1]).astype(np.int64)
+    hi = np.maximum(edges[:, 0], edges[:, 1]).astype(np.int64)
+    return lo * max(n, 1) + hi
+
+
+def half_edges(simplices: IndexArray) -> IndexArray:
+    """(m, 3, 2): the edge opposite each corner, ``simplices[t, i+1], simplices[t, i+2]``."""
+    return np.stack([np.roll(simplices, -1, axis=1), np.roll(simplices, -2, axis=1)], axis=2)
+
+
+def unique_edges(cdt: ConstrainedDelaunay) -> tuple[IndexArray, IndexArray]:
+    """Every edge once (lower index first, sorted) and, per triangle side, its edge's row."""
+    n = cdt.npoints
+    keys = _keys(half_edges(cdt.simplices).reshape(-1, 2), n)
+    unique, inverse = np.unique(keys, return_inverse=True)
+    edges = np.stack([unique // max(n, 1), unique % max(n, 1)], axis=1).astype(np.int32)
+    return edges, inverse.reshape(-1, 3).astype(np.int32)
+
+
+def _piece_rows(cdt: ConstrainedDelaunay, edges: IndexArray) -> IndexArray:
+    """For each edge, its row in ``constraint_edges``, or -1 where it is no constraint."""
+    pieces = _keys(cdt.constraint_edges, cdt.npoints)
+    order = np.argsort(pieces)
+    keys = _keys(edges, cdt.npoints)
+    rows = np.full(len(edges), -1, dtype=np.int64)
+    if len(pieces):
+        at = np.minimum(np.searchsorted(pieces[order], keys), len(pieces) - 1)
+        hit = pieces[order][at] == keys
+        rows[hit] = order[at[hit]]
+    return rows
+
+
+def _boundary_sides(cdt: ConstrainedDelaunay) -> NDArray[np.bool_]:
+    return np.asarray(cdt.neighbors == -1)
+
+
+def edge_markers(cdt: ConstrainedDelaunay, edges: IndexArray, sides: IndexArray) -> IndexArray:
+    """The marker of each edge (Triangle's convention, see the module's docstring)."""
+    marks = cdt._whole()._marks
+    source = cdt._raw_constraint_source()
+    rows = _piece_rows(cdt, edges)
+    out = np.zeros(len(edges), dtype=np.int32)
+    piece = rows >= 0
+    src = source[rows[piece]]
+    out[np.flatnonzero(piece)[src >= 0]] = marks.segment_markers[src[src >= 0]]
+    boundary = np.zeros(len(edges), dtype=bool)
+    boundary[sides[_boundary_sides(cdt)]] = True
+    out[boundary & (out == 0)] = 1
+    return out
+
+
+def boundary_edges(cdt: ConstrainedDelaunay) -> BoundaryEdges:
+    edges, sides = cdt._edge_table()
+    markers = cdt.edge_markers
+    facet = np.zeros(len(edges), dtype=bool)
+    facet[sides[_boundary_sides(cdt) | cdt.is_constrained]] = True
+    rows = np.flatnonzero(facet)
+    # The triangles and sides of each facet: every (triangle, side) whose edge is one.
+    t, i = np.nonzero(facet[sides])
+    edge_of = sides[t, i]
+    order = np.argsort(edge_of, kind="stable")
+    t, i, edge_of = t[order], i[order], edge_of[order]
+    first = np.searchsorted(edge_of, rows)
+    count = np.searchsorted(edge_of, rows, side="right") - first
+    triangles = np.full((len(rows), 2), NO_INDEX, dtype=np.int32)
+    local = np.full((len(rows), 2), NO_INDEX, dtype=np.int32)
+    triangles[:, 0], local[:, 0] = t[first], i[first]
+    two = count == 2
+    triangles[two, 1], local[two, 1] = t[first[two] + 1], i[first[two] + 1]
+    piece = _piece_rows(cdt, edges[rows])
+    raw = cdt._raw_constraint_source()
+    source = np.full(len(rows), NO_INDEX, dtype=np.int32)
+    has = piece >= 0
+    source[has] = raw[piece[has]]
+    source[source < 0] = NO_INDEX
+    return BoundaryEdges(
+        _frozen(edges[rows]),
+        _frozen(markers[rows]),
+        _frozen(source),
+        _frozen(triangles),
+        _frozen(local),
+        _frozen(~two),
+    )
+
+
+# -- points --------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Provenance:
+    kind: NDArray[np.int8]
+    segment: IndexArray
+    parameter: NDArray[np.float64]
+
+
+def _incident_sources(cdt: ConstrainedDelaunay) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """(vertex, source) for both ends of every constraint piece, hull pieces' source -1."""
+    pieces = cdt.constraint_edges.astype(np.int64)
+    source = cdt._raw_constraint_source().astype(np.int64)
+    return pieces.reshape(-1), np.repeat(source, 2)
+
+
+def provenance(cdt: ConstrainedDelaunay) -> Provenance:
+    marks = cdt._whole()._marks
+    n, n0 = cdt.npoints, len(marks.points)
+    vertex, source = _incident_sources(cdt)
+    lowest = np.full(n, np.iinfo(np.int64).max)
+    highest = np.full(n, -2)
+    np.minimum.at(lowest, vertex, source)
+    np.maximum.at(highest, vertex, source)
+    on_piece = highest > -2
+    kind = np.full(n, PointKind.INTERIOR, dtype=np.int8)
+    kind[on_piece & (highest == -1)] = PointKind.HULL
+    kind[on_piece & (lowest >= 0) & (lowest == highest)] = PointKind.SEGMENT
+    # A crossing: on two input segments (a split point next to a hull piece is on one).
+    lowest_segment = np.full(n, np.iinfo(np.int64).max)
+    np.minimum.at(lowest_segment, vertex[source >= 0], source[source >= 0])
+    crossing = on_piece & (highest >= 0) & (lowest_segment < highest)
+    kind[crossing] = PointKind.CROSSING
+    kind[(kind == PointKind.HULL) & (highest >= 0)] = PointKind.SEGMENT
+    kind[:n0] = PointKind.INPUT
+    segment = np.where(
+        (kind == PointKind.SEGMENT) | (kind == PointKind.CROSSING), lowest_segment, NO_INDEX
+    ).astype(np.int32)
+    parameter = np.full(n, np.nan)
+    on = np.flatnonzero(segment != NO_INDEX)
+    if len(on):
+        a, b = (marks.points[marks.segments[segment[on], k]] for k in (0, 1))
+        d = b - a
+        parameter[on] = np.einsum("ij,ij->i", cdt.points[on] - a, d) / np.einsum("ij,ij->i", d, d)
+    return Provenance(_frozen(kind), _frozen(segment), _frozen(parameter))
+
+
+def point_markers(cdt: ConstrainedDelaunay) -> IndexArray:
+    marks = cdt._whole()._marks
+    n, n0 = cdt.npoints, len(marks.points)
+    out = np.zeros(n, dtype=np.int32)
+    out[:n0] = marks.vertex_markers
+    vertex, source = _incident_sources(cdt)
+    keep = source >= 0
+    vertex, seg_marker = vertex[keep], marks.segment_markers[source[keep]]
+    nonzero = seg_marker != 0
+    largest = np.full(n, np.iinfo(np.int32).min, dtype=np.int64)
+    np.maximum.at(largest, vertex[nonzero], seg_marker[nonzero])
+    take = (out == 0) & (largest > np.iinfo(np.int32).min)
+    out[take] = largest[take]
+    boundary = np.zeros(n, dtype=bool)
+    boundary[half_edges(cdt.simplices)[_boundary_sides(cdt)].reshape(-1)] = True
+    out[boundary & (out == 0)] = 1
+    return out
+
+
+def _along_segments(
+    segment: IndexArray,
+    parameter: NDArray[np.float64],
+    anchor_segment: NDArray[np.int64],
+    anchor_parameter: NDArray[np.float64],
+    anchor_values: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    """Values at (segment, parameter), linear between the anchors on the same segment (each
+    segment has anchors: its end points)."""
+    order = np.lexsort((anchor_parameter, anchor_segment))
+    aseg, apar, aval = anchor_segment[order], anchor_parameter[order], anchor_values[order]
+    lo = np.searchsorted(aseg, segment, side="left")
+    last = np.searchsorted(aseg, segment, side="right") - 1
+    hi = last.copy()
+    # A binary search in every segment's anchors at once: apar[lo] <= parameter <= apar[hi].
+    while (active := hi - lo > 1).any():
+        mid = (lo + hi) // 2
+        right = apar[mid] <= parameter
+        lo = np.where(active & right, mid, lo)
+        hi = np.where(active & ~right, mid, hi)
+    span = apar[hi] - apar[lo]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        w = np.where(span > 0, np.clip((parameter - apar[lo]) / span, 0, 1), 0.0)
+    out: NDArray[np.float64] = aval[lo] * (1 - w[:, None]) + aval[hi] * w[:, None]
+    return out
+
+
+def point_attributes(cdt: ConstrainedDelaunay) -> NDArray[np.float64]:
+    marks = cdt._whole()._marks
+    n0, width = len(marks.points), marks.point_attributes.shape[1]
+    out = np.zeros((cdt.npoints, width))
+    out[:n0] = marks.point_attributes
+    if cdt.npoints == n0 or width == 0:
+        return out
+    base = cdt._whole()._input_triangulation()
+    base_values = _base_attributes(base, marks)
+    kinds = cdt.point_kind
+    prov = cdt._provenance()
+    on = np.flatnonzero((kinds == PointKind.SEGMENT) | (kinds == PointKind.CROSSING))
+    if len(on):
+        out[on] = _values_on_segments(base, marks, base_values, prov.segment[on], prov.parameter[on])
+    inside = np.flatnonzero((kinds == PointKind.INTERIOR) | (kinds == PointKind.HULL))
+    inside = inside[inside >= n0]
+    if len(inside):
+        out[inside] = _linear_in(base, base_values, cdt.points[inside])
+    return out
+
+
+def _segment_anchors(
+    base: ConstrainedDelaunay, marks: MeshInput, known: NDArray[np.bool_]
+) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """(vertex, segment) for the known vertices of the base on each input segment."""
+    vertex, source = _incident_sources(base)
+    keep = (source >= 0) & known[vertex]
+    pairs = np.unique(np.stack([vertex[keep], source[keep]], axis=1), axis=0)
+    return pairs[:, 0], pairs[:, 1]
+
+
+def _parameters(marks: MeshInput, points: NDArray[np.float64], segment: NDArray[Any]) -> Any:
+    a, b = (marks.points[marks.segments[segment, k]] for k in (0, 1))
+    d = b - a
+    return np.einsum("ij,ij->i", points - a, d) / np.einsum("ij,ij->i", d, d)
+
+
+def _values_on_segments(
+    base: ConstrainedDelaunay,
+    marks: MeshInput,
+    values: NDArray[np.float64],
+    segment: IndexArray,
+    parameter: NDArray[np.float64],
+    known: NDArray[np.bool_] | None = None,
+) -> NDArray[np.float64]:
+    if known is None:
+        known = np.ones(base.npoints, dtype=bool)
+    vertex, seg = _segment_anchors(base, marks, known)
+    par = _parameters(marks, base.points[vertex], seg)
+    return _along_segments(segment, parameter, seg, par, values[vertex])
+
+
+def _base_attributes(base: ConstrainedDelaunay, marks: MeshInput) -> NDArray[np.float64]:
+    """The attributes of the input triangulation's points: the input's, and for crossings
+    the interpolation along the lowest segment through them between its input points."""
+    n0 = len(marks.points)
+    values = np.zeros((base.npoints, marks.point_attributes.shape[1]))
+    values[:n0] = marks.point_attributes
+    if base.npoints > n0:
+        prov = base._provenance()
+        extra = np.arange(n0, base.npoints)
+        known = np.zeros(base.npoints, dtype=bool)
+        known[:n0] = True
+        values[extra] = _values_on_segments(
+            base, marks, values, prov.segment[extra], prov.parameter[extra], known
+        )
+    return values
+
+
+def _linear_in(
+    base: ConstrainedDelaunay, values: NDArray[np.float64], points: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    """The piecewise-linear interpolation of ``values`` (per base point) at ``points``."""
+    t = base.find_simplex(points)
+    outside = np.flatnonzero(t < 0)
+    if len(outside):  # rounded onto the hull's outside: the nearest triangle's plane
+        from .neighbors import knn
+
+        centroids = base.points[base.simplices].mean(axis=1)
+        t[outside] = knn(centroids, 1, points[outside]).indices[:, 0]
+    corners = base.points[base.simplices[t]]
+    a, b, c = corners[:, 0], corners[:, 1], corners[:, 2]
+    det = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+    pa = points - a
+    wb = (pa[:, 0] * (c[:, 1] - a[:, 1]) - pa[:, 1] * (c[:, 0] - a[:, 0])) / det
+    wc = ((b[:, 0] - a[:, 0]) * pa[:, 1] - (b[:, 1] - a[:, 1]) * pa[:, 0]) / det
+    wa = 1 - wb - wc
+    v = values[base.simplices[t]]
+    return wa[:, None] * v[:, 0] + wb[:, None] * v[:, 1] + wc[:, None] * v[:, 2]
+
+
+# -- regions -------------------------------------------------------------------------------------
+
+
+def region_attributes(
+    cdt: ConstrainedDelaunay, warn: bool
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Per triangle: the attribute and the area bound (NaN: none) of its region's seed.
+    Raises where two seeds in one region disagree; warns (``warn``) for seeds in no triangle."""
+    regions = cdt._whole()._marks.regions
+    attribute = np.zeros(cdt.nsimplex)
+    bound = np.full(cdt.nsimplex, np.nan)
+    if not len(regions):
+        return attribute, bound
+    found = cdt.find_simplex(regions[:, :2])
+    lost = np.flatnonzero(found < 0)
+    if warn and len(lost):
+        shown = ", ".join(f"regions[{k}] at ({regions[k, 0]!r}, {regions[k, 1]!r})" for k in lost)
+        warnings.warn(
+            f"{shown} lie(s) outside the domain or in a hole and mark nothing", stacklevel=4
+        )
+    region = cdt.region
+    seed_region = np.where(found >= 0, region[np.maximum(found, 0)], -1)
+    owner: dict[int, int] = {}
+    for k in np.flatnonzero(found >= 0).tolist():
+        r = int(seed_region[k])
+        if r in owner:
+            j = owner[r]
+            if regions[j, 2] != regions[k, 2] or not _same_bound(regions[j, 3], regions[k, 3]):
+                raise ValueError(
+                    f"regions[{j}] and regions[{k}] lie in one region but give it different "
+                    f"attributes or area bounds ({regions[j, 2:].tolist()} and "
+                    f"{regions[k, 2:].tolist()})"
+                )
+            continue
+        owner[r] = k
+    lookup_attr = np.zeros(int(region.max(initial=-1)) + 1)
+    lookup_bound = np.full(len(lookup_attr), np.nan)
+    for r, k in owner.items():
+        lookup_attr[r], lookup_bound[r] = regions[k, 2], regions[k, 3]
+    if len(region):
+        attribute, bound = lookup_attr[region], lookup_bound[region]
+    return attribute, bound
+
+
+def _same_bound(a: float, b: float) -> bool:
+    return bool(a == b or (np.isnan(a) and np.isnan(b)))
+
+
+# -- quality and second order --------------------------------------------------------------------
+
+
+def radius_edge_ratio(points: NDArray[np.float64], simplices: IndexArray) -> NDArray[np.float64]:
+    """Circumradius over shortest edge per triangle (1/sqrt(3) for an equilateral one)."""
+    p = points[simplices]
+    lengths = np.linalg.norm(p - np.roll(p, -1, axis=1), axis=2)
+    d1, d2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
+    area2 = np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        radius = lengths.prod(axis=1) / (2 * area2)
+        out: NDArray[np.float64] = radius / lengths.min(axis=1)
+    return out
+
+
+def quadratic(cdt: ConstrainedDelaunay) -> QuadraticMesh:
+    edges, sides = cdt._edge_table()
+    n = cdt.npoints
+    mid = 0.5 * (cdt.points[edges[:, 0]] + cdt.points[edges[:, 1]])
+    # Side i is opposite corner i: the edge 1-2 is side 0, 2-0 side 1, 0-1 side 2.
+    triangles = np.concatenate([cdt.simplices, n + sides[:, [2, 0, 1]]], axis=1).astype(np.int32)
+    attrs = cdt.point_attributes
+    on_edge = cdt.edge_markers.copy()
+    interior_free = _piece_rows(cdt, edges) < 0
+    boundary = np.zeros(len(edges), dtype=bool)
+    boundary[sides[_boundary_sides(cdt)]] = True
+    on_edge[interior_free & ~boundary] = 0
+    return QuadraticMesh(
+        _frozen(np.concatenate([cdt.points, mid])),
+        _frozen(triangles),
+        _frozen(np.concatenate([cdt.point_markers, on_edge])),
+        _frozen(
+            np.concatenate([attrs, 0.5 * (attrs[edges[:, 0]] + attrs[edges[:, 1]])])
+        ),
+    )
+
+
+def checked_marks_state(state: Any, points: NDArray[np.float64]) -> MeshInput:
+    """A pickled state's original input (its points, the first of ``points``, and segments)
+    with its markers, attributes and regions, checked as the constructor checks them."""
+    from ._validation import as_points, as_segments, state_field
+
+    marks = state_field(state, "marks")
+    if not isinstance(marks, dict):
+        raise TypeError(f"marks must be a dict, got {type(marks).__name__}")
+    original = as_points(state_field(marks, "points"), "marks.points")
+    if len(original) > len(points) or not np.array_equal(original, points[: len(original)]):
+        raise ValueError("marks.points must be the first points of the mesh's input")
+    regions = state_field(marks, "regions")
+    return MeshInput.checked(
+        original,
+        as_segments(state_field(marks, "segments"), original, "marks.segments"),
+        state_field(marks, "vertex_markers"),
+        state_field(marks, "segment_markers"),
+        state_field(marks, "point_attributes"),
+        None if regions is None else np.asarray(regions, dtype=float).tolist(),
+    )
