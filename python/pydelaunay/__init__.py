@@ -17,8 +17,6 @@ from .batch import (
 from .constrained import ConstrainedDelaunay, IntersectingConstraintsError, triangulate_polygon
 from .delaunay import Delaunay
 from .empty_circle import LargestEmptyCircle, largest_empty_circle
-from .mesh_data import NO_INDEX, BoundaryEdges, MeshInput, PointKind, QuadraticMesh
-from .mesh_files import MeshFile, read_mesh, write_mesh
 from .graphs import (
     Graph,
     SpanningTree,
@@ -26,6 +24,8 @@ from .graphs import (
     gabriel_graph,
     relative_neighborhood_graph,
 )
+from .mesh_data import NO_INDEX, BoundaryEdges, MeshInput, PointKind, QuadraticMesh
+from .mesh_files import MeshFile, read_mesh, write_mesh
 from .neighbors import knn, nearest_neighbors
 from .predicates import incircle, orient2d
 from .voronoi import Voronoi, VoronoiCells
@@ -35,12 +35,6 @@ __version__ = "0.1.0"
 __all__ = [
     "NO_INDEX",
     "BoundaryEdges",
-    "MeshFile",
-    "MeshInput",
-    "PointKind",
-    "QuadraticMesh",
-    "read_mesh",
-    "write_mesh",
     "CGALError",
     "ConstrainedDelaunay",
     "Delaunay",
@@ -48,7 +42,11 @@ __all__ = [
     "Graph",
     "IntersectingConstraintsError",
     "LargestEmptyCircle",
+    "MeshFile",
+    "MeshInput",
+    "PointKind",
     "PolygonBatch",
+    "QuadraticMesh",
     "SpanningTree",
     "Voronoi",
     "VoronoiCells",
@@ -61,8 +59,10 @@ __all__ = [
     "largest_empty_circle",
     "nearest_neighbors",
     "orient2d",
+    "read_mesh",
     "relative_neighborhood_graph",
     "triangulate_many",
     "triangulate_many_polygons",
     "triangulate_polygon",
+    "write_mesh",
 ]

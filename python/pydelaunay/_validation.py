@@ -24,9 +24,9 @@ from numpy.typing import NDArray
 __all__ = [
     "MAX_WORKERS",
     "ArgumentTypeError",
+    "as_attributes",
     "as_bound",
     "as_count",
-    "as_attributes",
     "as_indices",
     "as_markers",
     "as_points",

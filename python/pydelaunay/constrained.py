@@ -6,22 +6,21 @@ import math
 import threading
 import warnings
 from collections.abc import Callable, Sequence
-from typing import Any, Literal
+from typing import Any, Literal, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
 
-from . import _core
+from . import _core, mesh_data
 from ._arrays import IndexArray, _frozen, _query_points, triangle_angles, triangle_areas
-from . import mesh_data
 from ._polygons import polygon_input
 from ._progress import Progress, ProgressArg, on_main_thread
 from ._validation import (
     as_bound,
-    as_markers,
     as_count,
     as_index_array,
     as_int,
+    as_markers,
     as_points,
     as_real,
     as_segments,
@@ -31,6 +30,7 @@ from ._validation import (
 __all__ = ["ConstrainedDelaunay", "IntersectingConstraintsError", "triangulate_polygon"]
 
 Domain = Literal["hull", "enclosed", "nesting"]
+_T = TypeVar("_T")
 
 #: Beyond this smallest angle CGAL's mesher is not guaranteed to terminate (arcsin(1/(2*sqrt 2))).
 GUARANTEED_MIN_ANGLE = math.degrees(math.asin(1 / (2 * math.sqrt(2))))
@@ -383,11 +383,12 @@ class ConstrainedDelaunay:
         """``constraint_source`` as the core gives it: -1 for hull pieces."""
         return self._constraint_pieces().constraint_source
 
-    def _cached(self, name: str, make: Callable[[], Any]) -> Any:
+    def _cached(self, name: str, make: Callable[[], _T]) -> _T:
         cache = self._whole()._cache if self._whole() is not self else self._cache
         if name not in cache:
             cache[name] = make()
-        return cache[name]
+        value: _T = cache[name]
+        return value
 
     @property
     def region(self) -> IndexArray:
@@ -592,22 +593,22 @@ class ConstrainedDelaunay:
         return self._cached("provenance", lambda: mesh_data.provenance(self))
 
     def _edge_table(self) -> tuple[IndexArray, IndexArray]:
-        return self._cached("edge_table", lambda: mesh_data.unique_edges(self))  # type: ignore[no-any-return]
+        return self._cached("edge_table", lambda: mesh_data.unique_edges(self))
 
     def _region_data(self, warn: bool = False) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        return self._cached(  # type: ignore[no-any-return]
-            "regions", lambda: mesh_data.region_attributes(self, warn)
-        )
+        return self._cached("regions", lambda: mesh_data.region_attributes(self, warn))
 
     def _input_triangulation(self) -> ConstrainedDelaunay:
         """The constrained triangulation of the original input over its whole hull: what added
         points' attributes are interpolated on."""
         marks = self._marks
-        if self._input is not None and self._options.domain == _core.DomainRule.hull and (
-            self._options.conforming == _core.Conforming.none
+        if (
+            self._input is not None
+            and self._options.domain == _core.DomainRule.hull
+            and (self._options.conforming == _core.Conforming.none)
         ):
             return self
-        return self._cached(  # type: ignore[no-any-return]
+        return self._cached(
             "input_triangulation",
             lambda: ConstrainedDelaunay._built(marks.points, marks.segments, _options()),
         )
@@ -615,15 +616,13 @@ class ConstrainedDelaunay:
     @property
     def point_markers(self) -> IndexArray:
         """Marker of every point (see :mod:`pydelaunay.mesh_data`)."""
-        return self._cached("point_markers", lambda: _frozen(mesh_data.point_markers(self)))  # type: ignore[no-any-return]
+        return self._cached("point_markers", lambda: _frozen(mesh_data.point_markers(self)))
 
     @property
     def point_attributes(self) -> NDArray[np.float64]:
         """Attributes of every point, shape (npoints, a): the input's, interpolated linearly
         to the added points."""
-        return self._cached(  # type: ignore[no-any-return]
-            "point_attributes", lambda: _frozen(mesh_data.point_attributes(self))
-        )
+        return self._cached("point_attributes", lambda: _frozen(mesh_data.point_attributes(self)))
 
     @property
     def point_kind(self) -> NDArray[np.int8]:
@@ -650,14 +649,14 @@ class ConstrainedDelaunay:
     @property
     def edge_markers(self) -> IndexArray:
         """Marker of each of ``edges`` (see :mod:`pydelaunay.mesh_data`)."""
-        return self._cached(  # type: ignore[no-any-return]
+        return self._cached(
             "edge_markers", lambda: _frozen(mesh_data.edge_markers(self, *self._edge_table()))
         )
 
     @property
     def boundary_edges(self) -> mesh_data.BoundaryEdges:
         """The domain's boundary and constrained edges (:class:`~pydelaunay.BoundaryEdges`)."""
-        return self._cached("boundary_edges", lambda: mesh_data.boundary_edges(self))  # type: ignore[no-any-return]
+        return self._cached("boundary_edges", lambda: mesh_data.boundary_edges(self))
 
     @property
     def triangle_attributes(self) -> NDArray[np.float64]:
@@ -673,7 +672,7 @@ class ConstrainedDelaunay:
     def quadratic(self) -> mesh_data.QuadraticMesh:
         """The 6-node (second-order) mesh: a midside node on every edge, markers carried
         (:class:`~pydelaunay.QuadraticMesh`, Triangle's ``-o2``)."""
-        return self._cached("quadratic", lambda: mesh_data.quadratic(self))  # type: ignore[no-any-return]
+        return self._cached("quadratic", lambda: mesh_data.quadratic(self))
 
     def to_meshio(self, quadratic: bool = False) -> Any:
         """A ``meshio.Mesh`` (needs the ``[io]`` extra) of the triangles (``triangle6`` when
@@ -838,7 +837,9 @@ def triangulate_polygon(
     """
     points, segments, ring, rings = polygon_input(exterior, holes)
     if "segment_markers" in kwargs:
-        raise TypeError("triangulate_polygon takes ring_markers (one per ring), not segment_markers")
+        raise TypeError(
+            "triangulate_polygon takes ring_markers (one per ring), not segment_markers"
+        )
     if ring_markers is None:
         markers = np.arange(1, rings + 1, dtype=np.int32)
     else:

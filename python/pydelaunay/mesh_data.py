@@ -156,7 +156,7 @@ def _piece_rows(cdt: ConstrainedDelaunay, edges: IndexArray) -> IndexArray:
     pieces = _keys(cdt.constraint_edges, cdt.npoints)
     order = np.argsort(pieces)
     keys = _keys(edges, cdt.npoints)
-    rows = np.full(len(edges), -1, dtype=np.int64)
+    rows: IndexArray = np.full(len(edges), -1, dtype=np.int32)
     if len(pieces):
         at = np.minimum(np.searchsorted(pieces[order], keys), len(pieces) - 1)
         hit = pieces[order][at] == keys
@@ -324,7 +324,9 @@ def point_attributes(cdt: ConstrainedDelaunay) -> NDArray[np.float64]:
     prov = cdt._provenance()
     on = np.flatnonzero((kinds == PointKind.SEGMENT) | (kinds == PointKind.CROSSING))
     if len(on):
-        out[on] = _values_on_segments(base, marks, base_values, prov.segment[on], prov.parameter[on])
+        out[on] = _values_on_segments(
+            base, marks, base_values, prov.segment[on], prov.parameter[on]
+        )
     inside = np.flatnonzero((kinds == PointKind.INTERIOR) | (kinds == PointKind.HULL))
     inside = inside[inside >= n0]
     if len(inside):
@@ -390,7 +392,7 @@ def _linear_in(
         from .neighbors import knn
 
         centroids = base.points[base.simplices].mean(axis=1)
-        t[outside] = knn(centroids, 1, points[outside]).indices[:, 0]
+        t[outside] = knn(centroids, 1, points[outside])[0][:, 0]
     corners = base.points[base.simplices[t]]
     a, b, c = corners[:, 0], corners[:, 1], corners[:, 2]
     det = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
@@ -481,9 +483,7 @@ def quadratic(cdt: ConstrainedDelaunay) -> QuadraticMesh:
         _frozen(np.concatenate([cdt.points, mid])),
         _frozen(triangles),
         _frozen(np.concatenate([cdt.point_markers, on_edge])),
-        _frozen(
-            np.concatenate([attrs, 0.5 * (attrs[edges[:, 0]] + attrs[edges[:, 1]])])
-        ),
+        _frozen(np.concatenate([attrs, 0.5 * (attrs[edges[:, 0]] + attrs[edges[:, 1]])])),
     )
 
 

@@ -154,8 +154,9 @@ def read_mesh(path: str | os.PathLike[str], file_format: str | None = None) -> M
         _frozen(cell_values("triangle_attributes", tri, np.float64)),
         _frozen(cell_values("gmsh:physical", tri, np.int32)),
         _frozen(
-            np.asarray(mesh.cells[line].data[:, :2] if line is not None else np.zeros((0, 2)))
-            .astype(np.int32)
+            np.asarray(
+                mesh.cells[line].data[:, :2] if line is not None else np.zeros((0, 2))
+            ).astype(np.int32)
         ),
         _frozen(cell_values("gmsh:physical", line, np.int32)),
         _frozen(np.asarray(mesh.point_data.get("point_markers", np.zeros(n)), dtype=np.int32)),
