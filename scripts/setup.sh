@@ -39,6 +39,11 @@ import os, sys, sysconfig
 sys.exit(not os.path.exists(os.path.join(sysconfig.get_paths()["include"], "Python.h")))
 PY
 "$PYTHON" -c "import ensurepip, venv" >/dev/null 2>&1 || missing+=(python3-venv)
+# The gmsh wheel (test extras: the written .msh files are opened with Gmsh itself) links these.
+for package in libglu1-mesa libgl1 libopengl0 libxcursor1 libxft2 libxinerama1 libxrender1 \
+    libfontconfig1; do
+    need_package "$package"
+done
 if $DEV; then
     need_package clang-format
     need_package doctest-dev

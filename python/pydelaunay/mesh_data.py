@@ -5,8 +5,9 @@ Everything here is computed from a :class:`~pydelaunay.ConstrainedDelaunay`'s ar
 input it was built from (:class:`MeshInput`), with numpy. The conventions are Triangle's:
 
 - A point's marker is its own if nonzero; a point on input segments otherwise takes the
-  largest nonzero marker among them (Triangle takes the first inserted); a point on the
-  domain's boundary whose marker is still 0 gets 1. Points added inside get 0.
+  marker of the lowest-numbered one among them whose marker is nonzero (Triangle's: the
+  first segment inserted), at a crossing too; a point on the domain's boundary whose marker
+  is still 0 gets 1. Points added inside get 0.
 - An edge's marker is its input segment's (the lowest-numbered one where segments overlap,
   as ``constraint_source``); an edge on the domain's boundary whose marker is still 0 gets 1;
   other edges 0.
@@ -272,12 +273,13 @@ def point_markers(cdt: ConstrainedDelaunay) -> IndexArray:
     out[:n0] = marks.vertex_markers
     vertex, source = _incident_sources(cdt)
     keep = source >= 0
-    vertex, seg_marker = vertex[keep], marks.segment_markers[source[keep]]
-    nonzero = seg_marker != 0
-    largest = np.full(n, np.iinfo(np.int32).min, dtype=np.int64)
-    np.maximum.at(largest, vertex[nonzero], seg_marker[nonzero])
-    take = (out == 0) & (largest > np.iinfo(np.int32).min)
-    out[take] = largest[take]
+    vertex, source = vertex[keep], source[keep]
+    nonzero = marks.segment_markers[source] != 0
+    none = np.iinfo(np.int64).max
+    lowest = np.full(n, none, dtype=np.int64)
+    np.minimum.at(lowest, vertex[nonzero], source[nonzero])
+    take = (out == 0) & (lowest < none)
+    out[take] = marks.segment_markers[lowest[take]]
     boundary = np.zeros(n, dtype=bool)
     boundary[half_edges(cdt.simplices)[_boundary_sides(cdt)].reshape(-1)] = True
     out[boundary & (out == 0)] = 1
@@ -388,11 +390,7 @@ def _linear_in(
     """The piecewise-linear interpolation of ``values`` (per base point) at ``points``."""
     t = base.find_simplex(points)
     outside = np.flatnonzero(t < 0)
-    if len(outside):  # rounded onto the hull's outside: the nearest triangle's plane
-        from .neighbors import knn
-
-        centroids = base.points[base.simplices].mean(axis=1)
-        t[outside] = knn(centroids, 1, points[outside])[0][:, 0]
+    t[outside] = 0
     corners = base.points[base.simplices[t]]
     a, b, c = corners[:, 0], corners[:, 1], corners[:, 2]
     det = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
@@ -401,7 +399,28 @@ def _linear_in(
     wc = ((b[:, 0] - a[:, 0]) * pa[:, 1] - (b[:, 1] - a[:, 1]) * pa[:, 0]) / det
     wa = 1 - wb - wc
     v = values[base.simplices[t]]
-    return wa[:, None] * v[:, 0] + wb[:, None] * v[:, 1] + wc[:, None] * v[:, 2]
+    out: NDArray[np.float64] = wa[:, None] * v[:, 0] + wb[:, None] * v[:, 1] + wc[:, None] * v[:, 2]
+    if len(outside):  # split points of hull edges rounded just outside: along the nearest one
+        out[outside] = _along_nearest_hull_edge(base, values, points[outside])
+    return out
+
+
+def _along_nearest_hull_edge(
+    base: ConstrainedDelaunay, values: NDArray[np.float64], points: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    hull = half_edges(base.simplices)[_boundary_sides(base)]
+    a, b = base.points[hull[:, 0]], base.points[hull[:, 1]]
+    out = np.empty((len(points), values.shape[1]))
+    step = max(1, (1 << 22) // max(len(hull), 1))  # bounded temporaries
+    for first in range(0, len(points), step):
+        p = points[first : first + step, None, :]
+        d = b - a
+        t = np.clip(np.einsum("qek,ek->qe", p - a, d) / np.einsum("ek,ek->e", d, d), 0, 1)
+        gap = np.linalg.norm(a + t[..., None] * d - p, axis=2)
+        e = gap.argmin(axis=1)
+        w = t[np.arange(len(e)), e][:, None]
+        out[first : first + step] = (1 - w) * values[hull[e, 0]] + w * values[hull[e, 1]]
+    return out
 
 
 # -- regions -------------------------------------------------------------------------------------
@@ -420,7 +439,9 @@ def region_attributes(
     found = cdt.find_simplex(regions[:, :2])
     lost = np.flatnonzero(found < 0)
     if warn and len(lost):
-        shown = ", ".join(f"regions[{k}] at ({regions[k, 0]!r}, {regions[k, 1]!r})" for k in lost)
+        shown = ", ".join(
+            f"regions[{k}] at ({float(regions[k, 0])!r}, {float(regions[k, 1])!r})" for k in lost
+        )
         warnings.warn(
             f"{shown} lie(s) outside the domain or in a hole and mark nothing", stacklevel=4
         )

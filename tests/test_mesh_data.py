@@ -1,0 +1,416 @@
+"""Markers, attributes, regions, provenance, boundary facets, quality and second-order meshes
+(pydelaunay.mesh_data), checked by their definitions and against Triangle."""
+
+from __future__ import annotations
+
+import copy
+import pickle
+import warnings
+
+import numpy as np
+import pytest
+import triangle
+from hypothesis import given, settings
+from matplotlib.tri import Triangulation
+from scipy.interpolate import LinearNDInterpolator
+
+import pydelaunay as pdl
+from cdt_helpers import pslg, regular_polygon, square, star_polygons
+from pydelaunay import NO_INDEX, PointKind
+
+# An L-shaped plate with a square hole, markers 1..6 on its outer sides and 7 on the hole.
+L_OUTER = np.array([[0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]], dtype=float)
+L_HOLE = square(0.3, 0.6)
+
+
+def l_plate() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    points, segments = pslg([L_OUTER, L_HOLE])
+    markers = np.array([1, 2, 3, 4, 5, 6, 7, 7, 7, 7], dtype=np.int32)
+    return points, segments, markers
+
+
+def l_mesh(**refine: float) -> pdl.ConstrainedDelaunay:
+    points, segments, markers = l_plate()
+    cdt = pdl.ConstrainedDelaunay(
+        points,
+        segments,
+        holes=[[0.45, 0.45]],
+        segment_markers=markers,
+        point_attributes=points[:, 0] + 2 * points[:, 1],
+    )
+    return cdt.refine(**refine) if refine else cdt
+
+
+def on_which_segment(points: np.ndarray, segments: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """For each p, the lowest input segment within 1e-12 (relative) of it, or -1."""
+    a, b = points[segments[:, 0]], points[segments[:, 1]]
+    d = b - a
+    t = np.einsum("qsk,sk->qs", p[:, None, :] - a[None], d) / np.einsum("sk,sk->s", d, d)
+    closest = a[None] + np.clip(t, 0, 1)[..., None] * d[None]
+    dist = np.linalg.norm(p[:, None, :] - closest, axis=2)
+    near = dist <= 1e-12 * np.linalg.norm(d, axis=1)[None]
+    return np.where(near.any(axis=1), near.argmax(axis=1), -1)
+
+
+# -- markers ------------------------------------------------------------------------------------
+
+
+def test_markers_agree_with_triangle_on_a_plate_with_a_hole() -> None:
+    points, segments, markers = l_plate()
+    cdt = pdl.ConstrainedDelaunay(points, segments, holes=[[0.45, 0.45]], segment_markers=markers)
+    ref = triangle.triangulate(
+        dict(vertices=points, segments=segments, segment_markers=markers, holes=[[0.45, 0.45]]),
+        "pe",
+    )
+    # No Steiner points: the same points in the same rows.
+    np.testing.assert_array_equal(ref["vertices"], cdt.points)
+    np.testing.assert_array_equal(ref["vertex_markers"].ravel(), cdt.point_markers)
+    theirs = dict(
+        zip(map(tuple, np.sort(ref["edges"], axis=1).tolist()), ref["edge_markers"].ravel())
+    )
+    ours = dict(zip(map(tuple, cdt.edges.tolist()), cdt.edge_markers.tolist()))
+    assert ours == theirs
+
+
+def test_refined_markers_agree_with_triangle_segment_by_segment() -> None:
+    """After refinement the Steiner points differ; what must agree is the rule: every point and
+    edge on input segment s carries its marker, boundary-only edges 1, inside 0."""
+    points, segments, markers = l_plate()
+    mesh = l_mesh(min_angle=20, max_area=0.01)
+    ref = triangle.triangulate(
+        dict(vertices=points, segments=segments, segment_markers=markers, holes=[[0.45, 0.45]]),
+        "pq20a0.01e",
+    )
+    for pts, edges, edge_markers, point_markers in (
+        (mesh.points, mesh.edges, mesh.edge_markers, mesh.point_markers),
+        (ref["vertices"], ref["edges"], ref["edge_markers"].ravel(), ref["vertex_markers"].ravel()),
+    ):
+        seg = on_which_segment(points, segments, 0.5 * (pts[edges[:, 0]] + pts[edges[:, 1]]))
+        expected = np.where(seg >= 0, markers[seg], 0)
+        np.testing.assert_array_equal(edge_markers, expected)
+        # Points on one segment (not corners, where two meet) carry its marker.
+        seg = on_which_segment(points, segments, pts)
+        single = (seg >= 0) & (np.arange(len(pts)) >= len(points))
+        np.testing.assert_array_equal(point_markers[single], markers[seg[single]])
+        assert (point_markers[seg < 0] == 0).all()
+
+
+def test_a_hull_domain_marks_its_boundary_one_as_triangle_does() -> None:
+    rng = np.random.default_rng(3)
+    points = rng.random((40, 2))
+    cdt = pdl.ConstrainedDelaunay(points)
+    ref = triangle.triangulate(dict(vertices=points), "e")
+    np.testing.assert_array_equal(ref["vertex_markers"].ravel(), cdt.point_markers)
+    theirs = dict(
+        zip(map(tuple, np.sort(ref["edges"], axis=1).tolist()), ref["edge_markers"].ravel())
+    )
+    assert dict(zip(map(tuple, cdt.edges.tolist()), cdt.edge_markers.tolist())) == theirs
+
+
+def test_an_input_points_own_marker_wins_and_corners_take_the_lowest_segments() -> None:
+    points = square(0, 1)
+    segments = [[0, 1], [1, 2], [2, 3], [3, 0]]
+    cdt = pdl.ConstrainedDelaunay(
+        points, segments, vertex_markers=[9, 0, 0, 0], segment_markers=[2, 5, 3, 4]
+    )
+    # Corner 0 keeps 9; 1 is on segments 0 and 1 (markers 2, 5); 2 on 1 and 2; 3 on 2 and 3.
+    assert cdt.point_markers.tolist() == [9, 2, 5, 3]
+
+
+def test_the_constraint_source_trap_is_gone() -> None:
+    """Refining a hull domain constrains its hull edges: they lie on no input segment. Indexing
+    the segment markers with constraint_source used to read the last marker there (-1)."""
+    rng = np.random.default_rng(0)
+    points = np.concatenate([square(0, 1), rng.random((20, 2)) * 0.5 + 0.25])
+    segment_markers = np.array([5, 6])
+    mesh = pdl.ConstrainedDelaunay(
+        points, [[4, 5], [6, 7]], segment_markers=segment_markers
+    ).refine(max_area=0.01)
+    hull = mesh.constraint_source == NO_INDEX
+    assert hull.any()
+    with pytest.raises(IndexError):
+        segment_markers[mesh.constraint_source]
+    # What to use instead: edge markers give the hull edges Triangle's 1.
+    at = {tuple(e): m for e, m in zip(mesh.edges.tolist(), mesh.edge_markers.tolist())}
+    assert {at[tuple(e)] for e in mesh.constraint_edges[hull].tolist()} == {1}
+    inner = ~hull
+    assert [at[tuple(e)] for e in mesh.constraint_edges[inner].tolist()] == segment_markers[
+        mesh.constraint_source[inner]
+    ].tolist()
+    assert (mesh.point_segment[mesh.point_kind == PointKind.HULL] == NO_INDEX).all()
+
+
+def test_ring_markers_of_a_polygon() -> None:
+    shapely = pytest.importorskip("shapely")
+    polygon = shapely.Polygon(L_OUTER, [L_HOLE])
+    by_default = pdl.triangulate_polygon(polygon).refine(max_area=0.02)
+    given_ = pdl.triangulate_polygon(polygon, ring_markers=[10, 20]).refine(max_area=0.02)
+    for mesh, (outer, hole) in ((by_default, (1, 2)), (given_, (10, 20))):
+        facets = mesh.boundary_edges
+        mid = 0.5 * (mesh.points[facets.edges[:, 0]] + mesh.points[facets.edges[:, 1]])
+        in_hole = (mid >= 0.3 - 1e-12).all(axis=1) & (mid <= 0.6 + 1e-12).all(axis=1)
+        assert set(facets.markers[in_hole].tolist()) == {hole}
+        assert set(facets.markers[~in_hole].tolist()) == {outer}
+    with pytest.raises(ValueError, match=r"ring_markers must have shape \(2,\)"):
+        pdl.triangulate_polygon(polygon, ring_markers=[1, 2, 3])
+
+
+# -- provenance and attributes ------------------------------------------------------------------
+
+
+def test_a_crossing_is_reported_with_its_lowest_segment_and_parameter() -> None:
+    points = [[0, 0], [4, 0], [4, 4], [0, 4]]
+    cdt = pdl.ConstrainedDelaunay(points, [[0, 2], [1, 3]], point_attributes=[0, 1, 2, 3])
+    assert cdt.point_kind.tolist() == [PointKind.INPUT] * 4 + [PointKind.CROSSING]
+    assert cdt.point_segment[4] == 0 and cdt.point_parameter[4] == 0.5
+    assert (cdt.point_segment[:4] == NO_INDEX).all() and np.isnan(cdt.point_parameter[:4]).all()
+    # Along segment 0, halfway from attribute 0 to 2.
+    assert cdt.point_attributes[4, 0] == 1.0
+
+
+@settings(max_examples=20, deadline=None)
+@given(star_polygons())
+def test_added_points_on_segments_lie_on_them_and_carry_their_marker(polygon) -> None:
+    outer, hole = polygon
+    points, segments = pslg([outer, hole])
+    markers = np.arange(10, 10 + len(segments))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # sharp star corners: refinement near them is best effort
+        mesh = pdl.ConstrainedDelaunay(
+            points, segments, holes=[[0.0, 0.0]], segment_markers=markers
+        ).refine(max_area=0.05, max_points=20_000)
+    on = np.flatnonzero(mesh.point_kind == PointKind.SEGMENT)
+    seg = mesh.point_segment[on]
+    a, b = points[segments[seg, 0]], points[segments[seg, 1]]
+    t = mesh.point_parameter[on]
+    assert ((t > 0) & (t < 1)).all()
+    p = mesh.points[on]
+    scale = np.linalg.norm(b - a, axis=1)
+    assert (np.linalg.norm(a + t[:, None] * (b - a) - p, axis=1) <= 1e-12 * scale).all()
+    # Where doubles can hold the point exactly (a midpoint of an axis-parallel segment), orient2d
+    # says it is on the segment.
+    exact = pdl.orient2d(a, b, p) == 0
+    axis = (a[:, 0] == b[:, 0]) | (a[:, 1] == b[:, 1])
+    assert exact[axis].all()
+    np.testing.assert_array_equal(mesh.point_markers[on], markers[seg])
+    assert (mesh.point_markers[mesh.point_kind == PointKind.INTERIOR] == 0).all()
+    # Every constraint piece lies on the segment its source names.
+    src = mesh.constraint_source
+    mid = mesh.points[mesh.constraint_edges].mean(axis=1)
+    np.testing.assert_array_equal(on_which_segment(points, segments, mid), src)
+
+
+def test_added_points_interpolate_a_linear_field_exactly() -> None:
+    rng = np.random.default_rng(1)
+    points = np.concatenate([square(0, 1), rng.random((30, 2))])
+    field = np.stack([3 * points[:, 0] - points[:, 1] + 2, points[:, 1]], axis=1)
+    segments = [[0, 1], [1, 2], [2, 3], [3, 0], [4, 5]]
+    mesh = pdl.ConstrainedDelaunay(points, segments, point_attributes=field).refine(max_area=0.002)
+    assert mesh.npoints > 3 * len(points)
+    p = mesh.points
+    expected = np.stack([3 * p[:, 0] - p[:, 1] + 2, p[:, 1]], axis=1)
+    np.testing.assert_allclose(mesh.point_attributes, expected, rtol=0, atol=1e-12)
+
+
+def test_attributes_of_added_points_are_the_input_triangulations_interpolation() -> None:
+    rng = np.random.default_rng(2)
+    points = rng.random((60, 2))
+    values = np.sin(5 * points[:, 0]) * np.cos(3 * points[:, 1])
+    mesh = pdl.ConstrainedDelaunay(points, point_attributes=values).refine(max_area=0.003)
+    # No segments, general position: the input triangulation is scipy's Delaunay.
+    expected = LinearNDInterpolator(points, values)(mesh.points)
+    inside = np.isfinite(expected)
+    assert inside.mean() > 0.9
+    np.testing.assert_allclose(mesh.point_attributes[inside, 0], expected[inside], atol=1e-12)
+    np.testing.assert_array_equal(mesh.point_attributes[: len(points), 0], values)
+
+
+def test_point_kinds_partition_the_points() -> None:
+    mesh = l_mesh(min_angle=20, max_area=0.01)
+    kind = mesh.point_kind
+    assert (kind[: len(l_plate()[0])] == PointKind.INPUT).all()
+    assert set(np.unique(kind).tolist()) == {PointKind.INPUT, PointKind.SEGMENT, PointKind.INTERIOR}
+    free = kind == PointKind.INTERIOR
+    # An interior point is on no constraint piece.
+    assert not np.isin(np.flatnonzero(free), mesh.constraint_edges).any()
+
+
+# -- boundary facets -------------------------------------------------------------------------------
+
+
+def test_boundary_edges_are_the_domain_boundary_and_the_constraint_pieces() -> None:
+    points, segments, markers = l_plate()
+    extra = np.array([[1.5, 0.2], [1.5, 0.8], [0.2, 1.5], [0.8, 1.5]])
+    inner = np.array([[10, 11], [12, 13]]) + 0
+    all_points = np.concatenate([points, extra])
+    all_segments = np.concatenate([segments, inner])
+    mesh = pdl.ConstrainedDelaunay(
+        all_points,
+        all_segments,
+        holes=[[0.45, 0.45]],
+        segment_markers=np.concatenate([markers, [40, 41]]),
+    ).refine(max_area=0.01)
+    facets = mesh.boundary_edges
+    simplices, neighbors = mesh.simplices, mesh.neighbors
+    pieces = {tuple(e) for e in mesh.constraint_edges.tolist()}
+    boundary = set()
+    for t, i in zip(*np.nonzero(neighbors == -1)):
+        boundary.add(tuple(sorted((simplices[t, (i + 1) % 3], simplices[t, (i + 2) % 3]))))
+    assert {tuple(e) for e in facets.edges.tolist()} == pieces | boundary
+    assert len(facets) == len(pieces | boundary)
+    for f in range(len(facets)):
+        for col in (0, 1):
+            t, side = facets.triangles[f, col], facets.sides[f, col]
+            if t == NO_INDEX:
+                assert col == 1 and facets.on_boundary[f]
+                continue
+            corners = set(simplices[t].tolist()) - {simplices[t, side]}
+            assert corners == set(facets.edges[f].tolist())
+    assert set(facets.markers[~facets.on_boundary].tolist()) == {40, 41}
+    assert set(facets.source[~facets.on_boundary].tolist()) == {10, 11}
+    assert facets.on_boundary.sum() == len(boundary)
+
+
+# -- regions -------------------------------------------------------------------------------------
+
+
+def two_rooms() -> tuple[np.ndarray, np.ndarray]:
+    points = np.array([[0, 0], [2, 0], [2, 1], [0, 1], [1, 0], [1, 1]], dtype=float)
+    segments = np.array([[0, 4], [4, 1], [1, 2], [2, 5], [5, 3], [3, 0], [4, 5]])
+    return points, segments
+
+
+def test_region_attributes_agree_with_triangle() -> None:
+    points, segments = two_rooms()
+    regions = [(0.5, 0.5, 3.0, 0.01), (1.5, 0.5, 8.0, 0.05)]
+    mesh = pdl.ConstrainedDelaunay(points, segments, regions=regions).refine(min_angle=20)
+    ref = triangle.triangulate(dict(vertices=points, segments=segments, regions=regions), "pq20aA")
+    finder = Triangulation(ref["vertices"][:, 0], ref["vertices"][:, 1], ref["triangles"])
+    centroids = mesh.points[mesh.simplices].mean(axis=1)
+    theirs = ref["triangle_attributes"].ravel()[finder.get_trifinder()(*centroids.T)]
+    np.testing.assert_array_equal(mesh.triangle_attributes, theirs)
+    left = centroids[:, 0] < 1
+    assert set(mesh.triangle_attributes[left].tolist()) == {3.0}
+
+
+def test_unseeded_regions_get_zero_and_a_seed_in_a_hole_warns() -> None:
+    points, segments = two_rooms()
+    with pytest.warns(UserWarning, match=r"regions\[1\] at \(5\.0, 5\.0\) lie\(s\) outside"):
+        cdt = pdl.ConstrainedDelaunay(points, segments, regions=[(0.5, 0.5, 2), (5, 5, 1)])
+    right = cdt.points[cdt.simplices].mean(axis=1)[:, 0] > 1
+    assert (cdt.triangle_attributes[right] == 0).all()
+    assert (cdt.triangle_attributes[~right] == 2).all()
+
+
+def test_two_seeds_that_disagree_in_one_region_are_an_error() -> None:
+    points, segments = two_rooms()
+    with pytest.raises(ValueError, match=r"regions\[0\] and regions\[2\] lie in one region"):
+        pdl.ConstrainedDelaunay(
+            points, segments, regions=[(0.5, 0.5, 2), (1.5, 0.5, 2), (0.2, 0.2, 3)]
+        )
+    # Agreeing seeds are fine.
+    pdl.ConstrainedDelaunay(points, segments, regions=[(0.5, 0.5, 2), (0.2, 0.2, 2)])
+
+
+def test_a_region_seed_on_a_segment_is_an_error() -> None:
+    points, segments = two_rooms()
+    with pytest.raises(ValueError, match=r"regions\[0\] at \(1\.0, 0\.5\) lies on segment 6"):
+        pdl.ConstrainedDelaunay(points, segments, regions=[(1.0, 0.5, 2)])
+
+
+# -- quality and second order -------------------------------------------------------------------
+
+
+def test_radius_edge_ratio_is_one_over_twice_the_sine_of_the_smallest_angle() -> None:
+    mesh = l_mesh(min_angle=20, max_area=0.01)
+    ratio = mesh.radius_edge_ratio
+    expected = 1 / (2 * np.sin(np.radians(mesh.angles.min(axis=1))))
+    np.testing.assert_allclose(ratio, expected, rtol=1e-9)
+    eq = pdl.ConstrainedDelaunay(regular_polygon(3))
+    np.testing.assert_allclose(eq.radius_edge_ratio, [1 / np.sqrt(3)])
+
+
+def test_the_quadratic_mesh_puts_midside_nodes_on_edges_with_their_markers() -> None:
+    mesh = l_mesh(max_area=0.05)
+    quad = mesh.quadratic()
+    n = mesh.npoints
+    assert quad.triangles.shape == (mesh.nsimplex, 6)
+    np.testing.assert_array_equal(quad.triangles[:, :3], mesh.simplices)
+    np.testing.assert_array_equal(quad.points[:n], mesh.points)
+    for node, (i, j) in zip((3, 4, 5), ((0, 1), (1, 2), (2, 0))):
+        mid = 0.5 * (mesh.points[mesh.simplices[:, i]] + mesh.points[mesh.simplices[:, j]])
+        np.testing.assert_array_equal(quad.points[quad.triangles[:, node]], mid)
+    # Each edge has one midside node, shared by its two triangles.
+    assert len(np.unique(quad.triangles[:, 3:])) == len(mesh.edges) == len(quad.points) - n
+    edge_row = {tuple(e): k for k, e in enumerate(mesh.edges.tolist())}
+    for f, e in enumerate(mesh.boundary_edges.edges.tolist()):
+        assert quad.point_markers[n + edge_row[tuple(e)]] == mesh.boundary_edges.markers[f]
+    np.testing.assert_allclose(
+        quad.point_attributes[n:, 0], quad.points[n:, 0] + 2 * quad.points[n:, 1], atol=1e-12
+    )
+
+
+# -- pickling and copies ----------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("clone", [pickle.loads, copy.copy, copy.deepcopy])
+def test_pickles_and_copies_keep_rows_markers_and_attributes(clone) -> None:
+    points, segments = two_rooms()
+    mesh = pdl.ConstrainedDelaunay(
+        points,
+        segments,
+        segment_markers=np.arange(1, 8),
+        point_attributes=points,
+        regions=[(0.5, 0.5, 3.0, 0.01)],
+    ).refine(min_angle=20, max_area=0.02)
+    again = clone(pickle.dumps(mesh)) if clone is pickle.loads else clone(mesh)
+    for name in (
+        "points",
+        "simplices",
+        "point_markers",
+        "point_attributes",
+        "point_kind",
+        "edges",
+        "edge_markers",
+        "triangle_attributes",
+        "constraint_source",
+    ):
+        np.testing.assert_array_equal(getattr(again, name), getattr(mesh, name), err_msg=name)
+
+
+# -- bad input ----------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "error", "message"),
+    [
+        ({"vertex_markers": [1, 2]}, ValueError, r"vertex_markers must have shape \(6,\)"),
+        ({"vertex_markers": np.ones(6) * 0.5}, ValueError, "vertex_markers must hold integer"),
+        ({"vertex_markers": np.ones(6, bool)}, TypeError, "vertex_markers must hold integer"),
+        ({"segment_markers": [1] * 6}, ValueError, r"segment_markers must have shape \(7,\)"),
+        ({"segment_markers": [2**40] * 7}, ValueError, "segment_markers has a marker beyond"),
+        ({"point_attributes": np.ones((5, 2))}, ValueError, r"point_attributes must have shape"),
+        ({"point_attributes": [0, 1, np.nan, 0, 0, 0]}, ValueError, "non-finite value.*row 2"),
+        ({"point_attributes": ["a"] * 6}, TypeError, "point_attributes must hold real"),
+        ({"regions": [(0.5, 0.5)]}, ValueError, "regions rows must be"),
+        ({"regions": [(0.5, np.inf, 1)]}, ValueError, "regions has a non-finite seed"),
+        ({"regions": [(0.5, 0.5, 1, 0)]}, ValueError, "max_area that is not positive"),
+        ({"regions": [(0.5, 0.5, "x")]}, TypeError, "regions must hold real numbers"),
+    ],
+)
+def test_bad_markers_attributes_and_regions_are_refused(kwargs, error, message) -> None:
+    points, segments = two_rooms()
+    with pytest.raises(error, match=message):
+        pdl.ConstrainedDelaunay(points, segments, **kwargs)
+
+
+def test_a_tampered_marks_state_is_refused() -> None:
+    points, segments = two_rooms()
+    state = pdl.ConstrainedDelaunay(points, segments, segment_markers=np.arange(7)).__getstate__()
+    state["marks"] = {**state["marks"], "segment_markers": [1, 2]}
+    clone = object.__new__(pdl.ConstrainedDelaunay)
+    with pytest.raises(ValueError, match=r"segment_markers must have shape \(7,\)"):
+        clone.__setstate__(state)
+    state["marks"] = {**state["marks"], "points": [[9.0, 9.0]]}
+    with pytest.raises(ValueError, match="marks.points must be the first points"):
+        clone.__setstate__(state)
