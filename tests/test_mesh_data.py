@@ -52,6 +52,11 @@ def on_which_segment(points: np.ndarray, segments: np.ndarray, p: np.ndarray) ->
     return np.where(near.any(axis=1), near.argmax(axis=1), -1)
 
 
+def edge_marker_map(edges: np.ndarray, markers: np.ndarray) -> dict[tuple[int, int], int]:
+    """{(lower, higher): marker} of undirected edges."""
+    return dict(zip(map(tuple, np.sort(edges, axis=1).tolist()), np.ravel(markers).tolist()))
+
+
 # -- markers ------------------------------------------------------------------------------------
 
 
@@ -412,5 +417,5 @@ def test_a_tampered_marks_state_is_refused() -> None:
     with pytest.raises(ValueError, match=r"segment_markers must have shape \(7,\)"):
         clone.__setstate__(state)
     state["marks"] = {**state["marks"], "points": [[9.0, 9.0]]}
-    with pytest.raises(ValueError, match="marks.points must be the first points"):
+    with pytest.raises(ValueError, match=r"marks\.points must be the first points"):
         clone.__setstate__(state)
