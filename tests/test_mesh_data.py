@@ -261,7 +261,14 @@ def test_boundary_edges_are_the_domain_boundary_and_the_constraint_pieces() -> N
     boundary = set()
     for t, i in zip(*np.nonzero(neighbors == -1)):
         boundary.add(tuple(sorted((simplices[t, (i + 1) % 3], simplices[t, (i + 2) % 3]))))
-    assert {tuple(e) for e in facets.edges.tolist()} == pieces | boundary
+    assert {tuple(sorted(e)) for e in facets.edges.tolist()} == pieces | boundary
+    # Each runs with its first triangle on the left.
+    t0 = facets.triangles[:, 0]
+    apex = simplices[t0, facets.sides[:, 0]]
+    left = pdl.orient2d(
+        mesh.points[facets.edges[:, 0]], mesh.points[facets.edges[:, 1]], mesh.points[apex]
+    )
+    assert (left > 0).all()
     assert len(facets) == len(pieces | boundary)
     for f in range(len(facets)):
         for col in (0, 1):
@@ -349,7 +356,7 @@ def test_the_quadratic_mesh_puts_midside_nodes_on_edges_with_their_markers() -> 
     assert len(np.unique(quad.triangles[:, 3:])) == len(mesh.edges) == len(quad.points) - n
     edge_row = {tuple(e): k for k, e in enumerate(mesh.edges.tolist())}
     for f, e in enumerate(mesh.boundary_edges.edges.tolist()):
-        assert quad.point_markers[n + edge_row[tuple(e)]] == mesh.boundary_edges.markers[f]
+        assert quad.point_markers[n + edge_row[tuple(sorted(e))]] == mesh.boundary_edges.markers[f]
     np.testing.assert_allclose(
         quad.point_attributes[n:, 0], quad.points[n:, 0] + 2 * quad.points[n:, 1], atol=1e-12
     )

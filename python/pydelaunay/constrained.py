@@ -674,14 +674,17 @@ class ConstrainedDelaunay:
         (:class:`~pydelaunay.QuadraticMesh`, Triangle's ``-o2``)."""
         return self._cached("quadratic", lambda: mesh_data.quadratic(self))
 
-    def to_meshio(self, quadratic: bool = False) -> Any:
+    def to_meshio(self, quadratic: bool = False, cell_sets: bool = False) -> Any:
         """A ``meshio.Mesh`` (needs the ``[io]`` extra) of the triangles (``triangle6`` when
         ``quadratic``) and the boundary edges as ``line`` cells (``line3``), with Gmsh's
         ``gmsh:physical`` (triangle attributes, edge markers) and ``gmsh:geometrical``
-        (regions, input segments) cell data and the point markers and attributes."""
+        (regions, input segments) cell data and the point markers and attributes; with
+        ``cell_sets``, sets named ``"boundary:<marker>"`` and ``"region:<attribute>"`` too
+        (scikit-fem's ``MeshTri.from_meshio`` makes them ``mesh.boundaries``). See
+        :mod:`pydelaunay.mesh_files`."""
         from .mesh_files import to_meshio
 
-        return to_meshio(self, quadratic)
+        return to_meshio(self, quadratic, cell_sets)
 
     def plot(self, ax: Any = None, **kwargs: Any) -> Any:
         """Draw the mesh with its constrained edges emphasised (matplotlib)."""

@@ -97,12 +97,12 @@ class BoundaryEdges:
     """The facets a solver needs: the domain's boundary edges and the constrained edges
     inside it, each once.
 
-    ``edges[f]`` joins two points (lower index first); ``triangles[f]`` holds the one or two
-    triangles it borders (:data:`NO_INDEX` in the second column on the boundary) and
-    ``sides[f]`` the local side in each (the edge is opposite ``simplices[t, side]``), the
-    first triangle the one on the edge's left when walking from ``edges[f, 0]`` where there are
-    two... or the only one. ``source`` is the input segment (:data:`NO_INDEX` for hull edges),
-    ``markers`` the edge marker, ``on_boundary`` whether the edge bounds the domain.
+    ``triangles[f]`` holds the one or two triangles the edge borders (the lower row first;
+    :data:`NO_INDEX` in the second column on the boundary) and ``sides[f]`` the local side in
+    each (the edge is opposite ``simplices[t, side]``). ``edges[f]`` runs with the first
+    triangle on its left: around the domain's boundary counter-clockwise, outward normal on
+    the right. ``source`` is the input segment (:data:`NO_INDEX` for hull edges), ``markers``
+    the edge marker, ``on_boundary`` whether the edge bounds the domain.
     """
 
     edges: IndexArray
@@ -202,6 +202,7 @@ def boundary_edges(cdt: ConstrainedDelaunay) -> BoundaryEdges:
     triangles[:, 0], local[:, 0] = t[first], i[first]
     two = count == 2
     triangles[two, 1], local[two, 1] = t[first[two] + 1], i[first[two] + 1]
+    ends = half_edges(cdt.simplices)[triangles[:, 0], local[:, 0]]
     piece = _piece_rows(cdt, edges[rows])
     raw = cdt._raw_constraint_source()
     source = np.full(len(rows), NO_INDEX, dtype=np.int32)
@@ -209,7 +210,7 @@ def boundary_edges(cdt: ConstrainedDelaunay) -> BoundaryEdges:
     source[has] = raw[piece[has]]
     source[source < 0] = NO_INDEX
     return BoundaryEdges(
-        _frozen(edges[rows]),
+        _frozen(np.ascontiguousarray(ends, dtype=np.int32)),
         _frozen(markers[rows]),
         _frozen(source),
         _frozen(triangles),
