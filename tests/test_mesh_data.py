@@ -426,3 +426,38 @@ def test_a_tampered_marks_state_is_refused() -> None:
     state["marks"] = {**state["marks"], "points": [[9.0, 9.0]]}
     with pytest.raises(ValueError, match=r"marks\.points must be the first points"):
         clone.__setstate__(state)
+
+
+# -- polygon batches ---------------------------------------------------------------------------
+
+
+def test_each_polygon_of_a_batch_carries_its_ring_markers() -> None:
+    polygons = [L_OUTER, (L_OUTER, [L_HOLE])]
+    batch = pdl.triangulate_many_polygons(polygons, max_area=0.02, ring_markers=[[3], [4, 9]])
+    for k, markers in enumerate(([3], [4, 9])):
+        exterior, holes = (polygons[k], []) if k == 0 else polygons[k]
+        alone = pdl.triangulate_polygon(exterior, holes, ring_markers=markers).refine(max_area=0.02)
+        member = batch[k]
+        np.testing.assert_array_equal(member.simplices, alone.simplices)
+        for name in ("point_markers", "edge_markers", "point_kind"):
+            np.testing.assert_array_equal(getattr(member, name), getattr(alone, name), name)
+        np.testing.assert_array_equal(member.boundary_edges.markers, alone.boundary_edges.markers)
+    again = pickle.loads(pickle.dumps(batch))
+    np.testing.assert_array_equal(again[1].edge_markers, batch[1].edge_markers)
+    # By default ring r gets r + 1, as for triangulate_polygon.
+    default = pdl.triangulate_many_polygons(polygons)
+    np.testing.assert_array_equal(
+        default[1].edge_markers, pdl.triangulate_polygon(L_OUTER, [L_HOLE]).edge_markers
+    )
+
+
+def test_ring_markers_of_a_batch_are_checked() -> None:
+    with pytest.raises(ValueError, match=r"ring_markers must have one entry per polygon \(2\)"):
+        pdl.triangulate_many_polygons([L_OUTER, L_OUTER], ring_markers=[[1]])
+    with pytest.raises(ValueError, match=r"ring_markers\[1\] must have shape \(2,\)"):
+        pdl.triangulate_many_polygons([L_OUTER, (L_OUTER, [L_HOLE])], ring_markers=[[1], [2]])
+    state = pdl.triangulate_many_polygons([L_OUTER]).__getstate__()
+    state["segment_markers"] = state["segment_markers"][:-1]
+    clone = object.__new__(pdl.PolygonBatch)
+    with pytest.raises(ValueError, match="segment_markers has 5 entries, for 6 segments"):
+        clone.__setstate__(state)

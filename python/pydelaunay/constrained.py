@@ -295,6 +295,7 @@ class ConstrainedDelaunay:
         points: NDArray[np.float64],
         segments: IndexArray,
         options: _core.ConstrainedOptions,
+        marks: mesh_data.MeshInput | None = None,
     ) -> ConstrainedDelaunay:
         """The pipeline's triangulation of checked input, without the constructor's warnings."""
         out = object.__new__(cls)
@@ -302,6 +303,7 @@ class ConstrainedDelaunay:
             _core.triangulate_constrained(points, segments, options),
             options,
             (points, segments, None),
+            marks=marks,
         )
         return out
 

@@ -320,8 +320,20 @@ def use_constrained(d: Draw, cdt: pdl.ConstrainedDelaunay) -> None:
         "areas",
         "angles",
         "smallest_angle",
+        "point_markers",
+        "point_attributes",
+        "point_kind",
+        "point_segment",
+        "point_parameter",
+        "edges",
+        "edge_markers",
+        "boundary_edges",
+        "triangle_attributes",
+        "radius_edge_ratio",
     ):
         getattr(cdt, name)
+    if d.bool():
+        cdt.quadratic()
     repr(cdt)
     step = d.int(0, 4)
     if step == 0:
@@ -452,7 +464,19 @@ def fuzz_constrained(d: Draw) -> None:
         kwargs["domain"] = d.pick((None, "hull", "enclosed", "nesting", "all", 0))
     if d.bool():
         kwargs["on_intersection"] = d.pick(("split", "raise", "ignore", None))
-    cdt = pdl.ConstrainedDelaunay(points, d.segments(n), **kwargs)
+    segments = d.segments(n)
+    s = len(segments) if hasattr(segments, "__len__") else 0
+    if d.bool():
+        kwargs["vertex_markers"] = d.pick((None, np.arange(n), [1], np.ones(n) * 0.5, "m"))
+    if d.bool():
+        kwargs["segment_markers"] = d.pick((None, np.arange(s) - 3, [2**40] * s, [True] * s))
+    if d.bool():
+        kwargs["point_attributes"] = d.pick((None, d.floats(n, 1), d.floats(n, 3), d.floats(1)))
+    if d.bool():
+        kwargs["regions"] = d.pick(
+            (None, [(0.5, 0.5, 1.0, 0.1)], [(d.scalar(), d.scalar(), d.scalar(), d.scalar())])
+        )
+    cdt = pdl.ConstrainedDelaunay(points, segments, **kwargs)
     use_constrained(d, cdt)
 
 

@@ -11,9 +11,9 @@ from numpy.typing import NDArray
 
 from .. import _core
 from .._arrays import OffsetArray
-from .._polygons import pack_rings, polygon_parts
+from .._polygons import PackedRings, pack_rings, polygon_parts
 from .._progress import Progress, ProgressArg, on_main_thread
-from .._validation import as_flags, as_index_array, as_offsets, state_field
+from .._validation import as_flags, as_index_array, as_markers, as_offsets, state_field
 from ..constrained import (
     ConstrainedDelaunay,
     _GivenArrays,
@@ -23,6 +23,7 @@ from ..constrained import (
     _refinement,
     _warn_above_guarantee,
 )
+from ..mesh_data import MeshInput
 from ._base import _Batch, _checked_vertex_of_point, _core_errors
 from ._packing import Errors, _check_errors_arg, _Packed, _workers
 
@@ -70,12 +71,14 @@ class PolygonBatch(_Batch):
         "refinement_complete",
         "input_segments",
         "segment_offsets",
+        "segment_markers",
     )
     _offsets_of: ClassVar[dict[str, str]] = {
         **_Batch._offsets_of,
         "is_constrained": "simplex_offsets",
         "vertex_of_point": "input_offsets",
         "input_segments": "segment_offsets",
+        "segment_markers": "segment_offsets",
     }
     is_constrained: NDArray[np.bool_]
     input_offsets: OffsetArray
@@ -84,6 +87,9 @@ class PolygonBatch(_Batch):
     #: points, what ``batch[k]`` triangulates again when it needs more than the arrays.
     input_segments: NDArray[np.int32]
     segment_offsets: OffsetArray
+    #: The marker of each ring segment (its ring's, see ``ring_markers``), with
+    #: ``segment_offsets``: each polygon's ``segment_markers``.
+    segment_markers: NDArray[np.int32]
     _options: _core.ConstrainedOptions
 
     @overload
@@ -102,6 +108,7 @@ class PolygonBatch(_Batch):
             : self.input_offsets[k + 1] - self.input_offsets[k]
         ]
         segments = self._rows("input_segments", self.segment_offsets, k)
+        markers = self._rows("segment_markers", self.segment_offsets, k)
         options = self._options
         return PolygonMesh._from_arrays(
             self._rows("points", self.point_offsets, k),
@@ -110,9 +117,7 @@ class PolygonBatch(_Batch):
             is_constrained,
             vertex_of_point=self._rows("vertex_of_point", self.input_offsets, k),
             refinement_complete=bool(self.refinement_complete[k]),
-            rebuild=lambda: ConstrainedDelaunay._built(
-                np.ascontiguousarray(ring_points), np.ascontiguousarray(segments), options
-            ),
+            rebuild=lambda: _rebuilt(ring_points, segments, markers, options),
         )
 
     def _slice(self, s: slice) -> PolygonBatch:
@@ -158,11 +163,17 @@ class PolygonBatch(_Batch):
             raise ValueError(
                 f"input_segments has a zero-length segment at row {int(np.argmax(same))}"
             )
+        markers = as_index_array(arrays["segment_markers"], "segment_markers", None, low=None)
+        if len(markers) != len(segments):
+            raise ValueError(
+                f"segment_markers has {len(markers)} entries, for {len(segments)} segments"
+            )
         return {
             **out,
             "input_offsets": input_offsets,
             "input_segments": segments,
             "segment_offsets": segment_offsets,
+            "segment_markers": markers,
         }
 
     def __setstate__(self, state: dict[str, Any]) -> None:
@@ -175,6 +186,40 @@ class PolygonBatch(_Batch):
             f"PolygonBatch(polygons={len(self)}, npoints={len(self.points)}, "
             f"nsimplex={len(self.simplices)}, errors={len(self.errors)})"
         )
+
+
+def _rebuilt(
+    points: NDArray[np.float64],
+    segments: NDArray[np.int32],
+    markers: NDArray[np.int32],
+    options: _core.ConstrainedOptions,
+) -> ConstrainedDelaunay:
+    """Polygon k of a batch, triangulated again, with its segments' markers."""
+    points, segments = np.ascontiguousarray(points), np.ascontiguousarray(segments)
+    marks = MeshInput.checked(points, segments, segment_markers=markers)
+    return ConstrainedDelaunay._built(points, segments, options, marks)
+
+
+def _ring_markers(rings: PackedRings, ring_markers: Any) -> NDArray[np.int32]:
+    """Each ring segment's marker: ``ring_markers[k][r]`` for ring r of polygon k, or r + 1."""
+    sizes = np.diff(rings.offsets)
+    first = rings.segment_ring[rings.offsets[:-1][sizes > 0]]
+    local = rings.segment_ring - np.repeat(first, sizes[sizes > 0])
+    if ring_markers is None:
+        return (local + 1).astype(np.int32)
+    given = list(ring_markers)
+    if len(given) != len(rings.offsets) - 1:
+        raise ValueError(
+            f"ring_markers must have one entry per polygon ({len(rings.offsets) - 1}), "
+            f"got {len(given)}"
+        )
+    out = np.empty(len(local), dtype=np.int32)
+    for k, markers in enumerate(given):
+        lo, hi = rings.offsets[k], rings.offsets[k + 1]
+        count = int(local[lo:hi].max(initial=-1)) + 1
+        if hi > lo:  # (a polygon left out has no segments)
+            out[lo:hi] = as_markers(markers, f"ring_markers[{k}]", count)[local[lo:hi]]
+    return out
 
 
 def _interleave(
@@ -202,6 +247,7 @@ def triangulate_many_polygons(
     max_area: float | None = None,
     max_edge: float | None = None,
     max_points: int | None = None,
+    ring_markers: Sequence[Any] | None = None,
     workers: int | None = None,
     errors: Errors = "raise",
     progress: ProgressArg = False,
@@ -235,6 +281,10 @@ def triangulate_many_polygons(
         The point budget of each polygon's refinement, as ``refine(max_points=...)``: without
         it, a polygon whose bounds need more than 10 million added points is a ValueError for
         that polygon (collected with ``errors="collect"``).
+    ring_markers : sequence, optional
+        Per polygon, a marker per ring (as :func:`~pydelaunay.triangulate_polygon`'s); by
+        default ring r of each polygon gets r + 1. Each ``batch[k]`` carries them
+        (``edge_markers``, ``boundary_edges``, ``point_markers``).
     workers, errors, progress
         As for :func:`triangulate_many`; error messages name ``polygons[k]``. Ctrl-C stops
         within a fraction of a second, refinements included.
@@ -265,6 +315,7 @@ def triangulate_many_polygons(
     elif max_points is not None:
         raise ValueError("max_points bounds refinement: give min_angle, max_area or max_edge too")
     rings = pack_rings(polygons, polygon_parts, lambda k: f"polygons[{k}]: ")
+    segment_markers = _ring_markers(rings, ring_markers)
     packed = _Packed(rings.points, rings.offsets, 0, errors)
     for k, error in rings.bad.items():
         packed.fail(k, error)
@@ -315,6 +366,7 @@ def triangulate_many_polygons(
             "refinement_complete": out.refinement_complete.view(bool),
             "input_segments": rings.segments,
             "segment_offsets": rings.offsets,
+            "segment_markers": segment_markers,
         }
     )
     return batch
