@@ -172,3 +172,19 @@ def test_scikit_fem_converges_at_second_order_on_refined_meshes() -> None:
     # The quadratic mesh, once: third order in L2 for a smooth solution, and far smaller.
     quadratic = poisson_error(meshes[1], quadratic=True)
     assert quadratic < errors[1] / 20, (quadratic, errors)
+
+
+def test_pyvista_gets_the_cells_and_their_data(mesh) -> None:
+    pyvista = pytest.importorskip("pyvista")
+    grid = mesh.to_pyvista()
+    assert isinstance(grid, pyvista.UnstructuredGrid)
+    assert grid.n_points == mesh.npoints
+    assert grid.n_cells == mesh.nsimplex + len(mesh.boundary_edges)
+    np.testing.assert_array_equal(grid.points[:, :2], mesh.points)
+    physical = np.asarray(grid.cell_data["gmsh:physical"])
+    np.testing.assert_array_equal(
+        physical, np.concatenate([mesh.triangle_attributes, mesh.boundary_edges.markers])
+    )
+    np.testing.assert_array_equal(grid.point_data["point_markers"], mesh.point_markers)
+    triangles = grid.cells_dict[pyvista.CellType.TRIANGLE]
+    np.testing.assert_array_equal(triangles, mesh.simplices)

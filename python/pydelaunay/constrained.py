@@ -688,6 +688,13 @@ class ConstrainedDelaunay:
 
         return to_meshio(self, quadratic, cell_sets)
 
+    def to_pyvista(self, quadratic: bool = False) -> Any:
+        """A ``pyvista.UnstructuredGrid`` (the ``[pyvista]`` extra) of :meth:`to_meshio`'s
+        cells and data, for VTK's viewers: ``mesh.to_pyvista().plot(scalars="gmsh:physical")``."""
+        from .mesh_files import to_pyvista
+
+        return to_pyvista(self, quadratic)
+
     def plot(self, ax: Any = None, **kwargs: Any) -> Any:
         """Draw the mesh with its constrained edges emphasised (matplotlib)."""
         from .plotting import plot_constrained

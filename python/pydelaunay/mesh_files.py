@@ -31,7 +31,7 @@ from ._arrays import IndexArray, _frozen
 if TYPE_CHECKING:
     from .constrained import ConstrainedDelaunay
 
-__all__ = ["MeshFile", "read_mesh", "to_meshio", "write_mesh"]
+__all__ = ["MeshFile", "read_mesh", "to_meshio", "to_pyvista", "write_mesh"]
 
 
 def _meshio() -> Any:
@@ -101,6 +101,17 @@ def to_meshio(cdt: ConstrainedDelaunay, quadratic: bool = False, cell_sets: bool
             ],
         },
     )
+
+
+def to_pyvista(cdt: ConstrainedDelaunay, quadratic: bool = False) -> Any:
+    """``cdt`` as a ``pyvista.UnstructuredGrid``: :func:`to_meshio`'s cells and data."""
+    try:
+        import pyvista
+    except ImportError:  # pragma: no cover - the extra is installed in the test environments
+        raise ImportError(
+            "to_pyvista needs pyvista: pip install 'pydelaunay[pyvista]' (or pip install pyvista)"
+        ) from None
+    return pyvista.from_meshio(to_meshio(cdt, quadratic))
 
 
 def _gmsh_mesh(mesh: Any, version: str) -> Any:

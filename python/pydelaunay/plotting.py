@@ -44,6 +44,10 @@ class DrawnConstrained(Protocol):
     def region(self) -> NDArray[np.int32]: ...
     @property
     def constraint_edges(self) -> NDArray[np.int32]: ...
+    @property
+    def triangle_attributes(self) -> NDArray[np.float64]: ...
+    @property
+    def boundary_edges(self) -> Any: ...
 
 
 class DrawnVoronoi(Protocol):
@@ -171,7 +175,9 @@ def plot_constrained(
     constraint_color: str = "#d0542c",
     fill_regions: bool = True,
 ) -> Any:
-    """Draw a constrained triangulation: its triangles (filled by region), edges, constraints.
+    """Draw a constrained triangulation: its triangles (filled by their ``regions``
+    attribute where the mesh has any, else by connected region), its edges, and its boundary
+    and constrained edges (coloured by marker where they carry more than one, with a legend).
 
     Examples
     --------
@@ -191,15 +197,32 @@ def plot_constrained(
         _, ax = _pyplot().subplots(figsize=(7, 7))
     pts, s = cdt.points, cdt.simplices
     if fill_regions and len(s):
-        colors = _pyplot().get_cmap("Pastel1")(cdt.region % 9)
+        attributes = cdt.triangle_attributes
+        if attributes.any():
+            _, index = np.unique(attributes, return_inverse=True)
+            colors = _pyplot().get_cmap("Pastel2")(index % 8)
+        else:
+            colors = _pyplot().get_cmap("Pastel1")(cdt.region % 9)
         ax.add_collection(PolyCollection(_segments(pts[s]), facecolors=colors, edgecolors="none"))
     edges = np.concatenate([s[:, [1, 2]], s[:, [2, 0]], s[:, [0, 1]]])
     ax.add_collection(LineCollection(_segments(pts[edges]), colors=edge_color, linewidths=0.4))
-    ax.add_collection(
-        LineCollection(
-            _segments(pts[cdt.constraint_edges]), colors=constraint_color, linewidths=1.4
+    facets = cdt.boundary_edges
+    markers = np.asarray(facets.markers)
+    distinct = np.unique(markers)
+    if len(distinct) > 1:
+        cmap = _pyplot().get_cmap("tab10")
+        colors = cmap(np.searchsorted(distinct, markers) % 10)
+        lines = LineCollection(_segments(pts[facets.edges]), colors=colors, linewidths=1.6)
+        ax.add_collection(lines)
+        handles = [
+            _matplotlib("matplotlib.lines").Line2D([], [], color=cmap(k % 10), lw=1.6)
+            for k in range(len(distinct))
+        ]
+        ax.legend(handles, [f"marker {m}" for m in distinct.tolist()], loc="best", fontsize=8)
+    else:
+        ax.add_collection(
+            LineCollection(_segments(pts[facets.edges]), colors=constraint_color, linewidths=1.4)
         )
-    )
     return _frame(ax, pts)
 
 
