@@ -4,6 +4,17 @@
 >>> tri = pdl.Delaunay([[0, 0], [1, 0], [0, 1], [1, 1]])
 >>> tri.dimension, len(tri.simplices)
 (2, 2)
+
+Files
+-----
+Triangle's own file formats, read and written (``pydelaunay.triangle_files``):
+
+read_node, read_poly, read_ele, read_edge, read_neigh
+    Read a ``.node``, ``.poly``, ``.ele``, ``.edge`` (or ``.v.edge``) or ``.neigh`` file.
+write_node, write_poly, write_ele, write_edge, write_neigh
+    Write one.
+NodeFile, PolyFile, EleFile, EdgeFile, NeighFile
+    What the readers return: frozen dataclasses of read-only arrays, indices 0-based.
 """
 
 from ._core import CGALError
@@ -26,6 +37,23 @@ from .graphs import (
 )
 from .neighbors import knn, nearest_neighbors
 from .predicates import incircle, orient2d
+from .triangle_files import (
+    EdgeFile,
+    EleFile,
+    NeighFile,
+    NodeFile,
+    PolyFile,
+    read_edge,
+    read_ele,
+    read_neigh,
+    read_node,
+    read_poly,
+    write_edge,
+    write_ele,
+    write_neigh,
+    write_node,
+    write_poly,
+)
 from .voronoi import Voronoi, VoronoiCells
 
 __version__ = "0.1.0"
@@ -35,9 +63,14 @@ __all__ = [
     "ConstrainedDelaunay",
     "Delaunay",
     "DelaunayBatch",
+    "EdgeFile",
+    "EleFile",
     "Graph",
     "IntersectingConstraintsError",
     "LargestEmptyCircle",
+    "NeighFile",
+    "NodeFile",
+    "PolyFile",
     "PolygonBatch",
     "SpanningTree",
     "Voronoi",
@@ -51,8 +84,18 @@ __all__ = [
     "largest_empty_circle",
     "nearest_neighbors",
     "orient2d",
+    "read_edge",
+    "read_ele",
+    "read_neigh",
+    "read_node",
+    "read_poly",
     "relative_neighborhood_graph",
     "triangulate_many",
     "triangulate_many_polygons",
     "triangulate_polygon",
+    "write_edge",
+    "write_ele",
+    "write_neigh",
+    "write_node",
+    "write_poly",
 ]

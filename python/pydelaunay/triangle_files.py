@@ -31,7 +31,7 @@ import os
 import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from typing import IO, Any, Optional, Union
+from typing import IO, Any, Union
 
 import numpy as np
 from numpy.typing import NDArray
@@ -83,7 +83,7 @@ class NodeFile:
 
     points: NDArray[np.float64]
     point_attributes: NDArray[np.float64]
-    vertex_markers: Optional[NDArray[np.int32]]
+    vertex_markers: NDArray[np.int32] | None
     first_index: int
 
 
@@ -109,9 +109,9 @@ class PolyFile:
 
     points: NDArray[np.float64]
     point_attributes: NDArray[np.float64]
-    vertex_markers: Optional[NDArray[np.int32]]
+    vertex_markers: NDArray[np.int32] | None
     segments: NDArray[np.int32]
-    segment_markers: Optional[NDArray[np.int32]]
+    segment_markers: NDArray[np.int32] | None
     holes: NDArray[np.float64]
     regions: NDArray[np.float64]
     first_index: int
@@ -150,7 +150,7 @@ class EdgeFile:
 
     edges: NDArray[np.int32]
     rays: NDArray[np.float64]
-    edge_markers: Optional[NDArray[np.int32]]
+    edge_markers: NDArray[np.int32] | None
     first_index: int
 
 
@@ -189,7 +189,7 @@ class _Lines:
             for number, line in enumerate(lines, 1)
             if (tokens := line.split("#", 1)[0].split())
         ]
-        self._last = len(lines) - (lines[-1] == "")  # the number of the last line
+        self._last = max(1, len(lines) - (lines[-1] == ""))  # the number of the last line
         self._next = 0
         self.last_line = 0  # the number of the line last taken
 
@@ -205,6 +205,17 @@ class _Lines:
         self._next += 1
         self.last_line, tokens = self._records[self._next - 1]
         return self.last_line, tokens
+
+    def take_rows(self, count: int, what: str) -> list[tuple[int, list[str]]]:
+        """The next ``count`` lines, each a ``what``."""
+        rows = self._records[self._next : self._next + count]
+        if len(rows) < count:
+            self._next += len(rows)
+            self.take(f"{what} {len(rows) + 1} of {count}")  # raises: the file ends
+        self._next += count
+        if rows:
+            self.last_line = rows[-1][0]
+        return rows
 
     def finish(self, after: str) -> None:
         if not self.at_end():
@@ -276,7 +287,8 @@ def _header(src: _Lines, what: str, fields: Sequence[tuple[str, int | None]]) ->
     if len(tokens) > len(fields):
         names = ", ".join(name for name, _ in fields)
         raise src.error(
-            line, f"the {what} header has {len(tokens)} numbers, but at most {len(fields)} ({names})"
+            line,
+            f"the {what} header has {len(tokens)} numbers, but at most {len(fields)} ({names})",
         )
     values: list[int] = []
     for k, (name, default) in enumerate(fields):
@@ -304,25 +316,44 @@ def _table(
 ) -> _Table:
     """``count`` rows, each in one of ``layouts`` (told apart by their lengths)."""
     by_length = {len(layout): layout for layout in layouts}
-    lines: list[int] = []
-    rows: list[list[float]] = []
-    for k in range(count):
-        line, tokens = src.take(f"{what} {k + 1} of {count}")
-        layout = by_length.get(len(tokens))
-        if layout is None:
-            expected = " or ".join(map(str, sorted(by_length)))
-            labels = ", ".join(label for label, _, _ in layouts[0])
-            raise src.error(
-                line,
-                f"a {what} line has {len(tokens)} numbers, but {expected} were expected ({labels})",
-            )
-        row = [math.nan] * width
-        for token, (label, kind, place) in zip(tokens, layout):
-            row[place] = src.number(line, token, label, kind)
-        lines.append(line)
-        rows.append(row)
-    values = np.array(rows, dtype=np.float64).reshape(count, width)
+    records = src.take_rows(count, what)
+    lines = [line for line, _ in records]
+    rows = [tokens for _, tokens in records]
+    odd = [k for k, row in enumerate(rows) if len(row) not in by_length]
+    if odd:
+        expected = " or ".join(map(str, sorted(by_length)))
+        labels = ", ".join(label for label, _, _ in layouts[0])
+        raise src.error(
+            lines[odd[0]],
+            f"a {what} line has {len(rows[odd[0]])} numbers, but {expected} were expected "
+            f"({labels})",
+        )
+    values = np.full((count, width), np.nan)
+    for length, layout in by_length.items():
+        picked = [k for k, row in enumerate(rows) if len(row) == length]
+        columns = zip(*(rows[k] for k in picked))
+        for tokens, (label, kind, place) in zip(columns, layout):
+            values[picked, place] = _column(src, tokens, [lines[k] for k in picked], label, kind)
     return _Table(what, lines, values)
+
+
+_BULK = {
+    kind: re.compile(f"{pattern.pattern}(?:\n{pattern.pattern})*")
+    for kind, pattern in (("i", _INTEGER), ("r", _REAL))
+}
+
+
+def _column(
+    src: _Lines, tokens: Sequence[str], lines: list[int], label: str, kind: str
+) -> NDArray[np.float64]:
+    """A column of numbers, converted at once when all are well-formed (the usual case); else
+    token by token, to name the first bad one."""
+    if _BULK[kind].fullmatch("\n".join(tokens)):
+        values = np.array(list(map(float, tokens)), dtype=np.float64)
+        ok = (values >= _INT32[0]) & (values <= _INT32[1]) if kind == "i" else np.isfinite(values)
+        if ok.all():
+            return values
+    return np.array([src.number(line, token, label, kind) for line, token in zip(lines, tokens)])
 
 
 def _numbering(src: _Lines, table: _Table, first: int | None, since: str) -> int:
@@ -348,8 +379,7 @@ def _numbering(src: _Lines, table: _Table, first: int | None, since: str) -> int
         k = int(bad[0])
         raise src.error(
             table.lines[k],
-            f"{table.what} {numbers[k]} should be numbered {first + k} "
-            "(numbering is consecutive)",
+            f"{table.what} {numbers[k]} should be numbered {first + k} (numbering is consecutive)",
         )
     return first
 
@@ -569,9 +599,7 @@ def _regions(src: _Lines, first: int) -> NDArray[np.float64]:
     return regions
 
 
-def _first_of_file(
-    src: _Lines, first_index: int | None
-) -> tuple[int | None, int | None, str]:
+def _first_of_file(src: _Lines, first_index: int | None) -> tuple[int | None, int | None, str]:
     """The numbering of an ``.ele`` or ``.edge`` file: ``first_index`` if given, else that of
     the ``.node`` file of the same name if there is one, else None (the file's own first
     number); the vertex count of that ``.node`` file; and what the numbering comes from."""
@@ -791,7 +819,9 @@ def _check_finite(values: NDArray[np.float64], name: str) -> None:
     finite = np.isfinite(values)
     if not finite.all():
         row = int(np.flatnonzero(~finite.all(axis=1))[0])
-        raise ValueError(f"{name} has a non-finite value ({values[row][~finite[row]][0]}) at row {row}")
+        raise ValueError(
+            f"{name} has a non-finite value ({values[row][~finite[row]][0]}) at row {row}"
+        )
 
 
 def _marker_column(x: Any, name: str, rows: int) -> NDArray[np.int32] | None:
@@ -811,7 +841,7 @@ def _check_range(values: NDArray[np.int32], name: str, low: int, high: int | Non
 def _text(first: int, *columns: NDArray[Any] | None) -> list[str]:
     """One line per row: its number (counted from ``first``), then the row's values in each of
     ``columns`` (None: none), integers as such, floats by ``repr`` (which reads back exactly)."""
-    present = [c.reshape(len(c), -1) for c in columns if c is not None]
+    present = [c if c.ndim == 2 else c[:, None] for c in columns if c is not None]
     rows = len(present[0])
     fields: list[Iterable[str]] = [map(str, range(first, first + rows))]
     for block in present:
@@ -879,8 +909,8 @@ def write_node(
     2 2 0 1
     1 0.0 0.0 1
     2 1.0 0.1 0
-    >>> read_node(io.StringIO(out.getvalue())).points[1, 1] == 0.1
-    True
+    >>> read_node(io.StringIO(out.getvalue())).points.tolist()
+    [[0.0, 0.0], [1.0, 0.1]]
     """
     _, lines = _node_lines(points, point_attributes, vertex_markers, _first(first_index))
     _save(path, lines)
@@ -1047,7 +1077,8 @@ def write_edge(
     markers = _marker_column(edge_markers, "edge_markers", len(ends))
     rows = _text(first, _numbered(ends, first))
     for k in np.flatnonzero(is_ray).tolist():  # a ray's line: its direction after its ends
-        rows[k] += f" {directions[k, 0]!r} {directions[k, 1]!r}"
+        dx, dy = directions[k].tolist()
+        rows[k] += f" {dx!r} {dy!r}"
     if markers is not None:
         rows = [f"{row} {mark}" for row, mark in zip(rows, markers.tolist())]
     _save(path, [f"{len(ends)} {int(markers is not None)}", *rows])
