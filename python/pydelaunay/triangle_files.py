@@ -323,10 +323,11 @@ def _table(
     if odd:
         expected = " or ".join(map(str, sorted(by_length)))
         labels = ", ".join(label for label, _, _ in layouts[0])
+        given = len(rows[odd[0]])
         raise src.error(
             lines[odd[0]],
-            f"a {what} line has {len(rows[odd[0]])} numbers, but {expected} were expected "
-            f"({labels})",
+            f"this {what} line has {given} number{'s' * (given != 1)}, but {expected} were "
+            f"expected ({labels})",
         )
     values = np.full((count, width), np.nan)
     for length, layout in by_length.items():
@@ -372,7 +373,7 @@ def _numbering(src: _Lines, table: _Table, first: int | None, since: str) -> int
     elif numbers[0] != first:
         raise src.error(
             table.lines[0],
-            f"the first {table.what} is numbered {numbers[0]}, but {since} numbering from {first}",
+            f"the first {table.what} is numbered {numbers[0]}, but {since} {first}",
         )
     bad = np.flatnonzero(numbers != first + np.arange(len(numbers)))
     if len(bad):
@@ -549,11 +550,11 @@ def read_poly(source: Source) -> PolyFile:
     labels = [("segment number", "i"), ("endpoint", "i"), ("endpoint", "i")]
     labels += [("boundary marker", "i")] * markers
     table = _table(src, count, "segment", _plain(labels), len(labels))
-    _numbering(src, table, first, "the vertices are")
+    _numbering(src, table, first, "the vertices are numbered from")
     segments = _references(src, table, slice(1, 3), first, n, "endpoint", "vertices")
     (count,) = _header(src, "hole", [("number of holes", None)])
     holes = _table(src, count, "hole", _plain([("hole number", "i"), *_XY]), 3)
-    _numbering(src, holes, first, "the vertices are")
+    _numbering(src, holes, first, "the vertices are numbered from")
     return PolyFile(
         points=vertices.points,
         point_attributes=vertices.point_attributes,
@@ -590,7 +591,7 @@ def _regions(src: _Lines, first: int) -> NDArray[np.float64]:
     (count,) = _header(src, "region", [("number of regions", None)])
     labels = [("region number", "i"), *_XY, ("attribute", "r"), ("maximum area", "r")]
     table = _table(src, count, "region", _plain(labels, optional=1), 5)
-    _numbering(src, table, first, "the vertices are")
+    _numbering(src, table, first, "the vertices are numbered from")
     src.finish("the regions")
     regions = np.ascontiguousarray(table.values[:, 1:5])
     one_value = np.isnan(regions[:, 3])  # Triangle: the attribute serves as the area too
@@ -608,9 +609,9 @@ def _first_of_file(src: _Lines, first_index: int | None) -> tuple[int | None, in
     node = _sibling_node(src)
     count = len(node.points) if node is not None else None
     if first_index is not None:
-        return first_index, count, f"first_index={first_index} asks for"
+        return first_index, count, "first_index asks for numbering from"
     if node is not None:
-        return node.first_index, count, "the .node file of the same name has"
+        return node.first_index, count, "the .node file of the same name numbers from"
     return None, None, ""
 
 
@@ -793,7 +794,9 @@ def _as_table(
     if raw.ndim != 2 or (widths and raw.shape[1] not in widths):
         raise ValueError(f"{name} must have shape {shape}, got shape {raw.shape}")
     if rows is not None and len(raw) != rows:
-        raise ValueError(f"{name} must have {rows} rows, one per row of its table, got {len(raw)}")
+        raise ValueError(
+            f"{name} must have {rows} rows (one per row it belongs to), got {len(raw)}"
+        )
     if integer:
         raw = as_indices(raw, name, "integers")
         outside = (raw < _INT32[0]) | (raw > _INT32[1])
