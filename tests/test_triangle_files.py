@@ -75,17 +75,15 @@ def test_shipped_files_agree_with_triangle_get_data(name: str) -> None:
         for ext in READERS
         if f"{name}.{ext}" in SHIPPED
     }
-    checked = set()
+    checked: set[str] = set()
 
     def same(key: str, value: Any) -> None:
         assert key in data, key
         np.testing.assert_array_equal(data[key], value, err_msg=key)
         checked.add(key)
 
-    vertices = ours.get("poly") or ours.get("node")
-    if "poly" in ours and "node" in ours and len(ours["poly"].points):
-        vertices = ours["poly"]
-    if vertices is not None and len(vertices.points):
+    vertices = ours.get("poly", ours.get("node"))  # a .poly without vertices has the .node's
+    if vertices is not None:
         same("vertices", vertices.points)
         if vertices.point_attributes.shape[1]:
             same("vertex_attributes", vertices.point_attributes)
