@@ -813,3 +813,85 @@ def test_writers_refuse_bad_arguments(tmp_path: Path, call: Any, error: type, me
     with pytest.raises(error, match=message):
         call(path)
     assert not path.exists()  # nothing half-written
+
+
+# -- meshing Triangle's files, and writing meshes as Triangle does ------------------------------
+
+POLYS = [n for n in NAMES if os.path.exists(os.path.join(DATA, n + ".poly"))]
+
+
+def area_of(points: np.ndarray, triangles: np.ndarray) -> float:
+    a, b, c = (points[triangles[:, k]] for k in range(3))
+    u, v = b - a, c - a
+    return float(np.abs(u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]).sum() / 2)
+
+
+@pytest.mark.filterwarnings("ignore:points.*outside the domain")
+@pytest.mark.parametrize("name", POLYS)
+def test_triangles_example_polys_mesh_as_triangle_meshes_them(name: str) -> None:
+    """Triangle's own examples (holes, regions, markers) as its -p: the same domain."""
+    poly = pdl.read_poly(os.path.join(DATA, name + ".poly"))
+    ours = pdl.ConstrainedDelaunay.from_poly(os.path.join(DATA, name + ".poly"))
+    # Triangle on the file as we read it (its loader misreads 3-value region lines, as la's).
+    given = {"vertices": poly.points.copy(), "segments": poly.segments.copy()}
+    if len(poly.holes):
+        given["holes"] = poly.holes.copy()
+    if len(poly.regions):
+        given["regions"] = np.nan_to_num(poly.regions, nan=0.0)
+    theirs = triangle.triangulate(given, "pA")
+    if "triangles" not in theirs:  # Triangle's -p eats everything (no segment encloses)
+        assert ours.nsimplex == 0
+        return
+    assert ours.nsimplex == len(theirs["triangles"])
+    assert area_of(ours.points, ours.simplices) == pytest.approx(
+        area_of(theirs["vertices"], theirs["triangles"]), rel=1e-12
+    )
+    if len(poly.regions) and "triangle_attributes" in theirs:
+        from matplotlib.tri import Triangulation
+
+        t = theirs["triangles"]
+        finder = Triangulation(*theirs["vertices"].T, t).get_trifinder()
+        centroid = ours.points[ours.simplices].mean(axis=1)
+        expected = theirs["triangle_attributes"].ravel()[finder(*centroid.T)]
+        np.testing.assert_array_equal(ours.triangle_attributes, expected)
+
+
+@pytest.mark.parametrize("first_index", [0, 1])
+@pytest.mark.parametrize("quadratic", [False, True])
+def test_a_mesh_written_as_triangle_writes_reads_back(tmp_path, first_index, quadratic) -> None:
+    mesh = pdl.ConstrainedDelaunay.from_poly(os.path.join(DATA, "la.poly")).refine(max_area=5)
+    mesh.write_triangle(tmp_path / "la", first_index=first_index, quadratic=quadratic)
+    node = pdl.read_node(tmp_path / "la.node")
+    ele = pdl.read_ele(tmp_path / "la.ele")
+    edge = pdl.read_edge(tmp_path / "la.edge")
+    neigh = pdl.read_neigh(tmp_path / "la.neigh")
+    poly = pdl.read_poly(tmp_path / "la.poly")
+    assert node.first_index == ele.first_index == first_index
+    quad = mesh.quadratic() if quadratic else None
+    np.testing.assert_array_equal(node.points, quad.points if quad else mesh.points)
+    np.testing.assert_array_equal(
+        node.vertex_markers, quad.point_markers if quad else mesh.point_markers
+    )
+    np.testing.assert_array_equal(ele.triangles[:, :3], mesh.simplices)
+    np.testing.assert_array_equal(ele.triangle_attributes[:, 0], mesh.triangle_attributes)
+    np.testing.assert_array_equal(edge.edges, mesh.edges)
+    np.testing.assert_array_equal(edge.edge_markers, mesh.edge_markers)
+    np.testing.assert_array_equal(neigh.neighbors, mesh.neighbors)
+    np.testing.assert_array_equal(poly.segments, mesh.boundary_edges.edges)
+    np.testing.assert_array_equal(poly.segment_markers, mesh.boundary_edges.markers)
+    if quadratic:  # Triangle's -o2 order: node 3 + i is the midpoint opposite corner i
+        p, t = node.points, ele.triangles
+        for i in range(3):
+            a, b = t[:, (i + 1) % 3], t[:, (i + 2) % 3]
+            np.testing.assert_array_equal(p[t[:, 3 + i]], 0.5 * (p[a] + p[b]))
+        ref = triangle.triangulate(triangle.get_data("la"), "pa5o2")
+        rp, rt = ref["vertices"], ref["triangles"]
+        np.testing.assert_allclose(rp[rt[:, 3]], 0.5 * (rp[rt[:, 1]] + rp[rt[:, 2]]))
+    # Triangle takes the written files as its own input.
+    given = {"vertices": node.points[: mesh.npoints].copy(), "segments": poly.segments.copy()}
+    if len(poly.holes):
+        given["holes"] = poly.holes.copy()
+    again = triangle.triangulate(given, "p")
+    assert area_of(again["vertices"], again["triangles"]) == pytest.approx(
+        area_of(mesh.points, mesh.simplices), rel=1e-12
+    )

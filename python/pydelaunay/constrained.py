@@ -589,6 +589,72 @@ class ConstrainedDelaunay:
             return whole._input
         return self._points, self.constraint_edges, self._raw_constraint_source()
 
+    # -- Triangle's files ---------------------------------------------------------------------
+
+    @classmethod
+    def from_poly(cls, poly: Any, **kwargs: Any) -> ConstrainedDelaunay:
+        """The constrained triangulation of a Triangle ``.poly`` file (a path, an open file or
+        a :class:`~pydelaunay.PolyFile`), as Triangle's ``-p``: the domain is what the
+        segments enclose, minus the holes; the file's markers, attributes and regions come
+        along (``mesh.refine(...)`` then plays ``-q``, ``-a`` and ``-A``). ``kwargs`` go to
+        the constructor (``conforming``, ``on_intersection``, ``progress``)."""
+        from .triangle_files import PolyFile, read_poly
+
+        if not isinstance(poly, PolyFile):
+            poly = read_poly(poly)
+        attributes = poly.point_attributes if poly.point_attributes.shape[1] else None
+        return cls(
+            poly.points,
+            poly.segments,
+            holes=poly.holes,
+            domain="enclosed",
+            vertex_markers=poly.vertex_markers,
+            segment_markers=poly.segment_markers,
+            point_attributes=attributes,
+            regions=poly.regions,
+            **kwargs,
+        )
+
+    def write_triangle(self, base: Any, first_index: int = 1, quadratic: bool = False) -> None:
+        """Write the mesh as Triangle writes its output: ``base.node`` (points, attributes,
+        markers), ``base.ele`` (triangles, their region attribute when ``regions`` were
+        given; with ``quadratic``, 6 nodes in Triangle's ``-o2`` order: corners, then the
+        midpoints opposite corners 0, 1, 2), ``base.edge`` (every edge, its marker),
+        ``base.neigh`` and ``base.poly`` (no points; the boundary and constrained edges with
+        their markers, the holes, the regions). Numbered from ``first_index`` (Triangle's
+        default 1, or 0 as its ``-z``)."""
+        from . import triangle_files as tf
+
+        whole = self._whole()
+        if quadratic:
+            quad = self.quadratic()
+            points, markers, attributes = quad.points, quad.point_markers, quad.point_attributes
+            triangles = quad.triangles[:, [0, 1, 2, 4, 5, 3]]
+        else:
+            points, markers, attributes = self._points, self.point_markers, self.point_attributes
+            triangles = self.simplices
+        regions = whole._marks.regions
+        stem = str(base)
+        tf.write_node(f"{stem}.node", points, attributes, markers, first_index)
+        tf.write_ele(
+            f"{stem}.ele",
+            triangles,
+            self.triangle_attributes[:, None] if len(regions) else None,
+            first_index,
+        )
+        tf.write_edge(f"{stem}.edge", self.edges, self.edge_markers, first_index)
+        tf.write_neigh(f"{stem}.neigh", self.neighbors, first_index)
+        facets = self.boundary_edges
+        tf.write_poly(
+            f"{stem}.poly",
+            None,
+            facets.edges,
+            holes=whole._options.holes,
+            regions=regions,
+            segment_markers=facets.markers,
+            first_index=first_index,
+        )
+
     # -- markers, attributes, provenance (mesh_data) --------------------------------------
 
     def _provenance(self) -> mesh_data.Provenance:
