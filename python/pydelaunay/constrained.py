@@ -660,8 +660,8 @@ class ConstrainedDelaunay:
     def _provenance(self) -> mesh_data.Provenance:
         return self._cached("provenance", lambda: mesh_data.provenance(self))
 
-    def _edge_table(self) -> tuple[IndexArray, IndexArray]:
-        return self._cached("edge_table", lambda: mesh_data.unique_edges(self))
+    def _edge_table(self) -> mesh_data.EdgeTable:
+        return self._cached("edge_table", lambda: mesh_data.edge_table(self))
 
     def _region_data(self, warn: bool = False) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         return self._cached("regions", lambda: mesh_data.region_attributes(self, warn))
@@ -711,14 +711,14 @@ class ConstrainedDelaunay:
 
     @property
     def edges(self) -> IndexArray:
-        """Every edge of the mesh once, lower index first, sorted."""
-        return self._edge_table()[0]
+        """Every edge of the mesh once, lower index first (in the order of the triangles)."""
+        return _frozen(self._edge_table().edges)
 
     @property
     def edge_markers(self) -> IndexArray:
         """Marker of each of ``edges`` (see :mod:`pydelaunay.mesh_data`)."""
         return self._cached(
-            "edge_markers", lambda: _frozen(mesh_data.edge_markers(self, *self._edge_table()))
+            "edge_markers", lambda: _frozen(mesh_data.edge_markers(self, self._edge_table()))
         )
 
     @property

@@ -132,86 +132,97 @@ class QuadraticMesh:
 # -- edges ---------------------------------------------------------------------------------------
 
 
-def _keys(edges: IndexArray, n: int) -> NDArray[np.int64]:
-    lo = np.minimum(edges[:, 0], edges[:, 1]).astype(np.int64)
-    hi = np.maximum(edges[:, 0], edges[:, 1]).astype(np.int64)
-    return lo * max(n, 1) + hi
+def side_ends(simplices: IndexArray, t: NDArray[Any], i: NDArray[Any]) -> IndexArray:
+    """(k, 2): the ends of side i of triangle t (opposite corner i), counter-clockwise."""
+    out: IndexArray = np.stack([simplices[t, (i + 1) % 3], simplices[t, (i + 2) % 3]], axis=1)
+    return out
 
 
-def half_edges(simplices: IndexArray) -> IndexArray:
-    """(m, 3, 2): the edge opposite each corner, ``simplices[t, i+1], simplices[t, i+2]``."""
-    return np.stack([np.roll(simplices, -1, axis=1), np.roll(simplices, -2, axis=1)], axis=2)
+@dataclass(frozen=True)
+class EdgeTable:
+    """Every edge once (lower index first), in the order of the triangle side that owns it
+    (the lower-row triangle's, or the only one's), with per triangle side its edge's row and
+    per edge its owning (triangle, side)."""
+
+    edges: IndexArray
+    sides: IndexArray
+    owner: IndexArray
 
 
-def unique_edges(cdt: ConstrainedDelaunay) -> tuple[IndexArray, IndexArray]:
-    """Every edge once (lower index first, sorted) and, per triangle side, its edge's row."""
-    n = cdt.npoints
-    keys = _keys(half_edges(cdt.simplices).reshape(-1, 2), n)
-    unique, inverse = np.unique(keys, return_inverse=True)
-    edges = np.stack([unique // max(n, 1), unique % max(n, 1)], axis=1).astype(np.int32)
-    return edges, inverse.reshape(-1, 3).astype(np.int32)
+def edge_table(cdt: ConstrainedDelaunay) -> EdgeTable:
+    # From the neighbours, without sorting: a side owns its edge where its neighbour is
+    # across the boundary or of a higher row; the other side finds its row through it.
+    simplices, neighbors = cdt.simplices, np.asarray(cdt.neighbors)
+    rows = np.arange(len(simplices))[:, None]
+    owns = (neighbors < 0) | (rows < neighbors)
+    t, i = np.nonzero(owns)
+    sides = np.empty(simplices.shape, dtype=np.int32)
+    sides[t, i] = np.arange(len(t), dtype=np.int32)
+    ot, oi = np.nonzero(~owns)
+    if len(ot):
+        u = neighbors[ot, oi]
+        sides[ot, oi] = sides[u, np.argmax(neighbors[u] == ot[:, None], axis=1)]
+    edges = np.sort(side_ends(simplices, t, i), axis=1).astype(np.int32)
+    return EdgeTable(edges, sides, np.stack([t, i], axis=1).astype(np.int32))
 
 
 def _piece_rows(cdt: ConstrainedDelaunay, edges: IndexArray) -> IndexArray:
     """For each edge, its row in ``constraint_edges``, or -1 where it is no constraint."""
-    pieces = _keys(cdt.constraint_edges, cdt.npoints)
+    n = max(cdt.npoints, 1)
+
+    def keys(e: IndexArray) -> NDArray[np.int64]:
+        return np.minimum(e[:, 0], e[:, 1]).astype(np.int64) * n + np.maximum(e[:, 0], e[:, 1])
+
+    pieces = keys(cdt.constraint_edges)
     order = np.argsort(pieces)
-    keys = _keys(edges, cdt.npoints)
+    wanted = keys(edges)
     rows: IndexArray = np.full(len(edges), -1, dtype=np.int32)
     if len(pieces):
-        at = np.minimum(np.searchsorted(pieces[order], keys), len(pieces) - 1)
-        hit = pieces[order][at] == keys
+        at = np.minimum(np.searchsorted(pieces[order], wanted), len(pieces) - 1)
+        hit = pieces[order][at] == wanted
         rows[hit] = order[at[hit]]
     return rows
 
 
-def _boundary_sides(cdt: ConstrainedDelaunay) -> NDArray[np.bool_]:
-    return np.asarray(cdt.neighbors == -1)
+def _boundary_vertices(cdt: ConstrainedDelaunay) -> NDArray[Any]:
+    t, i = np.nonzero(np.asarray(cdt.neighbors) < 0)
+    return side_ends(cdt.simplices, t, i).reshape(-1)
 
 
-def edge_markers(cdt: ConstrainedDelaunay, edges: IndexArray, sides: IndexArray) -> IndexArray:
+def edge_markers(cdt: ConstrainedDelaunay, table: EdgeTable) -> IndexArray:
     """The marker of each edge (Triangle's convention, see the module's docstring)."""
     marks = cdt._whole()._marks
-    source = cdt._raw_constraint_source()
-    rows = _piece_rows(cdt, edges)
-    out = np.zeros(len(edges), dtype=np.int32)
-    piece = rows >= 0
-    src = source[rows[piece]]
-    out[np.flatnonzero(piece)[src >= 0]] = marks.segment_markers[src[src >= 0]]
-    boundary = np.zeros(len(edges), dtype=bool)
-    boundary[sides[_boundary_sides(cdt)]] = True
+    t, i = table.owner[:, 0], table.owner[:, 1]
+    out = np.zeros(len(table.edges), dtype=np.int32)
+    constrained = np.flatnonzero(np.asarray(cdt.is_constrained)[t, i])
+    source = cdt._raw_constraint_source()[_piece_rows(cdt, table.edges[constrained])]
+    out[constrained[source >= 0]] = marks.segment_markers[source[source >= 0]]
+    boundary = np.asarray(cdt.neighbors)[t, i] < 0
     out[boundary & (out == 0)] = 1
     return out
 
 
 def boundary_edges(cdt: ConstrainedDelaunay) -> BoundaryEdges:
-    edges, sides = cdt._edge_table()
-    markers = cdt.edge_markers
-    facet = np.zeros(len(edges), dtype=bool)
-    facet[sides[_boundary_sides(cdt) | cdt.is_constrained]] = True
-    rows = np.flatnonzero(facet)
-    # The triangles and sides of each facet: every (triangle, side) whose edge is one.
-    t, i = np.nonzero(facet[sides])
-    edge_of = sides[t, i]
-    order = np.argsort(edge_of, kind="stable")
-    t, i, edge_of = t[order], i[order], edge_of[order]
-    first = np.searchsorted(edge_of, rows)
-    count = np.searchsorted(edge_of, rows, side="right") - first
-    triangles = np.full((len(rows), 2), NO_INDEX, dtype=np.int32)
-    local = np.full((len(rows), 2), NO_INDEX, dtype=np.int32)
-    triangles[:, 0], local[:, 0] = t[first], i[first]
-    two = count == 2
-    triangles[two, 1], local[two, 1] = t[first[two] + 1], i[first[two] + 1]
-    ends = half_edges(cdt.simplices)[triangles[:, 0], local[:, 0]]
-    piece = _piece_rows(cdt, edges[rows])
-    raw = cdt._raw_constraint_source()
-    source = np.full(len(rows), NO_INDEX, dtype=np.int32)
+    table = cdt._edge_table()
+    t, i = table.owner[:, 0], table.owner[:, 1]
+    neighbors = np.asarray(cdt.neighbors)
+    facet = np.flatnonzero((neighbors[t, i] < 0) | np.asarray(cdt.is_constrained)[t, i])
+    t, i = t[facet], i[facet]
+    other = neighbors[t, i]
+    two = other >= 0
+    triangles = np.full((len(facet), 2), NO_INDEX, dtype=np.int32)
+    local = np.full((len(facet), 2), NO_INDEX, dtype=np.int32)
+    triangles[:, 0], local[:, 0] = t, i
+    triangles[two, 1] = other[two]
+    local[two, 1] = np.argmax(neighbors[other[two]] == t[two, None], axis=1)
+    piece = _piece_rows(cdt, table.edges[facet])
+    source = np.full(len(facet), NO_INDEX, dtype=np.int32)
     has = piece >= 0
-    source[has] = raw[piece[has]]
+    source[has] = cdt._raw_constraint_source()[piece[has]]
     source[source < 0] = NO_INDEX
     return BoundaryEdges(
-        _frozen(np.ascontiguousarray(ends, dtype=np.int32)),
-        _frozen(markers[rows]),
+        _frozen(side_ends(cdt.simplices, t, i).astype(np.int32)),
+        _frozen(cdt.edge_markers[facet]),
         _frozen(source),
         _frozen(triangles),
         _frozen(local),
@@ -282,7 +293,7 @@ def point_markers(cdt: ConstrainedDelaunay) -> IndexArray:
     take = (out == 0) & (lowest < none)
     out[take] = marks.segment_markers[lowest[take]]
     boundary = np.zeros(n, dtype=bool)
-    boundary[half_edges(cdt.simplices)[_boundary_sides(cdt)].reshape(-1)] = True
+    boundary[_boundary_vertices(cdt)] = True
     out[boundary & (out == 0)] = 1
     return out
 
@@ -409,7 +420,8 @@ def _linear_in(
 def _along_nearest_hull_edge(
     base: ConstrainedDelaunay, values: NDArray[np.float64], points: NDArray[np.float64]
 ) -> NDArray[np.float64]:
-    hull = half_edges(base.simplices)[_boundary_sides(base)]
+    t, i = np.nonzero(np.asarray(base.neighbors) < 0)
+    hull = side_ends(base.simplices, t, i)
     a, b = base.points[hull[:, 0]], base.points[hull[:, 1]]
     out = np.empty((len(points), values.shape[1]))
     step = max(1, (1 << 22) // max(len(hull), 1))  # bounded temporaries
@@ -490,21 +502,16 @@ def radius_edge_ratio(points: NDArray[np.float64], simplices: IndexArray) -> NDA
 
 
 def quadratic(cdt: ConstrainedDelaunay) -> QuadraticMesh:
-    edges, sides = cdt._edge_table()
-    n = cdt.npoints
+    table = cdt._edge_table()
+    edges, n = table.edges, cdt.npoints
     mid = 0.5 * (cdt.points[edges[:, 0]] + cdt.points[edges[:, 1]])
     # Side i is opposite corner i: the edge 1-2 is side 0, 2-0 side 1, 0-1 side 2.
-    triangles = np.concatenate([cdt.simplices, n + sides[:, [2, 0, 1]]], axis=1).astype(np.int32)
+    triangles = np.concatenate([cdt.simplices, n + table.sides[:, [2, 0, 1]]], axis=1)
     attrs = cdt.point_attributes
-    on_edge = cdt.edge_markers.copy()
-    interior_free = _piece_rows(cdt, edges) < 0
-    boundary = np.zeros(len(edges), dtype=bool)
-    boundary[sides[_boundary_sides(cdt)]] = True
-    on_edge[interior_free & ~boundary] = 0
     return QuadraticMesh(
         _frozen(np.concatenate([cdt.points, mid])),
-        _frozen(triangles),
-        _frozen(np.concatenate([cdt.point_markers, on_edge])),
+        _frozen(triangles.astype(np.int32)),
+        _frozen(np.concatenate([cdt.point_markers, cdt.edge_markers])),
         _frozen(np.concatenate([attrs, 0.5 * (attrs[edges[:, 0]] + attrs[edges[:, 1]])])),
     )
 
