@@ -1,6 +1,9 @@
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <optional>
+#include <string>
+#include <utility>
 
 #include "arrays.hpp"
 #include "pydelaunay/constrained_pipeline.hpp"
@@ -40,6 +43,43 @@ py::array_t<Index> find_simplex(const CdtQueries& self, const PointArray& xi) {
     return to_numpy(std::move(out), {static_cast<py::ssize_t>(n)});
 }
 
+// The area field from numpy arrays, checked: the Python layer validates first, and this keeps
+// any caller that skips it from reading out of range.
+AreaField make_area_field(const PointArray& points, const IndexArray& triangles, const PointArray& max_area,
+                          std::string name) {
+    require_points(points, "AreaField points");
+    if (triangles.ndim() != 2 || triangles.shape(1) != 3)
+        throw std::invalid_argument("AreaField triangles must have shape (m, 3)");
+    const auto n = static_cast<std::size_t>(points.shape(0)),
+               m = static_cast<std::size_t>(triangles.shape(0));
+    if (max_area.ndim() != 1 || static_cast<std::size_t>(max_area.shape(0)) != m)
+        throw std::invalid_argument("AreaField max_area must have shape (m,): one bound per triangle");
+    for (std::size_t k = 0; k < 2 * n; ++k)
+        if (!std::isfinite(points.data()[k]))
+            throw std::invalid_argument("AreaField points: not finite in row " + std::to_string(k / 2));
+    for (std::size_t k = 0; k < 3 * m; ++k)
+        if (triangles.data()[k] < 0 || static_cast<std::size_t>(triangles.data()[k]) >= n)
+            throw std::invalid_argument("AreaField triangles: index out of range in row " +
+                                        std::to_string(k / 3));
+    AreaField field;
+    field.points.assign(points.data(), points.data() + 2 * n);
+    field.triangles.assign(triangles.data(), triangles.data() + 3 * m);
+    field.max_area.assign(max_area.data(), max_area.data() + m);
+    field.name = std::move(name);
+    return field;
+}
+
+void bind_area_field(py::module_& m) {
+    py::class_<AreaField> field(m, "AreaField");
+    field.def(py::init(&make_area_field), py::arg("points").noconvert(), py::arg("triangles").noconvert(),
+              py::arg("max_area").noconvert(), py::arg("name") = "triangle_max_area",
+              "A bound on triangle areas per background triangle (<= 0 or NaN: none there).");
+    def_array(field, "points", &AreaField::points, 2, "(n, 2) the background's points");
+    def_array(field, "triangles", &AreaField::triangles, 3, "(m, 3) the background's triangles");
+    def_array(field, "max_area", &AreaField::max_area, 1, "(m,) the bound in each background triangle");
+    field.def_readonly("name", &AreaField::name, "what messages call the field");
+}
+
 void bind_options(py::module_& m) {
     py::enum_<DomainRule>(m, "DomainRule")
         .value("hull", DomainRule::hull)
@@ -72,6 +112,13 @@ void bind_options(py::module_& m) {
         .def_readwrite("min_angle", &ConstrainedOptions::min_angle)
         .def_readwrite("max_area", &ConstrainedOptions::max_area)
         .def_readwrite("max_edge", &ConstrainedOptions::max_edge)
+        // A copy each way: a view into the options would outlive a field set again.
+        .def_property(
+            "area_field", [](const ConstrainedOptions& self) { return self.area_field; },
+            [](ConstrainedOptions& self, std::optional<AreaField> field) {
+                self.area_field = std::move(field);
+            },
+            "the area bound that varies over the domain, or None")
         .def_readwrite("max_points", &ConstrainedOptions::max_points)
         .def_readwrite("lloyd_iterations", &ConstrainedOptions::lloyd_iterations);
     m.attr("MAX_ADDED_POINTS") = kMaxAddedPoints;
@@ -107,6 +154,7 @@ void bind_results(py::module_& m) {
 void bind_constrained(py::module_& m) {
     py::register_exception<IntersectingConstraints>(m, "IntersectingConstraintsError", PyExc_ValueError)
         .attr("__doc__") = "Two input segments cross or overlap, and on_intersection='raise' was asked for.";
+    bind_area_field(m);
     bind_options(m);
     py::class_<CdtQueries>(m, "CdtQueries")
         .def("face_arrays",

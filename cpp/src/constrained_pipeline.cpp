@@ -62,15 +62,17 @@ std::string grouped(std::size_t n) {
 
 // The refusal of bounds that need more points than the default budget, naming the bound that
 // asks for the smaller triangles.
-[[noreturn]] void throw_beyond_budget(const ConstrainedOptions& options, double estimate, std::size_t budget,
-                                      const std::string& reason) {
+[[noreturn]] void throw_beyond_budget(const ConstrainedOptions& options, const RefineResult& refused,
+                                      std::size_t budget) {
+    const std::string& reason = refused.estimate_reason;
     const bool by_area =
         options.max_area > 0 &&
         !(options.max_edge > 0 && 0.433 * options.max_edge < options.max_area / options.max_edge);
-    const std::string bound =
-        by_area ? "max_area=" + python_repr(options.max_area) : "max_edge=" + python_repr(options.max_edge);
+    const std::string bound = refused.estimate_by_field ? options.area_field->name
+                              : by_area                 ? "max_area=" + python_repr(options.max_area)
+                                                        : "max_edge=" + python_repr(options.max_edge);
     char digits[32];
-    std::snprintf(digits, sizeof digits, "%.2g", estimate);
+    std::snprintf(digits, sizeof digits, "%.2g", refused.estimated_points);
     if (!reason.empty())
         throw std::invalid_argument("min_angle=" + python_repr(options.min_angle) + " asks for about " +
                                     digits + " points, more than the default point budget (" +
@@ -121,6 +123,7 @@ CdtResult pipeline(const double* xy, std::size_t n, const Index* segments, std::
         parameters.min_angle = options.min_angle;
         parameters.max_area = options.max_area;
         parameters.max_edge = options.max_edge;
+        if (options.area_field) parameters.area_field = &*options.area_field;
         parameters.max_points = options.max_points.value_or(built + kMaxAddedPoints);
         parameters.refuse_beyond_budget = !options.max_points;
         parameters.lloyd_iterations = options.lloyd_iterations;
@@ -132,9 +135,7 @@ CdtResult pipeline(const double* xy, std::size_t n, const Index* segments, std::
             };
         RefineResult refined;
         core = refined_copy(*core, parameters, poll, refined);
-        if (refined.beyond_budget)
-            throw_beyond_budget(options, refined.estimated_points, parameters.max_points,
-                                refined.estimate_reason);
+        if (refined.beyond_budget) throw_beyond_budget(options, refined, parameters.max_points);
         out.refinement_complete = refined.refinement_complete;
         out.refinement_stalled = refined.stalled;
         out.refine_failure = std::move(refined.failure);

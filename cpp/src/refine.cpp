@@ -12,6 +12,7 @@
 #include <CGAL/Triangulation_conformer_2.h>
 
 #include <algorithm>
+#include <array>
 #include <cfloat>
 #include <cmath>
 #include <cstdio>
@@ -57,6 +58,175 @@ auto CGAL::Mesh_2::Refine_edges_base_with_clusters<pydelaunay::ConstrainedTriang
 }
 
 namespace pydelaunay {
+
+// A bounding box (empty until a point is added).
+struct Box {
+    double xmin = HUGE_VAL, ymin = HUGE_VAL, xmax = -HUGE_VAL, ymax = -HUGE_VAL;
+    void add(const Point& p) {
+        xmin = std::min(xmin, p.x()), xmax = std::max(xmax, p.x());
+        ymin = std::min(ymin, p.y()), ymax = std::max(ymax, p.y());
+    }
+    bool has_area() const { return xmax > xmin && ymax > ymin; }
+    double area() const { return has_area() ? (xmax - xmin) * (ymax - ymin) : 0.0; }
+    Box clipped(const Box& other) const {
+        return {std::max(xmin, other.xmin), std::max(ymin, other.ymin), std::min(xmax, other.xmax),
+                std::min(ymax, other.ymax)};
+    }
+};
+
+// The area field's triangles, scaled by 2^k as the domain is, bucketed by bounding box in a
+// uniform grid of about as many cells as triangles. A lookup tests the few triangles of one cell
+// with exact orientations, and most lookups not even those: their area is within the smallest
+// bound of the cell. Triangles without a bound are left out (they bound nothing).
+class AreaFieldIndex {
+  public:
+    struct Triangle {
+        Point a, b, c;  // counter-clockwise
+        double bound;   // > 0
+    };
+    AreaFieldIndex(const AreaField& field, int k, const std::function<void()>& poll);
+    const std::vector<Triangle>& triangles() const { return triangles_; }
+    // The smallest bound of the triangles that hold p (on their edges too); HUGE_VAL: none does.
+    double bound_at(const Point& p) const;
+    // bound_at(p) where area may exceed it; HUGE_VAL where area is within every bound near p.
+    double binding_bound(const Point& p, double area) const {
+        const long c = cell(p);
+        if (c < 0 || area <= cell_min_[static_cast<std::size_t>(c)]) return HUGE_VAL;
+        return bound_at(p, static_cast<std::size_t>(c));
+    }
+
+  private:
+    long cell(const Point& p) const;  // -1 outside the grid
+    // Cell columns and rows, clamped into the grid (monotone in x and y, so a point's cell lies
+    // in the cells of any box around it).
+    std::size_t column(double x) const;
+    std::size_t row(double y) const;
+    double bound_at(const Point& p, std::size_t c) const;
+    // Fills offsets_ and items_ for a grid of nx by ny cells; false (and nothing filled) where
+    // the triangles would take more than `most` entries.
+    bool fill(std::size_t nx, std::size_t ny, std::size_t most, const std::function<void()>& poll);
+
+    std::vector<Triangle> triangles_;
+    Box box_;
+    std::size_t nx_ = 0, ny_ = 0;
+    double sx_ = 0, sy_ = 0;  // cells per unit
+    std::vector<std::size_t> offsets_;
+    std::vector<std::uint32_t> items_;
+    std::vector<double> cell_min_;  // the smallest bound of each cell's triangles (HUGE_VAL: none)
+};
+
+namespace {
+
+// A bound (> 0) scaled by 2^k: where that underflows, the smallest double, so that the bound
+// still binds (the size estimate has refused it or capped the work by then).
+double scaled_bound(double bound, int k) {
+    if (!(bound > 0)) return 0;
+    const double scaled = std::ldexp(bound, k);
+    return scaled > 0 ? scaled : std::numeric_limits<double>::denorm_min();
+}
+
+}  // namespace
+
+AreaFieldIndex::AreaFieldIndex(const AreaField& field, int k, const std::function<void()>& poll) {
+    Ticker tick(poll, 1 << 16);
+    const auto point = [&](Index i) {
+        const auto j = static_cast<std::size_t>(i);
+        return Point(std::ldexp(field.points[2 * j], k), std::ldexp(field.points[2 * j + 1], k));
+    };
+    const auto finite = [](const Point& q) { return std::isfinite(q.x()) && std::isfinite(q.y()); };
+    for (std::size_t t = 0; t < field.max_area.size(); ++t) {
+        tick();
+        // (Infinite where a point of the field overflows scaled to the domain: it lies more than
+        // 2^1000 times the domain's size away, and its triangle, if it holds the domain, no
+        // double can say so.)
+        const double bound = scaled_bound(field.max_area[t], 2 * k);
+        if (!(bound > 0) || !(bound < HUGE_VAL)) continue;
+        Triangle tri{point(field.triangles[3 * t]), point(field.triangles[3 * t + 1]),
+                     point(field.triangles[3 * t + 2]), bound};
+        if (!finite(tri.a) || !finite(tri.b) || !finite(tri.c)) continue;
+        const CGAL::Orientation turn = CGAL::orientation(tri.a, tri.b, tri.c);
+        if (turn == CGAL::COLLINEAR) continue;  // no area: holds no centroid that others do not
+        if (turn == CGAL::CLOCKWISE) std::swap(tri.b, tri.c);
+        for (const Point* q : {&tri.a, &tri.b, &tri.c}) box_.add(*q);
+        triangles_.push_back(tri);
+    }
+    if (triangles_.empty()) return;
+    // About one cell per triangle over the box, in its proportions; coarser where large
+    // triangles over many cells would take more than a few entries per triangle and cell.
+    const double n = static_cast<double>(triangles_.size());
+    const double w = box_.xmax - box_.xmin, h = box_.ymax - box_.ymin;
+    auto nx = static_cast<std::size_t>(std::clamp(std::ceil(std::sqrt(n * w / h)), 1.0, std::min(n, 4096.0)));
+    auto ny = static_cast<std::size_t>(std::clamp(std::ceil(n / static_cast<double>(nx)), 1.0, 4096.0));
+    while (!fill(nx, ny, 8 * (triangles_.size() + nx * ny), poll) && nx * ny > 1)
+        nx = (nx + 1) / 2, ny = (ny + 1) / 2;
+}
+
+std::size_t AreaFieldIndex::column(double x) const {
+    const double at = std::floor((x - box_.xmin) * sx_);
+    return static_cast<std::size_t>(std::clamp(at, 0.0, static_cast<double>(nx_ - 1)));
+}
+
+std::size_t AreaFieldIndex::row(double y) const {
+    const double at = std::floor((y - box_.ymin) * sy_);
+    return static_cast<std::size_t>(std::clamp(at, 0.0, static_cast<double>(ny_ - 1)));
+}
+
+long AreaFieldIndex::cell(const Point& p) const {
+    if (nx_ == 0 || !(p.x() >= box_.xmin && p.x() <= box_.xmax && p.y() >= box_.ymin && p.y() <= box_.ymax))
+        return -1;
+    return static_cast<long>(row(p.y()) * nx_ + column(p.x()));
+}
+
+bool AreaFieldIndex::fill(std::size_t nx, std::size_t ny, std::size_t most,
+                          const std::function<void()>& poll) {
+    nx_ = nx, ny_ = ny;
+    sx_ = static_cast<double>(nx) / (box_.xmax - box_.xmin);
+    sy_ = static_cast<double>(ny) / (box_.ymax - box_.ymin);
+    Ticker tick(poll, 1 << 16);
+    // Visits the cells of each triangle's box: once to count, once to place.
+    const auto each_cell = [&](const auto& visit) {
+        for (std::size_t t = 0; t < triangles_.size(); ++t) {
+            tick();
+            Box b;
+            for (const Point* q : {&triangles_[t].a, &triangles_[t].b, &triangles_[t].c}) b.add(*q);
+            for (std::size_t r = row(b.ymin); r <= row(b.ymax); ++r)
+                for (std::size_t c = column(b.xmin); c <= column(b.xmax); ++c) visit(t, r * nx + c);
+        }
+    };
+    std::size_t entries = 0;
+    each_cell([&](std::size_t, std::size_t) { ++entries; });
+    if (entries > most && nx * ny > 1) return false;
+    offsets_.assign(nx * ny + 1, 0);
+    each_cell([&](std::size_t, std::size_t c) { ++offsets_[c + 1]; });
+    for (std::size_t c = 0; c < nx * ny; ++c) offsets_[c + 1] += offsets_[c];
+    items_.resize(entries);
+    cell_min_.assign(nx * ny, HUGE_VAL);
+    std::vector<std::size_t> next(offsets_.begin(), offsets_.end() - 1);
+    each_cell([&](std::size_t t, std::size_t c) {
+        items_[next[c]++] = static_cast<std::uint32_t>(t);
+        cell_min_[c] = std::min(cell_min_[c], triangles_[t].bound);
+    });
+    return true;
+}
+
+double AreaFieldIndex::bound_at(const Point& p) const {
+    const long c = cell(p);
+    return c < 0 ? HUGE_VAL : bound_at(p, static_cast<std::size_t>(c));
+}
+
+double AreaFieldIndex::bound_at(const Point& p, std::size_t c) const {
+    double bound = HUGE_VAL;
+    for (std::size_t j = offsets_[c]; j < offsets_[c + 1]; ++j) {
+        const Triangle& t = triangles_[items_[j]];
+        if (t.bound >= bound) continue;
+        if (CGAL::orientation(t.a, t.b, p) != CGAL::CLOCKWISE &&
+            CGAL::orientation(t.b, t.c, p) != CGAL::CLOCKWISE &&
+            CGAL::orientation(t.c, t.a, p) != CGAL::CLOCKWISE)
+            bound = t.bound;
+    }
+    return bound;
+}
+
 namespace {
 
 using Face_handle = ConstrainedTriangulation::Face_handle;
@@ -64,22 +234,25 @@ using Face_handle = ConstrainedTriangulation::Face_handle;
 constexpr std::size_t kLatticePerPoll = 8192;
 using Vertex_handle = ConstrainedTriangulation::Vertex_handle;
 
-// CGAL's angle-and-edge-length criteria with an area bound on top: a triangle larger than
-// max_area is as bad as one with too long an edge.
+// CGAL's angle-and-edge-length criteria with area bounds on top: a triangle larger than
+// max_area, or than the area field's bound at its centroid, is as bad as one with too long an
+// edge.
 class Criteria : public CGAL::Delaunay_mesh_size_criteria_2<ConstrainedTriangulation> {
     using Base = CGAL::Delaunay_mesh_size_criteria_2<ConstrainedTriangulation>;
 
   public:
-    Criteria(double min_angle_degrees, double max_edge, double max_area)
+    Criteria(double min_angle_degrees, double max_edge, double max_area, const AreaFieldIndex* field)
         : CGAL::Delaunay_mesh_criteria_2<ConstrainedTriangulation>(sine_squared(min_angle_degrees)),
           Base(sine_squared(min_angle_degrees), max_edge),
-          max_area_(max_area) {}
+          max_area_(max_area),
+          field_(field) {}
 
     class Is_bad : public Base::Is_bad {
       public:
-        Is_bad(double b, double max_edge, double max_area, const Kernel& k)
+        Is_bad(double b, double max_edge, double max_area, const AreaFieldIndex* field, const Kernel& k)
             : Base::Is_bad(b, max_edge, k),
-              max_area_(max_area),
+              max_area_(max_area > 0 ? max_area : HUGE_VAL),
+              field_(field),
               edge_bound_underflows_(max_edge > 0 && max_edge * max_edge == 0) {}
         using Base::Is_bad::operator();
         CGAL::Mesh_2::Face_badness operator()(const ConstrainedTriangulation::Face_handle& f,
@@ -90,21 +263,27 @@ class Criteria : public CGAL::Delaunay_mesh_size_criteria_2<ConstrainedTriangula
                 q.second = HUGE_VAL;
                 return CGAL::Mesh_2::IMPERATIVELY_BAD;
             }
-            if (max_area_ <= 0) return badness;
-            const double area =
-                std::abs(CGAL::area(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point()));
-            if (area <= max_area_) return badness;
-            q.second = std::max(q.second, area / max_area_);  // "size" above 1: split it first
+            if (max_area_ == HUGE_VAL && !field_) return badness;
+            const Point &a = f->vertex(0)->point(), &b = f->vertex(1)->point(), &c = f->vertex(2)->point();
+            const double area = std::abs(CGAL::area(a, b, c));
+            double bound = max_area_;
+            if (field_ && area > 0)
+                bound = std::min(bound, field_->binding_bound(CGAL::centroid(a, b, c), area));
+            if (area <= bound) return badness;
+            q.second = std::max(q.second, area / bound);  // "size" above 1: split it first
             q.first = 1;
             return CGAL::Mesh_2::IMPERATIVELY_BAD;
         }
 
       private:
-        double max_area_;
+        double max_area_;  // HUGE_VAL: none
+        const AreaFieldIndex* field_;
         bool edge_bound_underflows_;
     };
 
-    Is_bad is_bad_object() const { return Is_bad(this->bound(), this->size_bound(), max_area_, Kernel()); }
+    Is_bad is_bad_object() const {
+        return Is_bad(this->bound(), this->size_bound(), max_area_, field_, Kernel());
+    }
 
   private:
     static double sine_squared(double degrees) {
@@ -112,6 +291,7 @@ class Criteria : public CGAL::Delaunay_mesh_size_criteria_2<ConstrainedTriangula
         return s * s;
     }
     double max_area_;
+    const AreaFieldIndex* field_;
 };
 
 // The midpoint of a and b, also where a + b overflows (coordinates near the largest double):
@@ -257,57 +437,132 @@ void ConstrainedCore::constrain_hull() {
     mark_domain_again();
 }
 
-// Rows of a triangular lattice over the domain's bounding box, kept where they fall in the
-// domain and at least half a spacing from its constrained edges, inserted in Hilbert order.
-// Coarser where max_points would not hold them all: most of the budget's points then go in as
-// cheap lattice points rather than one by one through the mesher's queue.
-void ConstrainedCore::seed_lattice(double spacing, std::size_t max_points,
-                                   const std::function<void()>& poll) {
-    double xmin = HUGE_VAL, ymin = HUGE_VAL, xmax = -HUGE_VAL, ymax = -HUGE_VAL;
-    for (auto f = ct_.finite_faces_begin(); f != ct_.finite_faces_end(); ++f) {
-        if (!f->is_in_domain()) continue;
+// A piece of the seeding lattice: its rows over `box` at `spacing` (times the thinning factor);
+// in a field triangle, only the points at least half a spacing inside it, elsewhere only the
+// points where the field has no bound.
+struct LatticeTile {
+    Box box;
+    double spacing;
+    const AreaFieldIndex::Triangle* triangle = nullptr;
+
+    // Whether p is at least `margin` inside the triangle (in doubles: a seed needs no more).
+    bool inside(double x, double y, double margin) const {
+        const Point* corners[] = {&triangle->a, &triangle->b, &triangle->c};
         for (int i = 0; i < 3; ++i) {
-            const Point& p = f->vertex(i)->point();
-            xmin = std::min(xmin, p.x()), xmax = std::max(xmax, p.x());
-            ymin = std::min(ymin, p.y()), ymax = std::max(ymax, p.y());
+            const Point &p = *corners[i], &q = *corners[(i + 1) % 3];
+            const double dx = q.x() - p.x(), dy = q.y() - p.y();
+            if (dx * (y - p.y()) - dy * (x - p.x()) < margin * std::hypot(dx, dy)) return false;
         }
+        return true;
     }
+};
+
+namespace {
+
+// The box of the domain's faces.
+Box domain_box(const ConstrainedTriangulation& ct) {
+    Box box;
+    for (auto f = ct.finite_faces_begin(); f != ct.finite_faces_end(); ++f)
+        if (f->is_in_domain())
+            for (int i = 0; i < 3; ++i) box.add(f->vertex(i)->point());
+    return box;
+}
+
+// The area of a lattice cell of that spacing (a row's height times the spacing).
+double lattice_cell(double spacing) { return spacing * (spacing * std::sqrt(3.0) / 2); }
+
+// The side of the equilateral triangle that meets the size bounds (> 0; HUGE_VAL for none),
+// with a margin inside them, so that a lattice of that spacing meets them.
+double lattice_side(double max_area, double max_edge) {
+    double side = max_edge > 0 ? max_edge : HUGE_VAL;
+    if (max_area > 0 && max_area < HUGE_VAL) side = std::min(side, std::sqrt(4 * max_area / std::sqrt(3.0)));
+    return side < HUGE_VAL ? 0.9 * side : side;
+}
+
+// Calls visit(x, y) for the points of a triangular lattice of the spacing over the box: rows
+// half a row in, every other row shifted by half a spacing.
+template <class Visit>
+void lattice_rows(const Box& box, double spacing, Visit visit) {
+    const double row_height = spacing * std::sqrt(3.0) / 2;
+    for (std::size_t row = 0; box.ymin + row * row_height < box.ymax; ++row) {
+        const double y = box.ymin + (row + 0.5) * row_height;
+        for (double x = box.xmin + (row % 2 ? 0.5 : 0.0) * spacing + 0.25 * spacing; x < box.xmax;
+             x += spacing)
+            visit(x, y);
+    }
+}
+
+// The tiles over the domain's box: one at the uniform spacing where the field has no bound (if
+// a uniform bound is set), one per field triangle at the spacing of its bound (and of the
+// uniform bounds, where they are smaller) over its box, in Hilbert order (each locates its
+// points starting from the last point of the tile before).
+std::vector<LatticeTile> lattice_tiles(const Box& domain, double spacing, const AreaFieldIndex* field,
+                                       double max_edge, double max_area, const std::function<void()>& poll) {
+    std::vector<LatticeTile> tiles;
+    if (spacing < HUGE_VAL) tiles.push_back({domain, spacing});
+    if (!field) return tiles;
+    std::vector<LatticeTile> pieces;
+    std::vector<double> centres;
+    for (const AreaFieldIndex::Triangle& t : field->triangles()) {
+        Box box;
+        for (const Point* q : {&t.a, &t.b, &t.c}) box.add(*q);
+        box = box.clipped(domain);
+        if (!box.has_area()) continue;
+        pieces.push_back(
+            {box, lattice_side(std::min(t.bound, max_area > 0 ? max_area : HUGE_VAL), max_edge), &t});
+        centres.push_back((box.xmin + box.xmax) / 2);
+        centres.push_back((box.ymin + box.ymax) / 2);
+    }
+    for (std::uint32_t k : hilbert_order(centres.data(), pieces.size(), poll)) tiles.push_back(pieces[k]);
+    return tiles;
+}
+
+}  // namespace
+
+// A triangular lattice per tile (see lattice_tiles), kept where it falls in the domain and at
+// least half a spacing from its constrained edges, inserted in Hilbert order. Coarser where
+// max_points would not hold them all: most of the budget's points then go in as cheap lattice
+// points rather than one by one through the mesher's queue.
+void ConstrainedCore::seed_lattice(const std::vector<LatticeTile>& tiles, const AreaFieldIndex* field,
+                                   std::size_t max_points, const std::function<void()>& poll) {
     const double room = static_cast<double>(max_points) - static_cast<double>(ct_.number_of_vertices());
-    if (!(xmax > xmin) || !(ymax > ymin) || room < 1) return;
-    // The candidates over the box: at most a few times the room (the domain may fill little of
+    if (tiles.empty() || room < 1) return;
+    // The candidates over the boxes: at most a few times the room (the domain may fill little of
     // its box; the passes below thin the lattice until what is kept fits).
-    const double box_points = (xmax - xmin) * (ymax - ymin) / (spacing * spacing * std::sqrt(3.0) / 2);
-    if (!(box_points <= 4 * room))
-        spacing = std::sqrt((xmax - xmin) * (ymax - ymin) / (4 * room * std::sqrt(3.0) / 2));
-    const double far = std::max({std::abs(xmin), std::abs(xmax), std::abs(ymin), std::abs(ymax)});
-    if (!(far + 0.25 * spacing > far)) return;  // steps below the doubles' resolution
+    double box_points = 0;
+    for (const LatticeTile& tile : tiles) box_points += tile.box.area() / lattice_cell(tile.spacing);
+    double thinning = box_points <= 4 * room ? 1.0 : std::sqrt(box_points / (4 * room));
     std::vector<double> xy;
     std::size_t candidates = 0;
     for (int pass = 0; pass < 4; ++pass) {
-        const double row_height = spacing * std::sqrt(3.0) / 2, clearance = 0.25 * spacing * spacing;
         xy.clear();
         Face_handle hint;
-        for (std::size_t row = 0; ymin + row * row_height < ymax; ++row) {
-            const double y = ymin + (row + 0.5) * row_height;
-            for (double x = xmin + (row % 2 ? 0.5 : 0.0) * spacing + 0.25 * spacing; x < xmax; x += spacing) {
+        for (const LatticeTile& tile : tiles) {
+            const double spacing = tile.spacing * thinning, clearance = 0.25 * spacing * spacing;
+            const Box& b = tile.box;
+            const double far =
+                std::max({std::abs(b.xmin), std::abs(b.xmax), std::abs(b.ymin), std::abs(b.ymax)});
+            if (!(far + 0.25 * spacing > far)) continue;  // steps below the doubles' resolution
+            lattice_rows(b, spacing, [&](double x, double y) {
                 if (poll && ++candidates % kLatticePerPoll == 0) poll();
+                if (tile.triangle ? !tile.inside(x, y, 0.5 * spacing)
+                                  : field && field->bound_at(Point(x, y)) < HUGE_VAL)
+                    return;
                 const Point p(x, y);
                 const Face_handle f = ct_.locate(p, hint);
-                if (ct_.is_infinite(f)) continue;
+                if (ct_.is_infinite(f)) return;
                 hint = f;
-                if (!f->is_in_domain()) continue;
-                bool clear = true;
-                for (int i = 0; i < 3 && clear; ++i)
-                    clear =
-                        !f->is_constrained(i) || CGAL::squared_distance(p, ct_.segment(f, i)) >= clearance;
-                if (!clear) continue;
+                if (!f->is_in_domain()) return;
+                for (int i = 0; i < 3; ++i)
+                    if (f->is_constrained(i) && CGAL::squared_distance(p, ct_.segment(f, i)) < clearance)
+                        return;
                 xy.push_back(x);
                 xy.push_back(y);
-            }
+            });
         }
         const double kept = static_cast<double>(xy.size() / 2);
         if (kept <= room) break;
-        spacing *= std::sqrt(kept / (0.95 * room));
+        thinning *= std::sqrt(kept / (0.95 * room));
         xy.clear();
     }
     // Each point goes into a face of the domain, and flips never cross a constraint: the faces
@@ -361,20 +616,48 @@ int normalizing_exponent(const ConstrainedTriangulation& ct) {
     return std::min(k, ks + 1021);
 }
 
-// A bound (> 0) scaled by 2^k: where that underflows, the smallest double, so that the bound
-// still binds (the size estimate has refused it or capped the work by then).
-double scaled_bound(double bound, int k) {
-    if (!(bound > 0)) return 0;
-    const double scaled = std::ldexp(bound, k);
-    return scaled > 0 ? scaled : std::numeric_limits<double>::denorm_min();
-}
-
 double domain_area(const ConstrainedTriangulation& ct) {
     double area = 0;
     for (auto f = ct.finite_faces_begin(); f != ct.finite_faces_end(); ++f)
         if (f->is_in_domain())
             area += std::abs(CGAL::area(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point()));
     return area;
+}
+
+// The area of the part of triangle t inside the box (Sutherland and Hodgman's clipping).
+double clipped_area(const AreaFieldIndex::Triangle& t, const Box& box) {
+    std::array<Point, 8> polygon{t.a, t.b, t.c}, next;  // a triangle clipped by 4 sides: at most 7
+    std::size_t n = 3;
+    // Keeps what lies on the inner side of a side of the box: coordinate `axis` times `sign`
+    // at least `bound` times `sign`.
+    const auto clip = [&](int axis, double bound, double sign) {
+        std::size_t m = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            const Point &p = polygon[i], &q = polygon[(i + 1) % n];
+            const double dp = sign * (p[axis] - bound), dq = sign * (q[axis] - bound);
+            if (dp >= 0) next[m++] = p;
+            if ((dp >= 0) != (dq >= 0)) next[m++] = p + (q - p) * (dp / (dp - dq));
+        }
+        polygon = next, n = m;
+    };
+    clip(0, box.xmin, 1), clip(0, box.xmax, -1), clip(1, box.ymin, 1), clip(1, box.ymax, -1);
+    double twice = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const Point &p = polygon[i], &q = polygon[(i + 1) % n];
+        twice += p.x() * q.y() - q.x() * p.y();
+    }
+    return std::abs(twice) / 2;
+}
+
+// The number of points a lattice meeting the field's bounds (and the uniform ones, where
+// smaller) puts over the domain's box.
+double field_points(const AreaFieldIndex& field, const Box& domain, double max_area, double max_edge) {
+    double points = 0;
+    for (const AreaFieldIndex::Triangle& t : field.triangles()) {
+        const double side = lattice_side(std::min(t.bound, max_area > 0 ? max_area : HUGE_VAL), max_edge);
+        points += clipped_area(t, domain) / lattice_cell(side);
+    }
+    return points;
 }
 
 // Points that min_angle alone asks for where constrained edges come close: the bound's sine
@@ -707,19 +990,26 @@ RefineResult ConstrainedCore::refine(const RefineParameters& p, const RefinePoll
     if (poll) scale_poll = [&] { poll(ct_.number_of_vertices(), 0); };
     scale_vertices(ct_, -k, scale_poll);
     const double max_area = scaled_bound(p.max_area, -2 * k), max_edge = scaled_bound(p.max_edge, -k);
+    std::unique_ptr<const AreaFieldIndex> field;
+    if (p.area_field) field = std::make_unique<const AreaFieldIndex>(*p.area_field, -k, scale_poll);
     // The size bounds' triangle: equilateral, of side `side` (a margin inside the bounds, so that
-    // the lattice below meets them). Its number of points over the domain estimates the mesh.
-    double side = max_edge > 0 ? max_edge : HUGE_VAL;
-    if (max_area > 0) side = std::min(side, std::sqrt(4 * max_area / std::sqrt(3.0)));
-    side *= 0.9;
-    const double row_height = side * std::sqrt(3.0) / 2;
+    // the lattice below meets them). Its number of points over the domain estimates the mesh;
+    // the field's over the domain's box, where that is more.
+    const double side = lattice_side(max_area, max_edge);
     RefineResult result;
     const auto now = static_cast<double>(ct_.number_of_vertices());
-    result.estimated_points = now + (side < HUGE_VAL ? domain_area(ct_) / (side * row_height) : 0.0);
+    result.estimated_points = now + (side < HUGE_VAL ? domain_area(ct_) / lattice_cell(side) : 0.0);
+    const Box domain = domain_box(ct_);
+    if (field) {
+        const double graded = now + field_points(*field, domain, max_area, max_edge);
+        result.estimate_by_field = graded > result.estimated_points;
+        result.estimated_points = std::max(result.estimated_points, graded);
+    }
     const FeatureEstimate features = feature_estimate(ct_, p.min_angle, k);
     if (now + features.points > result.estimated_points) {
         result.estimated_points = now + features.points;
         result.estimate_reason = features.where;
+        result.estimate_by_field = false;
     }
     if (result.estimated_points > static_cast<double>(p.max_points) && p.refuse_beyond_budget) {
         scale_vertices(ct_, k);
@@ -731,8 +1021,9 @@ RefineResult ConstrainedCore::refine(const RefineParameters& p, const RefinePoll
     // (An interruption from poll leaves this core scaled: the caller drops it.)
     std::function<void()> lattice_poll;
     if (poll) lattice_poll = [&] { poll(ct_.number_of_vertices(), estimate); };
-    if (side < HUGE_VAL) seed_lattice(side, p.max_points, lattice_poll);
-    const Criteria criteria(p.min_angle, max_edge, max_area);
+    seed_lattice(lattice_tiles(domain, side, field.get(), max_edge, max_area, lattice_poll), field.get(),
+                 p.max_points, lattice_poll);
+    const Criteria criteria(p.min_angle, max_edge, max_area, field.get());
     CGAL::Delaunay_mesher_2<ConstrainedTriangulation, Criteria> mesher(ct_, criteria);
     mesher.init(/*domain_specified=*/true);
     // Mesher's own refine_mesh() is this loop without the budgets (one step is one element).

@@ -261,6 +261,28 @@ class IntersectionPolicy(_Enum):
     raise_: ClassVar[IntersectionPolicy]
     __members__: ClassVar[dict[str, IntersectionPolicy]]
 
+class AreaField(metaclass=_pybind11_type):
+    def __init__(
+        self,
+        points: NDArray[np.float64],
+        triangles: NDArray[np.int32],
+        max_area: NDArray[np.float64],
+        name: str = "triangle_max_area",
+    ) -> None:
+        """A bound on triangle areas per background triangle (<= 0 or NaN: none there)."""
+    @property
+    def points(self) -> NDArray[np.float64]:
+        """(n, 2) the background's points"""
+    @property
+    def triangles(self) -> NDArray[np.int32]:
+        """(m, 3) the background's triangles"""
+    @property
+    def max_area(self) -> NDArray[np.float64]:
+        """(m,) the bound in each background triangle"""
+    @property
+    def name(self) -> str:
+        """what messages call the field"""
+
 class ConstrainedOptions(metaclass=_pybind11_type):
     def __init__(self) -> None: ...
     domain: DomainRule
@@ -275,6 +297,11 @@ class ConstrainedOptions(metaclass=_pybind11_type):
     min_angle: float
     max_area: float  # <= 0: no bound
     max_edge: float  # <= 0: no bound
+    @property
+    def area_field(self) -> AreaField | None:
+        """the area bound that varies over the domain, or None"""
+    @area_field.setter
+    def area_field(self, field: AreaField | None) -> None: ...
     # None: the points built + MAX_ADDED_POINTS, and bounds that need more are a ValueError
     max_points: int | None
     lloyd_iterations: int

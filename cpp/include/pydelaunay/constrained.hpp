@@ -172,11 +172,12 @@ struct Crossing {
 std::string python_repr(double x);
 
 // What ConstrainedCore::refine is asked for: the smallest angle in degrees; where positive,
-// bounds on areas and edge lengths; at most max_points points in all (and, when
+// bounds on areas and edge lengths, and an area field's; at most max_points points in all (and, when
 // refuse_beyond_budget, no refinement at all if the bounds need more); then lloyd_iterations of
 // Lloyd smoothing. At most max_steps mesher steps (0: a bound from the points added).
 struct RefineParameters {
     double min_angle = 20.0, max_area = 0.0, max_edge = 0.0;
+    const AreaField* area_field = nullptr;  // where set, also its bounds (it outlives refine)
     std::size_t max_points = 0;
     bool refuse_beyond_budget = false;
     int lloyd_iterations = 0;
@@ -201,7 +202,11 @@ struct RefineResult {
     // Where min_angle alone asks for more than the size bounds (constrained edges close to each
     // other, at the input's scale), else empty.
     std::string estimate_reason;
+    bool estimate_by_field = false;  // the area field asks for more than max_area and max_edge
 };
+
+class AreaFieldIndex;
+struct LatticeTile;
 
 // An input segment by its end points (vertex indices, lower first) and the source it reports;
 // count: how many input segments have these ends (the nesting domain crosses each).
@@ -290,7 +295,10 @@ class ConstrainedCore {
     void mark_domain_again() { mark_domain_unlocked(rule_, hole_seeds_.data(), hole_seeds_.size() / 2); }
     void number_rows(const std::function<void()>& poll = {});
     void number_added_points();
-    void seed_lattice(double spacing, std::size_t max_points, const std::function<void()>& poll);
+    // Seeds the domain with a lattice per tile (a uniform one where the field, if any, has no
+    // bound, and one per field triangle at the spacing of its bound).
+    void seed_lattice(const std::vector<LatticeTile>& tiles, const AreaFieldIndex* field,
+                      std::size_t max_points, const std::function<void()>& poll);
     void constrain_hull();
     bool valid_unlocked() const;  // CGAL's check (structure, counter-clockwise faces), finite points
     // A point inside each region of the domain (poll: as refine's).

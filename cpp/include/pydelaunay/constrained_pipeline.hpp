@@ -45,6 +45,19 @@ enum class Conforming { none, delaunay, gabriel };
 // IntersectingConstraints (named raise_ for Python, where raise is a keyword).
 enum class IntersectionPolicy { split, raise_ };
 
+// An area bound that varies over the domain (Triangle's -r -a, with the mesh being refined as
+// the background): a background of triangles, each with its own bound. A refined triangle is
+// bounded by the background triangle that holds its centroid (the smallest bound where the
+// centroid is on an edge or vertex shared by several; none where it is in none), on top of
+// max_area and max_edge. Triangles may overlap or leave gaps; those of no area hold nothing.
+struct AreaField {
+    std::vector<double> points;    // (x, y) interleaved
+    std::vector<Index> triangles;  // triples of indices into the points
+    std::vector<double> max_area;  // one per triangle; <= 0 or NaN: no bound there
+    // What messages call the field (the refusal of a field beyond the point budget).
+    std::string name = "triangle_max_area";
+};
+
 struct ConstrainedOptions {
     DomainRule domain = DomainRule::hull;
     Conforming conforming = Conforming::none;  // skipped when refining: the mesh conforms anyway
@@ -52,6 +65,7 @@ struct ConstrainedOptions {
     std::vector<double> holes;  // hole seeds, (x, y) interleaved
     bool refine = false;        // then ConstrainedCore::refine with the parameters below
     double min_angle = 20.0, max_area = 0.0, max_edge = 0.0;  // bounds <= 0: none
+    std::optional<AreaField> area_field;                      // none: max_area alone
     // In all. None: the points built + kMaxAddedPoints, and bounds that need more are refused
     // (std::invalid_argument naming the bound and the estimate) before any work.
     std::optional<std::size_t> max_points;
