@@ -22,6 +22,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "pydelaunay/spatial_sort.hpp"
@@ -81,18 +82,18 @@ struct Box {
 class AreaFieldIndex {
   public:
     struct Triangle {
-        Point a, b, c;  // counter-clockwise
-        double bound;   // > 0
+        Point a, b, c;                // counter-clockwise
+        double bound;                 // > 0
+        std::array<Index, 3> corner;  // a's, b's and c's index in the field's points
     };
     AreaFieldIndex(const AreaField& field, int k, const std::function<void()>& poll);
     const std::vector<Triangle>& triangles() const { return triangles_; }
     // The smallest bound of the triangles that hold p (on their edges too); HUGE_VAL: none does.
     double bound_at(const Point& p) const;
-    // bound_at(p) where area may exceed it; HUGE_VAL where area is within every bound near p.
+    // bound_at(p) where area exceeds it; HUGE_VAL where area is within every bound near p.
     double binding_bound(const Point& p, double area) const {
         const long c = cell(p);
-        if (c < 0 || area <= cell_min_[static_cast<std::size_t>(c)]) return HUGE_VAL;
-        return bound_at(p, static_cast<std::size_t>(c));
+        return c < 0 ? HUGE_VAL : first_holding(p, static_cast<std::size_t>(c), area);
     }
 
   private:
@@ -101,7 +102,8 @@ class AreaFieldIndex {
     // in the cells of any box around it).
     std::size_t column(double x) const;
     std::size_t row(double y) const;
-    double bound_at(const Point& p, std::size_t c) const;
+    // The smallest bound below `area` of cell c's triangles that hold p (HUGE_VAL: none).
+    double first_holding(const Point& p, std::size_t c, double area) const;
     // Fills offsets_ and items_ for a grid of nx by ny cells; false (and nothing filled) where
     // the triangles would take more than `most` entries.
     bool fill(std::size_t nx, std::size_t ny, std::size_t most, const std::function<void()>& poll);
@@ -111,8 +113,7 @@ class AreaFieldIndex {
     std::size_t nx_ = 0, ny_ = 0;
     double sx_ = 0, sy_ = 0;  // cells per unit
     std::vector<std::size_t> offsets_;
-    std::vector<std::uint32_t> items_;
-    std::vector<double> cell_min_;  // the smallest bound of each cell's triangles (HUGE_VAL: none)
+    std::vector<std::uint32_t> items_;  // each cell's triangles, smallest bound first
 };
 
 namespace {
@@ -141,12 +142,13 @@ AreaFieldIndex::AreaFieldIndex(const AreaField& field, int k, const std::functio
         // double can say so.)
         const double bound = scaled_bound(field.max_area[t], 2 * k);
         if (!(bound > 0) || !(bound < HUGE_VAL)) continue;
-        Triangle tri{point(field.triangles[3 * t]), point(field.triangles[3 * t + 1]),
-                     point(field.triangles[3 * t + 2]), bound};
+        const Index* corner = &field.triangles[3 * t];
+        Triangle tri{
+            point(corner[0]), point(corner[1]), point(corner[2]), bound, {corner[0], corner[1], corner[2]}};
         if (!finite(tri.a) || !finite(tri.b) || !finite(tri.c)) continue;
         const CGAL::Orientation turn = CGAL::orientation(tri.a, tri.b, tri.c);
         if (turn == CGAL::COLLINEAR) continue;  // no area: holds no centroid that others do not
-        if (turn == CGAL::CLOCKWISE) std::swap(tri.b, tri.c);
+        if (turn == CGAL::CLOCKWISE) std::swap(tri.b, tri.c), std::swap(tri.corner[1], tri.corner[2]);
         for (const Point* q : {&tri.a, &tri.b, &tri.c}) box_.add(*q);
         triangles_.push_back(tri);
     }
@@ -200,31 +202,35 @@ bool AreaFieldIndex::fill(std::size_t nx, std::size_t ny, std::size_t most,
     each_cell([&](std::size_t, std::size_t c) { ++offsets_[c + 1]; });
     for (std::size_t c = 0; c < nx * ny; ++c) offsets_[c + 1] += offsets_[c];
     items_.resize(entries);
-    cell_min_.assign(nx * ny, HUGE_VAL);
     std::vector<std::size_t> next(offsets_.begin(), offsets_.end() - 1);
-    each_cell([&](std::size_t t, std::size_t c) {
-        items_[next[c]++] = static_cast<std::uint32_t>(t);
-        cell_min_[c] = std::min(cell_min_[c], triangles_[t].bound);
-    });
+    each_cell([&](std::size_t t, std::size_t c) { items_[next[c]++] = static_cast<std::uint32_t>(t); });
+    // Smallest bound first: a lookup stops at the first triangle that holds the point, or whose
+    // bound the area is within (most of them, at the first).
+    for (std::size_t c = 0; c < nx * ny; ++c) {
+        tick();
+        std::sort(
+            items_.begin() + static_cast<std::ptrdiff_t>(offsets_[c]),
+            items_.begin() + static_cast<std::ptrdiff_t>(offsets_[c + 1]),
+            [&](std::uint32_t i, std::uint32_t j) { return triangles_[i].bound < triangles_[j].bound; });
+    }
     return true;
 }
 
 double AreaFieldIndex::bound_at(const Point& p) const {
     const long c = cell(p);
-    return c < 0 ? HUGE_VAL : bound_at(p, static_cast<std::size_t>(c));
+    return c < 0 ? HUGE_VAL : first_holding(p, static_cast<std::size_t>(c), HUGE_VAL);
 }
 
-double AreaFieldIndex::bound_at(const Point& p, std::size_t c) const {
-    double bound = HUGE_VAL;
+double AreaFieldIndex::first_holding(const Point& p, std::size_t c, double area) const {
     for (std::size_t j = offsets_[c]; j < offsets_[c + 1]; ++j) {
         const Triangle& t = triangles_[items_[j]];
-        if (t.bound >= bound) continue;
+        if (area <= t.bound) break;
         if (CGAL::orientation(t.a, t.b, p) != CGAL::CLOCKWISE &&
             CGAL::orientation(t.b, t.c, p) != CGAL::CLOCKWISE &&
             CGAL::orientation(t.c, t.a, p) != CGAL::CLOCKWISE)
-            bound = t.bound;
+            return t.bound;
     }
-    return bound;
+    return HUGE_VAL;
 }
 
 namespace {
@@ -437,21 +443,23 @@ void ConstrainedCore::constrain_hull() {
     mark_domain_again();
 }
 
-// A piece of the seeding lattice: its rows over `box` at `spacing` (times the thinning factor);
-// in a field triangle, only the points at least half a spacing inside it, elsewhere only the
-// points where the field has no bound.
+// A piece of the seeding lattice: its rows over `box` at `spacing` (times the thinning factor).
+// In a field triangle, only the points inside it, half a spacing from each edge where the tile
+// across (neighbor[i] for the edge from corner i to corner i + 1) has another spacing, or none;
+// elsewhere, only the points where the field has no bound.
 struct LatticeTile {
     Box box;
     double spacing;
     const AreaFieldIndex::Triangle* triangle = nullptr;
+    std::array<long, 3> neighbor{-1, -1, -1};
 
-    // Whether p is at least `margin` inside the triangle (in doubles: a seed needs no more).
-    bool inside(double x, double y, double margin) const {
+    // Whether (x, y) is margin[i] or more inside edge i (in doubles: a seed needs no more).
+    bool inside(double x, double y, const std::array<double, 3>& margin) const {
         const Point* corners[] = {&triangle->a, &triangle->b, &triangle->c};
         for (int i = 0; i < 3; ++i) {
             const Point &p = *corners[i], &q = *corners[(i + 1) % 3];
             const double dx = q.x() - p.x(), dy = q.y() - p.y();
-            if (dx * (y - p.y()) - dy * (x - p.x()) < margin * std::hypot(dx, dy)) return false;
+            if (dx * (y - p.y()) - dy * (x - p.x()) < margin[i] * std::hypot(dx, dy)) return false;
         }
         return true;
     }
@@ -479,16 +487,51 @@ double lattice_side(double max_area, double max_edge) {
     return side < HUGE_VAL ? 0.9 * side : side;
 }
 
-// Calls visit(x, y) for the points of a triangular lattice of the spacing over the box: rows
-// half a row in, every other row shifted by half a spacing.
+// Calls visit(x, y) for the points over the box of the triangular lattice of the spacing whose
+// rows start at (x0, y0): half a row above it, every other row shifted by half a spacing. Each
+// point is computed from its row and column alone, so tiles on one lattice share its points.
 template <class Visit>
-void lattice_rows(const Box& box, double spacing, Visit visit) {
+void lattice_rows(const Box& box, double x0, double y0, double spacing, Visit visit) {
     const double row_height = spacing * std::sqrt(3.0) / 2;
-    for (std::size_t row = 0; box.ymin + row * row_height < box.ymax; ++row) {
-        const double y = box.ymin + (row + 0.5) * row_height;
-        for (double x = box.xmin + (row % 2 ? 0.5 : 0.0) * spacing + 0.25 * spacing; x < box.xmax;
-             x += spacing)
-            visit(x, y);
+    // (From a row and a column early, for rounding in the first ones' arithmetic.)
+    for (double row = std::max(0.0, std::floor((box.ymin - y0) / row_height - 0.5));; ++row) {
+        const double y = y0 + (row + 0.5) * row_height;
+        if (!(y < box.ymax)) break;
+        if (y < box.ymin) continue;
+        const double shift = (std::fmod(row, 2.0) == 1 ? 0.5 : 0.0) + 0.25;
+        for (double column = std::max(0.0, std::floor((box.xmin - x0) / spacing - shift));; ++column) {
+            const double x = x0 + (column + shift) * spacing;
+            if (!(x < box.xmax)) break;
+            if (x >= box.xmin) visit(x, y);
+        }
+    }
+}
+
+// Field tiles' spacings snap down to a ladder of steps of 2^(1/8) (a lattice's area per point
+// then within 19% of what its bound allows): neighbours on one step share one lattice, with no
+// seam between them for the mesher to mend.
+double ladder(double spacing) {
+    constexpr double kSteps = 8;
+    return std::exp2(std::floor(std::log2(spacing) * kSteps) / kSteps);
+}
+
+// Links each tile's edges to the tile across (by the field's point indices), for tiles
+// [first, end).
+void link_tiles(std::vector<LatticeTile>& tiles, std::size_t first) {
+    std::vector<std::tuple<Index, Index, std::size_t, int>> edges;  // ends, lower first; tile, edge
+    for (std::size_t t = first; t < tiles.size(); ++t)
+        for (int i = 0; i < 3; ++i) {
+            const auto [lo, hi] =
+                std::minmax(tiles[t].triangle->corner[i], tiles[t].triangle->corner[(i + 1) % 3]);
+            edges.emplace_back(lo, hi, t, i);
+        }
+    std::sort(edges.begin(), edges.end());
+    for (std::size_t j = 0; j + 1 < edges.size(); ++j) {
+        const auto& [lo, hi, t, i] = edges[j];
+        const auto& [lo2, hi2, u, k] = edges[j + 1];
+        if (lo != lo2 || hi != hi2) continue;
+        tiles[t].neighbor[static_cast<std::size_t>(i)] = static_cast<long>(u);
+        tiles[u].neighbor[static_cast<std::size_t>(k)] = static_cast<long>(t);
     }
 }
 
@@ -513,7 +556,9 @@ std::vector<LatticeTile> lattice_tiles(const Box& domain, double spacing, const 
         centres.push_back((box.xmin + box.xmax) / 2);
         centres.push_back((box.ymin + box.ymax) / 2);
     }
+    const std::size_t first = tiles.size();
     for (std::uint32_t k : hilbert_order(centres.data(), pieces.size(), poll)) tiles.push_back(pieces[k]);
+    link_tiles(tiles, first);
     return tiles;
 }
 
@@ -529,23 +574,40 @@ void ConstrainedCore::seed_lattice(const std::vector<LatticeTile>& tiles, const 
     if (tiles.empty() || room < 1) return;
     // The candidates over the boxes: at most a few times the room (the domain may fill little of
     // its box; the passes below thin the lattice until what is kept fits).
-    double box_points = 0;
-    for (const LatticeTile& tile : tiles) box_points += tile.box.area() / lattice_cell(tile.spacing);
-    double thinning = box_points <= 4 * room ? 1.0 : std::sqrt(box_points / (4 * room));
+    // Counted in cells of the finest spacing, which can be below the square root of the
+    // smallest double (a max_edge of 1e-170).
+    double finest = HUGE_VAL, box_cells = 0;
+    for (const LatticeTile& tile : tiles) finest = std::min(finest, tile.spacing);
+    for (const LatticeTile& tile : tiles) box_cells += tile.box.area() * std::pow(finest / tile.spacing, 2);
+    const double fit = std::sqrt(box_cells / (4 * room * std::sqrt(3.0) / 2)) / finest;
+    double thinning = fit > 1 ? fit : 1.0;
+    // One origin for every tile, so that tiles on one lattice share it.
+    double x0 = HUGE_VAL, y0 = HUGE_VAL;
+    for (const LatticeTile& tile : tiles) x0 = std::min(x0, tile.box.xmin), y0 = std::min(y0, tile.box.ymin);
+    const auto spacing_of = [&](const LatticeTile& tile) {
+        return tile.triangle ? ladder(tile.spacing * thinning) : tile.spacing * thinning;
+    };
     std::vector<double> xy;
     std::size_t candidates = 0;
     for (int pass = 0; pass < 4; ++pass) {
         xy.clear();
         Face_handle hint;
         for (const LatticeTile& tile : tiles) {
-            const double spacing = tile.spacing * thinning, clearance = 0.25 * spacing * spacing;
+            const double spacing = spacing_of(tile), clearance = 0.25 * spacing * spacing;
+            std::array<double, 3> margin{};
+            for (std::size_t i = 0; i < 3 && tile.triangle; ++i) {
+                const long across = tile.neighbor[i];
+                margin[i] = across >= 0 && spacing_of(tiles[static_cast<std::size_t>(across)]) == spacing
+                                ? 0.0
+                                : 0.5 * spacing;
+            }
             const Box& b = tile.box;
             const double far =
                 std::max({std::abs(b.xmin), std::abs(b.xmax), std::abs(b.ymin), std::abs(b.ymax)});
             if (!(far + 0.25 * spacing > far)) continue;  // steps below the doubles' resolution
-            lattice_rows(b, spacing, [&](double x, double y) {
+            lattice_rows(b, x0, y0, spacing, [&](double x, double y) {
                 if (poll && ++candidates % kLatticePerPoll == 0) poll();
-                if (tile.triangle ? !tile.inside(x, y, 0.5 * spacing)
+                if (tile.triangle ? !tile.inside(x, y, margin)
                                   : field && field->bound_at(Point(x, y)) < HUGE_VAL)
                     return;
                 const Point p(x, y);
