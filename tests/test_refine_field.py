@@ -16,6 +16,7 @@ from scipy.spatial import Delaunay
 
 from cdt_helpers import pslg, square
 from pydelaunay import _core
+from signal_helpers import INTERRUPTED, interrupted, signals_handled_during
 
 #: Rounding in numpy's areas and barycentric coordinates; the core's tests are exact.
 SLACK = 1e-9
@@ -132,7 +133,7 @@ def test_a_field_of_one_bound_is_max_area():
     pts, tris = background(25)
     b = 3e-4
     _, mesh, simplices = refine(*UNIT, field(pts, tris, np.full(len(tris), b)))
-    _, umesh, usimplices = refine(*UNIT, max_area=b)
+    _, _, usimplices = refine(*UNIT, max_area=b)
     assert areas(mesh, simplices).max() <= b * (1 + SLACK)
     # Same bound met with about the same number of triangles (the lattices differ only by
     # where the background's edges cut them).
@@ -160,7 +161,9 @@ def test_nan_and_nonpositive_bounds_bound_nothing():
     holes[unbounded] = np.array([np.nan, 0.0, -1.0])[np.arange(unbounded.sum()) % 3]
     _, mesh, simplices = refine(*UNIT, field(pts, tris, holes))
     _, kept_mesh, kept_simplices = refine(*UNIT, field(pts, tris[~unbounded], bounds[~unbounded]))
-    np.testing.assert_array_equal(mesh, kept_mesh)  # the same mesh: those triangles count for nothing
+    np.testing.assert_array_equal(
+        mesh, kept_mesh
+    )  # the same mesh: those triangles count for nothing
     np.testing.assert_array_equal(simplices, kept_simplices)
     assert_field_met(mesh, simplices, pts, tris, holes)
     # No bound anywhere is refinement by angle alone.
@@ -196,7 +199,9 @@ def test_field_with_holes_and_constrained_edges():
     assert areas(mesh, simplices).sum() == pytest.approx(12, rel=1e-12)  # the hole stays empty
     inside_hole = (np.abs(centroids(mesh, simplices) - 2) < 1).all(axis=1)
     assert not inside_hole.any()
-    edges = {tuple(sorted(e)) for t in simplices for e in ((t[0], t[1]), (t[1], t[2]), (t[2], t[0]))}
+    edges = {
+        tuple(sorted(e)) for t in simplices for e in ((t[0], t[1]), (t[1], t[2]), (t[2], t[0]))
+    }
     # The constrained edge is a chain of mesh edges from one end to the other.
     (dx, dy), rel = mesh[9] - mesh[8], mesh - mesh[8]
     on = np.flatnonzero(np.abs(dx * rel[:, 1] - dy * rel[:, 0]) < 1e-12)
@@ -211,7 +216,10 @@ def test_graded_mesh_is_scale_invariant():
     _, mesh, simplices = refine(*UNIT, field(pts, tris, bounds), max_area=4e-3)
     scale = 2.0**40
     _, big, big_simplices = refine(
-        UNIT[0] * scale, UNIT[1], field(pts * scale, tris, bounds * scale**2), max_area=4e-3 * scale**2
+        UNIT[0] * scale,
+        UNIT[1],
+        field(pts * scale, tris, bounds * scale**2),
+        max_area=4e-3 * scale**2,
     )
     np.testing.assert_array_equal(big, mesh * scale)
     np.testing.assert_array_equal(big_simplices, simplices)
@@ -220,7 +228,9 @@ def test_graded_mesh_is_scale_invariant():
 def test_a_field_beyond_the_budget_is_refused_up_front():
     pts, tris = background(10)
     tiny = np.full(len(tris), 1e-9)
-    with pytest.raises(ValueError, match=r"^triangle_max_area asks for about \d\.\de\+0[89] points, more"):
+    with pytest.raises(
+        ValueError, match=r"^triangle_max_area asks for about \d\.\de\+0[89] points, more"
+    ):
         refine(*UNIT, field(pts, tris, tiny))
     with pytest.raises(ValueError, match=r"^size asks for about \d\.\de\+0[89] points"):
         refine(*UNIT, field(pts, tris, tiny, name="size"))
@@ -228,6 +238,7 @@ def test_a_field_beyond_the_budget_is_refused_up_front():
     far = np.array([[-1e3, -1e3], [1e3, -1e3], [0, 1e3]], dtype=np.float64)
     result, mesh, simplices = refine(*UNIT, field(far, np.array([[0, 1, 2]]), [1e-4]))
     assert result.refinement_complete
+    assert areas(mesh, simplices).max() <= 1e-4 * (1 + SLACK)
     # With a budget, refinement goes up to it.
     result, mesh, _ = refine(*UNIT, field(pts, tris, tiny), max_points=5000)
     assert not result.refinement_complete
@@ -254,6 +265,33 @@ def test_progress_rises_to_the_estimate_and_a_raise_stops_it():
         refine(*UNIT, field(pts, tris, bounds), progress=stop)
 
 
+# A graded field over the unit square, refined to about 6e5 triangles in a child process.
+SIGNAL_SETUP = """
+from scipy.spatial import Delaunay
+from pydelaunay import _core
+g = np.linspace(0, 1, 17)
+bg = np.array([(x, y) for y in g for x in g])
+tris = Delaunay(bg).simplices.astype(np.int32)
+bounds = 5e-7 * 30.0 ** bg[tris].mean(axis=1)[:, 0]
+options = _core.ConstrainedOptions()
+options.refine = True
+options.area_field = _core.AreaField(bg, tris, bounds)
+square = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=float)
+ring = np.array([[0, 1], [1, 2], [2, 3], [3, 0]], dtype=np.int32)
+same = np.array_equal
+def call():
+    return _core.triangulate_constrained(square, ring, options, None, None, True).arrays.simplices
+"""
+
+
+def test_signals_are_handled_while_a_field_refines():
+    assert signals_handled_during(SIGNAL_SETUP) >= 5
+
+
+def test_ctrl_c_stops_a_field_refinement():
+    assert interrupted(SIGNAL_SETUP, delay=0.3) == INTERRUPTED
+
+
 def test_area_field_round_trips_through_the_options():
     pts, tris = background(5)
     bounds = graded(pts, tris, 1e-3, 2)
@@ -277,8 +315,16 @@ GOOD = (square(0, 1), np.array([[0, 1, 2], [0, 2, 3]], dtype=np.int32), np.array
     ("which", "value", "message"),
     [
         (0, np.zeros((4, 3)), "AreaField points must have shape (n, 2)"),
-        (0, np.array([[0, 0], [1, 0], [1, np.inf], [0, 1]], dtype=np.float64), "not finite in row 2"),
-        (0, np.array([[0, 0], [1, 0], [1, 1], [np.nan, 1]], dtype=np.float64), "not finite in row 3"),
+        (
+            0,
+            np.array([[0, 0], [1, 0], [1, np.inf], [0, 1]], dtype=np.float64),
+            "not finite in row 2",
+        ),
+        (
+            0,
+            np.array([[0, 0], [1, 0], [1, 1], [np.nan, 1]], dtype=np.float64),
+            "not finite in row 3",
+        ),
         (1, np.array([[0, 1, 2, 3]], dtype=np.int32), "AreaField triangles must have shape (m, 3)"),
         (1, np.array([[0, 1, 2], [0, 2, 4]], dtype=np.int32), "index out of range in row 1"),
         (1, np.array([[0, 1, 2], [-1, 2, 3]], dtype=np.int32), "index out of range in row 1"),
