@@ -33,6 +33,7 @@ ALL=(ruff format mypy clang-format stubtest doctests cpp-tests assertion-scope p
 #   test_constrained     triangulate_constrained, ConstrainedOptions, CdtResult, CdtArrays,
 #                        CdtFaceArrays, CdtPieces, CdtQueries, conforming_budget, check_rings
 #   test_refine          the refinement options and results of triangulate_constrained
+#   test_refine_field    AreaField, ConstrainedOptions.area_field (until the Python API uses them)
 #   test_batch           triangulate_many, triangulate_polygons, worker_count, DelaunayBatch,
 #                        PolygonBatch, SetError
 #   test_voronoi         voronoi_topology, VoronoiTopology
@@ -49,19 +50,22 @@ ALL=(ruff format mypy clang-format stubtest doctests cpp-tests assertion-scope p
 # Left out for time (they add inputs, not bindings): test_degenerate, test_polygon_validity,
 # test_refine_robustness, test_snap_rounding, test_threads, and the tests of docs, the build,
 # dask, progress bars and plotting.
-SANITIZER_TESTS=(tests/test_delaunay.py tests/test_constrained.py tests/test_refine.py
+SANITIZER_TESTS=(tests/test_delaunay.py tests/test_constrained.py tests/test_refine.py tests/test_refine_field.py
     tests/test_batch.py tests/test_voronoi.py tests/test_voronoi_cells.py tests/test_empty_circle.py
     tests/test_graphs.py tests/test_neighbors.py tests/test_predicates.py tests/test_errors.py
     tests/test_pickle_hardening.py tests/test_input_hardening.py)
 # Bound by time, which the sanitizers' slowdown breaks (they reach no binding the others miss):
-# the tampered-state search (its child's 600 s) and Ctrl-C during a batch (the batch ends first).
+# the tampered-state search (its child's 600 s), Ctrl-C during a batch (the batch ends first),
+# and the signal checks of a field's refinement (children that reach no binding).
 # And the sliver CGAL's mesher fails on: the steps it takes depend on vertex addresses (its
 # clusters are ordered by them), and under ASan's allocator every replay before the failure
 # breaks too, so refine() returns the valid unrefined copy, which the test's "points were added"
 # refuses (no sanitizer report; the Release build adds 821 and 105 points).
 SANITIZER_DESELECT=(tests/test_pickle_hardening.py::test_tampered_states_are_errors_not_crashes
     tests/test_batch.py::test_ctrl_c_stops_the_batch_and_joins_the_pool
-    tests/test_refine.py::test_refine_a_sliver_with_a_tiny_angle)
+    tests/test_refine.py::test_refine_a_sliver_with_a_tiny_angle
+    tests/test_refine_field.py::test_signals_are_handled_while_a_field_refines
+    tests/test_refine_field.py::test_ctrl_c_stops_a_field_refinement)
 
 # Tracked and new (not ignored) files, so that build trees are never checked.
 cpp_files() { git ls-files --cached --others --exclude-standard -- 'cpp/*.cpp' 'cpp/*.hpp'; }

@@ -173,6 +173,21 @@ def test_nan_and_nonpositive_bounds_bound_nothing():
     np.testing.assert_array_equal(none_simplices, plain_simplices)
 
 
+@pytest.mark.parametrize(
+    "where",
+    [
+        (np.empty((0, 2)), np.empty((0, 3), np.int32), np.empty(0)),
+        (square(2, 3), np.array([[0, 1, 2], [0, 2, 3]], np.int32), np.array([1e-5, 1e-5])),
+    ],
+    ids=["empty", "beside the domain"],
+)
+def test_a_field_that_holds_no_triangle_bounds_nothing(where):
+    _, mesh, simplices = refine(*UNIT, field(*where), max_area=1e-2)
+    _, plain_mesh, plain_simplices = refine(*UNIT, max_area=1e-2)
+    np.testing.assert_array_equal(mesh, plain_mesh)
+    np.testing.assert_array_equal(simplices, plain_simplices)
+
+
 def test_a_field_over_part_of_the_domain():
     # The background covers the left half only: the right half has max_area alone.
     pts = np.array([[-1, -1], [0.5, -1], [0.5, 2], [-1, 2]], dtype=np.float64)
@@ -254,8 +269,10 @@ def test_progress_rises_to_the_estimate_and_a_raise_stops_it():
     done = [d for d, _ in calls]
     assert done == sorted(done)
     final = len(mesh) + 4  # points and segments of the input count too
-    assert 0.5 * final <= calls[-1][1] <= 2 * final  # the estimate's total, from the start
-    assert 0.5 * final <= calls[0][1] or calls[0][0] <= 8
+    refining = [t for d, t in calls if t > 8]  # past the build's 4 points and 4 segments
+    assert refining
+    assert all(0.5 * final <= t <= 2 * final for t in refining)  # the estimate, from the start
+    assert calls[-1][0] <= calls[-1][1]
 
     def stop(done: int, total: int) -> None:
         if done > 0.3 * total:
