@@ -25,6 +25,7 @@
 #include <tuple>
 #include <vector>
 
+#include "pydelaunay/extent.hpp"
 #include "pydelaunay/spatial_sort.hpp"
 
 // CGAL 5.5's split point for an edge from the apex va of a cluster (constrained edges meeting at
@@ -60,18 +61,17 @@ auto CGAL::Mesh_2::Refine_edges_base_with_clusters<pydelaunay::ConstrainedTriang
 
 namespace pydelaunay {
 
-// A bounding box (empty until a point is added).
-struct Box {
-    double xmin = HUGE_VAL, ymin = HUGE_VAL, xmax = -HUGE_VAL, ymax = -HUGE_VAL;
+// Extent, with what the lattice and the field take of a box.
+struct Box : Extent {
     void add(const Point& p) {
-        xmin = std::min(xmin, p.x()), xmax = std::max(xmax, p.x());
-        ymin = std::min(ymin, p.y()), ymax = std::max(ymax, p.y());
+        const double xy[] = {p.x(), p.y()};
+        Extent::add(xy, 1);
     }
     bool has_area() const { return xmax > xmin && ymax > ymin; }
     double area() const { return has_area() ? (xmax - xmin) * (ymax - ymin) : 0.0; }
     Box clipped(const Box& other) const {
-        return {std::max(xmin, other.xmin), std::max(ymin, other.ymin), std::min(xmax, other.xmax),
-                std::min(ymax, other.ymax)};
+        return {{std::max(xmin, other.xmin), std::max(ymin, other.ymin), std::min(xmax, other.xmax),
+                 std::min(ymax, other.ymax)}};
     }
 };
 
@@ -137,14 +137,13 @@ AreaFieldIndex::AreaFieldIndex(const AreaField& field, int k, const std::functio
     const auto finite = [](const Point& q) { return std::isfinite(q.x()) && std::isfinite(q.y()); };
     for (std::size_t t = 0; t < field.max_area.size(); ++t) {
         tick();
-        // (Infinite where a point of the field overflows scaled to the domain: it lies more than
-        // 2^1000 times the domain's size away, and its triangle, if it holds the domain, no
-        // double can say so.)
         const double bound = scaled_bound(field.max_area[t], 2 * k);
         if (!(bound > 0) || !(bound < HUGE_VAL)) continue;
         const Index* corner = &field.triangles[3 * t];
         Triangle tri{
             point(corner[0]), point(corner[1]), point(corner[2]), bound, {corner[0], corner[1], corner[2]}};
+        // (A point that overflows scaled to the domain lies more than 2^1000 times the domain's
+        // size away: whether its triangle holds the domain, no double can say.)
         if (!finite(tri.a) || !finite(tri.b) || !finite(tri.c)) continue;
         const CGAL::Orientation turn = CGAL::orientation(tri.a, tri.b, tri.c);
         if (turn == CGAL::COLLINEAR) continue;  // no area: holds no centroid that others do not
@@ -601,9 +600,9 @@ void ConstrainedCore::seed_lattice(const std::vector<LatticeTile>& tiles, const 
                                 ? 0.0
                                 : 0.5 * spacing;
             }
-            const Box& b = tile.box;
-            const double far =
-                std::max({std::abs(b.xmin), std::abs(b.xmax), std::abs(b.ymin), std::abs(b.ymax)});
+            const Box& b = tile.box;  // (the points count from the origin, which may be farther)
+            const double far = std::max({std::abs(b.xmin), std::abs(b.xmax), std::abs(b.ymin),
+                                         std::abs(b.ymax), std::abs(x0), std::abs(y0)});
             if (!(far + 0.25 * spacing > far)) continue;  // steps below the doubles' resolution
             lattice_rows(b, x0, y0, spacing, [&](double x, double y) {
                 if (poll && ++candidates % kLatticePerPoll == 0) poll();
