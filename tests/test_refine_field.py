@@ -153,6 +153,21 @@ def test_graded_sizes_grade():
     assert needed <= len(simplices) <= 3 * needed
 
 
+def test_a_background_of_slivers():
+    # A fan from one corner to 200 points along the far sides: long thin triangles whose boxes
+    # overlap (a domain's own triangulation, with a bound per region, looks like this).
+    t = np.linspace(0, 1, 101)
+    rim = np.concatenate([np.stack([np.ones(101), t], 1), np.stack([t[::-1], np.ones(101)], 1)[1:]])
+    pts = np.concatenate([[[0.0, 0.0]], rim])
+    tris = np.array([[0, i, i + 1] for i in range(1, len(pts) - 1)], dtype=np.int32)
+    bounds = 1e-4 * 4.0 ** (np.arange(len(tris)) % 2)
+    result, mesh, simplices = refine(*UNIT, field(pts, tris, bounds))
+    assert result.refinement_complete
+    assert_field_met(mesh, simplices, pts, tris, bounds)
+    needed = (areas(pts, tris) / bounds).sum()
+    assert needed <= len(simplices) <= 3 * needed
+
+
 def test_nan_and_nonpositive_bounds_bound_nothing():
     pts, tris = background(30)
     bounds = graded(pts, tris, 2e-4, 10)

@@ -450,7 +450,25 @@ struct LatticeTile {
     Box box;
     double spacing;
     const AreaFieldIndex::Triangle* triangle = nullptr;
+    double area = box.area();  // what the lattice covers: the box, or the triangle in it
     std::array<long, 3> neighbor{-1, -1, -1};
+
+    // Narrows [xl, xr] to the tile's span along row y: the box's, or the triangle's (a little
+    // wider, for rounding: inside() decides).
+    void span(double y, double& xl, double& xr) const {
+        xl = box.xmin, xr = box.xmax;
+        if (!triangle) return;
+        double lo = HUGE_VAL, hi = -HUGE_VAL;
+        const Point* corners[] = {&triangle->a, &triangle->b, &triangle->c};
+        for (int i = 0; i < 3; ++i) {
+            const Point &p = *corners[i], &q = *corners[(i + 1) % 3];
+            if (!(std::min(p.y(), q.y()) <= y && y <= std::max(p.y(), q.y())) || p.y() == q.y()) continue;
+            const double x = p.x() + (y - p.y()) * (q.x() - p.x()) / (q.y() - p.y());
+            lo = std::min(lo, x), hi = std::max(hi, x);
+        }
+        const double slack = 1e-9 * (box.xmax - box.xmin);
+        xl = std::max(xl, lo - slack), xr = std::min(xr, hi + slack);
+    }
 
     // Whether (x, y) is margin[i] or more inside edge i (in doubles: a seed needs no more).
     bool inside(double x, double y, const std::array<double, 3>& margin) const {
@@ -486,22 +504,50 @@ double lattice_side(double max_area, double max_edge) {
     return side < HUGE_VAL ? 0.9 * side : side;
 }
 
+// The area of the part of triangle t inside the box (Sutherland and Hodgman's clipping).
+double clipped_area(const AreaFieldIndex::Triangle& t, const Box& box) {
+    std::array<Point, 8> polygon{t.a, t.b, t.c}, next;  // a triangle clipped by 4 sides: at most 7
+    std::size_t n = 3;
+    // Keeps what lies on the inner side of a side of the box: coordinate `axis` times `sign`
+    // at least `bound` times `sign`.
+    const auto clip = [&](int axis, double bound, double sign) {
+        std::size_t m = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            const Point &p = polygon[i], &q = polygon[(i + 1) % n];
+            const double dp = sign * (p[axis] - bound), dq = sign * (q[axis] - bound);
+            if (dp >= 0) next[m++] = p;
+            if ((dp >= 0) != (dq >= 0)) next[m++] = p + (q - p) * (dp / (dp - dq));
+        }
+        polygon = next, n = m;
+    };
+    clip(0, box.xmin, 1), clip(0, box.xmax, -1), clip(1, box.ymin, 1), clip(1, box.ymax, -1);
+    double twice = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const Point &p = polygon[i], &q = polygon[(i + 1) % n];
+        twice += p.x() * q.y() - q.x() * p.y();
+    }
+    return std::abs(twice) / 2;
+}
+
 // Calls visit(x, y) for the points over the box of the triangular lattice of the spacing whose
 // rows start at (x0, y0): half a row above it, every other row shifted by half a spacing. Each
 // point is computed from its row and column alone, so tiles on one lattice share its points.
-template <class Visit>
-void lattice_rows(const Box& box, double x0, double y0, double spacing, Visit visit) {
+// span(y, xl, xr) narrows each row to [xl, xr].
+template <class Span, class Visit>
+void lattice_rows(const Box& box, double x0, double y0, double spacing, Span span, Visit visit) {
     const double row_height = spacing * std::sqrt(3.0) / 2;
     // (From a row and a column early, for rounding in the first ones' arithmetic.)
     for (double row = std::max(0.0, std::floor((box.ymin - y0) / row_height - 0.5));; ++row) {
         const double y = y0 + (row + 0.5) * row_height;
         if (!(y < box.ymax)) break;
         if (y < box.ymin) continue;
+        double xl, xr;
+        span(y, xl, xr);
         const double shift = (std::fmod(row, 2.0) == 1 ? 0.5 : 0.0) + 0.25;
-        for (double column = std::max(0.0, std::floor((box.xmin - x0) / spacing - shift));; ++column) {
+        for (double column = std::max(0.0, std::floor((xl - x0) / spacing - shift));; ++column) {
             const double x = x0 + (column + shift) * spacing;
-            if (!(x < box.xmax)) break;
-            if (x >= box.xmin) visit(x, y);
+            if (!(x <= xr)) break;
+            if (x >= xl && x < box.xmax) visit(x, y);
         }
     }
 }
@@ -550,8 +596,8 @@ std::vector<LatticeTile> lattice_tiles(const Box& domain, double spacing, const 
         for (const Point* q : {&t.a, &t.b, &t.c}) box.add(*q);
         box = box.clipped(domain);
         if (!box.has_area()) continue;
-        pieces.push_back(
-            {box, lattice_side(std::min(t.bound, max_area > 0 ? max_area : HUGE_VAL), max_edge), &t});
+        pieces.push_back({box, lattice_side(std::min(t.bound, max_area > 0 ? max_area : HUGE_VAL), max_edge),
+                          &t, clipped_area(t, domain)});
         centres.push_back((box.xmin + box.xmax) / 2);
         centres.push_back((box.ymin + box.ymax) / 2);
     }
@@ -571,13 +617,13 @@ void ConstrainedCore::seed_lattice(const std::vector<LatticeTile>& tiles, const 
                                    std::size_t max_points, const std::function<void()>& poll) {
     const double room = static_cast<double>(max_points) - static_cast<double>(ct_.number_of_vertices());
     if (tiles.empty() || room < 1) return;
-    // The candidates over the boxes: at most a few times the room (the domain may fill little of
-    // its box; the passes below thin the lattice until what is kept fits).
+    // The candidates: at most a few times the room (the domain may fill little of its box; the
+    // passes below thin the lattice until what is kept fits).
     // Counted in cells of the finest spacing, which can be below the square root of the
     // smallest double (a max_edge of 1e-170).
     double finest = HUGE_VAL, box_cells = 0;
     for (const LatticeTile& tile : tiles) finest = std::min(finest, tile.spacing);
-    for (const LatticeTile& tile : tiles) box_cells += tile.box.area() * std::pow(finest / tile.spacing, 2);
+    for (const LatticeTile& tile : tiles) box_cells += tile.area * std::pow(finest / tile.spacing, 2);
     const double fit = std::sqrt(box_cells / (4 * room * std::sqrt(3.0) / 2)) / finest;
     double thinning = fit > 1 ? fit : 1.0;
     // One origin for every tile, so that tiles on one lattice share it.
@@ -604,7 +650,8 @@ void ConstrainedCore::seed_lattice(const std::vector<LatticeTile>& tiles, const 
             const double far = std::max({std::abs(b.xmin), std::abs(b.xmax), std::abs(b.ymin),
                                          std::abs(b.ymax), std::abs(x0), std::abs(y0)});
             if (!(far + 0.25 * spacing > far)) continue;  // steps below the doubles' resolution
-            lattice_rows(b, x0, y0, spacing, [&](double x, double y) {
+            const auto span = [&](double y, double& xl, double& xr) { tile.span(y, xl, xr); };
+            lattice_rows(b, x0, y0, spacing, span, [&](double x, double y) {
                 if (poll && ++candidates % kLatticePerPoll == 0) poll();
                 if (tile.triangle ? !tile.inside(x, y, margin)
                                   : field && field->bound_at(Point(x, y)) < HUGE_VAL)
@@ -683,42 +730,6 @@ double domain_area(const ConstrainedTriangulation& ct) {
         if (f->is_in_domain())
             area += std::abs(CGAL::area(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point()));
     return area;
-}
-
-// The area of the part of triangle t inside the box (Sutherland and Hodgman's clipping).
-double clipped_area(const AreaFieldIndex::Triangle& t, const Box& box) {
-    std::array<Point, 8> polygon{t.a, t.b, t.c}, next;  // a triangle clipped by 4 sides: at most 7
-    std::size_t n = 3;
-    // Keeps what lies on the inner side of a side of the box: coordinate `axis` times `sign`
-    // at least `bound` times `sign`.
-    const auto clip = [&](int axis, double bound, double sign) {
-        std::size_t m = 0;
-        for (std::size_t i = 0; i < n; ++i) {
-            const Point &p = polygon[i], &q = polygon[(i + 1) % n];
-            const double dp = sign * (p[axis] - bound), dq = sign * (q[axis] - bound);
-            if (dp >= 0) next[m++] = p;
-            if ((dp >= 0) != (dq >= 0)) next[m++] = p + (q - p) * (dp / (dp - dq));
-        }
-        polygon = next, n = m;
-    };
-    clip(0, box.xmin, 1), clip(0, box.xmax, -1), clip(1, box.ymin, 1), clip(1, box.ymax, -1);
-    double twice = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-        const Point &p = polygon[i], &q = polygon[(i + 1) % n];
-        twice += p.x() * q.y() - q.x() * p.y();
-    }
-    return std::abs(twice) / 2;
-}
-
-// The number of points a lattice meeting the field's bounds (and the uniform ones, where
-// smaller) puts over the domain's box.
-double field_points(const AreaFieldIndex& field, const Box& domain, double max_area, double max_edge) {
-    double points = 0;
-    for (const AreaFieldIndex::Triangle& t : field.triangles()) {
-        const double side = lattice_side(std::min(t.bound, max_area > 0 ? max_area : HUGE_VAL), max_edge);
-        points += clipped_area(t, domain) / lattice_cell(side);
-    }
-    return points;
 }
 
 // Points that min_angle alone asks for where constrained edges come close: the bound's sine
@@ -1055,14 +1066,17 @@ RefineResult ConstrainedCore::refine(const RefineParameters& p, const RefinePoll
     if (p.area_field) field = std::make_unique<const AreaFieldIndex>(*p.area_field, -k, scale_poll);
     // The size bounds' triangle: equilateral, of side `side` (a margin inside the bounds, so that
     // the lattice below meets them). Its number of points over the domain estimates the mesh;
-    // the field's over the domain's box, where that is more.
+    // the field's lattice's over the field's triangles in the domain's box, where that is more.
     const double side = lattice_side(max_area, max_edge);
     RefineResult result;
     const auto now = static_cast<double>(ct_.number_of_vertices());
     result.estimated_points = now + (side < HUGE_VAL ? domain_area(ct_) / lattice_cell(side) : 0.0);
-    const Box domain = domain_box(ct_);
+    const std::vector<LatticeTile> tiles =
+        lattice_tiles(domain_box(ct_), side, field.get(), max_edge, max_area, scale_poll);
     if (field) {
-        const double graded = now + field_points(*field, domain, max_area, max_edge);
+        double graded = now;
+        for (const LatticeTile& tile : tiles)
+            if (tile.triangle) graded += tile.area / lattice_cell(tile.spacing);
         result.estimate_by_field = graded > result.estimated_points;
         result.estimated_points = std::max(result.estimated_points, graded);
     }
@@ -1082,8 +1096,7 @@ RefineResult ConstrainedCore::refine(const RefineParameters& p, const RefinePoll
     // (An interruption from poll leaves this core scaled: the caller drops it.)
     std::function<void()> lattice_poll;
     if (poll) lattice_poll = [&] { poll(ct_.number_of_vertices(), estimate); };
-    seed_lattice(lattice_tiles(domain, side, field.get(), max_edge, max_area, lattice_poll), field.get(),
-                 p.max_points, lattice_poll);
+    seed_lattice(tiles, field.get(), p.max_points, lattice_poll);
     const Criteria criteria(p.min_angle, max_edge, max_area, field.get());
     CGAL::Delaunay_mesher_2<ConstrainedTriangulation, Criteria> mesher(ct_, criteria);
     mesher.init(/*domain_specified=*/true);
