@@ -495,6 +495,8 @@ class ConstrainedDelaunay:
         max_area: float | None = None,
         max_edge: float | None = None,
         *,
+        triangle_max_area: Any = None,
+        size: Callable[[NDArray[np.float64]], Any] | None = None,
         lloyd_iterations: int = 0,
         max_points: int | None = None,
         progress: ProgressArg = False,
@@ -510,6 +512,17 @@ class ConstrainedDelaunay:
             of at least 60°: next to sharper corners of the input, smaller angles remain.
         max_area, max_edge : float, optional
             Upper bounds on triangle area and edge length.
+        triangle_max_area : array_like of float, shape (m,), optional
+            A bound per triangle of this mesh (Triangle's ``-r -a``): every triangle of the
+            result whose centroid lies in triangle j has an area of at most
+            ``triangle_max_area[j]`` (NaN: no bound there). The bounds of the ``regions``'
+            seeds apply as well, and the smallest bound wins.
+        size : callable, optional
+            A sizing function: ``size(xy)`` takes a (k, 2) array of points and returns (k,)
+            target edge lengths, positive and finite. The mesh is refined in stages, each
+            calling ``size`` once on the centroids of the triangles it has (never once per
+            triangle), with the bounds never finer than the size asks, until every triangle
+            has at most the area of the equilateral triangle of its centroid's size.
         lloyd_iterations : int
             Rounds of Lloyd smoothing afterwards (CGAL's ``lloyd_optimize_mesh_2``, in a fixed
             order: the same input gives the same mesh). Only the points the refinement added
@@ -523,8 +536,9 @@ class ConstrainedDelaunay:
             ``refinement_complete`` tells whether the criteria were all met.
         progress : bool or callable, optional
             As for the constructor: ``progress(done, total)``, counting the input's points and
-            segments and then the points added, against the size bounds' estimate. Ctrl-C
-            stops within a fraction of a second; this mesh is left as it was.
+            segments and then the points added, against the size bounds' estimate (for
+            ``size``, stage by stage). Ctrl-C stops within a fraction of a second; this mesh
+            is left as it was.
 
         The mesh is the same at every scale: refinement works on the domain scaled by a power
         of two to coordinates near 1 (exactly), so that no squared length or area under- or
@@ -535,15 +549,53 @@ class ConstrainedDelaunay:
         failure is returned, ``refinement_complete`` False.
 
         The mesh reports ``smallest_angle``; constrained edges are split, never removed, and
-        holes and regions are kept. When the domain is the whole hull, its unconstrained hull
-        edges are constrained first (as Triangle's ``-c``), with ``constraint_source`` -1.
+        holes and regions are kept (with their attributes; a region seeded with a
+        ``max_area`` keeps its triangles below it). When the domain is the whole hull, its
+        unconstrained hull edges are constrained first (as Triangle's ``-c``), with
+        ``constraint_source`` ``NO_INDEX``.
         """
         built = self._whole()._options
         options = _options(domain=built.domain.name, holes=built.holes)
         _refinement(options, min_angle, max_area, max_edge, lloyd_iterations, max_points)
+        given = None
+        if triangle_max_area is not None:
+            given = _checked_bounds(triangle_max_area, "triangle_max_area", self.nsimplex)
+        if size is not None and not callable(size):
+            raise TypeError(f"size must be a callable, got {type(size).__name__}")
+        if size is not None and given is not None:
+            raise TypeError("refine takes size or triangle_max_area, not both")
         budget = options.max_points
         shown = f"{budget} points" if budget is not None else "the point budget"
         _warn_above_guarantee(options.min_angle, shown, stacklevel=3)
+        if size is None:
+            return self._refined(options, self._field(given), progress, stacklevel=3)
+        return _graded(self, options, size, progress)
+
+    def _field(
+        self, bounds: NDArray[np.float64] | None, name: str = "triangle_max_area"
+    ) -> _core.AreaField | None:
+        """The area field over this mesh: ``bounds`` per triangle (NaN: none) and the regions'
+        own bounds, the smaller where both; None where no triangle has a bound."""
+        regional = self._region_data()[1]
+        if bounds is None:
+            bounds, name = regional, "regions' max_area"
+        elif np.isfinite(regional).any():
+            bounds = np.fmin(bounds, regional)
+        if not np.isfinite(bounds).any():
+            return None
+        return _core.AreaField(
+            self._points, np.ascontiguousarray(self.simplices), np.nan_to_num(bounds, nan=0.0), name
+        )
+
+    def _refined(
+        self,
+        options: _core.ConstrainedOptions,
+        field: _core.AreaField | None,
+        progress: ProgressArg,
+        stacklevel: int,
+    ) -> ConstrainedDelaunay:
+        """The pipeline run on this mesh (or its input) with these refinement options."""
+        options.area_field = field
         points, segments, sources = self._refine_input()
         with Progress(progress, len(points) + len(segments), "refine", "items") as report:
             result = _core.triangulate_constrained(
@@ -562,6 +614,7 @@ class ConstrainedDelaunay:
             self._vertex_of_point,
             marks=self._whole()._marks,
         )
+        budget = options.max_points
         if budget is None:
             budget = len(points) + _core.MAX_ADDED_POINTS
         if result.refine_failure:
@@ -569,16 +622,18 @@ class ConstrainedDelaunay:
                 "refinement stopped where CGAL's mesher failed on a near-degenerate triangle "
                 "(the mesh so far is valid; lloyd_iterations were skipped): "
                 + result.refine_failure,
-                stacklevel=2,
+                stacklevel=stacklevel,
             )
         elif result.refinement_stalled:
             warnings.warn(
                 "refinement stopped after many mesher steps that added no point (next to a "
                 "point closer to an edge than doubles can split); the mesh is valid",
-                stacklevel=2,
+                stacklevel=stacklevel,
             )
         elif not result.refinement_complete:
-            warnings.warn(f"refinement stopped at the point budget ({budget})", stacklevel=2)
+            warnings.warn(
+                f"refinement stopped at the point budget ({budget})", stacklevel=stacklevel
+            )
         return mesh
 
     def _refine_input(self) -> tuple[NDArray[np.float64], IndexArray, IndexArray | None]:
@@ -877,6 +932,84 @@ def _warn_above_guarantee(min_angle: float, budget: str, stacklevel: int) -> Non
         )
 
 
+#: A sizing function's stages: the floor under its bounds falls 4x per stage, and a few more
+#: stages mend what the centroids of the coarser stages missed.
+_MAX_SIZE_STAGES = 64
+#: Area of the equilateral triangle of unit side: a size h asks for area at most this * h**2.
+_EQUILATERAL = math.sqrt(3) / 4
+
+
+def _checked_bounds(x: Any, name: str, m: int) -> NDArray[np.float64]:
+    """(m,) area bounds: positive and finite, or NaN for none."""
+    raw = np.asarray(x)
+    if raw.dtype.kind not in "iuf" or raw.dtype.kind == "b":
+        raise TypeError(f"{name} must hold real numbers, got {raw.dtype} values")
+    if raw.shape != (m,):
+        raise ValueError(f"{name} must have shape ({m},), one per triangle, got shape {raw.shape}")
+    bounds = np.ascontiguousarray(raw, dtype=np.float64)
+    bad = ~np.isnan(bounds) & ~(np.isfinite(bounds) & (bounds > 0))
+    if bad.any():
+        row = int(np.flatnonzero(bad)[0])
+        raise ValueError(
+            f"{name} must be positive and finite (or NaN: no bound), got {bounds[row]} at row {row}"
+        )
+    return bounds
+
+
+def _size_areas(size: Callable[[NDArray[np.float64]], Any], mesh: ConstrainedDelaunay) -> Any:
+    """The area each triangle of ``mesh`` may have by ``size`` at its centroid (one call)."""
+    centroids = mesh.points[mesh.simplices].mean(axis=1)
+    h = np.asarray(size(centroids))
+    if h.shape != (len(centroids),):
+        raise ValueError(
+            f"size must return one length per point, shape ({len(centroids)},), got shape {h.shape}"
+        )
+    if h.dtype.kind not in "iuf" or h.dtype.kind == "b":
+        raise TypeError(f"size must return real numbers, got {h.dtype} values")
+    h = h.astype(np.float64)
+    bad = ~(np.isfinite(h) & (h > 0))
+    if bad.any():
+        k = int(np.flatnonzero(bad)[0])
+        x, y = (float(v) for v in centroids[k])
+        raise ValueError(f"size must return positive, finite lengths: got {h[k]} at ({x!r}, {y!r})")
+    return _EQUILATERAL * h * h
+
+
+def _graded(
+    start: ConstrainedDelaunay,
+    options: _core.ConstrainedOptions,
+    size: Callable[[NDArray[np.float64]], Any],
+    progress: ProgressArg,
+) -> ConstrainedDelaunay:
+    """Refinement to a sizing function, in stages: each bounds every triangle by the size at
+    its centroid but by no less than a floor that falls 4x per stage, so that no stage refines
+    finer than the size asks where the size is large; once the floor is below every size, the
+    stages go on until each triangle meets the size at its own centroid."""
+    mesh = start
+    bounds = _size_areas(size, mesh)
+    floor = float(bounds.max(initial=0.0))
+    for _ in range(_MAX_SIZE_STAGES):
+        floor /= 4
+        staged = _options_copy(options)
+        mesh = mesh._refined(staged, mesh._field(np.maximum(bounds, floor), "size"), progress, 4)
+        if not mesh.refinement_complete:
+            return mesh
+        bounds = _size_areas(size, mesh)
+        if floor <= bounds.min(initial=np.inf) and (mesh.areas <= bounds).all():
+            return mesh
+    warnings.warn(
+        f"size: the mesh still had triangles above their size after {_MAX_SIZE_STAGES} stages",
+        stacklevel=3,
+    )
+    return mesh
+
+
+def _options_copy(options: _core.ConstrainedOptions) -> _core.ConstrainedOptions:
+    """The refinement options again (each stage's mesh keeps its own, for pickling)."""
+    state = _options_state(options)
+    return _options_from_state(state)
+
+
 def triangulate_polygon(
     exterior: Any, holes: Sequence[Any] = (), *, ring_markers: Any = None, **kwargs: Any
 ) -> ConstrainedDelaunay:
@@ -942,6 +1075,15 @@ def _options_state(options: _core.ConstrainedOptions) -> dict[str, Any]:
         holes=options.holes,
         refine=options.refine,
     )
+    field = options.area_field
+    state["area_field"] = None
+    if field is not None:
+        state["area_field"] = {
+            "points": field.points,
+            "triangles": field.triangles,
+            "max_area": field.max_area,
+            "name": field.name,
+        }
     return state
 
 
@@ -976,7 +1118,28 @@ def _options_from_state(state: Any) -> _core.ConstrainedOptions:
             as_int(field("lloyd_iterations"), "lloyd_iterations"),
             None if max_points is None else as_int(max_points, "max_points"),
         )
+        options.area_field = _area_field_from_state(state.get("area_field"))
     return options
+
+
+def _area_field_from_state(state: Any) -> _core.AreaField | None:
+    """A pickled area field, checked as the public bounds are (0 there means no bound)."""
+    if state is None:
+        return None
+    if not isinstance(state, dict):
+        raise TypeError(f"area_field must be a dict, got {type(state).__name__}")
+    points = as_points(state_field(state, "points"), "area_field points")
+    triangles = as_index_array(
+        state_field(state, "triangles"), "area_field triangles", 3, 0, len(points)
+    )
+    bounds = np.asarray(state_field(state, "max_area"))
+    name = state_field(state, "name")
+    if not isinstance(name, str):
+        raise TypeError(f"area_field name must be a str, got {type(name).__name__}")
+    bounds = _checked_bounds(
+        np.where(bounds == 0, np.nan, bounds), "area_field max_area", len(triangles)
+    )
+    return _core.AreaField(points, triangles, np.nan_to_num(bounds, nan=0.0), name)
 
 
 def _checked_vertex_of_point(x: Any, points: NDArray[np.float64]) -> IndexArray:

@@ -1,0 +1,223 @@
+"""Markers, attributes and regions benchmark: what they cost, and refinement with regions
+against Triangle.
+
+Cost of markers. The constrained benchmark's polygonal domain (bench_constrained.py: a wavy
+polygon of 100,000 vertices with a 2,000-vertex hole and 100,000 points inside) and its
+refinement (the unit square to a smallest angle of 20.6° and about 1.2 million triangles),
+each three ways, in alternating rounds:
+
+- plain: ``ConstrainedDelaunay(points, segments, domain="nesting").simplices`` (and
+  ``triangulate_polygon(square).refine(20.6, max_area=A).simplices``);
+- given: the same with ``vertex_markers``, ``segment_markers`` (the outer ring 1, the hole 2)
+  and ``point_attributes`` (x and y) passed in;
+- read: given, and then what a solver reads: ``point_markers``, ``edge_markers``,
+  ``boundary_edges``, ``point_attributes``, ``point_kind``, ``triangle_attributes``.
+
+Regions. The unit square cut in two by a segment at x = 0.3, the left part seeded with an area
+bound 8 times smaller than the right part's; a global min_angle of 20.6°, about 1 million
+triangles in all. pydelaunay ``ConstrainedDelaunay(..., regions=[(x, y, attribute,
+max_area), ...]).refine(20.6)`` against Triangle ``"pq20.6aA"`` with the same regions, by
+triangles per second (meshers make different numbers of triangles for one bound).
+
+Medians of R runs. Usage::
+
+    python benchmarks/bench_mesh_data.py             # the sizes above
+    python benchmarks/bench_mesh_data.py --quick     # a tenth
+    python benchmarks/bench_mesh_data.py --repeat 5 --json results_mesh_data.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import time
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import triangle
+
+import pydelaunay as pdl
+from _common import (
+    baseline_cgal_version,
+    build_baseline,
+    environment,
+    log,
+    markdown_table,
+    positive_int,
+)
+from bench_constrained import FULL, MIN_ANGLE, QUICK, SQUARE, make_domain
+
+PACKAGES = ("pydelaunay", "triangle", "numpy")
+MODES = ("plain", "given", "read")
+READ = (
+    "point_markers",
+    "edge_markers",
+    "boundary_edges",
+    "point_attributes",
+    "point_kind",
+    "triangle_attributes",
+)
+#: The refinement's area bound for about 1.2 million triangles of the unit square.
+AREA_PER_TRIANGLE = 1.0 / 0.8e6
+SPLIT = 0.3  # the regions benchmark's dividing segment
+FINER = 8.0  # the left region's area bound is this many times smaller
+
+
+def read_all(mesh: pdl.ConstrainedDelaunay) -> None:
+    for name in READ:
+        getattr(mesh, name)
+
+
+def domain_runs(sizes: Any) -> dict[str, Callable[[], Any]]:
+    domain = make_domain(sizes)
+    n_outer = sizes.polygon
+    markers = np.where(np.arange(len(domain.segments)) < n_outer, 1, 2)
+
+    def plain() -> Any:
+        cdt = pdl.ConstrainedDelaunay(domain.points, domain.segments, domain="nesting")
+        return cdt, cdt.simplices
+
+    def given() -> Any:
+        cdt = pdl.ConstrainedDelaunay(
+            domain.points,
+            domain.segments,
+            domain="nesting",
+            vertex_markers=np.zeros(len(domain.points), dtype=np.int32),
+            segment_markers=markers,
+            point_attributes=domain.points,
+        )
+        return cdt, cdt.simplices
+
+    def read() -> Any:
+        cdt, simplices = given()
+        read_all(cdt)
+        return cdt, simplices
+
+    return {"plain": plain, "given": given, "read": read}
+
+
+def refine_runs(triangles: int) -> dict[str, Callable[[], Any]]:
+    area = 1.2e6 / triangles * AREA_PER_TRIANGLE
+
+    def plain() -> Any:
+        mesh = pdl.triangulate_polygon(SQUARE).refine(MIN_ANGLE, max_area=area)
+        return mesh, mesh.simplices
+
+    def given() -> Any:
+        cdt = pdl.triangulate_polygon(SQUARE, vertex_markers=[1, 2, 3, 4], point_attributes=SQUARE)
+        mesh = cdt.refine(MIN_ANGLE, max_area=area)
+        return mesh, mesh.simplices
+
+    def read() -> Any:
+        mesh, simplices = given()
+        read_all(mesh)
+        return mesh, simplices
+
+    return {"plain": plain, "given": given, "read": read}
+
+
+def alternate(runs: dict[str, Callable[[], Any]], repeats: int) -> dict[str, dict[str, float]]:
+    """Median seconds of each run, the runs taken in turn `repeats` times, and triangles."""
+    seconds: dict[str, list[float]] = {mode: [] for mode in runs}
+    triangles: dict[str, int] = {}
+    for _ in range(repeats):
+        for mode, run in runs.items():
+            start = time.perf_counter()
+            result = run()
+            seconds[mode].append(time.perf_counter() - start)
+            triangles[mode] = len(result[1])
+            del result
+    return {
+        mode: {"seconds": statistics.median(s), "triangles": triangles[mode]}
+        for mode, s in seconds.items()
+    }
+
+
+def two_rooms(fine: float) -> dict[str, Any]:
+    points = np.array([[0, 0], [SPLIT, 0], [1, 0], [1, 1], [SPLIT, 1], [0, 1]], dtype=float)
+    segments = np.array([[0, 1], [1, 2], [2, 3], [3, 4], [4, 5], [5, 0], [1, 4]])
+    regions = np.array([[SPLIT / 2, 0.5, 1.0, fine], [(1 + SPLIT) / 2, 0.5, 2.0, FINER * fine]])
+    return {"vertices": points, "segments": segments, "regions": regions}
+
+
+def regions_runs(triangles: int) -> dict[str, Callable[[], Any]]:
+    # Triangles per unit area: SPLIT / fine + (1 - SPLIT) / (FINER fine), at 0.8 per bound.
+    fine = 0.8 * (SPLIT + (1 - SPLIT) / FINER) / triangles * 1.2
+    pslg = two_rooms(fine)
+
+    def ours() -> Any:
+        cdt = pdl.ConstrainedDelaunay(
+            pslg["vertices"], pslg["segments"], regions=pslg["regions"].tolist()
+        )
+        mesh = cdt.refine(MIN_ANGLE)
+        return mesh, mesh.simplices
+
+    def theirs() -> Any:
+        out = triangle.triangulate(pslg, f"pq{MIN_ANGLE:g}aA")
+        return out, out["triangles"]
+
+    return {"pydelaunay": ours, "triangle": theirs}
+
+
+def cost_table(name: str, result: dict[str, dict[str, float]]) -> str:
+    plain = result["plain"]["seconds"]
+    rows = [
+        [
+            mode,
+            f"{result[mode]['seconds'] * 1e3:,.0f}",
+            f"{result[mode]['triangles']:,}",
+            f"{result[mode]['seconds'] / plain:.2f}",
+        ]
+        for mode in MODES
+    ]
+    return f"**{name}**\n\n" + markdown_table(["", "ms", "triangles", "time / plain"], rows)
+
+
+def regions_table(result: dict[str, dict[str, float]]) -> str:
+    rate = {p: r["triangles"] / r["seconds"] for p, r in result.items()}
+    rows = [
+        [
+            peer,
+            f"{r['seconds'] * 1e3:,.0f}",
+            f"{r['triangles']:,}",
+            f"{rate[peer] / 1e6:.2f}",
+            f"{rate['pydelaunay'] / rate[peer]:.2f}x",
+        ]
+        for peer, r in result.items()
+    ]
+    headers = ["", "ms", "triangles", "M triangles/s", "pydelaunay's rate / peer's"]
+    return "**Refinement with two regions' area bounds**\n\n" + markdown_table(headers, rows)
+
+
+def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--quick", action="store_true", help="a tenth of the sizes")
+    parser.add_argument("--repeat", type=positive_int, default=3, metavar="R")
+    parser.add_argument("--json", type=Path, metavar="PATH", help="save the results here")
+    return parser.parse_args(argv)
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    args = parse_args(argv)
+    sizes = QUICK if args.quick else FULL
+    cgal = baseline_cgal_version(build_baseline("cgal_cdt_baseline"))
+    results: dict[str, Any] = {"environment": environment(PACKAGES, cgal)}
+    log("[domain] plain, given, read ...")
+    results["domain"] = alternate(domain_runs(sizes), args.repeat)
+    log("[refine] plain, given, read ...")
+    results["refine"] = alternate(refine_runs(sizes.triangles), args.repeat)
+    log("[regions] pydelaunay, triangle ...")
+    results["regions"] = alternate(regions_runs(sizes.triangles), args.repeat)
+    print(cost_table("Polygonal domain (CDT)", results["domain"]), end="\n\n")
+    print(cost_table("Refinement of the square", results["refine"]), end="\n\n")
+    print(regions_table(results["regions"]), end="\n\n")
+    print(results["environment"])
+    if args.json:
+        args.json.write_text(json.dumps(results, indent=2) + "\n")
+
+
+if __name__ == "__main__":
+    main()
