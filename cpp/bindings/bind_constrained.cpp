@@ -43,6 +43,20 @@ py::array_t<Index> find_simplex(const CdtQueries& self, const PointArray& xi) {
     return to_numpy(std::move(out), {static_cast<py::ssize_t>(n)});
 }
 
+// values: (points, a) per point of the triangulation, in its point rows.
+py::array_t<double> interpolate(const CdtQueries& self, const PointArray& xi, const PointArray& values) {
+    require_points(xi, "xi");
+    if (values.ndim() != 2) throw std::invalid_argument("values must have shape (n, a)");
+    const auto n = static_cast<std::size_t>(xi.shape(0)), width = static_cast<std::size_t>(values.shape(1));
+    std::vector<double> out(n * width);
+    {
+        py::gil_scoped_release release;
+        self.interpolate(xi.data(), n, values.data(), static_cast<std::size_t>(values.shape(0)), width,
+                         out.data());
+    }
+    return to_numpy(std::move(out), {static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(width)});
+}
+
 // The area field from numpy arrays, checked: the Python layer validates first, and this keeps
 // any caller that skips it from reading out of range.
 AreaField make_area_field(const PointArray& points, const IndexArray& triangles, const PointArray& max_area,
@@ -135,6 +149,9 @@ void bind_results(py::module_& m) {
     def_array(faces, "neighbors", &CdtFaceArrays::neighbors, 3);
     def_array(faces, "is_constrained", &CdtFaceArrays::is_constrained, 3);
     def_array(faces, "region", &CdtFaceArrays::region, 1);
+    def_array(faces, "edges", &CdtFaceArrays::edges, 2);
+    def_array(faces, "edge_owner", &CdtFaceArrays::edge_owner, 2);
+    def_array(faces, "edge_of_side", &CdtFaceArrays::edge_of_side, 3);
     py::class_<CdtPieces> pieces(m, "CdtPieces");
     def_array(pieces, "constraint_edges", &CdtPieces::constraint_edges, 2);
     def_array(pieces, "constraint_source", &CdtPieces::constraint_source, 1);
@@ -161,7 +178,8 @@ void bind_constrained(py::module_& m) {
              [](const CdtQueries& self) { return without_gil([&] { return self.face_arrays(); }); })
         .def("constraint_pieces",
              [](const CdtQueries& self) { return without_gil([&] { return self.constraint_pieces(); }); })
-        .def("find_simplex", &find_simplex, py::arg("xi").noconvert());
+        .def("find_simplex", &find_simplex, py::arg("xi").noconvert())
+        .def("interpolate", &interpolate, py::arg("xi").noconvert(), py::arg("values").noconvert());
     bind_results(m);
     m.def("triangulate_constrained", &triangulate, py::arg("points").noconvert(),
           py::arg("segments").noconvert(), py::arg("options"), py::arg("sources").noconvert() = py::none(),

@@ -5,6 +5,7 @@
 #include <limits>
 #include <mutex>
 #include <stdexcept>
+#include <string>
 #include <tuple>
 #include <unordered_map>
 
@@ -611,11 +612,28 @@ CdtFaceArrays ConstrainedCore::face_arrays() const {
     CdtFaceArrays out;
     out.neighbors.resize(3 * rows);
     out.is_constrained.resize(3 * rows);
+    out.edge_of_side.resize(3 * rows);
+    out.edges.reserve(3 * rows + 6);  // E <= 3m / 2 + the boundary's half
+    out.edge_owner.reserve(3 * rows + 6);
     for (std::size_t row = 0; row < rows; ++row) {
         const Face_handle f = rows_[row];
         for (int i = 0; i < 3; ++i) {
-            out.neighbors[3 * row + i] = f->neighbor(i)->info().row;
+            const Index other = f->neighbor(i)->info().row;
+            out.neighbors[3 * row + i] = other;
             out.is_constrained[3 * row + i] = f->is_constrained(i);
+            // A side owns its edge unless a lower row across it has it already.
+            if (other >= 0 && static_cast<std::size_t>(other) < row) {
+                const int j = f->neighbor(i)->index(f);
+                out.edge_of_side[3 * row + i] = out.edge_of_side[3 * static_cast<std::size_t>(other) + j];
+                continue;
+            }
+            out.edge_of_side[3 * row + i] = static_cast<Index>(out.edges.size() / 2);
+            const auto [lo, hi] =
+                ordered(f->vertex(Cdt::ccw(i))->info().index, f->vertex(Cdt::cw(i))->info().index);
+            out.edges.push_back(lo);
+            out.edges.push_back(hi);
+            out.edge_owner.push_back(static_cast<Index>(row));
+            out.edge_owner.push_back(i);
         }
     }
     // Regions: connected across unconstrained edges, numbered in row order.
@@ -665,6 +683,49 @@ void ConstrainedCore::find_simplex(const double* xy, std::size_t n, Index* out) 
             } while (++around != done);
         }
         out[k] = row;
+    });
+}
+
+void ConstrainedCore::interpolate(const double* xy, std::size_t n, const double* values, std::size_t rows,
+                                  std::size_t width, double* out) const {
+    std::shared_lock lock(mutex_);
+    if (rows < static_cast<std::size_t>(next_index_))
+        throw std::invalid_argument("values must have a row per point of the triangulation (" +
+                                    std::to_string(next_index_) + "), got " + std::to_string(rows));
+    const Cdt& tr = tri();
+    if (tr.dimension() < 2) {  // no triangles: nothing to interpolate in
+        std::fill(out, out + n * width, std::numeric_limits<double>::quiet_NaN());
+        return;
+    }
+    const auto value = [&](Vertex_handle v, std::size_t c) {
+        return values[width * static_cast<std::size_t>(v->info().index) + c];
+    };
+    Face_handle hint;
+    for_each_query(xy, n, [&](std::size_t k) {
+        CT::Locate_type lt;
+        int li;
+        const Point p = point_at(xy, k);
+        const Face_handle f = tr.locate(p, lt, li, hint);
+        double* row = out + width * k;
+        if (tr.is_infinite(f)) {  // beyond the hull (a hull split point rounded outwards)
+            const int i = f->index(tr.infinite_vertex());
+            const Vertex_handle a = f->vertex(Cdt::ccw(i)), b = f->vertex(Cdt::cw(i));
+            const double dx = b->point().x() - a->point().x(), dy = b->point().y() - a->point().y();
+            const double t = std::clamp(
+                ((p.x() - a->point().x()) * dx + (p.y() - a->point().y()) * dy) / (dx * dx + dy * dy), 0.0,
+                1.0);
+            for (std::size_t c = 0; c < width; ++c) row[c] = (1 - t) * value(a, c) + t * value(b, c);
+            return;
+        }
+        hint = f;
+        const Point &a = f->vertex(0)->point(), &b = f->vertex(1)->point(), &c = f->vertex(2)->point();
+        const double det = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+        const double wb = ((p.x() - a.x()) * (c.y() - a.y()) - (p.y() - a.y()) * (c.x() - a.x())) / det;
+        const double wc = ((b.x() - a.x()) * (p.y() - a.y()) - (b.y() - a.y()) * (p.x() - a.x())) / det;
+        const double wa = 1 - wb - wc;
+        for (std::size_t col = 0; col < width; ++col)
+            row[col] =
+                wa * value(f->vertex(0), col) + wb * value(f->vertex(1), col) + wc * value(f->vertex(2), col);
     });
 }
 

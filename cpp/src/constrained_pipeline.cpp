@@ -170,4 +170,9 @@ void CdtQueries::find_simplex(const double* xy, std::size_t n, Index* out) const
     core_->find_simplex(xy, n, out);
 }
 
+void CdtQueries::interpolate(const double* xy, std::size_t n, const double* values, std::size_t rows,
+                             std::size_t width, double* out) const {
+    core_->interpolate(xy, n, values, rows, width, out);
+}
+
 }  // namespace pydelaunay

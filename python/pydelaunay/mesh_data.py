@@ -150,20 +150,8 @@ class EdgeTable:
 
 
 def edge_table(cdt: ConstrainedDelaunay) -> EdgeTable:
-    # From the neighbours, without sorting: a side owns its edge where its neighbour is
-    # across the boundary or of a higher row; the other side finds its row through it.
-    simplices, neighbors = cdt.simplices, np.asarray(cdt.neighbors)
-    rows = np.arange(len(simplices))[:, None]
-    owns = (neighbors < 0) | (rows < neighbors)
-    t, i = np.nonzero(owns)
-    sides = np.empty(simplices.shape, dtype=np.int32)
-    sides[t, i] = np.arange(len(t), dtype=np.int32)
-    ot, oi = np.nonzero(~owns)
-    if len(ot):
-        u = neighbors[ot, oi]
-        sides[ot, oi] = sides[u, np.argmax(neighbors[u] == ot[:, None], axis=1)]
-    edges = np.sort(side_ends(simplices, t, i), axis=1).astype(np.int32)
-    return EdgeTable(edges, sides, np.stack([t, i], axis=1).astype(np.int32))
+    faces = cdt._face_arrays()  # the core's one pass over the triangles
+    return EdgeTable(faces.edges, faces.edge_of_side, faces.edge_owner)
 
 
 def _piece_rows(cdt: ConstrainedDelaunay, edges: IndexArray) -> IndexArray:
@@ -399,40 +387,11 @@ def _base_attributes(base: ConstrainedDelaunay, marks: MeshInput) -> NDArray[np.
 def _linear_in(
     base: ConstrainedDelaunay, values: NDArray[np.float64], points: NDArray[np.float64]
 ) -> NDArray[np.float64]:
-    """The piecewise-linear interpolation of ``values`` (per base point) at ``points``."""
-    t = base.find_simplex(points)
-    outside = np.flatnonzero(t < 0)
-    t[outside] = 0
-    corners = base.points[base.simplices[t]]
-    a, b, c = corners[:, 0], corners[:, 1], corners[:, 2]
-    det = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
-    pa = points - a
-    wb = (pa[:, 0] * (c[:, 1] - a[:, 1]) - pa[:, 1] * (c[:, 0] - a[:, 0])) / det
-    wc = ((b[:, 0] - a[:, 0]) * pa[:, 1] - (b[:, 1] - a[:, 1]) * pa[:, 0]) / det
-    wa = 1 - wb - wc
-    v = values[base.simplices[t]]
-    out: NDArray[np.float64] = wa[:, None] * v[:, 0] + wb[:, None] * v[:, 1] + wc[:, None] * v[:, 2]
-    if len(outside):  # split points of hull edges rounded just outside: along the nearest one
-        out[outside] = _along_nearest_hull_edge(base, values, points[outside])
-    return out
-
-
-def _along_nearest_hull_edge(
-    base: ConstrainedDelaunay, values: NDArray[np.float64], points: NDArray[np.float64]
-) -> NDArray[np.float64]:
-    t, i = np.nonzero(np.asarray(base.neighbors) < 0)
-    hull = side_ends(base.simplices, t, i)
-    a, b = base.points[hull[:, 0]], base.points[hull[:, 1]]
-    out = np.empty((len(points), values.shape[1]))
-    step = max(1, (1 << 22) // max(len(hull), 1))  # bounded temporaries
-    for first in range(0, len(points), step):
-        p = points[first : first + step, None, :]
-        d = b - a
-        t = np.clip(np.einsum("qek,ek->qe", p - a, d) / np.einsum("ek,ek->e", d, d), 0, 1)
-        gap = np.linalg.norm(a + t[..., None] * d - p, axis=2)
-        e = gap.argmin(axis=1)
-        w = t[np.arange(len(e)), e][:, None]
-        out[first : first + step] = (1 - w) * values[hull[e, 0]] + w * values[hull[e, 1]]
+    """The piecewise-linear interpolation of ``values`` (per base point) at ``points``, over
+    the base's whole triangulation (beyond its hull, along the hull edge there)."""
+    out: NDArray[np.float64] = base._whole()._core.interpolate(
+        np.ascontiguousarray(points), np.ascontiguousarray(values)
+    )
     return out
 
 

@@ -250,6 +250,9 @@ class ConstrainedCore {
 
     // Row of a domain triangle containing each query point, -1 outside the domain.
     void find_simplex(const double* xy, std::size_t n, Index* out) const;
+    // As CdtQueries::interpolate.
+    void interpolate(const double* xy, std::size_t n, const double* values, std::size_t rows,
+                     std::size_t width, double* out) const;
 
     // Splits constrained edges until they are Delaunay (gabriel = false) or Gabriel edges, up
     // to max_points points. Returns whether every constrained edge conforms.

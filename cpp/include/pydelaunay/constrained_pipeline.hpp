@@ -86,10 +86,14 @@ struct CdtArrays {
     std::vector<Index> points_outside_domain;  // input points in no domain triangle, in order
 };
 
-// Per domain triangle, in the rows of CdtArrays::simplices.
+// Per domain triangle, in the rows of CdtArrays::simplices. Every edge once, lower index first,
+// in the order of the triangle side that owns it (the lower row's, or the only one's):
+// edge_owner is that (row, side), edge_of_side the edge of each side (side i is opposite
+// corner i).
 struct CdtFaceArrays {
     std::vector<Index> neighbors, region;
     std::vector<std::uint8_t> is_constrained;
+    std::vector<Index> edges, edge_owner, edge_of_side;
 };
 
 // Pieces of constraint: consecutive vertices along each constraint, ends lower first, and the
@@ -109,6 +113,12 @@ class CdtQueries {
     CdtPieces constraint_pieces() const;
     // Row of a domain triangle containing each query point, -1 outside the domain.
     void find_simplex(const double* xy, std::size_t n, Index* out) const;
+    // The piecewise-linear interpolation over the whole triangulation (domain or not) of
+    // `width` values per point (values[width * index], `rows` of them: at least one per point,
+    // or std::invalid_argument) at each query point; beyond the hull, along the hull edge
+    // located there.
+    void interpolate(const double* xy, std::size_t n, const double* values, std::size_t rows,
+                     std::size_t width, double* out) const;
 
   private:
     std::shared_ptr<const ConstrainedCore> core_;
