@@ -211,11 +211,12 @@ def plot_constrained(
     distinct = np.unique(markers)
     if len(distinct) > 1:
         cmap = _pyplot().get_cmap("tab10")
-        colors = cmap(np.searchsorted(distinct, markers) % 10)
+        # From tab10's second colour: its first is the mesh edges' blue.
+        colors = cmap((np.searchsorted(distinct, markers) + 1) % 10)
         lines = LineCollection(_segments(pts[facets.edges]), colors=colors, linewidths=1.6)
         ax.add_collection(lines)
         handles = [
-            _matplotlib("matplotlib.lines").Line2D([], [], color=cmap(k % 10), lw=1.6)
+            _matplotlib("matplotlib.lines").Line2D([], [], color=cmap((k + 1) % 10), lw=1.6)
             for k in range(len(distinct))
         ]
         ax.legend(handles, [f"marker {m}" for m in distinct.tolist()], loc="best", fontsize=8)
