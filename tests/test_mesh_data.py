@@ -461,3 +461,89 @@ def test_ring_markers_of_a_batch_are_checked() -> None:
     clone = object.__new__(pdl.PolygonBatch)
     with pytest.raises(ValueError, match="segment_markers has 5 entries, for 6 segments"):
         clone.__setstate__(state)
+
+
+# -- graded sizes -------------------------------------------------------------------------------
+
+
+def test_each_region_keeps_its_own_area_bound_as_triangles_do() -> None:
+    points, segments = two_rooms()
+    regions = [(0.5, 0.5, 1.0, 0.0005), (1.5, 0.5, 2.0, 0.005)]
+    mesh = pdl.ConstrainedDelaunay(points, segments, regions=regions).refine(min_angle=20)
+    ref = triangle.triangulate(dict(vertices=points, segments=segments, regions=regions), "pq20aA")
+    ref_attr = ref["triangle_attributes"].ravel()
+    for attribute, bound in ((1.0, 0.0005), (2.0, 0.005)):
+        ours = mesh.triangle_attributes == attribute
+        assert mesh.areas[ours].max() <= bound
+        # Within a factor of Triangle's count in each region (meshers differ in the details).
+        theirs = int((ref_attr == attribute).sum())
+        assert 0.6 < ours.sum() / theirs < 1.4, (attribute, ours.sum(), theirs)
+
+
+def test_triangle_max_area_bounds_every_triangle_by_its_old_triangle() -> None:
+    coarse = pdl.triangulate_polygon(L_OUTER).refine(max_area=0.1)
+    centroids = coarse.points[coarse.simplices].mean(axis=1)
+    bounds = np.where(centroids[:, 0] > 1, 0.001, 0.02)
+    bounds[::7] = np.nan  # no bound of their own there
+    fine = coarse.refine(triangle_max_area=bounds)
+    old = coarse.find_simplex(fine.points[fine.simplices].mean(axis=1))
+    assert (old >= 0).all()
+    limit = bounds[old]
+    bounded = ~np.isnan(limit)
+    assert (fine.areas[bounded] <= limit[bounded]).all()
+    assert fine.nsimplex > 5 * coarse.nsimplex
+
+
+def test_a_sizing_function_is_met_with_few_calls_and_not_overshot() -> None:
+    calls = []
+
+    def size(xy: np.ndarray) -> np.ndarray:
+        calls.append(len(xy))
+        return 0.005 + 0.1 * np.hypot(xy[:, 0] - 2, xy[:, 1])
+
+    mesh = pdl.triangulate_polygon(L_OUTER).refine(size=size)
+    centroids = mesh.points[mesh.simplices].mean(axis=1)
+    h = 0.005 + 0.1 * np.hypot(centroids[:, 0] - 2, centroids[:, 1])
+    target = np.sqrt(3) / 4 * h**2
+    assert (mesh.areas <= target).all()
+    # Graded, not uniform: near (2, 0) far smaller triangles than far from it.
+    assert mesh.areas[h < 0.02].mean() * 20 < mesh.areas[h > 0.15].mean()
+    # Never much finer than asked: most triangles within 8x of their target area.
+    assert np.median(mesh.areas / target) > 1 / 8
+    assert len(calls) <= 12 and max(calls) < mesh.nsimplex * 2
+
+
+def test_a_graded_mesh_pickles_back_identical() -> None:
+    mesh = pdl.triangulate_polygon(L_OUTER).refine(size=lambda xy: 0.02 + 0.05 * xy[:, 0])
+    again = pickle.loads(pickle.dumps(mesh))
+    np.testing.assert_array_equal(again.points, mesh.points)
+    np.testing.assert_array_equal(again.simplices, mesh.simplices)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "error", "message"),
+    [
+        ({"size": 0.1}, TypeError, "size must be a callable"),
+        ({"size": lambda xy: np.ones(len(xy) + 1)}, ValueError, "size must return one length"),
+        ({"size": lambda xy: -np.ones(len(xy))}, ValueError, "positive, finite lengths: got -1"),
+        ({"size": lambda xy: np.full(len(xy), np.inf)}, ValueError, "positive, finite lengths"),
+        ({"size": lambda xy: np.array(["a"] * len(xy))}, TypeError, "size must return real"),
+        ({"triangle_max_area": [1.0]}, ValueError, r"triangle_max_area must have shape \(4,\)"),
+        ({"triangle_max_area": [1, -1, 1, 1]}, ValueError, "positive and finite.*at row 1"),
+        (
+            {"triangle_max_area": [1.0] * 4, "size": lambda xy: np.ones(len(xy))},
+            TypeError,
+            "size or triangle_max_area, not both",
+        ),
+    ],
+)
+def test_bad_sizes_are_refused(kwargs, error, message) -> None:
+    cdt = pdl.triangulate_polygon(L_OUTER)
+    assert cdt.nsimplex == 4
+    with pytest.raises(error, match=message):
+        cdt.refine(**kwargs)
+
+
+def test_a_size_beyond_the_point_budget_is_refused_naming_it() -> None:
+    with pytest.raises(ValueError, match="size asks for about"):
+        pdl.triangulate_polygon(L_OUTER).refine(size=lambda xy: np.full(len(xy), 1e-5))

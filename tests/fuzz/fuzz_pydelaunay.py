@@ -361,6 +361,23 @@ def refine(d: Draw, cdt: pdl.ConstrainedDelaunay) -> pdl.ConstrainedDelaunay:
     kwargs["max_points"] = budget
     angle = d.pick((20.0, 0.0, 25.0, 33.0, 40.0, -5.0, np.nan, "20", d.scalar()))
     max_area, max_edge = d.positive(), d.positive()
+    graded = d.int(0, 3)
+    if graded == 1:
+        m = cdt.nsimplex
+        kwargs["triangle_max_area"] = d.pick(
+            (d.floats(m, 1).reshape(-1), np.abs(d.floats(m, 1)).reshape(-1), [1.0], "a")
+        )
+    elif graded == 2:
+        scale = d.scalar()
+        kwargs["size"] = d.pick(
+            (
+                lambda xy: np.full(len(xy), scale),
+                lambda xy: np.abs(xy[:, 0]) + 1e-3,
+                lambda xy: np.ones(len(xy) + 1),
+                lambda xy: "x",
+                1.0,
+            )
+        )
     note("refine", cdt, angle, max_area, max_edge, kwargs)
     return cdt.refine(angle, max_area, max_edge, **kwargs)
 
