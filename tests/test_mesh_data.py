@@ -70,11 +70,14 @@ def test_markers_agree_with_triangle_on_a_plate_with_a_hole() -> None:
     # No Steiner points: the same points in the same rows.
     np.testing.assert_array_equal(ref["vertices"], cdt.points)
     np.testing.assert_array_equal(ref["vertex_markers"].ravel(), cdt.point_markers)
-    theirs = dict(
-        zip(map(tuple, np.sort(ref["edges"], axis=1).tolist()), ref["edge_markers"].ravel())
+    assert edge_marker_map(cdt.edges, cdt.edge_markers) == edge_marker_map(
+        ref["edges"], ref["edge_markers"]
     )
-    ours = dict(zip(map(tuple, cdt.edges.tolist()), cdt.edge_markers.tolist()))
-    assert ours == theirs
+    # Triangle's output segments are our boundary edges, with the same markers.
+    facets = cdt.boundary_edges
+    assert edge_marker_map(facets.edges, facets.markers) == edge_marker_map(
+        ref["segments"], ref["segment_markers"]
+    )
 
 
 def test_refined_markers_agree_with_triangle_segment_by_segment() -> None:
@@ -98,6 +101,22 @@ def test_refined_markers_agree_with_triangle_segment_by_segment() -> None:
         single = (seg >= 0) & (np.arange(len(pts)) >= len(points))
         np.testing.assert_array_equal(point_markers[single], markers[seg[single]])
         assert (point_markers[seg < 0] == 0).all()
+    # The boundary edges are Triangle's output segments up to where the Steiner points went:
+    # the same total length on each input segment, and the same markers.
+    facets = mesh.boundary_edges
+    for pts, edges, edge_markers in (
+        (mesh.points, facets.edges, facets.markers),
+        (ref["vertices"], ref["segments"], ref["segment_markers"].ravel()),
+    ):
+        seg = on_which_segment(points, segments, 0.5 * (pts[edges[:, 0]] + pts[edges[:, 1]]))
+        assert (seg >= 0).all()
+        np.testing.assert_array_equal(edge_markers, markers[seg])
+        length = np.linalg.norm(pts[edges[:, 0]] - pts[edges[:, 1]], axis=1)
+        np.testing.assert_allclose(
+            np.bincount(seg, weights=length, minlength=len(segments)),
+            np.linalg.norm(points[segments[:, 0]] - points[segments[:, 1]], axis=1),
+            rtol=1e-12,
+        )
 
 
 def test_a_hull_domain_marks_its_boundary_one_as_triangle_does() -> None:
@@ -106,10 +125,9 @@ def test_a_hull_domain_marks_its_boundary_one_as_triangle_does() -> None:
     cdt = pdl.ConstrainedDelaunay(points)
     ref = triangle.triangulate(dict(vertices=points), "e")
     np.testing.assert_array_equal(ref["vertex_markers"].ravel(), cdt.point_markers)
-    theirs = dict(
-        zip(map(tuple, np.sort(ref["edges"], axis=1).tolist()), ref["edge_markers"].ravel())
+    assert edge_marker_map(cdt.edges, cdt.edge_markers) == edge_marker_map(
+        ref["edges"], ref["edge_markers"]
     )
-    assert dict(zip(map(tuple, cdt.edges.tolist()), cdt.edge_markers.tolist())) == theirs
 
 
 def test_an_input_points_own_marker_wins_and_corners_take_the_lowest_segments() -> None:
