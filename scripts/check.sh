@@ -53,10 +53,11 @@ ALL=(ruff format mypy clang-format stubtest doctests cpp-tests assertion-scope p
 SANITIZER_TESTS=(tests/test_delaunay.py tests/test_constrained.py tests/test_refine.py tests/test_refine_field.py
     tests/test_batch.py tests/test_voronoi.py tests/test_voronoi_cells.py tests/test_empty_circle.py
     tests/test_graphs.py tests/test_neighbors.py tests/test_predicates.py tests/test_errors.py
-    tests/test_pickle_hardening.py tests/test_input_hardening.py)
+    tests/test_pickle_hardening.py tests/test_input_hardening.py tests/test_mesh_data.py)
 # Bound by time, which the sanitizers' slowdown breaks (they reach no binding the others miss):
 # the tampered-state search (its child's 600 s), Ctrl-C during a batch (the batch ends first),
-# and the signal checks of a field's refinement (children that reach no binding).
+# the signal checks of a field's refinement (children that reach no binding), and the markers'
+# hypothesis search (twenty refinements, slow under the sanitizers; other tests call its bindings).
 # And the sliver CGAL's mesher fails on: the steps it takes depend on vertex addresses (its
 # clusters are ordered by them), and under ASan's allocator every replay before the failure
 # breaks too, so refine() returns the valid unrefined copy, which the test's "points were added"
@@ -65,7 +66,8 @@ SANITIZER_DESELECT=(tests/test_pickle_hardening.py::test_tampered_states_are_err
     tests/test_batch.py::test_ctrl_c_stops_the_batch_and_joins_the_pool
     tests/test_refine.py::test_refine_a_sliver_with_a_tiny_angle
     tests/test_refine_field.py::test_signals_are_handled_while_a_field_refines
-    tests/test_refine_field.py::test_ctrl_c_stops_a_field_refinement)
+    tests/test_refine_field.py::test_ctrl_c_stops_a_field_refinement
+    tests/test_mesh_data.py::test_added_points_on_segments_lie_on_them_and_carry_their_marker)
 
 # Tracked and new (not ignored) files, so that build trees are never checked.
 cpp_files() { git ls-files --cached --others --exclude-standard -- 'cpp/*.cpp' 'cpp/*.hpp'; }

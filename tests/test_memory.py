@@ -105,6 +105,25 @@ def _entry_points(group: str) -> dict[str, Callable[[], Any]]:
             "ConstrainedDelaunay.find_simplex": lambda: cdt.find_simplex(queries),
             "ConstrainedDelaunay.refine": lambda: polygon.refine(20.0, max_area=0.2).simplices,
             "ConstrainedDelaunay arrays": lambda: (cdt.angles, cdt.areas, cdt.constraint_source),
+            "ConstrainedDelaunay markers": lambda: [
+                getattr(
+                    pdl.triangulate_polygon(
+                        square, [hole], point_attributes=np.arange(8.0), regions=[(0.1, 0.1, 2)]
+                    ),
+                    name,
+                )
+                for name in (
+                    "point_markers",
+                    "point_attributes",
+                    "boundary_edges",
+                    "edge_markers",
+                    "triangle_attributes",
+                    "point_kind",
+                )
+            ],
+            "ConstrainedDelaunay graded": lambda: polygon.refine(
+                20.0, triangle_max_area=np.full(polygon.nsimplex, 0.2)
+            ).simplices,
             "triangulate_polygon": lambda: pdl.triangulate_polygon(square, [hole]).simplices,
             "ConstrainedDelaunay.__setstate__": lambda: object.__new__(
                 pdl.ConstrainedDelaunay
