@@ -13,6 +13,11 @@ each three ways, in alternating rounds:
 - read: given, and then what a solver reads: ``point_markers``, ``edge_markers``,
   ``boundary_edges``, ``point_attributes``, ``point_kind``, ``triangle_attributes``.
 
+Graded sizes. The unit square refined to ``size(xy) = h0 (1 + 9 x)`` (edge lengths growing 10x
+from left to right, h0 chosen for about 1 million triangles) with ``refine(20.6, size=size)``,
+against a uniform refinement to the same number of triangles (``max_area`` calibrated from the
+graded mesh's count), by time.
+
 Regions. The unit square cut in two by a segment at x = 0.3, the left part seeded with an area
 bound 8 times smaller than the right part's; a global min_angle of 20.6°, about 1 million
 triangles in all. pydelaunay ``ConstrainedDelaunay(..., regions=[(x, y, attribute,
@@ -162,6 +167,45 @@ def regions_runs(triangles: int) -> dict[str, Callable[[], Any]]:
     return {"pydelaunay": ours, "triangle": theirs}
 
 
+def graded_size(h0: float) -> Callable[[np.ndarray], np.ndarray]:
+    return lambda xy: h0 * (1 + 9 * xy[:, 0])
+
+
+def graded_runs(triangles: int) -> dict[str, Callable[[], Any]]:
+    # Triangles per unit area at size h: about 1 / (0.5 h^2); h = h0 (1 + 9x) integrates to
+    # 1 / (0.5 h0^2 * 10): h0 for the target.
+    h0 = float(np.sqrt(1.0 / (0.5 * 10 * triangles)))
+    size = graded_size(h0)
+    graded = pdl.triangulate_polygon(SQUARE).refine(MIN_ANGLE, size=size)
+    area = 1.0 / graded.nsimplex * 0.8
+
+    def ours() -> Any:
+        mesh = pdl.triangulate_polygon(SQUARE).refine(MIN_ANGLE, size=size)
+        return mesh, mesh.simplices
+
+    def uniform() -> Any:
+        mesh = pdl.triangulate_polygon(SQUARE).refine(MIN_ANGLE, max_area=area)
+        return mesh, mesh.simplices
+
+    return {"graded": ours, "uniform": uniform}
+
+
+def graded_table(result: dict[str, dict[str, float]]) -> str:
+    uniform = result["uniform"]["seconds"]
+    rows = [
+        [
+            mode,
+            f"{r['seconds'] * 1e3:,.0f}",
+            f"{r['triangles']:,}",
+            f"{r['seconds'] / uniform:.2f}",
+        ]
+        for mode, r in result.items()
+    ]
+    return "**Graded sizes (size=) against uniform**\n\n" + markdown_table(
+        ["", "ms", "triangles", "time / uniform"], rows
+    )
+
+
 def cost_table(name: str, result: dict[str, dict[str, float]]) -> str:
     plain = result["plain"]["seconds"]
     rows = [
@@ -209,10 +253,13 @@ def main(argv: Sequence[str] | None = None) -> None:
     results["domain"] = alternate(domain_runs(sizes), args.repeat)
     log("[refine] plain, given, read ...")
     results["refine"] = alternate(refine_runs(sizes.triangles), args.repeat)
+    log("[graded] size=, uniform ...")
+    results["graded"] = alternate(graded_runs(sizes.triangles), args.repeat)
     log("[regions] pydelaunay, triangle ...")
     results["regions"] = alternate(regions_runs(sizes.triangles), args.repeat)
     print(cost_table("Polygonal domain (CDT)", results["domain"]), end="\n\n")
     print(cost_table("Refinement of the square", results["refine"]), end="\n\n")
+    print(graded_table(results["graded"]), end="\n\n")
     print(regions_table(results["regions"]), end="\n\n")
     print(results["environment"])
     if args.json:

@@ -932,9 +932,10 @@ def _warn_above_guarantee(min_angle: float, budget: str, stacklevel: int) -> Non
         )
 
 
-#: A sizing function's stages: the floor under its bounds falls 4x per stage, and a few more
-#: stages mend what the centroids of the coarser stages missed.
-_MAX_SIZE_STAGES = 64
+#: A sizing function's background mesh is this many times coarser (in area) than the sizes.
+_BACKGROUND_COARSENESS = 64.0
+#: At most this many rounds (a call of the sizing function each) refine its background.
+_MAX_SIZE_ROUNDS = 32
 #: Area of the equilateral triangle of unit side: a size h asks for area at most this * h**2.
 _EQUILATERAL = math.sqrt(3) / 4
 
@@ -956,13 +957,14 @@ def _checked_bounds(x: Any, name: str, m: int) -> NDArray[np.float64]:
     return bounds
 
 
-def _size_areas(size: Callable[[NDArray[np.float64]], Any], mesh: ConstrainedDelaunay) -> Any:
-    """The area each triangle of ``mesh`` may have by ``size`` at its centroid (one call)."""
-    centroids = mesh.points[mesh.simplices].mean(axis=1)
-    h = np.asarray(size(centroids))
-    if h.shape != (len(centroids),):
+def _size_areas(
+    size: Callable[[NDArray[np.float64]], Any], where: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    """The area ``size`` allows at each of these points (one call)."""
+    h = np.asarray(size(where))
+    if h.shape != (len(where),):
         raise ValueError(
-            f"size must return one length per point, shape ({len(centroids)},), got shape {h.shape}"
+            f"size must return one length per point, shape ({len(where)},), got shape {h.shape}"
         )
     if h.dtype.kind not in "iuf" or h.dtype.kind == "b":
         raise TypeError(f"size must return real numbers, got {h.dtype} values")
@@ -970,9 +972,23 @@ def _size_areas(size: Callable[[NDArray[np.float64]], Any], mesh: ConstrainedDel
     bad = ~(np.isfinite(h) & (h > 0))
     if bad.any():
         k = int(np.flatnonzero(bad)[0])
-        x, y = (float(v) for v in centroids[k])
+        x, y = (float(v) for v in where[k])
         raise ValueError(f"size must return positive, finite lengths: got {h[k]} at ({x!r}, {y!r})")
-    return _EQUILATERAL * h * h
+    out: NDArray[np.float64] = _EQUILATERAL * h * h
+    return out
+
+
+def _background_bounds(
+    size: Callable[[NDArray[np.float64]], Any], mesh: ConstrainedDelaunay
+) -> NDArray[np.float64]:
+    """Per triangle of ``mesh``, the smallest area ``size`` allows at its centroid and its
+    corners (one call)."""
+    m = mesh.nsimplex
+    where = np.concatenate([mesh.points[mesh.simplices].mean(axis=1), mesh.points])
+    areas = _size_areas(size, where)
+    at_corners = areas[m:][mesh.simplices].min(axis=1)
+    out: NDArray[np.float64] = np.minimum(areas[:m], at_corners)
+    return out
 
 
 def _graded(
@@ -981,27 +997,31 @@ def _graded(
     size: Callable[[NDArray[np.float64]], Any],
     progress: ProgressArg,
 ) -> ConstrainedDelaunay:
-    """Refinement to a sizing function, in stages: each bounds every triangle by the size at
-    its centroid but by no less than a floor that falls 4x per stage, so that no stage refines
-    finer than the size asks where the size is large; once the floor is below every size, the
-    stages go on until each triangle meets the size at its own centroid."""
-    mesh = start
-    bounds = _size_areas(size, mesh)
-    floor = float(bounds.max(initial=0.0))
-    for _ in range(_MAX_SIZE_STAGES):
-        floor /= 4
-        staged = _options_copy(options)
-        mesh = mesh._refined(staged, mesh._field(np.maximum(bounds, floor), "size"), progress, 4)
-        if not mesh.refinement_complete:
-            return mesh
-        bounds = _size_areas(size, mesh)
-        if floor <= bounds.min(initial=np.inf) and (mesh.areas <= bounds).all():
-            return mesh
-    warnings.warn(
-        f"size: the mesh still had triangles above their size after {_MAX_SIZE_STAGES} stages",
-        stacklevel=3,
-    )
-    return mesh
+    """Refinement to a sizing function. A background mesh is refined until each of its
+    triangles is at most _BACKGROUND_COARSENESS times the area ``size`` allows there (cheap:
+    that many times fewer triangles); its triangles, each bounded by the smallest area the
+    size allows at its centroid and corners, are the area field of one refinement of ``start``
+    (a graded lattice, then the mesher). A last round mends any triangle still above the size
+    at its own centroid."""
+    background = start
+    for _ in range(_MAX_SIZE_ROUNDS):
+        # The size at the centroids drives the background (finer than needed costs a few
+        # background triangles, never final ones).
+        centroids = _size_areas(size, background.points[background.simplices].mean(axis=1))
+        if (background.areas <= _BACKGROUND_COARSENESS * centroids).all():
+            break
+        staged = _options(domain=options.domain.name, holes=options.holes)
+        _refinement(staged, options.min_angle, None, None)
+        field = background._field(_BACKGROUND_COARSENESS * centroids, "size")
+        background = background._refined(staged, field, False, 4)
+    bounds = _background_bounds(size, background)
+    mesh = start._refined(_options_copy(options), background._field(bounds, "size"), progress, 4)
+    if not mesh.refinement_complete:
+        return mesh
+    own = _size_areas(size, mesh.points[mesh.simplices].mean(axis=1))
+    if (mesh.areas <= own).all():
+        return mesh
+    return mesh._refined(_options_copy(options), mesh._field(own, "size"), progress, 4)
 
 
 def _options_copy(options: _core.ConstrainedOptions) -> _core.ConstrainedOptions:

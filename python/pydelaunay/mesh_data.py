@@ -24,7 +24,7 @@ from __future__ import annotations
 import enum
 import warnings
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -32,8 +32,9 @@ from numpy.typing import NDArray
 from ._arrays import IndexArray, _frozen
 from ._validation import as_attributes, as_markers, as_regions
 
-if TYPE_CHECKING:
-    from .constrained import ConstrainedDelaunay
+#: A :class:`~pydelaunay.ConstrainedDelaunay` (constrained.py imports this module, so this one
+#: names it without importing it).
+Mesh = Any
 
 __all__ = ["NO_INDEX", "BoundaryEdges", "MeshInput", "PointKind", "QuadraticMesh"]
 
@@ -149,17 +150,19 @@ class EdgeTable:
     owner: IndexArray
 
 
-def edge_table(cdt: ConstrainedDelaunay) -> EdgeTable:
+def edge_table(cdt: Mesh) -> EdgeTable:
     faces = cdt._face_arrays()  # the core's one pass over the triangles
     return EdgeTable(faces.edges, faces.edge_of_side, faces.edge_owner)
 
 
-def _piece_rows(cdt: ConstrainedDelaunay, edges: IndexArray) -> IndexArray:
+def _piece_rows(cdt: Mesh, edges: IndexArray) -> IndexArray:
     """For each edge, its row in ``constraint_edges``, or -1 where it is no constraint."""
-    n = max(cdt.npoints, 1)
+    n = max(int(cdt.npoints), 1)
 
     def keys(e: IndexArray) -> NDArray[np.int64]:
-        return np.minimum(e[:, 0], e[:, 1]).astype(np.int64) * n + np.maximum(e[:, 0], e[:, 1])
+        lo = np.minimum(e[:, 0], e[:, 1]).astype(np.int64)
+        out: NDArray[np.int64] = lo * n + np.maximum(e[:, 0], e[:, 1])
+        return out
 
     pieces = keys(cdt.constraint_edges)
     order = np.argsort(pieces)
@@ -172,12 +175,12 @@ def _piece_rows(cdt: ConstrainedDelaunay, edges: IndexArray) -> IndexArray:
     return rows
 
 
-def _boundary_vertices(cdt: ConstrainedDelaunay) -> NDArray[Any]:
+def _boundary_vertices(cdt: Mesh) -> NDArray[Any]:
     t, i = np.nonzero(np.asarray(cdt.neighbors) < 0)
     return side_ends(cdt.simplices, t, i).reshape(-1)
 
 
-def edge_markers(cdt: ConstrainedDelaunay, table: EdgeTable) -> IndexArray:
+def edge_markers(cdt: Mesh, table: EdgeTable) -> IndexArray:
     """The marker of each edge (Triangle's convention, see the module's docstring)."""
     marks = cdt._whole()._marks
     t, i = table.owner[:, 0], table.owner[:, 1]
@@ -190,7 +193,7 @@ def edge_markers(cdt: ConstrainedDelaunay, table: EdgeTable) -> IndexArray:
     return out
 
 
-def boundary_edges(cdt: ConstrainedDelaunay) -> BoundaryEdges:
+def boundary_edges(cdt: Mesh) -> BoundaryEdges:
     table = cdt._edge_table()
     t, i = table.owner[:, 0], table.owner[:, 1]
     neighbors = np.asarray(cdt.neighbors)
@@ -228,14 +231,14 @@ class Provenance:
     parameter: NDArray[np.float64]
 
 
-def _incident_sources(cdt: ConstrainedDelaunay) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+def _incident_sources(cdt: Mesh) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
     """(vertex, source) for both ends of every constraint piece, hull pieces' source -1."""
     pieces = cdt.constraint_edges.astype(np.int64)
     source = cdt._raw_constraint_source().astype(np.int64)
     return pieces.reshape(-1), np.repeat(source, 2)
 
 
-def provenance(cdt: ConstrainedDelaunay) -> Provenance:
+def provenance(cdt: Mesh) -> Provenance:
     marks = cdt._whole()._marks
     n, n0 = cdt.npoints, len(marks.points)
     vertex, source = _incident_sources(cdt)
@@ -266,7 +269,7 @@ def provenance(cdt: ConstrainedDelaunay) -> Provenance:
     return Provenance(_frozen(kind), _frozen(segment), _frozen(parameter))
 
 
-def point_markers(cdt: ConstrainedDelaunay) -> IndexArray:
+def point_markers(cdt: Mesh) -> IndexArray:
     marks = cdt._whole()._marks
     n, n0 = cdt.npoints, len(marks.points)
     out = np.zeros(n, dtype=np.int32)
@@ -313,7 +316,7 @@ def _along_segments(
     return out
 
 
-def point_attributes(cdt: ConstrainedDelaunay) -> NDArray[np.float64]:
+def point_attributes(cdt: Mesh) -> NDArray[np.float64]:
     marks = cdt._whole()._marks
     n0, width = len(marks.points), marks.point_attributes.shape[1]
     out = np.zeros((cdt.npoints, width))
@@ -337,7 +340,7 @@ def point_attributes(cdt: ConstrainedDelaunay) -> NDArray[np.float64]:
 
 
 def _segment_anchors(
-    base: ConstrainedDelaunay, marks: MeshInput, known: NDArray[np.bool_]
+    base: Mesh, marks: MeshInput, known: NDArray[np.bool_]
 ) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
     """(vertex, segment) for the known vertices of the base on each input segment."""
     vertex, source = _incident_sources(base)
@@ -353,7 +356,7 @@ def _parameters(marks: MeshInput, points: NDArray[np.float64], segment: NDArray[
 
 
 def _values_on_segments(
-    base: ConstrainedDelaunay,
+    base: Mesh,
     marks: MeshInput,
     values: NDArray[np.float64],
     segment: IndexArray,
@@ -367,7 +370,7 @@ def _values_on_segments(
     return _along_segments(segment, parameter, seg, par, values[vertex])
 
 
-def _base_attributes(base: ConstrainedDelaunay, marks: MeshInput) -> NDArray[np.float64]:
+def _base_attributes(base: Mesh, marks: MeshInput) -> NDArray[np.float64]:
     """The attributes of the input triangulation's points: the input's, and for crossings
     the interpolation along the lowest segment through them between its input points."""
     n0 = len(marks.points)
@@ -385,7 +388,7 @@ def _base_attributes(base: ConstrainedDelaunay, marks: MeshInput) -> NDArray[np.
 
 
 def _linear_in(
-    base: ConstrainedDelaunay, values: NDArray[np.float64], points: NDArray[np.float64]
+    base: Mesh, values: NDArray[np.float64], points: NDArray[np.float64]
 ) -> NDArray[np.float64]:
     """The piecewise-linear interpolation of ``values`` (per base point) at ``points``, over
     the base's whole triangulation (beyond its hull, along the hull edge there)."""
@@ -398,9 +401,7 @@ def _linear_in(
 # -- regions -------------------------------------------------------------------------------------
 
 
-def region_attributes(
-    cdt: ConstrainedDelaunay, warn: bool
-) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def region_attributes(cdt: Mesh, warn: bool) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Per triangle: the attribute and the area bound (NaN: none) of its region's seed.
     Raises where two seeds in one region disagree; warns (``warn``) for seeds in no triangle."""
     regions = cdt._whole()._marks.regions
@@ -460,7 +461,7 @@ def radius_edge_ratio(points: NDArray[np.float64], simplices: IndexArray) -> NDA
     return out
 
 
-def quadratic(cdt: ConstrainedDelaunay) -> QuadraticMesh:
+def quadratic(cdt: Mesh) -> QuadraticMesh:
     table = cdt._edge_table()
     edges, n = table.edges, cdt.npoints
     mid = 0.5 * (cdt.points[edges[:, 0]] + cdt.points[edges[:, 1]])
