@@ -121,9 +121,9 @@ def _entry_points(group: str) -> dict[str, Callable[[], Any]]:
                     "point_kind",
                 )
             ],
-            "ConstrainedDelaunay graded": lambda: polygon.refine(
-                20.0, triangle_max_area=np.full(polygon.nsimplex, 0.2)
-            ).simplices,
+            "ConstrainedDelaunay graded": lambda: (
+                polygon.refine(20.0, triangle_max_area=np.full(polygon.nsimplex, 0.2)).simplices
+            ),
             "triangulate_polygon": lambda: pdl.triangulate_polygon(square, [hole]).simplices,
             "ConstrainedDelaunay.__setstate__": lambda: object.__new__(
                 pdl.ConstrainedDelaunay
