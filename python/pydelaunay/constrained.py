@@ -932,8 +932,10 @@ def _warn_above_guarantee(min_angle: float, budget: str, stacklevel: int) -> Non
         )
 
 
-#: A sizing function's background mesh is this many times coarser (in area) than the sizes.
-_BACKGROUND_COARSENESS = 64.0
+#: A sizing function's background mesh is this many times coarser (in area) than the sizes: a
+#: coarser one costs fewer lattice tiles, and its bounds (the smallest size at each triangle's
+#: centroid and corners) refine a little finer than asked (measured: +13% triangles at 1024).
+_BACKGROUND_COARSENESS = 1024.0
 #: At most this many rounds (a call of the sizing function each) refine its background.
 _MAX_SIZE_ROUNDS = 32
 #: Area of the equilateral triangle of unit side: a size h asks for area at most this * h**2.
@@ -980,15 +982,14 @@ def _size_areas(
 
 def _background_bounds(
     size: Callable[[NDArray[np.float64]], Any], mesh: ConstrainedDelaunay
-) -> NDArray[np.float64]:
-    """Per triangle of ``mesh``, the smallest area ``size`` allows at its centroid and its
-    corners (one call)."""
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Per triangle of ``mesh``, the area ``size`` allows at its centroid, and the smallest
+    it allows at its centroid and its corners (one call)."""
     m = mesh.nsimplex
     where = np.concatenate([mesh.points[mesh.simplices].mean(axis=1), mesh.points])
     areas = _size_areas(size, where)
     at_corners = areas[m:][mesh.simplices].min(axis=1)
-    out: NDArray[np.float64] = np.minimum(areas[:m], at_corners)
-    return out
+    return areas[:m], np.minimum(areas[:m], at_corners)
 
 
 def _graded(
@@ -1005,16 +1006,19 @@ def _graded(
     at its own centroid."""
     background = start
     for _ in range(_MAX_SIZE_ROUNDS):
-        # The size at the centroids drives the background (finer than needed costs a few
+        # A background triangle is fine enough when it is at most _BACKGROUND_COARSENESS
+        # times its centroid's size and the size varies little over it (its corners allow at
+        # least half its centroid's area); else it is split (finer than needed costs a few
         # background triangles, never final ones).
-        centroids = _size_areas(size, background.points[background.simplices].mean(axis=1))
-        if (background.areas <= _BACKGROUND_COARSENESS * centroids).all():
+        centroid, bounds = _background_bounds(size, background)
+        areas = background.areas
+        unresolved = bounds < centroid / 2
+        if ((areas <= _BACKGROUND_COARSENESS * centroid) & ~unresolved).all():
             break
         staged = _options(domain=options.domain.name, holes=options.holes)
         _refinement(staged, options.min_angle, None, None)
-        field = background._field(_BACKGROUND_COARSENESS * centroids, "size")
-        background = background._refined(staged, field, False, 4)
-    bounds = _background_bounds(size, background)
+        wanted = np.where(unresolved, areas / 4, _BACKGROUND_COARSENESS * centroid)
+        background = background._refined(staged, background._field(wanted, "size"), False, 4)
     mesh = start._refined(_options_copy(options), background._field(bounds, "size"), progress, 4)
     if not mesh.refinement_complete:
         return mesh
