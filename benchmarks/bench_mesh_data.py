@@ -15,8 +15,8 @@ each three ways, in alternating rounds:
 
 Graded sizes. The unit square refined to ``size(xy) = h0 (1 + 9 x)`` (edge lengths growing 10x
 from left to right, h0 chosen for about 1 million triangles) with ``refine(20.6, size=size)``,
-against a uniform refinement to the same number of triangles (``max_area`` calibrated from the
-graded mesh's count), by time.
+against a uniform refinement to the same number of triangles (its ``max_area`` calibrated on
+the mesher to the graded mesh's count), by time.
 
 Regions. The unit square cut in two by a segment at x = 0.3, the left part seeded with an area
 bound 8 times smaller than the right part's; a global min_angle of 20.6°, about 1 million
@@ -172,12 +172,16 @@ def graded_size(h0: float) -> Callable[[np.ndarray], np.ndarray]:
 
 
 def graded_runs(triangles: int) -> dict[str, Callable[[], Any]]:
-    # Triangles per unit area at size h: about 1 / (0.5 h^2); h = h0 (1 + 9x) integrates to
-    # 1 / (0.5 h0^2 * 10): h0 for the target.
-    h0 = float(np.sqrt(1.0 / (0.5 * 10 * triangles)))
+    # About 0.5 h^-2 triangles per unit area at size h (CGAL's mesh is finer than the bound):
+    # h = h0 (1 + 9x) integrates to 1 / (h0^2 * 10 * 0.5 / 2), h0 for the target.
+    h0 = float(np.sqrt(2.0 / (0.5 * 10 * triangles)))
     size = graded_size(h0)
-    graded = pdl.triangulate_polygon(SQUARE).refine(MIN_ANGLE, size=size)
-    area = 1.0 / graded.nsimplex * 0.8
+    count = pdl.triangulate_polygon(SQUARE).refine(MIN_ANGLE, size=size).nsimplex
+    # The uniform bound that makes as many triangles, calibrated on the mesher itself.
+    area = 1.0 / count
+    for _ in range(2):
+        made = pdl.triangulate_polygon(SQUARE).refine(MIN_ANGLE, max_area=area).nsimplex
+        area *= made / count
 
     def ours() -> Any:
         mesh = pdl.triangulate_polygon(SQUARE).refine(MIN_ANGLE, size=size)
