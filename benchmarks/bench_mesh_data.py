@@ -76,6 +76,17 @@ def read_all(mesh: pdl.ConstrainedDelaunay) -> None:
         getattr(mesh, name)
 
 
+def three_ways(plain: Callable[[], Any], given: Callable[[], Any]) -> dict[str, Callable[[], Any]]:
+    """The modes of MODES: plain, given, and given then every array a solver reads."""
+
+    def read() -> Any:
+        mesh, simplices = given()
+        read_all(mesh)
+        return mesh, simplices
+
+    return {"plain": plain, "given": given, "read": read}
+
+
 def domain_runs(sizes: Any) -> dict[str, Callable[[], Any]]:
     domain = make_domain(sizes)
     n_outer = sizes.polygon
@@ -96,12 +107,7 @@ def domain_runs(sizes: Any) -> dict[str, Callable[[], Any]]:
         )
         return cdt, cdt.simplices
 
-    def read() -> Any:
-        cdt, simplices = given()
-        read_all(cdt)
-        return cdt, simplices
-
-    return {"plain": plain, "given": given, "read": read}
+    return three_ways(plain, given)
 
 
 def refine_runs(triangles: int) -> dict[str, Callable[[], Any]]:
@@ -116,12 +122,7 @@ def refine_runs(triangles: int) -> dict[str, Callable[[], Any]]:
         mesh = cdt.refine(MIN_ANGLE, max_area=area)
         return mesh, mesh.simplices
 
-    def read() -> Any:
-        mesh, simplices = given()
-        read_all(mesh)
-        return mesh, simplices
-
-    return {"plain": plain, "given": given, "read": read}
+    return three_ways(plain, given)
 
 
 def alternate(runs: dict[str, Callable[[], Any]], repeats: int) -> dict[str, dict[str, float]]:

@@ -180,14 +180,31 @@ def _boundary_vertices(cdt: Mesh) -> NDArray[Any]:
     return side_ends(cdt.simplices, t, i).reshape(-1)
 
 
+def edge_sources(cdt: Mesh) -> IndexArray:
+    """The core's constraint source of each edge (its input segment, -1 for a hull piece),
+    NO_INDEX where the edge is no constraint; once per mesh."""
+
+    def make() -> IndexArray:
+        table = cdt._edge_table()
+        out = np.full(len(table.edges), NO_INDEX, dtype=np.int32)
+        constrained = np.flatnonzero(np.asarray(cdt.is_constrained)[tuple(table.owner.T)])
+        rows = _piece_rows(cdt, table.edges[constrained])
+        found = rows >= 0
+        out[constrained[found]] = cdt._raw_constraint_source()[rows[found]]
+        return out
+
+    sources: IndexArray = cdt._cached("edge_sources", make)
+    return sources
+
+
 def edge_markers(cdt: Mesh, table: EdgeTable) -> IndexArray:
     """The marker of each edge (Triangle's convention, see the module's docstring)."""
     marks = cdt._whole()._marks
     t, i = table.owner[:, 0], table.owner[:, 1]
     out = np.zeros(len(table.edges), dtype=np.int32)
-    constrained = np.flatnonzero(np.asarray(cdt.is_constrained)[t, i])
-    source = cdt._raw_constraint_source()[_piece_rows(cdt, table.edges[constrained])]
-    out[constrained[source >= 0]] = marks.segment_markers[source[source >= 0]]
+    source = edge_sources(cdt)
+    segment = source >= 0
+    out[segment] = marks.segment_markers[source[segment]]
     boundary = np.asarray(cdt.neighbors)[t, i] < 0
     out[boundary & (out == 0)] = 1
     return out
@@ -206,11 +223,8 @@ def boundary_edges(cdt: Mesh) -> BoundaryEdges:
     triangles[:, 0], local[:, 0] = t, i
     triangles[two, 1] = other[two]
     local[two, 1] = np.argmax(neighbors[other[two]] == t[two, None], axis=1)
-    piece = _piece_rows(cdt, table.edges[facet])
-    source = np.full(len(facet), NO_INDEX, dtype=np.int32)
-    has = piece >= 0
-    source[has] = cdt._raw_constraint_source()[piece[has]]
-    source[source < 0] = NO_INDEX
+    source = edge_sources(cdt)[facet]
+    source[source < 0] = NO_INDEX  # hull pieces: no input segment
     return BoundaryEdges(
         _frozen(side_ends(cdt.simplices, t, i).astype(np.int32)),
         _frozen(cdt.edge_markers[facet]),
