@@ -446,6 +446,22 @@ def test_a_tampered_marks_state_is_refused() -> None:
         clone.__setstate__(state)
 
 
+def test_a_state_whose_segments_do_not_fit_its_marks_is_refused() -> None:
+    """The pipeline's segments (or their sources) must name the marks' segments: else the
+    segment markers would be read out of range (the fuzz harness's find)."""
+    points, segments = two_rooms()
+    clone = object.__new__(pdl.ConstrainedDelaunay)
+    state = pdl.ConstrainedDelaunay(points, segments, segment_markers=np.arange(7)).__getstate__()
+    state["marks"] = {**state["marks"], "segments": segments[:5], "segment_markers": None}
+    with pytest.raises(ValueError, match=r"marks\.segments must be the segments of an unrefined"):
+        clone.__setstate__(state)
+    twice = pdl.ConstrainedDelaunay(points, segments).refine(max_area=0.1).refine(max_area=0.05)
+    refined = twice.__getstate__()  # refined as it stood: the pieces and their sources
+    refined["marks"] = {**refined["marks"], "segments": segments[:5]}
+    with pytest.raises(ValueError, match=r"sources names segment \d at row \d+, but marks"):
+        clone.__setstate__(refined)
+
+
 # -- polygon batches ---------------------------------------------------------------------------
 
 

@@ -462,7 +462,7 @@ class ConstrainedDelaunay:
                 )
         options = _options_from_state(state_field(state, "options"))
         vertex_of_point = _checked_vertex_of_point(state_field(state, "vertex_of_point"), points)
-        marks = mesh_data.checked_marks_state(state, points)
+        marks = mesh_data.checked_marks_state(state, points, segments, sources)
         result = _core.triangulate_constrained(points, segments, options, sources)
         self._init(result, options, (points, segments, sources), vertex_of_point, marks)
 

@@ -490,9 +490,16 @@ def quadratic(cdt: Mesh) -> QuadraticMesh:
     )
 
 
-def checked_marks_state(state: Any, points: NDArray[np.float64]) -> MeshInput:
+def checked_marks_state(
+    state: Any,
+    points: NDArray[np.float64],
+    segments: IndexArray,
+    sources: IndexArray | None,
+) -> MeshInput:
     """A pickled state's original input (its points, the first of ``points``, and segments)
-    with its markers, attributes and regions, checked as the constructor checks them."""
+    with its markers, attributes and regions, checked as the constructor checks them, and
+    against what the pipeline runs on: ``segments`` themselves without ``sources``, else
+    sources that name its segments (or -1, a hull piece)."""
     from ._validation import as_points, as_segments, state_field
 
     marks = state_field(state, "marks")
@@ -501,10 +508,19 @@ def checked_marks_state(state: Any, points: NDArray[np.float64]) -> MeshInput:
     original = as_points(state_field(marks, "points"), "marks.points")
     if len(original) > len(points) or not np.array_equal(original, points[: len(original)]):
         raise ValueError("marks.points must be the first points of the mesh's input")
+    original_segments = as_segments(state_field(marks, "segments"), original, "marks.segments")
+    if sources is None and not np.array_equal(original_segments, segments):
+        raise ValueError("marks.segments must be the segments of an unrefined mesh's input")
+    if sources is not None and len(sources) and sources.max() >= len(original_segments):
+        row = int(np.argmax(sources >= len(original_segments)))
+        raise ValueError(
+            f"sources names segment {int(sources[row])} at row {row}, but marks.segments has "
+            f"{len(original_segments)}"
+        )
     regions = state_field(marks, "regions")
     return MeshInput.checked(
         original,
-        as_segments(state_field(marks, "segments"), original, "marks.segments"),
+        original_segments,
         state_field(marks, "vertex_markers"),
         state_field(marks, "segment_markers"),
         state_field(marks, "point_attributes"),
