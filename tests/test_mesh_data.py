@@ -332,6 +332,16 @@ def test_unseeded_regions_get_zero_and_a_seed_in_a_hole_warns() -> None:
     assert (cdt.triangle_attributes[~right] == 2).all()
 
 
+def test_region_seeds_of_a_triangulation_without_triangles_warn() -> None:
+    # Collinear points: no triangle holds the seed (the fuzz harness's find: an IndexError).
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        cdt = pdl.ConstrainedDelaunay([[0, 0], [1, 0], [2, 0]], regions=[(0.5, 0.0, 1)])
+    messages = [str(w.message) for w in caught]
+    assert any("regions[0] at (0.5, 0.0) lie(s) outside" in m for m in messages), messages
+    assert cdt.triangle_attributes.shape == (0,)
+
+
 def test_two_seeds_that_disagree_in_one_region_are_an_error() -> None:
     points, segments = two_rooms()
     with pytest.raises(ValueError, match=r"regions\[0\] and regions\[2\] lie in one region"):

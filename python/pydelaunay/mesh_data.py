@@ -433,7 +433,8 @@ def region_attributes(cdt: Mesh, warn: bool) -> tuple[NDArray[np.float64], NDArr
             f"{shown} lie(s) outside the domain or in a hole and mark nothing", stacklevel=4
         )
     region = cdt.region
-    seed_region = np.where(found >= 0, region[np.maximum(found, 0)], -1)
+    seed_region = np.full(len(regions), -1, dtype=np.int64)
+    seed_region[found >= 0] = region[found[found >= 0]]  # (no triangles: none found)
     owner: dict[int, int] = {}
     for k in np.flatnonzero(found >= 0).tolist():
         r = int(seed_region[k])
