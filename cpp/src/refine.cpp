@@ -28,6 +28,55 @@
 #include "pydelaunay/extent.hpp"
 #include "pydelaunay/spatial_sort.hpp"
 
+namespace pydelaunay {
+namespace {
+
+// When a point encroaches on a constrained edge (which the mesher then splits): Triangle's
+// diametral lens (checkseg4encroach without -D), not CGAL's Gabriel circle. The point encroaches
+// where it sees the edge at an angle of more than 180 - 2 min_angle degrees (at least 90: the
+// circle, from 45 degrees up), the apex of the two isosceles triangles on the edge with base
+// angles min_angle. A point in the circle but not the lens makes a triangle on the edge that
+// still meets the bound, so the edge need not be split: at 30 degrees and more, splitting at
+// every point of the circle cascaded along the boundary and doubled the mesh. The obtuse test
+// is exact, the lens's in doubles (as Triangle's).
+struct DiametralLens {
+    using Tr = ConstrainedTriangulation;
+    double cos_apex = 0;  // the cosine of the smallest angle that encroaches: 0 (90 degrees) or less
+
+    DiametralLens() = default;
+    explicit DiametralLens(double min_angle_degrees)
+        : cos_apex(min_angle_degrees < 45 ? -std::cos(2 * min_angle_degrees * M_PI / 180) : 0.0) {}
+
+    // Whether the edge is locally conforming: no apex across it encroaches.
+    bool operator()(const Tr& tr, const Tr::Face_handle& f, int i) const {
+        const auto a = f->vertex(Tr::cw(i)), b = f->vertex(Tr::ccw(i));
+        const auto apex = f->vertex(i), across = tr.tds().mirror_vertex(f, i);
+        return (tr.is_infinite(apex) || (*this)(tr, a, b, apex->point())) &&
+               (tr.is_infinite(across) || (*this)(tr, a, b, across->point()));
+    }
+    bool operator()(const Tr& tr, const Tr::Vertex_handle& a, const Tr::Vertex_handle& b) const {
+        Tr::Face_handle f;
+        int i;
+        return !tr.is_edge(a, b, f, i) || (*this)(tr, f, i);
+    }
+    bool operator()(const Tr& tr, const Tr::Face_handle& f, int i, const Point& p) const {
+        return (*this)(tr, f->vertex(Tr::cw(i)), f->vertex(Tr::ccw(i)), p);
+    }
+    // Whether p leaves the edge from a to b locally conforming (does not encroach on it).
+    bool operator()(const Tr&, const Tr::Vertex_handle& va, const Tr::Vertex_handle& vb,
+                    const Point& p) const {
+        const Point &a = va->point(), &b = vb->point();
+        if (CGAL::angle(a, p, b) != CGAL::OBTUSE) return true;
+        if (cos_apex == 0) return false;
+        const double ax = a.x() - p.x(), ay = a.y() - p.y(), bx = b.x() - p.x(), by = b.y() - p.y();
+        const double dot = ax * bx + ay * by;
+        return dot * dot < cos_apex * cos_apex * (ax * ax + ay * ay) * (bx * bx + by * by);
+    }
+};
+
+}  // namespace
+}  // namespace pydelaunay
+
 // CGAL 5.5's split point for an edge from the apex va of a cluster (constrained edges meeting at
 // a small angle), with one change: where va and vb are adjacent doubles, their midpoint rounds
 // onto va and CGAL's loop, doubling a zero vector until it passes the midpoint, never ended
@@ -36,8 +85,11 @@
 // ends the refinement. Declared before the mesher is instantiated, in the one file that
 // instantiates it (see mesher_assertions.hpp).
 template <>
-auto CGAL::Mesh_2::Refine_edges_base_with_clusters<pydelaunay::ConstrainedTriangulation>::split_cluster_point(
-    Vertex_handle va, Vertex_handle vb, const Cluster& c) const -> Point {
+auto CGAL::Mesh_2::Refine_edges_base_with_clusters<
+    pydelaunay::ConstrainedTriangulation, pydelaunay::DiametralLens>::split_cluster_point(Vertex_handle va,
+                                                                                          Vertex_handle vb,
+                                                                                          const Cluster& c)
+    const -> Point {
     const auto& traits = this->tr.geom_traits();
     cluster_splitted = true;
     const Point& a = va->point();
@@ -239,6 +291,10 @@ using Face_handle = ConstrainedTriangulation::Face_handle;
 constexpr std::size_t kLatticePerPoll = 8192;
 using Vertex_handle = ConstrainedTriangulation::Vertex_handle;
 
+// Triangle's documentation: "In practice, the algorithm often succeeds for minimum angles up
+// to 34 degrees".
+constexpr double kTriangleOrderMaxAngle = 34.0;
+
 // CGAL's angle-and-edge-length criteria with area bounds on top: a triangle larger than
 // max_area, or than the area field's bound at its centroid, is as bad as one with too long an
 // edge.
@@ -246,30 +302,70 @@ class Criteria : public CGAL::Delaunay_mesh_size_criteria_2<ConstrainedTriangula
     using Base = CGAL::Delaunay_mesh_size_criteria_2<ConstrainedTriangulation>;
 
   public:
-    Criteria(double min_angle_degrees, double max_edge, double max_area, const AreaFieldIndex* field)
+    // `unit`: the length the shells and the queues' classes count in (the domain's extent, so
+    // that a domain scaled by any factor has the same mesh, up to rounding).
+    Criteria(double min_angle_degrees, double max_edge, double max_area, const AreaFieldIndex* field,
+             double unit)
         : CGAL::Delaunay_mesh_criteria_2<ConstrainedTriangulation>(sine_squared(min_angle_degrees)),
           Base(sine_squared(min_angle_degrees), max_edge),
           max_area_(max_area),
-          field_(field) {}
+          field_(field),
+          unit_(unit > 0 && std::isfinite(unit) ? unit : 1.0),
+          min_angle_(min_angle_degrees),
+          offcentre_(offcentre_constant(min_angle_degrees)) {}
+
+    double min_angle() const { return min_angle_; }
+    double unit() const { return unit_; }
+
+    // Where a bad face's off-centre lies: this times its shortest edge from the edge's midpoint
+    // (0: at the circumcentre).
+    double offcentre() const { return offcentre_; }
+
+    // CGAL's quality (the squared sine of the smallest angle, and the size against the bounds)
+    // and the key that orders the faces that are not too large: up to Triangle's practical
+    // limit (kTriangleOrderMaxAngle), Triangle's order (enqueuebadtriang), the face with the
+    // shortest edge first, rather than CGAL's worst angle first. Splitting the small faces
+    // first lets the mesh grade out from small features before the larger faces around them
+    // are split: at 33 degrees, worst first made 4.6 times Triangle's triangles along a
+    // boundary of short and long edges, and 1.5 times at 20. Above it, where refinement does
+    // not end, shortest first would spend the steps splitting one ever smaller spot down to
+    // the doubles' resolution, and worst first spreads the point budget over the domain.
+    // (Faces too large come first in both, the largest first, as CGAL's.)
+    using SizeQuality = Base::Quality;
+    struct Quality : SizeQuality {
+        double key = 0;  // the shortest edge's length class, or the squared sine
+        bool operator<(const Quality& q) const {
+            if (size() > 1 || q.size() > 1) return SizeQuality::operator<(q);
+            return key < q.key;
+        }
+    };
 
     class Is_bad : public Base::Is_bad {
       public:
-        Is_bad(double b, double max_edge, double max_area, const AreaFieldIndex* field, const Kernel& k)
+        Is_bad(double b, double max_edge, double max_area, const AreaFieldIndex* field, bool shortest_first,
+               double unit, const Kernel& k)
             : Base::Is_bad(b, max_edge, k),
               max_area_(max_area > 0 ? max_area : HUGE_VAL),
               field_(field),
-              edge_bound_underflows_(max_edge > 0 && max_edge * max_edge == 0) {}
+              edge_bound_underflows_(max_edge > 0 && max_edge * max_edge == 0),
+              shortest_first_(shortest_first),
+              unit_(unit) {}
         using Base::Is_bad::operator();
         CGAL::Mesh_2::Face_badness operator()(const ConstrainedTriangulation::Face_handle& f,
                                               Quality& q) const {
             const CGAL::Mesh_2::Face_badness badness = Base::Is_bad::operator()(f, q);
+            const Point &a = f->vertex(0)->point(), &b = f->vertex(1)->point(), &c = f->vertex(2)->point();
+            q.key = shortest_first_
+                        ? length_class(std::min({CGAL::squared_distance(a, b), CGAL::squared_distance(b, c),
+                                                 CGAL::squared_distance(c, a)}) /
+                                       (unit_ * unit_))
+                        : q.sine();
             if (badness == CGAL::Mesh_2::IMPERATIVELY_BAD) return badness;
             if (edge_bound_underflows_) {  // its square is 0, which CGAL reads as no bound
                 q.second = HUGE_VAL;
                 return CGAL::Mesh_2::IMPERATIVELY_BAD;
             }
             if (max_area_ == HUGE_VAL && !field_) return badness;
-            const Point &a = f->vertex(0)->point(), &b = f->vertex(1)->point(), &c = f->vertex(2)->point();
             const double area = std::abs(CGAL::area(a, b, c));
             double bound = max_area_;
             if (field_ && area > 0)
@@ -284,10 +380,23 @@ class Criteria : public CGAL::Delaunay_mesh_size_criteria_2<ConstrainedTriangula
         double max_area_;  // HUGE_VAL: none
         const AreaFieldIndex* field_;
         bool edge_bound_underflows_;
+        bool shortest_first_;
+        double unit_;
+
+        // Triangle's queue of a squared length: its power of the square root of two. Within one
+        // queue, faces go first in, first out (the map keeps equal keys in insertion order):
+        // faces of nearly equal sizes (a lattice's) are not ordered by their rounding errors,
+        // which made a domain's mesh at 1e100 times the scale differ from its mesh at 1.
+        static double length_class(double squared) {
+            int exponent;
+            const double mantissa = std::frexp(squared, &exponent);  // in [0.5, 1)
+            return 2.0 * exponent + (mantissa >= M_SQRT1_2 ? 1 : 0);
+        }
     };
 
     Is_bad is_bad_object() const {
-        return Is_bad(this->bound(), this->size_bound(), max_area_, field_, Kernel());
+        return Is_bad(this->bound(), this->size_bound(), max_area_, field_,
+                      min_angle_ <= kTriangleOrderMaxAngle, unit_, Kernel());
     }
 
   private:
@@ -295,9 +404,118 @@ class Criteria : public CGAL::Delaunay_mesh_size_criteria_2<ConstrainedTriangula
         const double s = std::sin(degrees * M_PI / 180.0);
         return s * s;
     }
+    // Triangle's b->offconstant (triangle.c, triangleinit's caller): the apex of the isosceles
+    // triangle on the shortest edge whose base angles are a little above the bound (0.475
+    // rather than 0.5 times the cotangent of half the angle's complement), so that the new
+    // faces on that edge meet the bound (Üngör, "Off-centers: a new type of Steiner points
+    // for computing size-optimal quality-guaranteed Delaunay triangulations", LATIN 2004).
+    static double offcentre_constant(double degrees) {
+        const double c = std::cos(degrees * M_PI / 180.0);
+        return c < 1 ? 0.475 * std::sqrt((1 + c) / (1 - c)) : 0.0;
+    }
     double max_area_;
     const AreaFieldIndex* field_;
+    double unit_, min_angle_, offcentre_;
 };
+
+// CGAL's edges level (Refine_edges_base_with_clusters) with Triangle's lens, and one more
+// conflict: a face's refinement point beyond a constrained edge, seen from the face. With
+// Gabriel circles no such point arises (an edge between a face and its circumcentre is
+// encroached by the face's apex); with lenses it does, and CGAL would insert the point in
+// whatever lies beyond, outside the domain too. Triangle's insertvertex walks from the bad
+// triangle to the point and splits the first subsegment in the way (VIOLATINGVERTEX): so here.
+class LensEdges
+    : public CGAL::Mesh_2::Refine_edges_base_with_clusters<ConstrainedTriangulation, DiametralLens> {
+    using Base = CGAL::Mesh_2::Refine_edges_base_with_clusters<ConstrainedTriangulation, DiametralLens>;
+    using Tr = ConstrainedTriangulation;
+    using Zone = CGAL::Triangulation_mesher_level_traits_2<Tr>::Zone;
+    // (The base's own names for these are private.)
+    using Point = pydelaunay::Point;
+    using Face_handle = Tr::Face_handle;
+
+  public:
+    LensEdges(Tr& tr, CGAL::Mesh_2::Clusters<Tr>& clusters) : Base(tr, clusters), clusters_(clusters) {}
+    void set_lens(const DiametralLens& lens) { this->is_locally_conform = lens; }
+    void set_unit(double unit) { unit_ = unit; }
+
+    // CGAL's split point (the midpoint, or the cluster's), but where the edge meets another
+    // constrained edge in one of its two faces (a corner of the domain) and neither end is in a
+    // cluster: Triangle's concentric shells (splitencsegs), the power of two from that end
+    // nearest the middle (times the domain's extent, unit_: so a domain scaled by any factor
+    // has its shells scaled). Both edges at a corner are then split at the same distances from it, and
+    // the triangle at the corner is isosceles: from midpoints, unequal pieces at a corner of 60
+    // to 90 degrees made skinny triangles there, split again and again (at 33 degrees, four
+    // times Triangle's points near such a corner).
+    Point refinement_point_impl(const Tr::Edge& e) {
+        const Point m = Base::refinement_point_impl(e);  // (and the base's state for the insertion)
+        const Face_handle f = e.first, g = f->neighbor(e.second);
+        const int i = e.second, j = this->tr.tds().mirror_index(f, i);
+        const auto a = f->vertex(Tr::cw(i)), b = f->vertex(Tr::ccw(i));
+        CGAL::Mesh_2::Clusters<Tr>::Cluster c;
+        CGAL::Mesh_2::Clusters<Tr>::const_iterator it;
+        const auto& clusters = clusters_;
+        if (clusters.get_cluster(a, b, c, it) || clusters.get_cluster(b, a, c, it)) return m;
+        // In f, the edge at a is ccw(i) and at b cw(i); in g (the other way round), the reverse.
+        const bool at_a = f->is_constrained(Tr::ccw(i)) || g->is_constrained(Tr::cw(j));
+        const bool at_b = f->is_constrained(Tr::cw(i)) || g->is_constrained(Tr::ccw(j));
+        if (!at_a && !at_b) return m;
+        // (As Triangle's, from b where both ends are corners.)
+        const Point &from = at_b ? b->point() : a->point(), &to = at_b ? a->point() : b->point();
+        const double length = std::sqrt(CGAL::squared_distance(from, to));
+        if (!(length > 0) || !std::isfinite(length)) return m;
+        // The power of two in (length / 3, 2 length / 3]: the pieces are at worst 1:2.
+        int exponent;
+        std::frexp(length / (1.5 * unit_), &exponent);
+        const double shell = std::ldexp(unit_, exponent - 1), t = shell / length;
+        const Point p(from.x() + t * (to.x() - from.x()), from.y() + t * (to.y() - from.y()));
+        return p == from || p == to ? m : p;
+    }
+
+    CGAL::Mesher_level_conflict_status test_point_conflict_from_superior_impl(const Point& p, Zone& zone) {
+        const Face_handle f = zone.parent_face;
+        // The zone holds the face unless a constraint hides the point from it.
+        if (f != Face_handle() && std::find(zone.faces.begin(), zone.faces.end(), f) == zone.faces.end()) {
+            Tr::Edge e;
+            if (constraint_towards(f, p, e)) {
+                this->add_constrained_edge_to_be_conformed(e.first->vertex(Tr::cw(e.second)),
+                                                           e.first->vertex(Tr::ccw(e.second)));
+                return CGAL::CONFLICT_BUT_ELEMENT_CAN_BE_RECONSIDERED;
+            }
+        }
+        return Base::test_point_conflict_from_superior_impl(p, zone);
+    }
+
+  private:
+    // The first constrained edge that the segment from f's centroid to p crosses, walking face
+    // to face along it (exact orientations); false where p is reached first.
+    bool constraint_towards(Face_handle f, const Point& p, Tr::Edge& out) const {
+        const Point c = CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
+        for (int step = 0; step < (1 << 16); ++step) {
+            int exit = -1;
+            for (int i = 0; i < 3 && exit < 0; ++i) {
+                const Point &a = f->vertex(Tr::ccw(i))->point(), &b = f->vertex(Tr::cw(i))->point();
+                if (CGAL::orientation(a, b, p) != CGAL::RIGHT_TURN) continue;  // p is not beyond edge i
+                const CGAL::Orientation oa = CGAL::orientation(c, p, a), ob = CGAL::orientation(c, p, b);
+                if (oa != ob || oa == CGAL::COLLINEAR) exit = i;
+            }
+            if (exit < 0) return false;
+            if (f->is_constrained(exit)) {
+                out = {f, exit};
+                return true;
+            }
+            f = f->neighbor(exit);
+            if (this->tr.is_infinite(f)) return false;
+        }
+        return false;
+    }
+
+    const CGAL::Mesh_2::Clusters<Tr>& clusters_;
+    double unit_ = 1;  // the shells are this times powers of two
+};
+
+using EdgesLevel =
+    CGAL::Mesh_2::Refine_edges_with_clusters<ConstrainedTriangulation, DiametralLens, LensEdges>;
+using FacesLevel = CGAL::Mesh_2::Refine_faces<ConstrainedTriangulation, Criteria, EdgesLevel>;
 
 // The midpoint of a and b, also where a + b overflows (coordinates near the largest double):
 // CGAL's (a + b) / 2 is then infinite, and GMP raises SIGFPE on the predicates that take it.
@@ -306,6 +524,99 @@ double midpoint(double a, double b) {
     return std::isfinite(m) ? m : a / 2 + b / 2;
 }
 Point midpoint(const Point& a, const Point& b) { return {midpoint(a.x(), b.x()), midpoint(a.y(), b.y())}; }
+
+}  // namespace
+}  // namespace pydelaunay
+
+// The point a bad face is split at: CGAL's mesher takes the circumcentre; this is Triangle's
+// off-centre (findcircumcenter with offcenter set): on the perpendicular bisector of the
+// face's shortest edge, offcentre() times that edge from its midpoint, towards the
+// circumcentre, where that is nearer the edge than the circumcentre. A face with a small
+// angle is then split by a point that makes a good face on its shortest edge, rather than by
+// its far circumcentre: fewer points at the same bound, and (as Triangle's) refinement
+// terminates in practice up to about 33 degrees. The point lies between the edge's midpoint
+// and the circumcentre, so inside the circumcircle: the face is still in conflict with it.
+// Declared before the mesher is instantiated (as split_cluster_point).
+template <>
+auto CGAL::Mesh_2::Refine_faces_base<pydelaunay::ConstrainedTriangulation, pydelaunay::Criteria,
+                                     pydelaunay::EdgesLevel>::refinement_point_impl(const Face_handle& f)
+    const -> Point {
+    const Point centre = triangulation_ref_impl().circumcenter(f);
+    // A sliver's circumcentre can overflow (a height of 1e-308 under a length of 1): GMP's
+    // exact predicates raise SIGFPE on infinities, so such a face is split at its centroid
+    // instead (a step that adds a point, under the budgets, rather than a crash).
+    const bool finite = std::isfinite(centre.x()) && std::isfinite(centre.y());
+    const auto fallback = [&] {
+        return finite ? centre
+                      : CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
+    };
+    const double k = criteria.offcentre();
+    if (!(k > 0)) return fallback();
+    // The shortest edge, from a to b with the face on its left (faces are counter-clockwise:
+    // edge i runs from vertex i + 1 to vertex i + 2).
+    int shortest = 0;
+    double length = HUGE_VAL;
+    for (int i = 0; i < 3; ++i) {
+        const double l =
+            CGAL::squared_distance(f->vertex((i + 1) % 3)->point(), f->vertex((i + 2) % 3)->point());
+        if (l < length) shortest = i, length = l;
+    }
+    const Point& a = f->vertex((shortest + 1) % 3)->point();
+    const Point& b = f->vertex((shortest + 2) % 3)->point();
+    const double dx = b.x() - a.x(), dy = b.y() - a.y();
+    const double ox = 0.5 * dx - k * dy, oy = 0.5 * dy + k * dx;  // from a, left of a to b
+    const double cx = centre.x() - a.x(), cy = centre.y() - a.y();
+    if (finite && !(ox * ox + oy * oy < cx * cx + cy * cy)) return centre;
+    // An off-centre that rounds onto the edge's line (an edge shorter than the doubles around
+    // it resolve across) would split the edge itself, and then its halves, down to the
+    // subnormals: the circumcentre then, as CGAL's.
+    const Point off(a.x() + ox, a.y() + oy);
+    return CGAL::orientation(a, b, off) == CGAL::LEFT_TURN ? off : fallback();
+}
+
+namespace pydelaunay {
+namespace {
+
+// Delaunay_mesher_2<ConstrainedTriangulation, Criteria>, put together from its levels as it
+// does (its init(true), is_refinement_done and try_one_step_refine_mesh), but with LensEdges
+// for its edges level: CGAL fixes that level's type, and default-constructs its test.
+class Mesher {
+  public:
+    Mesher(ConstrainedTriangulation& ct, const Criteria& criteria)
+        : ct_(ct),
+          criteria_(criteria),
+          clusters_(ct),
+          edges_(ct, clusters_, null_level_),
+          faces_(ct, criteria_, edges_),
+          visitor_(faces_, edges_, null_visitor_) {
+        edges_.set_lens(DiametralLens(criteria.min_angle()));
+        edges_.set_unit(criteria.unit());
+    }
+    // The domain is marked: what the outside reaches without crossing a constraint is not in it.
+    void init() {
+        ct_.infinite_face()->set_in_domain(false);
+        flood({ct_.infinite_face()}, [](Face_handle g) {
+            if (!g->is_in_domain()) return false;
+            g->set_in_domain(false);
+            return true;
+        });
+        clusters_.create_clusters();
+        edges_.scan_triangulation();
+        faces_.scan_triangulation();
+    }
+    bool is_refinement_done() { return faces_.is_algorithm_done(); }
+    void try_one_step_refine_mesh() { faces_.one_step(visitor_); }
+
+  private:
+    ConstrainedTriangulation& ct_;
+    Criteria criteria_;
+    CGAL::Null_mesher_level null_level_;
+    CGAL::Null_mesh_visitor null_visitor_;
+    CGAL::Mesh_2::Clusters<ConstrainedTriangulation> clusters_;
+    EdgesLevel edges_;
+    FacesLevel faces_;
+    CGAL::Mesh_2::Refine_edges_visitor_from_faces<FacesLevel> visitor_;
+};
 
 }  // namespace
 
@@ -850,6 +1161,12 @@ FeatureEstimate feature_estimate(const ConstrainedTriangulation& ct, double min_
     return out;
 }
 
+// Above this bound the domain is not seeded with a lattice: a point the mesher puts on an edge
+// of the lattice splits its two equilateral triangles into four of 30, 60 and 90 degrees,
+// which are bad above 30, so that their splits spread through the whole lattice (at 31
+// degrees, two and a half times the triangles of a mesh grown from the boundary alone).
+constexpr double kLatticeMaxAngle = 30.0;
+
 // Mesher steps without a new point: each pops one element (an encroached edge or a bad
 // face), and elements come from points added, so the steps are bounded by the points. Near a
 // point closer to an edge than doubles can split, steps may add no point at all.
@@ -1071,8 +1388,9 @@ RefineResult ConstrainedCore::refine(const RefineParameters& p, const RefinePoll
     RefineResult result;
     const auto now = static_cast<double>(ct_.number_of_vertices());
     result.estimated_points = now + (side < HUGE_VAL ? domain_area(ct_) / lattice_cell(side) : 0.0);
+    const Box box = domain_box(ct_);
     const std::vector<LatticeTile> tiles =
-        lattice_tiles(domain_box(ct_), side, field.get(), max_edge, max_area, scale_poll);
+        lattice_tiles(box, side, field.get(), max_edge, max_area, scale_poll);
     if (field) {
         double graded = now;
         for (const LatticeTile& tile : tiles)
@@ -1096,10 +1414,11 @@ RefineResult ConstrainedCore::refine(const RefineParameters& p, const RefinePoll
     // (An interruption from poll leaves this core scaled: the caller drops it.)
     std::function<void()> lattice_poll;
     if (poll) lattice_poll = [&] { poll(ct_.number_of_vertices(), estimate); };
-    seed_lattice(tiles, field.get(), p.max_points, lattice_poll);
-    const Criteria criteria(p.min_angle, max_edge, max_area, field.get());
-    CGAL::Delaunay_mesher_2<ConstrainedTriangulation, Criteria> mesher(ct_, criteria);
-    mesher.init(/*domain_specified=*/true);
+    if (p.min_angle <= kLatticeMaxAngle) seed_lattice(tiles, field.get(), p.max_points, lattice_poll);
+    const Criteria criteria(p.min_angle, max_edge, max_area, field.get(),
+                            std::max(box.xmax - box.xmin, box.ymax - box.ymin));
+    Mesher mesher(ct_, criteria);
+    mesher.init();
     // Mesher's own refine_mesh() is this loop without the budgets (one step is one element).
     std::size_t step = 0;
     try {
