@@ -111,6 +111,20 @@ auto CGAL::Mesh_2::Refine_edges_base_with_clusters<
     return squared_distance(i, m) > squared_distance(m, i2) ? i2 : i;
 }
 
+// Whether constrained edges meeting at pmiddle make a cluster (CGAL's small angle: below 60
+// degrees, four times the squared cosine above 1), with one change: a corner of 60 degrees
+// that rounds a few ulps below it (a 60 degree rhombus's) is not small. Triangle's bound
+// holds for corners of 60 degrees and more; as a cluster, its faces were dropped from the
+// refinement unsplit (a 60 degree corner kept a triangle of 25 degrees at a bound of 30).
+template <>
+bool CGAL::Mesh_2::Clusters<pydelaunay::ConstrainedTriangulation>::is_small_angle(const Point& pleft,
+                                                                                  const Point& pmiddle,
+                                                                                  const Point& pright) const {
+    if (CGAL::angle(pleft, pmiddle, pright) == CGAL::OBTUSE) return false;
+    if (CGAL::orientation(pmiddle, pleft, pright) == CGAL::RIGHT_TURN) return false;
+    return squared_cosine_of_angle_times_4(pleft, pmiddle, pright) > 1 + 1e-12;
+}
+
 namespace pydelaunay {
 
 // Extent, with what the lattice and the field take of a box.

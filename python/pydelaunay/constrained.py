@@ -32,8 +32,10 @@ __all__ = ["ConstrainedDelaunay", "IntersectingConstraintsError", "triangulate_p
 Domain = Literal["hull", "enclosed", "nesting"]
 _T = TypeVar("_T")
 
-#: Beyond this smallest angle CGAL's mesher is not guaranteed to terminate (arcsin(1/(2*sqrt 2))).
-GUARANTEED_MIN_ANGLE = math.degrees(math.asin(1 / (2 * math.sqrt(2))))
+#: Up to this smallest angle refinement terminates on domains whose input corners are at least
+#: 60 degrees (measured, as Triangle's practical limit: CGAL's proof covers 20.7 degrees,
+#: arcsin(1/(2*sqrt 2)), for circumcentres; the mesher places Triangle's off-centres).
+GUARANTEED_MIN_ANGLE = 33.0
 
 #: Two input segments cross or overlap, and ``on_intersection="raise"`` was asked for (a
 #: ValueError; raised by the core, whose message names the segments and where they meet); or
@@ -506,10 +508,12 @@ class ConstrainedDelaunay:
         Parameters
         ----------
         min_angle : float
-            Smallest angle wanted, in degrees. CGAL guarantees termination up to about 20.7°
-            (``GUARANTEED_MIN_ANGLE``); larger angles are attempted with a warning, and the
-            point budget ``max_points`` bounds the work. The guarantee assumes input corners
-            of at least 60°: next to sharper corners of the input, smaller angles remain.
+            Smallest angle wanted, in degrees. Refinement terminates up to 33°
+            (``GUARANTEED_MIN_ANGLE``, as Triangle's ``-q33``: off-centre Steiner points,
+            diametral lenses, concentric shells); larger angles are attempted with a warning,
+            and the point budget ``max_points`` bounds the work. The guarantee assumes input
+            corners of at least 60°: near input corners sharper than the bound allows, the
+            mesh there is best effort (as Triangle's); elsewhere the bound holds.
         max_area, max_edge : float, optional
             Upper bounds on triangle area and edge length.
         triangle_max_area : array_like of float, shape (m,), optional
@@ -926,7 +930,7 @@ def _check_refine_args(
 def _warn_above_guarantee(min_angle: float, budget: str, stacklevel: int) -> None:
     if min_angle > GUARANTEED_MIN_ANGLE:
         warnings.warn(
-            f"min_angle={min_angle} is above {GUARANTEED_MIN_ANGLE:.2f} degrees, where CGAL's "
+            f"min_angle={min_angle} is above {GUARANTEED_MIN_ANGLE:.2f} degrees, where the "
             f"mesher may not terminate: refinement stops at {budget}",
             stacklevel=stacklevel,
         )
