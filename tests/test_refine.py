@@ -237,8 +237,9 @@ def test_collinear_input_has_nothing_to_refine() -> None:
 
 
 def test_guaranteed_min_angle() -> None:
-    assert GUARANTEED_MIN_ANGLE == pytest.approx(math.degrees(math.asin(1 / (2 * math.sqrt(2)))))
-    assert 20.70 < GUARANTEED_MIN_ANGLE < 20.71
+    # Triangle's practical limit with off-centres (CGAL's proof for circumcentres: 20.7).
+    assert GUARANTEED_MIN_ANGLE == 33.0
+    assert GUARANTEED_MIN_ANGLE > math.degrees(math.asin(1 / (2 * math.sqrt(2))))
     _, _, cdt = annulus()
     with warnings.catch_warnings():
         warnings.simplefilter("error")
@@ -250,7 +251,7 @@ def test_above_the_guarantee_warns_and_stops_at_the_budget() -> None:
     with pytest.warns(UserWarning) as record:
         mesh = cdt.refine(50.0, max_points=300)
     messages = [str(w.message) for w in record]
-    assert any(re.match(r"min_angle=50.0 is above 20.70 degrees", m) for m in messages)
+    assert any(re.match(r"min_angle=50.0 is above 33.00 degrees", m) for m in messages)
     assert any("refinement stopped at the point budget (300)" in m for m in messages)
     assert not mesh.refinement_complete
     assert cdt.npoints < mesh.npoints <= 300
@@ -259,9 +260,9 @@ def test_above_the_guarantee_warns_and_stops_at_the_budget() -> None:
 
 def test_above_the_guarantee_can_still_complete() -> None:
     _, _, cdt = annulus()
-    with pytest.warns(UserWarning, match="above 20.70 degrees"):
-        mesh = cdt.refine(30.0)
-    assert_quality(mesh, 30.0)
+    with pytest.warns(UserWarning, match="above 33.00 degrees"):
+        mesh = cdt.refine(34.0)
+    assert_quality(mesh, 34.0)
 
 
 def test_budget_below_the_current_size() -> None:
@@ -386,9 +387,8 @@ def test_the_meshers_own_assertions_are_compiled_in() -> None:
     n == zone.fh, which refine() reports and survives."""
     result = run_isolated(
         "import warnings\n"
-        "points = [[2, 2], [3, 5], [4, 3], [2, 2], [4, 0], [5, 1], [2, 5], [5, 5], [3, 0],"
-        " [2, 0], [1, 4], [5, 1]]\n"
-        "cdt = pdl.ConstrainedDelaunay(points, [[8, 7], [7, 2], [11, 4], [6, 3], [9, 2]])\n"
+        "points = [[4, 0], [5, 1], [3, 2], [0, 2], [2, 1], [2, 0], [3, 5], [2, 2]]\n"
+        "cdt = pdl.ConstrainedDelaunay(points, [[7, 1], [1, 2], [7, 4], [0, 3], [7, 0]])\n"
         "with warnings.catch_warnings(record=True) as caught:\n"
         "    warnings.simplefilter('always')\n"
         "    mesh = cdt.refine(30, max_points=3000)\n"
