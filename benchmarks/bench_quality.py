@@ -4,24 +4,38 @@ benchmarks' wavy polygon (bench_constrained.py's rings, without the free points)
 without an area bound. Median of --repeats runs; the machine is shared and noisy: compare the
 ratios, not the seconds.
 
-    python benchmarks/bench_quality.py [--quick] [--repeats N] [--angles 20.6 30 33]
+    python benchmarks/bench_quality.py [--quick] [--repeats N] [--angles 20.6 30 33] \
+        [--json results_quality.json]
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import warnings
 from functools import partial
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 import triangle
 
 import pydelaunay as pdl
-from _common import SEED, log, markdown_table, positive_int, ratio, time_median
+from _common import (
+    SEED,
+    baseline_cgal_version,
+    build_baseline,
+    environment,
+    log,
+    markdown_table,
+    positive_int,
+    ratio,
+    time_median,
+)
 from bench_constrained import HOLE_RING, OUTER_RING, ring_segments, wavy_ring
 
 ANGLES = (20.6, 30.0, 33.0)
+PACKAGES = ("pydelaunay", "triangle", "numpy")
 
 
 def square_domain(triangles: int) -> tuple[np.ndarray, np.ndarray, Any, float]:
@@ -64,7 +78,10 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="100k triangles, a 10k-point polygon")
     parser.add_argument("--repeats", type=positive_int, default=3)
     parser.add_argument("--angles", type=float, nargs="+", default=ANGLES, help="min_angle values")
+    parser.add_argument("--json", type=Path, metavar="PATH", help="save the results here")
     args = parser.parse_args()
+    cgal = baseline_cgal_version(build_baseline("cgal_cdt_baseline"))
+    results: dict[str, Any] = {"environment": environment(PACKAGES, cgal), "runs": []}
     big = not args.quick
     domains = {
         f"square, {'1M' if big else '100k'} triangles": square_domain(
@@ -87,6 +104,14 @@ def main() -> None:
             theirs, n_theirs = time_median(
                 partial(run_triangle, points, segments, holes, angle, max_area), args.repeats
             )
+            results["runs"].append(
+                {
+                    "domain": name,
+                    "min_angle": angle,
+                    "pydelaunay": {"seconds": ours, "triangles": n_ours},
+                    "triangle": {"seconds": theirs, "triangles": n_theirs},
+                }
+            )
             rows.append(
                 [
                     f"{name}, {angle:g}°",
@@ -108,6 +133,9 @@ def main() -> None:
         "time ratio",
     ]
     print(markdown_table(header, rows))
+    print(results["environment"])
+    if args.json:
+        args.json.write_text(json.dumps(results, indent=2) + "\n")
 
 
 if __name__ == "__main__":

@@ -338,45 +338,52 @@ def test_refine_stops_at_the_budget_near_a_degenerate_point() -> None:
 @pytest.mark.parametrize("height", [1e-200, 1e-308], ids=["1e-200", "subnormal"])
 def test_refine_a_sliver_with_a_tiny_angle(height: float) -> None:
     """A right triangle 1 long and 1e-200 high: its angle of 1e-200 radians cannot be refined
-    away, and CGAL 5.5's mesher fails an assertion (v == V[2]) on it after it has broken the
-    triangulation. refine() must still return a valid mesh of the same domain (the steps
-    before the failure, replayed), refinement_complete False, with a warning."""
+    away. refine() must return a valid mesh of the same domain, refinement_complete False,
+    with a warning: CGAL's mesher failing an assertion on it (the steps before the failure,
+    replayed), or the steps that added no point and the faces whose split point (its
+    circumcentre, at a height of 1e-308 a subnormal the doubles cannot place) fell outside
+    the domain, left unsplit. (At 1e-308 such a point was inserted: the mesh covered an area
+    of 0.98 for a domain of 5e-309.)"""
     result = run_isolated(
         f"cdt = pdl.triangulate_polygon([[0.0, 0.0], [1.0, 0.0], [1.0, {height!r}]])\n"
         "import warnings\n"
         "with warnings.catch_warnings(record=True) as caught:\n"
         "    warnings.simplefilter('always')\n"
         "    mesh = cdt.refine(20.0, max_points=1000)\n"
-        'assert any("CGAL\'s mesher failed" in str(w.message) for w in caught), caught\n'
+        "assert any(\"CGAL's mesher failed\" in str(w.message) or 'added no point' in"
+        " str(w.message) for w in caught), caught\n"
         "assert not mesh.refinement_complete\n"
         "assert cdt.npoints < mesh.npoints <= 1000\n"
         "assert abs(mesh.areas.sum() - cdt.areas.sum()) <= 1e-12 * cdt.areas.sum()\n"
         "p, s = mesh.points, mesh.simplices\n"
         "assert (pdl.orient2d(p[s[:, 0]], p[s[:, 1]], p[s[:, 2]]) > 0).all()\n"
         "assert set(range(3)) <= set(s.ravel().tolist())\n"
+        f"assert (p.min(axis=0) >= 0).all() and (p.max(axis=0) <= [1.0, {height!r}]).all()\n"
     )
     assert result.returncode == 0, result.stderr[-2000:]
 
 
 def test_the_meshers_assertions_are_compiled_in() -> None:
-    """The sliver's failure is the check v == V[2] of the face's index(), thrown as CGAL's
-    assertion (CGAL::Failure_exception) because the face base compiles it in everywhere
-    (CheckedFaceBase): without it, the mesher would go on on a broken triangulation. Both the
-    class and the batch report it. (With a point budget: without one, the angle of 1e-200
-    radians is refused up front, as asking for about 1e200 points.)"""
+    """A sliver 6e-162 high fails Refine_edges.h's n == zone.fh at 10 degrees, thrown as
+    CGAL's assertion (CGAL::Failure_exception) because refine.cpp compiles Mesh_2's assertions
+    in (mesher_assertions.hpp): without them, the mesher would go on on a broken
+    triangulation. Both the class and the batch report it. (The face base's own check,
+    Face::index's v == V[2], in every build, is cpp/tests/test_core.cpp's.) With a point
+    budget: without one, the sliver's angle is refused up front, as asking for too many points."""
     result = run_isolated(
-        "cdt = pdl.triangulate_polygon([[0.0, 0.0], [1.0, 0.0], [1.0, 1e-200]])\n"
+        "sliver = [[0.0, 0.0], [1.0, 0.0], [1.0, 5.95633307459549e-162]]\n"
+        "cdt = pdl.triangulate_polygon(sliver)\n"
         "import warnings\n"
         "with warnings.catch_warnings(record=True) as caught:\n"
         "    warnings.simplefilter('always')\n"
-        "    mesh = cdt.refine(20.0, max_points=1000)\n"
-        "    batch = pdl.triangulate_many_polygons([[[0.0, 0.0], [1.0, 0.0], [1.0, 1e-200]]],"
-        " min_angle=20.0, max_points=1000)\n"
+        "    mesh = cdt.refine(10.0, max_points=1000)\n"
+        "    batch = pdl.triangulate_many_polygons([sliver], min_angle=10.0, max_points=1000)\n"
         "messages = [str(w.message) for w in caught]\n"
-        'assert any("CGAL ERROR: assertion violation" in m and "v == V[2]" in m'
+        'assert any("CGAL ERROR: assertion violation" in m and "n == zone.fh" in m'
         " for m in messages), messages\n"
         'assert any("in polygons [0]" in m for m in messages), messages\n'
-        "assert not batch.refinement_complete[0]\n"
+        "assert not mesh.refinement_complete and not batch.refinement_complete[0]\n"
+        "assert abs(mesh.areas.sum() - cdt.areas.sum()) <= 1e-12 * cdt.areas.sum()\n"
     )
     assert result.returncode == 0, result.stderr[-2000:]
 

@@ -496,19 +496,21 @@ class LensEdges
                 return CGAL::CONFLICT_BUT_ELEMENT_CAN_BE_RECONSIDERED;
             }
         }
-        // A face's point outside the domain that no constraint between was found for (a sliver
-        // a few subnormals high, whose circumcentre the doubles cannot place, and whose
-        // centroid, the walk's start, rounds onto an edge): CGAL would insert it and mark the
-        // faces around it in the domain, outside it too. The face is left as it is (as
-        // Do_not_refine_edges does), and the refinement reports it not complete.
-        if (f != Face_handle() &&
+        // A face's point outside the domain that encroaches on no edge and that no constraint
+        // between was found for (a sliver a few subnormals high, whose circumcentre the doubles
+        // cannot place, and whose centroid, the walk's start, rounds onto an edge): CGAL would
+        // insert it and mark the faces around it in the domain, outside it too. The face is
+        // left as it is (as Do_not_refine_edges does), and the refinement reports it not
+        // complete.
+        const CGAL::Mesher_level_conflict_status status =
+            Base::test_point_conflict_from_superior_impl(p, zone);
+        if (status == CGAL::NO_CONFLICT && f != Face_handle() &&
             (zone.locate_type == Tr::OUTSIDE_CONVEX_HULL || zone.locate_type == Tr::OUTSIDE_AFFINE_HULL ||
-             this->tr.is_infinite(zone.fh) || !zone.fh->is_in_domain() ||
-             std::find(zone.faces.begin(), zone.faces.end(), f) == zone.faces.end())) {
+             this->tr.is_infinite(zone.fh) || !zone.fh->is_in_domain())) {
             ++dropped_;
             return CGAL::CONFLICT_AND_ELEMENT_SHOULD_BE_DROPPED;
         }
-        return Base::test_point_conflict_from_superior_impl(p, zone);
+        return status;
     }
 
     // How many faces were left unsplit, their points outside the domain.

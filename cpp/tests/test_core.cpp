@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "pydelaunay/constrained.hpp"
 #include "pydelaunay/constrained_pipeline.hpp"
 #include "pydelaunay/delaunay.hpp"
 #include "pydelaunay/kernel.hpp"
@@ -180,4 +181,26 @@ TEST_CASE("crossing segments are split at their exact crossing, or raise when as
     options.on_intersection = IntersectionPolicy::raise_;
     CHECK_THROWS_WITH_AS(triangulate_constrained(xy.data(), 4, diagonals.data(), 2, nullptr, options),
                          "segments 0 and 1 cross or overlap at (2.0, 2.0)", IntersectingConstraints);
+}
+
+TEST_CASE("the constrained face base checks index()'s argument in every build") {
+    // CGAL checks that a face is asked about its own vertex or neighbour only with assertions
+    // on; a mesher that broke the triangulation would then go on on it. CheckedFaceBase
+    // checks it in release builds too, as CGAL's assertion (what refine() catches).
+    using Face_handle = ConstrainedTriangulation::Face_handle;
+    using Vertex_handle = ConstrainedTriangulation::Vertex_handle;
+    ConstrainedTriangulation ct;
+    const auto a = ct.insert(Point(0, 0)), b = ct.insert(Point(1, 0)), c = ct.insert(Point(0, 1));
+    const auto d = ct.insert(Point(1, 1));
+    Face_handle f = ct.finite_faces_begin();
+    int i;
+    Vertex_handle outside;
+    for (const auto v : {a, b, c, d})
+        if (!f->has_vertex(v, i)) outside = v;
+    REQUIRE(outside != Vertex_handle());
+    CHECK_THROWS_WITH_AS(f->index(outside), doctest::Contains("v == V[2]"), CGAL::Failure_exception);
+    CHECK(f->index(f->vertex(2)) == 2);
+    const Face_handle g = ct.infinite_face();
+    if (!f->has_neighbor(g))
+        CHECK_THROWS_WITH_AS(f->index(g), doctest::Contains("n == N[2]"), CGAL::Failure_exception);
 }
