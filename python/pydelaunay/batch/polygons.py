@@ -13,7 +13,15 @@ from .. import _core
 from .._arrays import OffsetArray
 from .._polygons import PackedRings, pack_rings, polygon_parts
 from .._progress import Progress, ProgressArg, on_main_thread
-from .._validation import as_flags, as_index_array, as_markers, as_offsets, state_field
+from .._validation import (
+    as_attributes,
+    as_flags,
+    as_index_array,
+    as_markers,
+    as_offsets,
+    as_regions,
+    state_field,
+)
 from ..constrained import (
     ConstrainedDelaunay,
     _GivenArrays,
@@ -23,9 +31,15 @@ from ..constrained import (
     _refinement,
     _warn_above_guarantee,
 )
-from ..mesh_data import MeshInput
 from ._base import _Batch, _checked_vertex_of_point, _core_errors
 from ._packing import Errors, _check_errors_arg, _Packed, _workers
+from ._polygon_marks import (
+    checked_marks,
+    polygon_input,
+    polygon_mesh,
+    spliced,
+    triangulate_seeded,
+)
 
 __all__ = ["PolygonBatch", "PolygonMesh", "triangulate_many_polygons"]
 
@@ -72,6 +86,10 @@ class PolygonBatch(_Batch):
         "input_segments",
         "segment_offsets",
         "segment_markers",
+        "vertex_markers",
+        "point_attributes",
+        "regions",
+        "region_offsets",
     )
     _offsets_of: ClassVar[dict[str, str]] = {
         **_Batch._offsets_of,
@@ -79,7 +97,12 @@ class PolygonBatch(_Batch):
         "vertex_of_point": "input_offsets",
         "input_segments": "segment_offsets",
         "segment_markers": "segment_offsets",
+        "vertex_markers": "input_offsets",
+        "point_attributes": "input_offsets",
+        "regions": "region_offsets",
     }
+    #: Optional in a pickled state (batches pickled before they carried them): none given.
+    _optional = ("vertex_markers", "point_attributes", "regions", "region_offsets")
     is_constrained: NDArray[np.bool_]
     input_offsets: OffsetArray
     refinement_complete: NDArray[np.bool_]
@@ -90,6 +113,13 @@ class PolygonBatch(_Batch):
     #: The marker of each ring segment (its ring's, see ``ring_markers``), with
     #: ``segment_offsets``: each polygon's ``segment_markers``.
     segment_markers: NDArray[np.int32]
+    #: Each polygon's ``vertex_markers`` (zeros where none were given), with ``input_offsets``.
+    vertex_markers: NDArray[np.int32]
+    #: Each polygon's ``point_attributes``, (N, a), with ``input_offsets`` (zeros where none).
+    point_attributes: NDArray[np.float64]
+    #: Each polygon's region seeds ``(x, y, attribute, max_area)``, with ``region_offsets``.
+    regions: NDArray[np.float64]
+    region_offsets: OffsetArray
     _options: _core.ConstrainedOptions
 
     @overload
@@ -108,7 +138,12 @@ class PolygonBatch(_Batch):
             : self.input_offsets[k + 1] - self.input_offsets[k]
         ]
         segments = self._rows("input_segments", self.segment_offsets, k)
-        markers = self._rows("segment_markers", self.segment_offsets, k)
+        given = (
+            self._rows("segment_markers", self.segment_offsets, k),
+            self._rows("vertex_markers", self.input_offsets, k),
+            self._rows("point_attributes", self.input_offsets, k),
+            self._rows("regions", self.region_offsets, k),
+        )
         options = self._options
         return PolygonMesh._from_arrays(
             self._rows("points", self.point_offsets, k),
@@ -117,7 +152,7 @@ class PolygonBatch(_Batch):
             is_constrained,
             vertex_of_point=self._rows("vertex_of_point", self.input_offsets, k),
             refinement_complete=bool(self.refinement_complete[k]),
-            rebuild=lambda: _rebuilt(ring_points, segments, markers, options),
+            rebuild=lambda: _rebuilt(ring_points, segments, given, options),
         )
 
     def _slice(self, s: slice) -> PolygonBatch:
@@ -127,6 +162,11 @@ class PolygonBatch(_Batch):
 
     @classmethod
     def concatenate(cls, batches: Sequence[PolygonBatch]) -> PolygonBatch:
+        widths = sorted({b.point_attributes.shape[1] for b in batches})
+        if len(widths) > 1:
+            raise ValueError(
+                f"batches must have as many point_attributes per point, got widths {widths}"
+            )
         out = super().concatenate(batches)
         out._options = batches[0]._options
         return out
@@ -174,10 +214,13 @@ class PolygonBatch(_Batch):
             "input_segments": segments,
             "segment_offsets": segment_offsets,
             "segment_markers": markers,
+            **_checked_marks_state(arrays, input_offsets),
         }
 
     def __setstate__(self, state: dict[str, Any]) -> None:
         options = _options_from_state(state_field(state, "options"))
+        if isinstance(state, dict):
+            state = {**dict.fromkeys(self._optional), **state}
         super().__setstate__(state)
         self._options = options
 
@@ -188,16 +231,51 @@ class PolygonBatch(_Batch):
         )
 
 
+def _checked_marks_state(arrays: dict[str, Any], input_offsets: OffsetArray) -> dict[str, Any]:
+    """A pickled batch's markers, attributes and regions (none, where the state has none)."""
+    sets, n = len(input_offsets) - 1, int(input_offsets[-1])
+    vertex_markers = arrays["vertex_markers"]
+    if vertex_markers is None:
+        vertex_markers = np.zeros(n, dtype=np.int32)
+    vertex_markers = as_index_array(vertex_markers, "vertex_markers", None, low=None)
+    if len(vertex_markers) != n:
+        raise ValueError(f"vertex_markers has {len(vertex_markers)} entries, for {n} points")
+    attributes = arrays["point_attributes"]
+    attributes = as_attributes(
+        np.zeros((n, 0)) if attributes is None else attributes, "point_attributes", n
+    )
+    if attributes.ndim != 2:
+        raise ValueError("point_attributes must have shape (N, a)")
+    regions, offsets = arrays["regions"], arrays["region_offsets"]
+    if (regions is None) != (offsets is None):
+        raise ValueError("regions and region_offsets go together: the state has only one")
+    if regions is None:
+        regions, offsets = np.zeros((0, 4)), np.zeros(sets + 1, dtype=np.int64)
+    regions = np.asarray(regions)
+    if regions.dtype != np.float64 or regions.ndim != 2 or regions.shape[1] != 4:
+        raise ValueError(
+            f"regions must be a float64 array of shape (R, 4), got {regions.dtype} of shape "
+            f"{regions.shape}"
+        )
+    regions = as_regions(regions.tolist())
+    offsets = as_offsets(offsets, "region_offsets", sets, len(regions))
+    return {
+        "vertex_markers": vertex_markers,
+        "point_attributes": attributes,
+        "regions": regions,
+        "region_offsets": offsets,
+    }
+
+
 def _rebuilt(
     points: NDArray[np.float64],
     segments: NDArray[np.int32],
-    markers: NDArray[np.int32],
+    given: tuple[NDArray[Any], ...],
     options: _core.ConstrainedOptions,
 ) -> ConstrainedDelaunay:
-    """Polygon k of a batch, triangulated again, with its segments' markers."""
+    """Polygon k of a batch, triangulated again, with its markers, attributes and regions."""
     points, segments = np.ascontiguousarray(points), np.ascontiguousarray(segments)
-    marks = MeshInput.checked(points, segments, segment_markers=markers)
-    return ConstrainedDelaunay._built(points, segments, options, marks)
+    return polygon_mesh(points, segments, polygon_input(points, segments, *given), options)[0]
 
 
 def _ring_markers(rings: PackedRings, ring_markers: Any) -> NDArray[np.int32]:
@@ -248,6 +326,9 @@ def triangulate_many_polygons(
     max_edge: float | None = None,
     max_points: int | None = None,
     ring_markers: Sequence[Any] | None = None,
+    vertex_markers: Sequence[Any] | None = None,
+    point_attributes: Sequence[Any] | None = None,
+    regions: Sequence[Any] | None = None,
     workers: int | None = None,
     errors: Errors = "raise",
     progress: ProgressArg = False,
@@ -285,6 +366,19 @@ def triangulate_many_polygons(
         Per polygon, a marker per ring (as :func:`~pydelaunay.triangulate_polygon`'s); by
         default ring r of each polygon gets r + 1. Each ``batch[k]`` carries them
         (``edge_markers``, ``boundary_edges``, ``point_markers``).
+    vertex_markers, point_attributes, regions : sequence, optional
+        Per polygon, its entry as :func:`~pydelaunay.triangulate_polygon` takes it (None: the
+        polygon has none): ``vertex_markers`` (n_k,) and ``point_attributes`` (n_k,) or
+        (n_k, a) over the polygon's points in triangulate_polygon's order (each ring's points
+        in turn, exterior first, without repeated consecutive points or a closing repeat:
+        ``batch[k].points[:n_k]``), and ``regions`` rows ``(x, y, attribute[, max_area])``.
+        Every polygon's ``point_attributes`` must have the same ``a``; a polygon given None
+        gets zeros. Each ``batch[k]`` carries them as triangulate_polygon's mesh does
+        (``point_markers``, ``point_attributes``, ``triangle_attributes``), and a region's
+        ``max_area`` bounds its refinement as ``refine()`` does. A polygon with region seeds is
+        triangulated apart from the thread pool, on the calling thread (its seeds need its
+        unrefined mesh); a seed outside its polygon's domain warns, naming the polygons. A bad
+        entry fails its polygon (``errors="collect"``: that polygon only).
     workers, errors, progress
         As for :func:`triangulate_many`; error messages name ``polygons[k]``. Ctrl-C stops
         within a fraction of a second, refinements included.
@@ -319,26 +413,40 @@ def triangulate_many_polygons(
     packed = _Packed(rings.points, rings.offsets, 0, errors)
     for k, error in rings.bad.items():
         packed.fail(k, error)
+    marks = checked_marks(rings, packed, vertex_markers, point_attributes, regions)
+    seeded = triangulate_seeded(packed, rings, segment_markers, marks, options)
+    skip = packed.skip_mask
+    if seeded.meshes:
+        skip = packed.skip.copy()
+        skip[list(seeded.meshes)] = 1
     with Progress(progress, len(packed.offsets) - 1, "triangulate_many_polygons", "sets") as report:
         out = _core.triangulate_polygons(
             packed.points,
             packed.offsets,
             rings.segments,
             rings.offsets,  # one segment per point
-            packed.skip_mask,
+            skip,
             options,
             nworkers,
             report if report.enabled else None,
             on_main_thread(),
         )
-    short = np.flatnonzero(~out.conforming_complete.view(bool)).tolist()
+    arrays = _arrays_of(out, packed.offsets, seeded.meshes)
+    lost = sorted(k for k, seeds in seeded.lost.items() if len(seeds))
+    if lost:
+        warnings.warn(
+            f"regions: seeds lie outside the domain or in a hole and mark nothing, in polygons "
+            f"{lost}",
+            stacklevel=2,
+        )
+    short = np.flatnonzero(~arrays.pop("conforming_complete")).tolist()
     if short:
         warnings.warn(
             f"conforming={conforming!r}: some constrained edges could not be split further "
             f"(doubles ran out, or the bound on added points was reached), in polygons {short}",
             stacklevel=2,
         )
-    failed = np.flatnonzero(out.refine_failed).tolist()
+    failed = np.flatnonzero(arrays.pop("refine_failed")).tolist()
     if failed:
         warnings.warn(
             "refinement stopped where CGAL's mesher failed on a near-degenerate triangle, in "
@@ -351,22 +459,63 @@ def triangulate_many_polygons(
     batch.start = 0
     batch._options = options
     points, point_offsets = _interleave(
-        packed.points, packed.offsets, out.added_points, out.added_offsets
+        packed.points, packed.offsets, arrays.pop("added_points"), arrays.pop("added_offsets")
     )
     batch._set_arrays(
         {
+            **arrays,
             "points": points,
             "point_offsets": point_offsets,
-            "simplices": out.simplices,
-            "simplex_offsets": out.simplex_offsets,
-            "neighbors": out.neighbors,
-            "is_constrained": out.is_constrained.view(bool),
-            "vertex_of_point": out.vertex_of_point,
             "input_offsets": packed.offsets,
-            "refinement_complete": out.refinement_complete.view(bool),
             "input_segments": rings.segments,
             "segment_offsets": rings.offsets,
             "segment_markers": segment_markers,
+            "vertex_markers": marks.vertex_markers,
+            "point_attributes": marks.point_attributes,
+            "regions": marks.regions,
+            "region_offsets": marks.region_offsets,
         }
     )
     return batch
+
+
+def _arrays_of(
+    out: _core.PolygonBatch, input_offsets: OffsetArray, meshes: dict[int, ConstrainedDelaunay]
+) -> dict[str, NDArray[Any]]:
+    """The core's arrays, with the polygons triangulated one by one (``meshes``) put in."""
+    arrays: dict[str, NDArray[Any]] = {
+        "added_points": out.added_points,
+        "added_offsets": out.added_offsets,
+        "simplices": out.simplices,
+        "simplex_offsets": out.simplex_offsets,
+        "neighbors": out.neighbors,
+        "is_constrained": out.is_constrained.view(bool),
+        "vertex_of_point": out.vertex_of_point,
+        "refinement_complete": out.refinement_complete.view(bool),
+        "refine_failed": out.refine_failed.view(bool),
+        "conforming_complete": out.conforming_complete.view(bool),
+    }
+    if not meshes:
+        return arrays
+    for name in ("vertex_of_point", "refinement_complete", "refine_failed", "conforming_complete"):
+        arrays[name] = arrays[name].copy()
+    for k, mesh in meshes.items():
+        result = mesh._result
+        lo, hi = input_offsets[k], input_offsets[k + 1]
+        arrays["vertex_of_point"][lo:hi] = result.vertex_of_point
+        arrays["refinement_complete"][k] = result.refinement_complete
+        arrays["refine_failed"][k] = bool(result.refine_failure)
+        arrays["conforming_complete"][k] = result.conforming_complete
+    arrays["added_points"], arrays["added_offsets"] = spliced(
+        out.added_points,
+        out.added_offsets,
+        {k: m._result.arrays.added_points for k, m in meshes.items()},
+    )
+    simplex_offsets = out.simplex_offsets
+    for name, rows in (
+        ("simplices", {k: m.simplices for k, m in meshes.items()}),
+        ("neighbors", {k: m.neighbors for k, m in meshes.items()}),
+        ("is_constrained", {k: m.is_constrained for k, m in meshes.items()}),
+    ):
+        arrays[name], arrays["simplex_offsets"] = spliced(arrays[name], simplex_offsets, rows)
+    return arrays
