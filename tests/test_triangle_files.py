@@ -895,3 +895,122 @@ def test_a_mesh_written_as_triangle_writes_reads_back(tmp_path, first_index, qua
     assert area_of(again["vertices"], again["triangles"]) == pytest.approx(
         area_of(mesh.points, mesh.simplices), rel=1e-12
     )
+
+
+# -- .area files (Triangle's -r -a) ----------------------------------------------------------
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    st.lists(st.floats(1e-300, 1e300) | st.just(float("nan")), max_size=20),
+    st.sampled_from([0, 1]),
+)
+def test_area_files_round_trip(bounds: list[float], first_index: int) -> None:
+    out = io.StringIO()
+    pdl.write_area(out, bounds, first_index=first_index)
+    back = pdl.read_area(io.StringIO(out.getvalue()))
+    assert back.dtype == np.float64 and not back.flags.writeable
+    np.testing.assert_array_equal(back, bounds)  # NaN where NaN
+    if bounds:  # the file's own numbering, told by its first triangle
+        assert out.getvalue().split("\n")[1].split()[0] == str(first_index)
+        np.testing.assert_array_equal(
+            pdl.read_area(io.StringIO(out.getvalue()), first_index=first_index), bounds
+        )
+
+
+def test_the_shipped_area_file_reads_as_triangle_loads_it() -> None:
+    raw = triangle.get_data("bbox.1")["triangle_max_area"][:, 0]
+    ours = pdl.read_area(os.path.join(DATA, "bbox.1.area"))
+    assert (raw <= 0).any() and (raw > 0).any()
+    np.testing.assert_array_equal(ours, np.where(raw > 0, raw, np.nan))
+    assert len(ours) == len(pdl.read_ele(os.path.join(DATA, "bbox.1.ele")).triangles)
+
+
+def assert_within_old_bounds(
+    old: pdl.ConstrainedDelaunay, bounds: np.ndarray, points: np.ndarray, triangles: np.ndarray
+) -> None:
+    """Each new triangle keeps the bound of the old triangle that holds its centroid."""
+    a, b, c = (points[triangles[:, k]] for k in range(3))
+    areas = np.abs((b - a)[:, 0] * (c - a)[:, 1] - (b - a)[:, 1] * (c - a)[:, 0]) / 2
+    holder = old.find_simplex((a + b + c) / 3)
+    assert (holder >= 0).all()
+    bound = bounds[holder]
+    bounded = ~np.isnan(bound)
+    assert bounded.any() and (~bounded).any()  # both kinds of triangle are tested
+    assert (areas[bounded] <= bound[bounded] * (1 + 1e-12)).all()
+
+
+@pytest.mark.parametrize("first_index", [0, 1])
+def test_an_area_file_refines_as_triangle_ra(tmp_path: Path, first_index: int) -> None:
+    rng = np.random.default_rng(7)
+    square = [[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]]
+    mesh = pdl.ConstrainedDelaunay(np.concatenate([square, rng.uniform(0.2, 3.8, (20, 2))]))
+    bounds = np.where(
+        rng.random(mesh.nsimplex) < 0.3, np.nan, rng.uniform(0.01, 0.2, mesh.nsimplex)
+    )
+    mesh.write_triangle(tmp_path / "m", first_index=first_index)
+    pdl.write_area(tmp_path / "m.area", bounds, first_index=first_index)
+    node, ele = pdl.read_node(tmp_path / "m.node"), pdl.read_ele(tmp_path / "m.ele")
+    read = pdl.read_area(tmp_path / "m.area")  # numbered as m.node
+    np.testing.assert_array_equal(ele.triangles, mesh.simplices)  # the bounds' rows
+    np.testing.assert_array_equal(read, bounds)
+    refined = mesh.refine(triangle_max_area=read)
+    direct = mesh.refine(triangle_max_area=bounds)
+    np.testing.assert_array_equal(refined.points, direct.points)
+    np.testing.assert_array_equal(refined.simplices, direct.simplices)
+    assert_within_old_bounds(mesh, bounds, refined.points, refined.simplices)
+    # Triangle's loader reads the file as the same bounds (-1: none, its convention).
+    from triangle.data import loads
+
+    raw = loads(area=(tmp_path / "m.area").read_text())["triangle_max_area"][:, 0]
+    np.testing.assert_array_equal(np.where(raw > 0, raw, np.nan), bounds)
+    # Triangle's -ra refines to one bound per triangle as we do (with bounds that differ from
+    # triangle to triangle, its refinement does not keep every new triangle below the bound of
+    # the old triangle holding its centroid, so the property is checked on ours alone).
+    pdl.write_area(tmp_path / "one.area", np.full(mesh.nsimplex, 0.05))
+    one = loads(area=(tmp_path / "one.area").read_text())["triangle_max_area"]
+    theirs = triangle.triangulate(
+        {
+            "vertices": node.points.copy(),
+            "triangles": ele.triangles.copy(),
+            "triangle_max_area": one,
+        },
+        "ra",
+    )
+    ours = mesh.refine(triangle_max_area=pdl.read_area(tmp_path / "one.area"))
+    for points, triangles in (
+        (theirs["vertices"], theirs["triangles"]),
+        (ours.points, ours.simplices),
+    ):
+        assert area_of(points, triangles) == pytest.approx(16.0)
+        a, b, c = (points[triangles[:, k]] for k in range(3))
+        areas = np.abs((b - a)[:, 0] * (c - a)[:, 1] - (b - a)[:, 1] * (c - a)[:, 0]) / 2
+        assert areas.max() <= 0.05
+
+
+def test_area_file_errors() -> None:
+    bad(pdl.read_area, "2\n1 0.5\n", "2: the file ends, but triangle 2 of 2 should follow")
+    bad(pdl.read_area, "2\n1 0.5\n2 big\n", "3: the maximum area 'big' is not a number")
+    bad(pdl.read_area, "1\n1 inf\n", "2: the maximum area 'inf' is not finite")
+    bad(pdl.read_area, "2\n1 0.5\n3 0.5\n", "3: triangle 3 should be numbered 2")
+    bad(pdl.read_area, "1\n1 0.5 7\n", "2: this triangle line has 3 numbers, but 2 were expected")
+    bad(pdl.read_area, "1 3\n1 0.5\n", "1: the area header has 2 numbers, but at most 1")
+    with pytest.raises(ValueError, match=r"first triangle is numbered 1, but first_index asks"):
+        pdl.read_area(io.StringIO("1\n1 0.5\n"), first_index=0)
+
+
+@pytest.mark.parametrize(
+    ("value", "message"),
+    [
+        ([0.5, 0.0], r"max_areas has 0.0 at row 1: a bound must be positive and finite"),
+        ([-1.0], r"max_areas has -1.0 at row 0"),
+        ([np.inf], r"max_areas has inf at row 0"),
+        ([[0.5]], r"max_areas must have shape \(m,\), got shape \(1, 1\)"),
+        (["a"], r"max_areas must hold real numbers"),
+    ],
+)
+def test_write_area_refuses_bad_bounds(value: Any, message: str) -> None:
+    out = io.StringIO()
+    with pytest.raises(ValueError, match=message):
+        pdl.write_area(out, value)
+    assert out.getvalue() == ""

@@ -21,9 +21,10 @@ Files
 -----
 Triangle's own file formats, read and written (``pydelaunay.triangle_files``):
 
-read_node, read_poly, read_ele, read_edge, read_neigh
-    Read a ``.node``, ``.poly``, ``.ele``, ``.edge`` (or ``.v.edge``) or ``.neigh`` file.
-write_node, write_poly, write_ele, write_edge, write_neigh
+read_node, read_poly, read_ele, read_edge, read_neigh, read_area
+    Read a ``.node``, ``.poly``, ``.ele``, ``.edge`` (or ``.v.edge``), ``.neigh`` or ``.area``
+    file (``read_area``: the per-triangle maximum areas, NaN for none).
+write_node, write_poly, write_ele, write_edge, write_neigh, write_area
     Write one.
 NodeFile, PolyFile, EleFile, EdgeFile, NeighFile
     What the readers return: frozen dataclasses of read-only arrays, indices 0-based.
@@ -57,11 +58,13 @@ from .triangle_files import (
     NeighFile,
     NodeFile,
     PolyFile,
+    read_area,
     read_edge,
     read_ele,
     read_neigh,
     read_node,
     read_poly,
+    write_area,
     write_edge,
     write_ele,
     write_neigh,
@@ -104,6 +107,7 @@ __all__ = [
     "largest_empty_circle",
     "nearest_neighbors",
     "orient2d",
+    "read_area",
     "read_edge",
     "read_ele",
     "read_mesh",
@@ -114,6 +118,7 @@ __all__ = [
     "triangulate_many",
     "triangulate_many_polygons",
     "triangulate_polygon",
+    "write_area",
     "write_edge",
     "write_ele",
     "write_mesh",

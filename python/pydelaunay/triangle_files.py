@@ -1,4 +1,5 @@
-"""Triangle's own files: ``.node``, ``.poly``, ``.ele``, ``.edge`` and ``.neigh``, read and written.
+"""Triangle's own files: ``.node``, ``.poly``, ``.ele``, ``.edge``, ``.neigh`` and ``.area``, read
+and written.
 
 The formats are those Triangle documents (https://www.cs.cmu.edu/~quake/triangle.html), so that a
 Triangle user's input files and outputs work unchanged:
@@ -13,7 +14,8 @@ Triangle user's input files and outputs work unchanged:
   dimension of 2, no attributes, no boundary markers, 3 nodes per triangle).
 - A region line may hold one value after its coordinates instead of two: Triangle uses it as
   both the regional attribute and the maximum area, and so does :func:`read_poly`. A maximum
-  area of zero or less means none (Triangle's convention) and reads as NaN.
+  area of zero or less means none (Triangle's convention) and reads as NaN; so does one in an
+  ``.area`` file (the per-triangle bounds of ``-r -a``), and NaN is written as -1.
 - Voronoi edges (``.v.edge``) may be infinite rays, written ``<edge #> <endpoint> -1 <dx> <dy>``.
 
 A reader returns a frozen dataclass of read-only arrays, or raises a ``ValueError`` naming the
@@ -44,11 +46,13 @@ __all__ = [
     "NeighFile",
     "NodeFile",
     "PolyFile",
+    "read_area",
     "read_edge",
     "read_ele",
     "read_neigh",
     "read_node",
     "read_poly",
+    "write_area",
     "write_edge",
     "write_ele",
     "write_neigh",
@@ -767,6 +771,50 @@ def read_neigh(source: Source, first_index: int | None = None) -> NeighFile:
     return NeighFile(neighbors=_frozen(neighbors), first_index=first)
 
 
+def read_area(source: Source, first_index: int | None = None) -> NDArray[np.float64]:
+    """Read a Triangle ``.area`` file: the maximum area of each triangle of the ``.ele`` file of
+    the same name, as Triangle's ``-r -a`` takes them.
+
+    Parameters
+    ----------
+    source : str, os.PathLike or open text file
+    first_index : {None, 0, 1}
+        As for :func:`read_ele` (``box.1.area``: ``box.1.node``).
+
+    Returns
+    -------
+    ndarray of float64, shape (m,)
+        Read-only; NaN where the file gives a bound of zero or less (Triangle: no bound for
+        that triangle). ``mesh.refine(triangle_max_area=read_area(...))`` refines as
+        ``triangle -ra`` does, for the mesh whose ``simplices`` are the ``.ele`` file's rows.
+
+    Raises
+    ------
+    ValueError
+        If the file is not a valid ``.area`` file; the message names the file and the line.
+
+    Examples
+    --------
+    >>> import io
+    >>> from pydelaunay import read_area
+    >>> read_area(io.StringIO("3\\n1 0.5\\n2 -1\\n3 2e-3\\n")).tolist()
+    [0.5, nan, 0.002]
+    >>> read_area(io.StringIO("2\\n1 0.5\\n2 big\\n"))
+    Traceback (most recent call last):
+        ...
+    ValueError: <StringIO>, line 3: the maximum area 'big' is not a number
+    """
+    src = _open(source)
+    (m,) = _header(src, "area", [("number of triangles", None)])
+    first, _, since = _first_of_file(src, first_index)
+    labels = [("triangle number", "i"), ("maximum area", "r")]
+    table = _table(src, m, "triangle", _plain(labels), 2)
+    src.finish("the triangles")
+    _numbering(src, table, first, since)
+    bounds = np.ascontiguousarray(table.values[:, 1])
+    return _frozen(np.where(bounds > 0, bounds, np.nan))
+
+
 # -- writers ------------------------------------------------------------------------------------
 
 
@@ -1133,3 +1181,43 @@ def write_neigh(path: Source, neighbors: Any, first_index: int = 1) -> None:
     _check_range(table, "neighbors", -1, len(table))
     lines = [f"{len(table)} 3"]
     _save(path, lines + _text(first, _numbered(table, first)))
+
+
+def write_area(path: Source, max_areas: Any, first_index: int = 1) -> None:
+    """Write a Triangle ``.area`` file: a maximum area per triangle, for ``triangle -ra``.
+
+    Parameters
+    ----------
+    path : str, os.PathLike or open text file
+    max_areas : array_like, (m,)
+        Positive and finite, or NaN for no bound (written as -1, Triangle's "none"); in the
+        rows of the ``.ele`` file it goes with.
+    first_index : {1, 0}
+
+    Examples
+    --------
+    >>> import io
+    >>> from pydelaunay import write_area
+    >>> out = io.StringIO()
+    >>> write_area(out, [0.5, float("nan"), 2e-3])
+    >>> print(out.getvalue(), end="")
+    3
+    1 0.5
+    2 -1
+    3 0.002
+    """
+    first = _first(first_index)
+    raw = np.asarray(max_areas)
+    if raw.ndim != 1:
+        raise ValueError(f"max_areas must have shape (m,), got shape {raw.shape}")
+    bounds = _as_table(raw, "max_areas", (1,), column=True)[:, 0]
+    bad = ~(np.isnan(bounds) | ((bounds > 0) & np.isfinite(bounds)))
+    if bad.any():
+        row = int(np.flatnonzero(bad)[0])
+        raise ValueError(
+            f"max_areas has {bounds[row]} at row {row}: a bound must be positive and finite, "
+            "or NaN for none"
+        )
+    shown = ["-1" if math.isnan(v) else repr(v) for v in bounds.tolist()]
+    numbers = range(first, first + len(bounds))
+    _save(path, [str(len(bounds)), *(f"{k} {v}" for k, v in zip(numbers, shown))])
