@@ -472,6 +472,53 @@ def test_a_state_whose_segments_do_not_fit_its_marks_is_refused() -> None:
         clone.__setstate__(refined)
 
 
+@pytest.mark.parametrize("refinements", [0, 1, 2])
+def test_a_state_pickled_before_marks_existed_loads_unmarked(refinements: int) -> None:
+    """A state without "marks" (as pickled before markers existed) loads with no markers,
+    attributes or regions: as the same input without them gives the mesh."""
+    points, segments = two_rooms()
+    crossing = np.array([[0.5, 0.5], [2.5, 0.5]])  # crosses the wall: a crossing point
+    points = np.concatenate([points, crossing])
+    segments = np.concatenate([segments, [[len(points) - 2, len(points) - 1]]])
+    marked = pdl.ConstrainedDelaunay(
+        points,
+        segments,
+        vertex_markers=np.arange(len(points)) + 5,
+        segment_markers=np.arange(len(segments)) + 10,
+        point_attributes=np.arange(len(points), dtype=float),
+        regions=[(0.25, 0.75, 3.0)],  # (no area bound: both meshes refine alike)
+    )
+    plain = pdl.ConstrainedDelaunay(points, segments)
+    for area in (0.1, 0.05)[:refinements]:
+        marked, plain = marked.refine(max_area=area), plain.refine(max_area=area)
+    state = pickle.loads(pickle.dumps(marked)).__getstate__()
+    del state["marks"]
+    old = object.__new__(pdl.ConstrainedDelaunay)
+    old.__setstate__(state)
+    np.testing.assert_array_equal(old.points, marked.points)  # the mesh as it was pickled
+    np.testing.assert_array_equal(old.simplices, marked.simplices)
+    np.testing.assert_array_equal(old.points, plain.points)
+    assert not old.triangle_attributes.any() and old.point_attributes.shape == (old.npoints, 0)
+    for name in ("point_markers", "edge_markers", "point_kind", "point_segment"):
+        np.testing.assert_array_equal(getattr(old, name), getattr(plain, name), err_msg=name)
+    # Each input segment is recovered from its pieces, but not its direction.
+    got, want = old.point_parameter, plain.point_parameter
+    assert np.array_equal(np.isnan(got), np.isnan(want))
+    on = ~np.isnan(want)
+    assert (np.isclose(got[on], want[on]) | np.isclose(got[on], 1 - want[on])).all()
+
+
+def test_a_refined_state_without_marks_whose_input_is_lost_is_refused() -> None:
+    # Segment 1 repeats segment 0: its pieces carry source 0, so nothing tells its ends.
+    square_ = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]
+    mesh = pdl.ConstrainedDelaunay(square_, [[0, 2], [0, 2], [1, 3]]).refine(max_area=0.1)
+    mesh = mesh.refine(max_area=0.05)  # (refined as it stands: its pieces and sources)
+    state = mesh.__getstate__()
+    del state["marks"]
+    with pytest.raises(ValueError, match=r"segment 1's pieces do not run between two input"):
+        object.__new__(pdl.ConstrainedDelaunay).__setstate__(state)
+
+
 # -- polygon batches ---------------------------------------------------------------------------
 
 

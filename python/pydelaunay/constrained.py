@@ -464,7 +464,10 @@ class ConstrainedDelaunay:
                 )
         options = _options_from_state(state_field(state, "options"))
         vertex_of_point = _checked_vertex_of_point(state_field(state, "vertex_of_point"), points)
-        marks = mesh_data.checked_marks_state(state, points, segments, sources)
+        if isinstance(state, dict) and "marks" not in state:  # pickled before markers existed
+            marks = _unmarked_input(points, segments, sources, len(vertex_of_point))
+        else:
+            marks = mesh_data.checked_marks_state(state, points, segments, sources)
         result = _core.triangulate_constrained(points, segments, options, sources)
         self._init(result, options, (points, segments, sources), vertex_of_point, marks)
 
@@ -1169,6 +1172,31 @@ def _area_field_from_state(state: Any) -> _core.AreaField | None:
         np.where(bounds == 0, np.nan, bounds), "area_field max_area", len(triangles)
     )
     return _core.AreaField(points, triangles, np.nan_to_num(bounds, nan=0.0), name)
+
+
+def _unmarked_input(
+    points: NDArray[np.float64], segments: IndexArray, sources: IndexArray | None, n: int
+) -> mesh_data.MeshInput:
+    """The input of a mesh pickled before its state held it (no markers, attributes or
+    regions): an unrefined mesh's own points and segments; for a refined one, its first ``n``
+    points (the input's) and each input segment as the two input points that end the chain of
+    its pieces (lower index first: the direction of ``point_parameter`` is not kept)."""
+    if sources is None:
+        return mesh_data.MeshInput.checked(points, segments)
+    count = int(sources.max(initial=-1)) + 1
+    mine = sources >= 0
+    ends = np.stack([np.repeat(sources[mine], 2), segments[mine].reshape(-1)], axis=1)
+    pairs, times = np.unique(ends, axis=0, return_counts=True)
+    odd = pairs[(times % 2 == 1) & (pairs[:, 1] < n)]  # (sorted by segment, then point)
+    per_segment = np.bincount(odd[:, 0], minlength=count)
+    if (per_segment != 2).any():
+        j = int(np.argmax(per_segment != 2))
+        raise ValueError(
+            f"a refined mesh pickled without its input (marks): segment {j}'s pieces do not "
+            "run between two input points, so the input cannot be recovered"
+        )
+    original = odd[:, 1].reshape(count, 2).astype(np.int32)
+    return mesh_data.MeshInput.checked(np.ascontiguousarray(points[:n]), original)
 
 
 def _checked_vertex_of_point(x: Any, points: NDArray[np.float64]) -> IndexArray:

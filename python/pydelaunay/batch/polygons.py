@@ -244,8 +244,6 @@ def _checked_marks_state(arrays: dict[str, Any], input_offsets: OffsetArray) -> 
     attributes = as_attributes(
         np.zeros((n, 0)) if attributes is None else attributes, "point_attributes", n
     )
-    if attributes.ndim != 2:
-        raise ValueError("point_attributes must have shape (N, a)")
     regions, offsets = arrays["regions"], arrays["region_offsets"]
     if (regions is None) != (offsets is None):
         raise ValueError("regions and region_offsets go together: the state has only one")
