@@ -40,6 +40,7 @@ add_library(pydelaunay_core STATIC
   cpp/src/empty_circle.cpp
   cpp/src/graphs.cpp
   cpp/src/insertion.cpp
+  cpp/src/mesh_data.cpp
   cpp/src/neighbors.cpp
   cpp/src/parallel.cpp
   cpp/src/predicates.cpp
@@ -64,6 +65,7 @@ pybind11_add_module(_core
   cpp/bindings/bind_delaunay.cpp
   cpp/bindings/bind_empty_circle.cpp
   cpp/bindings/bind_graphs.cpp
+  cpp/bindings/bind_mesh_data.cpp
   cpp/bindings/bind_neighbors.cpp
   cpp/bindings/bind_predicates.cpp
   cpp/bindings/bind_rings.cpp

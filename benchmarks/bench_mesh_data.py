@@ -29,6 +29,7 @@ Medians of R runs. Usage::
     python benchmarks/bench_mesh_data.py             # the sizes above
     python benchmarks/bench_mesh_data.py --quick     # a tenth
     python benchmarks/bench_mesh_data.py --repeat 5 --json results_mesh_data.json
+    python benchmarks/bench_mesh_data.py --tasks domain refine   # the cost of markers only
 """
 
 from __future__ import annotations
@@ -56,6 +57,7 @@ from _common import (
 from bench_constrained import FULL, MIN_ANGLE, QUICK, SQUARE, make_domain
 
 PACKAGES = ("pydelaunay", "triangle", "numpy")
+TASKS = ("domain", "refine", "graded", "regions")
 MODES = ("plain", "given", "read")
 READ = (
     "point_markers",
@@ -245,7 +247,12 @@ def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="a tenth of the sizes")
     parser.add_argument("--repeat", type=positive_int, default=3, metavar="R")
-    parser.add_argument("--json", type=Path, metavar="PATH", help="save the results here")
+    parser.add_argument(
+        "--json", type=Path, metavar="PATH", help="save the results here (updating the file's)"
+    )
+    parser.add_argument(
+        "--tasks", nargs="+", choices=TASKS, default=list(TASKS), help="run only these (all)"
+    )
     return parser.parse_args(argv)
 
 
@@ -254,21 +261,30 @@ def main(argv: Sequence[str] | None = None) -> None:
     sizes = QUICK if args.quick else FULL
     cgal = baseline_cgal_version(build_baseline("cgal_cdt_baseline"))
     results: dict[str, Any] = {"environment": environment(PACKAGES, cgal)}
-    log("[domain] plain, given, read ...")
-    results["domain"] = alternate(domain_runs(sizes), args.repeat)
-    log("[refine] plain, given, read ...")
-    results["refine"] = alternate(refine_runs(sizes.triangles), args.repeat)
-    log("[graded] size=, uniform ...")
-    results["graded"] = alternate(graded_runs(sizes.triangles), args.repeat)
-    log("[regions] pydelaunay, triangle ...")
-    results["regions"] = alternate(regions_runs(sizes.triangles), args.repeat)
-    print(cost_table("Polygonal domain (CDT)", results["domain"]), end="\n\n")
-    print(cost_table("Refinement of the square", results["refine"]), end="\n\n")
-    print(graded_table(results["graded"]), end="\n\n")
-    print(regions_table(results["regions"]), end="\n\n")
+    runs = {
+        "domain": ("plain, given, read", lambda: domain_runs(sizes)),
+        "refine": ("plain, given, read", lambda: refine_runs(sizes.triangles)),
+        "graded": ("size=, uniform", lambda: graded_runs(sizes.triangles)),
+        "regions": ("pydelaunay, triangle", lambda: regions_runs(sizes.triangles)),
+    }
+    for task in TASKS:
+        if task in args.tasks:
+            log(f"[{task}] {runs[task][0]} ...")
+            results[task] = alternate(runs[task][1](), args.repeat)
+    tables = {
+        "domain": lambda r: cost_table("Polygonal domain (CDT)", r),
+        "refine": lambda r: cost_table("Refinement of the square", r),
+        "graded": graded_table,
+        "regions": regions_table,
+    }
+    for task in TASKS:
+        if task in results:
+            print(tables[task](results[task]), end="\n\n")
     print(results["environment"])
     if args.json:
-        args.json.write_text(json.dumps(results, indent=2) + "\n")
+        # Tasks not run this time keep their last results.
+        saved = json.loads(args.json.read_text()) if args.json.exists() else {}
+        args.json.write_text(json.dumps({**saved, **results}, indent=2) + "\n")
 
 
 if __name__ == "__main__":

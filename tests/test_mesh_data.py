@@ -11,11 +11,12 @@ import numpy as np
 import pytest
 import triangle
 from hypothesis import given, settings
+from hypothesis import strategies as st
 from matplotlib.tri import Triangulation
 from scipy.interpolate import LinearNDInterpolator
 
 import pydelaunay as pdl
-from cdt_helpers import pslg, regular_polygon, square, star_polygons
+from cdt_helpers import pslg, regular_polygon, segment_soups, square, star_polygons
 from pydelaunay import NO_INDEX, PointKind
 
 # An L-shaped plate with a square hole, markers 1..6 on its outer sides and 7 on the hole.
@@ -299,6 +300,193 @@ def test_boundary_edges_are_the_domain_boundary_and_the_constraint_pieces() -> N
     assert set(facets.markers[~facets.on_boundary].tolist()) == {40, 41}
     assert set(facets.source[~facets.on_boundary].tolist()) == {10, 11}
     assert facets.on_boundary.sum() == len(boundary)
+
+
+# -- the core's one pass against a straightforward reference ------------------------------------
+
+
+def reference_mesh_data(mesh: pdl.ConstrainedDelaunay) -> dict[str, np.ndarray]:
+    """Edge sources and markers, point markers, kinds and segments, boundary facets by their
+    definitions (the module's docstring), in Python loops over the triangulation's own
+    neighbours and constrained flags (CGAL's, from face_arrays) and the constraint pieces."""
+    faces = mesh._face_arrays()
+    simplices, neighbors = mesh.simplices, faces.neighbors
+    constrained = faces.is_constrained.view(bool)
+    marks = mesh._whole()._marks
+    n0, n = len(marks.points), mesh.npoints
+    piece_source = {
+        tuple(e): int(s)
+        for e, s in zip(mesh.constraint_edges.tolist(), mesh._raw_constraint_source().tolist())
+    }
+    at_point: list[set[int]] = [set() for _ in range(n)]
+    for (a, b), s in piece_source.items():
+        at_point[a].add(s)
+        at_point[b].add(s)
+    edge_source, edge_markers, boundary = [], [], np.zeros(n, dtype=bool)
+    facets: dict[str, list] = {"ends": [], "triangles": [], "sides": [], "edge": []}
+    for e, (t, i) in enumerate(faces.edge_owner.tolist()):
+        a, b = int(simplices[t, (i + 1) % 3]), int(simplices[t, (i + 2) % 3])
+        on_boundary = neighbors[t, i] < 0
+        assert constrained[t, i] == ((min(a, b), max(a, b)) in piece_source)
+        source = piece_source[min(a, b), max(a, b)] if constrained[t, i] else NO_INDEX
+        edge_source.append(source)
+        marker = int(marks.segment_markers[source]) if source >= 0 else 0
+        edge_markers.append(1 if marker == 0 and on_boundary else marker)
+        if on_boundary:
+            boundary[[a, b]] = True
+        if on_boundary or constrained[t, i]:
+            other = int(neighbors[t, i])
+            facets["edge"].append(e)
+            facets["ends"].append([a, b])
+            facets["triangles"].append([t, other if other >= 0 else NO_INDEX])
+            side = list(neighbors[other]).index(t) if other >= 0 else NO_INDEX
+            facets["sides"].append([i, side])
+    point_markers, kinds, point_segment = [], [], []
+    for v in range(n):
+        marker = int(marks.vertex_markers[v]) if v < n0 else 0
+        marked = sorted(s for s in at_point[v] if s >= 0 and marks.segment_markers[s] != 0)
+        if marker == 0 and marked:
+            marker = int(marks.segment_markers[marked[0]])
+        point_markers.append(1 if marker == 0 and boundary[v] else marker)
+        segments = sorted(s for s in at_point[v] if s >= 0)
+        if v < n0:
+            kind = PointKind.INPUT
+        elif at_point[v] == {-1}:
+            kind = PointKind.HULL
+        elif len(segments) >= 2:
+            kind = PointKind.CROSSING
+        elif at_point[v] == set(segments[:1]) and segments:
+            kind = PointKind.SEGMENT
+        else:  # on no piece, or (as the numpy version had it) on one segment and a hull piece
+            kind = PointKind.INTERIOR
+        kinds.append(kind)
+        on = kind in (PointKind.SEGMENT, PointKind.CROSSING)
+        point_segment.append(segments[0] if on else NO_INDEX)
+    return {
+        "edge_source": np.array(edge_source, dtype=np.int32),
+        "edge_markers": np.array(edge_markers, dtype=np.int32),
+        "point_markers": np.array(point_markers, dtype=np.int32),
+        "point_kind": np.array(kinds, dtype=np.int8),
+        "point_segment": np.array(point_segment, dtype=np.int32),
+        **{f"facet_{k}": np.array(v, dtype=np.int32) for k, v in facets.items()},
+    }
+
+
+def check_against_reference(mesh: pdl.ConstrainedDelaunay) -> None:
+    ref = reference_mesh_data(mesh)
+    data, faces = pdl.mesh_data.core_data(mesh), mesh._face_arrays()
+    # The edge table is the core's face_arrays' own, row for row.
+    np.testing.assert_array_equal(data.edges, faces.edges.reshape(-1, 2))
+    np.testing.assert_array_equal(data.edge_of_side, faces.edge_of_side.reshape(-1, 3))
+    np.testing.assert_array_equal(mesh.edges, faces.edges.reshape(-1, 2))
+    np.testing.assert_array_equal(data.edge_source, ref["edge_source"])
+    np.testing.assert_array_equal(mesh.edge_markers, ref["edge_markers"])
+    np.testing.assert_array_equal(mesh.point_markers, ref["point_markers"])
+    np.testing.assert_array_equal(mesh.point_kind, ref["point_kind"])
+    np.testing.assert_array_equal(mesh.point_segment, ref["point_segment"])
+    facets = mesh.boundary_edges
+    np.testing.assert_array_equal(data.facet_edge, ref["facet_edge"])
+    np.testing.assert_array_equal(facets.edges, ref["facet_ends"].reshape(-1, 2))
+    np.testing.assert_array_equal(facets.triangles, ref["facet_triangles"].reshape(-1, 2))
+    np.testing.assert_array_equal(facets.sides, ref["facet_sides"].reshape(-1, 2))
+    np.testing.assert_array_equal(facets.on_boundary, facets.triangles[:, 1] == NO_INDEX)
+    np.testing.assert_array_equal(facets.markers, ref["edge_markers"][ref["facet_edge"]])
+    source = ref["edge_source"][ref["facet_edge"]]
+    np.testing.assert_array_equal(facets.source, np.where(source < 0, NO_INDEX, source))
+
+
+def random_markers(data: st.DataObject, n: int) -> np.ndarray:
+    return np.array(data.draw(st.lists(st.integers(-2, 3), min_size=n, max_size=n)), dtype=np.int32)
+
+
+@settings(max_examples=60, deadline=None)
+@given(segment_soups(grid=True), st.sampled_from(["hull", "enclosed", "nesting"]), st.data())
+def test_the_core_pass_agrees_with_the_reference_on_crossing_segments(soup, domain, data) -> None:
+    points, segments = soup
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # points outside an enclosed domain
+        cdt = pdl.ConstrainedDelaunay(
+            points,
+            segments,
+            domain=domain,
+            vertex_markers=random_markers(data, len(points)),
+            segment_markers=random_markers(data, len(segments)),
+        )
+    check_against_reference(cdt)
+
+
+@settings(max_examples=30, deadline=None)
+@given(segment_soups(grid=False), st.booleans(), st.data())
+def test_the_core_pass_agrees_with_the_reference_on_refined_meshes(soup, gabriel, data) -> None:
+    points, segments = soup
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # budgets and angles near the guarantee
+        cdt = pdl.ConstrainedDelaunay(
+            points,
+            segments,
+            conforming="gabriel" if gabriel else None,
+            vertex_markers=random_markers(data, len(points)),
+            segment_markers=random_markers(data, len(segments)),
+        )
+        check_against_reference(cdt)
+        # A hull domain: refinement constrains hull edges it splits (HULL points).
+        mesh = cdt.refine(min_angle=25, max_area=0.01, max_points=2_000)
+    check_against_reference(mesh)
+
+
+def test_the_core_pass_agrees_with_the_reference_where_refinement_splits_the_hull() -> None:
+    points = np.random.default_rng(3).random((40, 2))
+    cdt = pdl.ConstrainedDelaunay(points, [[0, 1], [2, 3]], vertex_markers=np.arange(40) % 4)
+    mesh = cdt.refine(min_angle=25, max_area=0.002)
+    assert (mesh.point_kind == PointKind.HULL).any()
+    check_against_reference(mesh)
+
+
+@settings(max_examples=10, deadline=None)
+@given(star_polygons())
+def test_the_core_pass_agrees_with_the_reference_on_a_refined_polygon_with_a_hole(polygon) -> None:
+    outer, hole = polygon
+    points, segments = pslg([outer, hole])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # sharp star corners: refinement near them is best effort
+        cdt = pdl.ConstrainedDelaunay(
+            points, segments, holes=[[0.0, 0.0]], segment_markers=np.arange(len(segments)) % 3
+        )
+        check_against_reference(cdt)
+        check_against_reference(cdt.refine(max_area=0.05, max_points=5_000))
+
+
+def test_the_core_pass_agrees_with_the_reference_on_a_batch_polygon() -> None:
+    polygons = [L_OUTER, (L_OUTER, [L_HOLE]), regular_polygon(7)]
+    batch = pdl.triangulate_many_polygons(polygons, max_area=0.02, ring_markers=[[3], [4, 9], [2]])
+    for k in range(len(polygons)):
+        check_against_reference(batch[k])
+
+
+def test_the_core_pass_refuses_indices_out_of_range() -> None:
+    mesh = l_mesh()
+    data = pdl.mesh_data
+    marks = mesh._marks
+    args = [
+        mesh.simplices,
+        mesh.npoints,
+        mesh.constraint_edges,
+        mesh._raw_constraint_source(),
+        marks.vertex_markers,
+        marks.segment_markers,
+    ]
+    with pytest.raises(ValueError, match="simplices: index out of range in row 0"):
+        pdl._core.mesh_data(np.full((1, 3), mesh.npoints, dtype=np.int32), *args[1:])
+    bad = mesh._raw_constraint_source().copy()
+    bad[2] = len(marks.segment_markers)
+    with pytest.raises(ValueError, match="constraint_source: index out of range in row 2"):
+        pdl._core.mesh_data(*args[:3], bad, *args[4:])
+    flipped = np.ascontiguousarray(mesh.constraint_edges[:, ::-1])
+    with pytest.raises(ValueError, match="constraint_edges: not lower end first in row 0"):
+        pdl._core.mesh_data(*args[:2], flipped, *args[3:])
+    with pytest.raises(ValueError, match="input_points"):
+        pdl._core.mesh_data(args[0], 1, *args[2:])
+    assert len(data.core_data(mesh).edges) == len(mesh.edges)
 
 
 # -- regions -------------------------------------------------------------------------------------

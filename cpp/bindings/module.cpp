@@ -10,6 +10,7 @@ void bind_constrained(py::module_& m);
 void bind_delaunay(py::module_& m);
 void bind_empty_circle(py::module_& m);
 void bind_graphs(py::module_& m);
+void bind_mesh_data(py::module_& m);
 void bind_neighbors(py::module_& m);
 void bind_predicates(py::module_& m);
 void bind_rings(py::module_& m);
@@ -22,6 +23,7 @@ PYBIND11_MODULE(_core, m) {
     py::register_exception<CGAL::Failure_exception>(m, "CGALError", PyExc_RuntimeError);
     pydelaunay::bind_delaunay(m);
     pydelaunay::bind_constrained(m);
+    pydelaunay::bind_mesh_data(m);
     pydelaunay::bind_predicates(m);
     pydelaunay::bind_rings(m);
     pydelaunay::bind_graphs(m);

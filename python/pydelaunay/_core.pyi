@@ -378,6 +378,46 @@ def triangulate_constrained(
 ) -> CdtResult:
     """The constrained pipeline: build, crossing check, conforming, domain, refinement."""
 
+# What a solver reads beside the triangles (cpp/src/mesh_data.cpp).
+class MeshData(_Result):
+    @property
+    def edges(self) -> NDArray[np.int32]:
+        """(e, 2) every edge once, lower index first"""
+    @property
+    def edge_of_side(self) -> NDArray[np.int32]:
+        """(m, 3) the edge of each side"""
+    @property
+    def edge_source(self) -> NDArray[np.int32]:
+        """(e,) piece source, -1 hull, NO_INDEX none"""
+    @property
+    def edge_markers(self) -> NDArray[np.int32]: ...
+    @property
+    def point_markers(self) -> NDArray[np.int32]: ...
+    @property
+    def point_kind(self) -> NDArray[np.int8]: ...
+    @property
+    def point_segment(self) -> NDArray[np.int32]: ...
+    @property
+    def facet_edge(self) -> NDArray[np.int32]:
+        """(f,) the boundary and constrained edges"""
+    @property
+    def facet_ends(self) -> NDArray[np.int32]:
+        """(f, 2) first triangle on the left"""
+    @property
+    def facet_triangles(self) -> NDArray[np.int32]: ...
+    @property
+    def facet_sides(self) -> NDArray[np.int32]: ...
+
+def mesh_data(
+    simplices: NDArray[np.int32],
+    points: int,
+    constraint_edges: NDArray[np.int32],
+    constraint_source: NDArray[np.int32],
+    vertex_markers: NDArray[np.int32],
+    segment_markers: NDArray[np.int32],
+) -> MeshData:
+    """Edges, their sources and markers, point markers and kinds, boundary facets: one pass."""
+
 # The Voronoi diagram and its cells (cpp/src/voronoi_topology.cpp, convex_cells.cpp,
 # domain_cells.cpp).
 class VoronoiTopology(_Result):

@@ -777,9 +777,7 @@ class ConstrainedDelaunay:
     @property
     def edge_markers(self) -> IndexArray:
         """Marker of each of ``edges`` (see :mod:`pydelaunay.mesh_data`)."""
-        return self._cached(
-            "edge_markers", lambda: _frozen(mesh_data.edge_markers(self, self._edge_table()))
-        )
+        return self._cached("edge_markers", lambda: _frozen(mesh_data.edge_markers(self)))
 
     @property
     def boundary_edges(self) -> mesh_data.BoundaryEdges:

@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from . import _core
 from ._arrays import IndexArray, _frozen
 from ._validation import as_attributes, as_markers, as_regions
 
@@ -133,105 +134,60 @@ class QuadraticMesh:
 # -- edges ---------------------------------------------------------------------------------------
 
 
-def side_ends(simplices: IndexArray, t: NDArray[Any], i: NDArray[Any]) -> IndexArray:
-    """(k, 2): the ends of side i of triangle t (opposite corner i), counter-clockwise."""
-    out: IndexArray = np.stack([simplices[t, (i + 1) % 3], simplices[t, (i + 2) % 3]], axis=1)
-    return out
-
-
 @dataclass(frozen=True)
 class EdgeTable:
     """Every edge once (lower index first), in the order of the triangle side that owns it
-    (the lower-row triangle's, or the only one's), with per triangle side its edge's row and
-    per edge its owning (triangle, side)."""
+    (the lower-row triangle's, or the only one's), with per triangle side its edge's row."""
 
     edges: IndexArray
     sides: IndexArray
-    owner: IndexArray
+
+
+def core_data(cdt: Mesh) -> _core.MeshData:
+    """The core's one pass over the mesh's triangles and constraint pieces (a
+    ``_core.MeshData``): edges, their sources and markers, point markers and kinds, the
+    boundary facets; once per mesh, when first asked for."""
+    whole = cdt._whole()
+
+    def make() -> _core.MeshData:
+        marks = whole._marks
+        return _core.mesh_data(
+            whole.simplices,
+            whole.npoints,
+            whole.constraint_edges,
+            whole._raw_constraint_source(),
+            marks.vertex_markers,
+            marks.segment_markers,
+        )
+
+    data: _core.MeshData = cdt._cached("mesh_data", make)
+    return data
 
 
 def edge_table(cdt: Mesh) -> EdgeTable:
-    faces = cdt._face_arrays()  # the core's one pass over the triangles
-    return EdgeTable(faces.edges, faces.edge_of_side, faces.edge_owner)
+    data = core_data(cdt)
+    return EdgeTable(data.edges, data.edge_of_side)
 
 
-def _piece_rows(cdt: Mesh, edges: IndexArray) -> IndexArray:
-    """For each edge, its row in ``constraint_edges``, or -1 where it is no constraint."""
-    n = max(int(cdt.npoints), 1)
-
-    def keys(e: IndexArray) -> NDArray[np.int64]:
-        lo = np.minimum(e[:, 0], e[:, 1]).astype(np.int64)
-        out: NDArray[np.int64] = lo * n + np.maximum(e[:, 0], e[:, 1])
-        return out
-
-    pieces = keys(cdt.constraint_edges)
-    order = np.argsort(pieces)
-    wanted = keys(edges)
-    rows: IndexArray = np.full(len(edges), -1, dtype=np.int32)
-    if len(pieces):
-        at = np.minimum(np.searchsorted(pieces[order], wanted), len(pieces) - 1)
-        hit = pieces[order][at] == wanted
-        rows[hit] = order[at[hit]]
-    return rows
-
-
-def _boundary_vertices(cdt: Mesh) -> NDArray[Any]:
-    t, i = np.nonzero(np.asarray(cdt.neighbors) < 0)
-    return side_ends(cdt.simplices, t, i).reshape(-1)
-
-
-def edge_sources(cdt: Mesh) -> IndexArray:
-    """The core's constraint source of each edge (its input segment, -1 for a hull piece),
-    NO_INDEX where the edge is no constraint; once per mesh."""
-
-    def make() -> IndexArray:
-        table = cdt._edge_table()
-        out = np.full(len(table.edges), NO_INDEX, dtype=np.int32)
-        constrained = np.flatnonzero(np.asarray(cdt.is_constrained)[tuple(table.owner.T)])
-        rows = _piece_rows(cdt, table.edges[constrained])
-        found = rows >= 0
-        out[constrained[found]] = cdt._raw_constraint_source()[rows[found]]
-        return out
-
-    sources: IndexArray = cdt._cached("edge_sources", make)
-    return sources
-
-
-def edge_markers(cdt: Mesh, table: EdgeTable) -> IndexArray:
+def edge_markers(cdt: Mesh) -> IndexArray:
     """The marker of each edge (Triangle's convention, see the module's docstring)."""
-    marks = cdt._whole()._marks
-    t, i = table.owner[:, 0], table.owner[:, 1]
-    out = np.zeros(len(table.edges), dtype=np.int32)
-    source = edge_sources(cdt)
-    segment = source >= 0
-    out[segment] = marks.segment_markers[source[segment]]
-    boundary = np.asarray(cdt.neighbors)[t, i] < 0
-    out[boundary & (out == 0)] = 1
-    return out
+    markers: IndexArray = core_data(cdt).edge_markers
+    return markers
 
 
 def boundary_edges(cdt: Mesh) -> BoundaryEdges:
-    table = cdt._edge_table()
-    t, i = table.owner[:, 0], table.owner[:, 1]
-    neighbors = np.asarray(cdt.neighbors)
-    facet = np.flatnonzero((neighbors[t, i] < 0) | np.asarray(cdt.is_constrained)[t, i])
-    t, i = t[facet], i[facet]
-    other = neighbors[t, i]
-    two = other >= 0
-    triangles = np.full((len(facet), 2), NO_INDEX, dtype=np.int32)
-    local = np.full((len(facet), 2), NO_INDEX, dtype=np.int32)
-    triangles[:, 0], local[:, 0] = t, i
-    triangles[two, 1] = other[two]
-    local[two, 1] = np.argmax(neighbors[other[two]] == t[two, None], axis=1)
-    source = edge_sources(cdt)[facet]
+    data = core_data(cdt)
+    facet = data.facet_edge
+    source = data.edge_source[facet]
     source[source < 0] = NO_INDEX  # hull pieces: no input segment
+    triangles = data.facet_triangles
     return BoundaryEdges(
-        _frozen(side_ends(cdt.simplices, t, i).astype(np.int32)),
-        _frozen(cdt.edge_markers[facet]),
+        data.facet_ends,
+        _frozen(data.edge_markers[facet]),
         _frozen(source),
-        _frozen(triangles),
-        _frozen(local),
-        _frozen(~two),
+        triangles,
+        data.facet_sides,
+        _frozen(triangles[:, 1] == NO_INDEX),
     )
 
 
@@ -254,53 +210,18 @@ def _incident_sources(cdt: Mesh) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
 
 def provenance(cdt: Mesh) -> Provenance:
     marks = cdt._whole()._marks
-    n, n0 = cdt.npoints, len(marks.points)
-    vertex, source = _incident_sources(cdt)
-    lowest = np.full(n, np.iinfo(np.int64).max)
-    highest = np.full(n, -2)
-    np.minimum.at(lowest, vertex, source)
-    np.maximum.at(highest, vertex, source)
-    on_piece = highest > -2
-    kind = np.full(n, PointKind.INTERIOR, dtype=np.int8)
-    kind[on_piece & (highest == -1)] = PointKind.HULL
-    kind[on_piece & (lowest >= 0) & (lowest == highest)] = PointKind.SEGMENT
-    # A crossing: on two input segments (a split point next to a hull piece is on one).
-    lowest_segment = np.full(n, np.iinfo(np.int64).max)
-    np.minimum.at(lowest_segment, vertex[source >= 0], source[source >= 0])
-    crossing = on_piece & (highest >= 0) & (lowest_segment < highest)
-    kind[crossing] = PointKind.CROSSING
-    kind[(kind == PointKind.HULL) & (highest >= 0)] = PointKind.SEGMENT
-    kind[:n0] = PointKind.INPUT
-    segment = np.where(
-        (kind == PointKind.SEGMENT) | (kind == PointKind.CROSSING), lowest_segment, NO_INDEX
-    ).astype(np.int32)
-    parameter = np.full(n, np.nan)
+    data = core_data(cdt)
+    kind, segment = data.point_kind, data.point_segment
+    parameter = np.full(cdt.npoints, np.nan)
     on = np.flatnonzero(segment != NO_INDEX)
     if len(on):
-        a, b = (marks.points[marks.segments[segment[on], k]] for k in (0, 1))
-        d = b - a
-        parameter[on] = np.einsum("ij,ij->i", cdt.points[on] - a, d) / np.einsum("ij,ij->i", d, d)
-    return Provenance(_frozen(kind), _frozen(segment), _frozen(parameter))
+        parameter[on] = _parameters(marks, cdt.points[on], segment[on])
+    return Provenance(kind, segment, _frozen(parameter))
 
 
 def point_markers(cdt: Mesh) -> IndexArray:
-    marks = cdt._whole()._marks
-    n, n0 = cdt.npoints, len(marks.points)
-    out = np.zeros(n, dtype=np.int32)
-    out[:n0] = marks.vertex_markers
-    vertex, source = _incident_sources(cdt)
-    keep = source >= 0
-    vertex, source = vertex[keep], source[keep]
-    nonzero = marks.segment_markers[source] != 0
-    none = np.iinfo(np.int64).max
-    lowest = np.full(n, none, dtype=np.int64)
-    np.minimum.at(lowest, vertex[nonzero], source[nonzero])
-    take = (out == 0) & (lowest < none)
-    out[take] = marks.segment_markers[lowest[take]]
-    boundary = np.zeros(n, dtype=bool)
-    boundary[_boundary_vertices(cdt)] = True
-    out[boundary & (out == 0)] = 1
-    return out
+    markers: IndexArray = core_data(cdt).point_markers
+    return markers
 
 
 def _along_segments(
