@@ -377,7 +377,9 @@ def check_against_reference(mesh: pdl.ConstrainedDelaunay) -> None:
     data, faces = pdl.mesh_data.core_data(mesh), mesh._face_arrays()
     # The edge table is the core's face_arrays' own, row for row.
     np.testing.assert_array_equal(data.edges, faces.edges.reshape(-1, 2))
-    np.testing.assert_array_equal(data.edge_of_side, faces.edge_of_side.reshape(-1, 3))
+    np.testing.assert_array_equal(mesh._edge_table().sides, faces.edge_of_side.reshape(-1, 3))
+    owner = faces.edge_owner.reshape(-1, 2)
+    np.testing.assert_array_equal(data.edge_sides[:, 0], 3 * owner[:, 0] + owner[:, 1])
     np.testing.assert_array_equal(mesh.edges, faces.edges.reshape(-1, 2))
     np.testing.assert_array_equal(data.edge_source, ref["edge_source"])
     np.testing.assert_array_equal(mesh.edge_markers, ref["edge_markers"])

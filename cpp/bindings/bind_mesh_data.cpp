@@ -45,7 +45,8 @@ MeshData compute(const IndexArray& simplices, std::size_t points, const IndexArr
 void bind_mesh_data(py::module_& m) {
     py::class_<MeshData> data(m, "MeshData");
     def_array(data, "edges", &MeshData::edges, 2, "(e, 2) every edge once, lower index first");
-    def_array(data, "edge_of_side", &MeshData::edge_of_side, 3, "(m, 3) the edge of each side");
+    def_array(data, "edge_sides", &MeshData::edge_sides, 2,
+              "(e, 2) the owning side and the other, 3 row + i (-1: none)");
     def_array(data, "edge_source", &MeshData::edge_source, 1, "(e,) piece source, -1 hull, NO_INDEX none");
     def_array(data, "edge_markers", &MeshData::edge_markers, 1);
     def_array(data, "point_markers", &MeshData::point_markers, 1);

@@ -26,44 +26,36 @@ void check_range(const Index* values, std::size_t count, std::size_t width, Inde
 }
 
 // Every edge once, numbered in the order of the side that owns it (the first met in row order:
-// the lower row's), with both its sides. Each edge waits in the list of its lower end for its
-// second side; the lists stay short (a vertex's degree), and with rows and points both in
-// CGAL's order, which is local, they stay in cache.
-struct EdgeSides {
-    std::vector<Index> owner, other;  // per edge: its first side (3 row + i), its second or -1
-};
-
-EdgeSides number_edges(const MeshDataInput& in, MeshData& out) {
+// the lower row's), with both its sides (edge_sides) and its piece's source. Each edge waits in
+// the list of its lower end for its second side; the lists stay short (a vertex's degree), and
+// with rows and points both in CGAL's order, which is local, they mostly stay in cache.
+void number_edges(const MeshDataInput& in, MeshData& out) {
     const Index* s = in.simplices;
-    // An edge in its lower end's list, all a step of the walk reads in one place.
     struct Waiting {
-        Index higher, other, next;
+        Index higher, next;
     };
     std::vector<Waiting> waiting;
     std::vector<Index> head(in.points, -1);
     const std::size_t most = 3 * in.triangles / 2 + 3;  // E <= 3m / 2 + the boundary's half
     out.edges.reserve(2 * most);
+    out.edge_sides.reserve(2 * most);
     waiting.reserve(most);
-    EdgeSides sides;
-    sides.owner.reserve(most);
-    out.edge_of_side.resize(3 * in.triangles);
     for (std::size_t t = 0; t < in.triangles; ++t)
         for (int i = 0; i < 3; ++i) {
             const Index a = first_end(s, t, i), b = second_end(s, t, i);
             const Index lo = std::min(a, b), hi = std::max(a, b), side = static_cast<Index>(3 * t + i);
             Index e = head[lo];
-            while (e >= 0 && !(waiting[e].higher == hi && waiting[e].other < 0)) e = waiting[e].next;
+            while (e >= 0 && !(waiting[e].higher == hi && out.edge_sides[2 * e + 1] < 0)) e = waiting[e].next;
             if (e >= 0) {
-                waiting[e].other = side;
-            } else {
-                e = static_cast<Index>(waiting.size());
-                out.edges.push_back(lo);
-                out.edges.push_back(hi);
-                sides.owner.push_back(side);
-                waiting.push_back({hi, -1, head[lo]});
-                head[lo] = e;
+                out.edge_sides[2 * e + 1] = side;
+                continue;
             }
-            out.edge_of_side[side] = e;
+            out.edges.push_back(lo);
+            out.edges.push_back(hi);
+            out.edge_sides.push_back(side);
+            out.edge_sides.push_back(-1);
+            waiting.push_back({hi, head[lo]});
+            head[lo] = static_cast<Index>(waiting.size() - 1);
         }
     // The pieces' edges (a piece outside the domain has none).
     out.edge_source.assign(waiting.size(), kNoIndex);
@@ -73,22 +65,20 @@ EdgeSides number_edges(const MeshDataInput& in, MeshData& out) {
         while (e >= 0 && waiting[e].higher != hi) e = waiting[e].next;
         if (e >= 0) out.edge_source[e] = in.piece_source[k];
     }
-    sides.other.resize(waiting.size());
-    for (std::size_t e = 0; e < waiting.size(); ++e) sides.other[e] = waiting[e].other;
-    return sides;
 }
 
-void mark_edges(const MeshDataInput& in, const EdgeSides& sides, MeshData& out) {
+void mark_edges(const MeshDataInput& in, MeshData& out) {
     const Index* s = in.simplices;
-    const std::size_t edges = sides.owner.size();
+    const std::size_t edges = out.edge_source.size();
     out.edge_markers.resize(edges);
     for (std::size_t e = 0; e < edges; ++e) {
-        const Index source = out.edge_source[e], other = sides.other[e];
+        const Index source = out.edge_source[e], owner = out.edge_sides[2 * e],
+                    other = out.edge_sides[2 * e + 1];
         Index marker = source >= 0 ? in.segment_markers[source] : 0;
         if (marker == 0 && other < 0) marker = 1;
         out.edge_markers[e] = marker;
         if (other >= 0 && source == kNoIndex) continue;  // inside, unconstrained: no facet
-        const Index t = sides.owner[e] / 3, i = sides.owner[e] % 3;
+        const Index t = owner / 3, i = owner % 3;
         out.facet_edge.push_back(static_cast<Index>(e));
         out.facet_ends.push_back(first_end(s, t, i));
         out.facet_ends.push_back(second_end(s, t, i));
@@ -105,7 +95,7 @@ struct PieceEnds {
     Index lowest = kNone, highest = -2, lowest_segment = kNone, lowest_marked = kNone;
 };
 
-void mark_points(const MeshDataInput& in, const EdgeSides& sides, MeshData& out) {
+void mark_points(const MeshDataInput& in, MeshData& out) {
     const std::size_t n = in.points;
     std::vector<Index> slot(n, -1);  // into ends: only points on pieces have one
     std::vector<PieceEnds> ends;
@@ -123,8 +113,8 @@ void mark_points(const MeshDataInput& in, const EdgeSides& sides, MeshData& out)
         if (in.segment_markers[source] != 0) at.lowest_marked = std::min(at.lowest_marked, source);
     }
     std::vector<std::uint8_t> boundary(n);
-    for (std::size_t e = 0; e < sides.owner.size(); ++e)
-        if (sides.other[e] < 0) boundary[out.edges[2 * e]] = boundary[out.edges[2 * e + 1]] = 1;
+    for (std::size_t e = 0; e < out.edge_source.size(); ++e)
+        if (out.edge_sides[2 * e + 1] < 0) boundary[out.edges[2 * e]] = boundary[out.edges[2 * e + 1]] = 1;
     out.point_markers.resize(n);
     out.point_kind.resize(n);
     out.point_segment.resize(n);
@@ -163,9 +153,9 @@ void check_mesh_data_input(const MeshDataInput& in) {
 
 MeshData mesh_data(const MeshDataInput& in) {
     MeshData out;
-    const EdgeSides sides = number_edges(in, out);
-    mark_edges(in, sides, out);
-    mark_points(in, sides, out);
+    number_edges(in, out);
+    mark_edges(in, out);
+    mark_points(in, out);
     return out;
 }
 

@@ -384,8 +384,8 @@ class MeshData(_Result):
     def edges(self) -> NDArray[np.int32]:
         """(e, 2) every edge once, lower index first"""
     @property
-    def edge_of_side(self) -> NDArray[np.int32]:
-        """(m, 3) the edge of each side"""
+    def edge_sides(self) -> NDArray[np.int32]:
+        """(e, 2) the owning side and the other, 3 row + i (-1: none)"""
     @property
     def edge_source(self) -> NDArray[np.int32]:
         """(e,) piece source, -1 hull, NO_INDEX none"""

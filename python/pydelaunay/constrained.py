@@ -250,7 +250,8 @@ class ConstrainedDelaunay:
                 stacklevel=2,
             )
         self._init(result, options, (pts, segs, None), marks=marks)
-        self._region_data(warn=True)
+        if len(marks.regions):  # (without regions nothing to warn about: made when asked for)
+            self._region_data(warn=True)
         if len(self.points_outside_domain):
             warnings.warn(
                 f"points: {len(self.points_outside_domain)} input points lie outside the domain "

@@ -166,7 +166,12 @@ def core_data(cdt: Mesh) -> _core.MeshData:
 
 def edge_table(cdt: Mesh) -> EdgeTable:
     data = core_data(cdt)
-    return EdgeTable(data.edges, data.edge_of_side)
+    pairs, rows = data.edge_sides, np.arange(len(data.edge_sides), dtype=np.int32)
+    sides = np.empty(3 * cdt._whole().nsimplex, dtype=np.int32)
+    sides[pairs[:, 0]] = rows
+    two = pairs[:, 1] >= 0
+    sides[pairs[two, 1]] = rows[two]
+    return EdgeTable(data.edges, _frozen(sides.reshape(-1, 3)))
 
 
 def edge_markers(cdt: Mesh) -> IndexArray:

@@ -30,9 +30,10 @@ struct MeshDataInput {
 
 // Triangle's conventions (python/pydelaunay/mesh_data.py's docstring). Edges as CdtFaceArrays
 // numbers them: every edge once, lower index first, in the order of the side that owns it (the
-// lower row's, or the only one's); edge_of_side per side (side i is opposite corner i).
+// lower row's, or the only one's); edge_sides: that side and the edge's other one (-1: none),
+// each as 3 row + i (side i is opposite corner i).
 struct MeshData {
-    std::vector<Index> edges, edge_of_side;
+    std::vector<Index> edges, edge_sides;
     std::vector<Index> edge_source;   // per edge: its piece's source (-1 hull), kNoIndex if none
     std::vector<Index> edge_markers;  // per edge
     std::vector<Index> point_markers;
