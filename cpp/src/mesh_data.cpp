@@ -26,26 +26,27 @@ void check_range(const Index* values, std::size_t count, std::size_t width, Inde
 }
 
 // Every edge once, numbered in the order of the side that owns it (the first met in row order:
-// the lower row's), with both its sides (edge_sides) and its piece's source. Each edge waits in
-// the list of its lower end for its second side; the lists stay short (a vertex's degree), and
-// with rows and points both in CGAL's order, which is local, they mostly stay in cache.
+// the lower row's), with both its sides (edge_sides) and its piece's source. Each edge is
+// listed at its lower end (next: the list's links); the lists stay short (a vertex's degree),
+// and with rows and points both in CGAL's order, which is local, they mostly stay in cache.
 void number_edges(const MeshDataInput& in, MeshData& out) {
     const Index* s = in.simplices;
-    struct Waiting {
-        Index higher, next;
-    };
-    std::vector<Waiting> waiting;
-    std::vector<Index> head(in.points, -1);
+    std::vector<Index> head(in.points, -1), next;
     const std::size_t most = 3 * in.triangles / 2 + 3;  // E <= 3m / 2 + the boundary's half
     out.edges.reserve(2 * most);
     out.edge_sides.reserve(2 * most);
-    waiting.reserve(most);
+    next.reserve(most);
+    const auto find = [&](Index lo, Index hi, bool waiting) {
+        Index e = head[lo];
+        while (e >= 0 && !(out.edges[2 * e + 1] == hi && (!waiting || out.edge_sides[2 * e + 1] < 0)))
+            e = next[e];
+        return e;
+    };
     for (std::size_t t = 0; t < in.triangles; ++t)
         for (int i = 0; i < 3; ++i) {
             const Index a = first_end(s, t, i), b = second_end(s, t, i);
             const Index lo = std::min(a, b), hi = std::max(a, b), side = static_cast<Index>(3 * t + i);
-            Index e = head[lo];
-            while (e >= 0 && !(waiting[e].higher == hi && out.edge_sides[2 * e + 1] < 0)) e = waiting[e].next;
+            const Index e = find(lo, hi, true);
             if (e >= 0) {
                 out.edge_sides[2 * e + 1] = side;
                 continue;
@@ -54,15 +55,13 @@ void number_edges(const MeshDataInput& in, MeshData& out) {
             out.edges.push_back(hi);
             out.edge_sides.push_back(side);
             out.edge_sides.push_back(-1);
-            waiting.push_back({hi, head[lo]});
-            head[lo] = static_cast<Index>(waiting.size() - 1);
+            next.push_back(head[lo]);
+            head[lo] = static_cast<Index>(next.size() - 1);
         }
     // The pieces' edges (a piece outside the domain has none).
-    out.edge_source.assign(waiting.size(), kNoIndex);
+    out.edge_source.assign(next.size(), kNoIndex);
     for (std::size_t k = 0; k < in.piece_count; ++k) {
-        const Index lo = in.pieces[2 * k], hi = in.pieces[2 * k + 1];
-        Index e = head[lo];
-        while (e >= 0 && waiting[e].higher != hi) e = waiting[e].next;
+        const Index e = find(in.pieces[2 * k], in.pieces[2 * k + 1], false);
         if (e >= 0) out.edge_source[e] = in.piece_source[k];
     }
 }
