@@ -30,6 +30,7 @@ Medians of R runs. Usage::
     python benchmarks/bench_mesh_data.py --quick     # a tenth
     python benchmarks/bench_mesh_data.py --repeat 5 --json results_mesh_data.json
     python benchmarks/bench_mesh_data.py --tasks domain refine   # the cost of markers only
+    python benchmarks/bench_mesh_data.py --clock cpu   # CPU time: for a busy machine
 """
 
 from __future__ import annotations
@@ -127,15 +128,17 @@ def refine_runs(triangles: int) -> dict[str, Callable[[], Any]]:
     return three_ways(plain, given)
 
 
-def alternate(runs: dict[str, Callable[[], Any]], repeats: int) -> dict[str, dict[str, float]]:
+def alternate(
+    runs: dict[str, Callable[[], Any]], repeats: int, clock: Callable[[], float] = time.perf_counter
+) -> dict[str, dict[str, float]]:
     """Median seconds of each run, the runs taken in turn `repeats` times, and triangles."""
     seconds: dict[str, list[float]] = {mode: [] for mode in runs}
     triangles: dict[str, int] = {}
     for _ in range(repeats):
         for mode, run in runs.items():
-            start = time.perf_counter()
+            start = clock()
             result = run()
-            seconds[mode].append(time.perf_counter() - start)
+            seconds[mode].append(clock() - start)
             triangles[mode] = len(result[1])
             del result
     return {
@@ -251,6 +254,13 @@ def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
         "--json", type=Path, metavar="PATH", help="save the results here (updating the file's)"
     )
     parser.add_argument(
+        "--clock",
+        choices=("wall", "cpu"),
+        default="wall",
+        help="wall time, or this process's CPU time (steadier on a busy machine; the tasks "
+        "are single-threaded)",
+    )
+    parser.add_argument(
         "--tasks", nargs="+", choices=TASKS, default=list(TASKS), help="run only these (all)"
     )
     return parser.parse_args(argv)
@@ -270,7 +280,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     for task in TASKS:
         if task in args.tasks:
             log(f"[{task}] {runs[task][0]} ...")
-            results[task] = alternate(runs[task][1](), args.repeat)
+            clock = time.process_time if args.clock == "cpu" else time.perf_counter
+            results[task] = alternate(runs[task][1](), args.repeat, clock)
     tables = {
         "domain": lambda r: cost_table("Polygonal domain (CDT)", r),
         "refine": lambda r: cost_table("Refinement of the square", r),
@@ -284,7 +295,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     if args.json:
         # Tasks not run this time keep their last results.
         saved = json.loads(args.json.read_text()) if args.json.exists() else {}
-        args.json.write_text(json.dumps({**saved, **results}, indent=2) + "\n")
+        clocks = {**saved.get("clock", {}), **{task: args.clock for task in args.tasks}}
+        args.json.write_text(json.dumps({**saved, **results, "clock": clocks}, indent=2) + "\n")
 
 
 if __name__ == "__main__":
