@@ -2,7 +2,10 @@
 provenance of every added point, the boundary facets, quality and second-order meshes.
 
 Everything here is computed from a :class:`~pydelaunay.ConstrainedDelaunay`'s arrays and the
-input it was built from (:class:`MeshInput`), with numpy. The conventions are Triangle's:
+input it was built from (:class:`MeshInput`): the edges, their markers, the point markers and
+kinds and the boundary facets by one pass of the core over the triangles and the constraint
+pieces (``cpp/src/mesh_data.cpp``, once per mesh), the rest with numpy. The conventions are
+Triangle's:
 
 - A point's marker is its own if nonzero; a point on input segments otherwise takes the
   marker of the lowest-numbered one among them whose marker is nonzero (Triangle's: the
