@@ -250,7 +250,8 @@ class ConstrainedDelaunay:
                 stacklevel=2,
             )
         self._init(result, options, (pts, segs, None), marks=marks)
-        self._region_data(warn=True)
+        if len(marks.regions):  # (without regions nothing to warn about: made when asked for)
+            self._region_data(warn=True)
         if len(self.points_outside_domain):
             warnings.warn(
                 f"points: {len(self.points_outside_domain)} input points lie outside the domain "
@@ -780,9 +781,7 @@ class ConstrainedDelaunay:
     @property
     def edge_markers(self) -> IndexArray:
         """Marker of each of ``edges`` (see :mod:`pydelaunay.mesh_data`)."""
-        return self._cached(
-            "edge_markers", lambda: _frozen(mesh_data.edge_markers(self, self._edge_table()))
-        )
+        return self._cached("edge_markers", lambda: _frozen(mesh_data.edge_markers(self)))
 
     @property
     def boundary_edges(self) -> mesh_data.BoundaryEdges:
