@@ -355,9 +355,9 @@ def reference_mesh_data(mesh: pdl.ConstrainedDelaunay) -> dict[str, np.ndarray]:
             kind = PointKind.HULL
         elif len(segments) >= 2:
             kind = PointKind.CROSSING
-        elif at_point[v] == set(segments[:1]) and segments:
+        elif len(segments) == 1:  # on one segment (and maybe a hull piece)
             kind = PointKind.SEGMENT
-        else:  # on no piece, or (as the numpy version had it) on one segment and a hull piece
+        else:  # on no piece
             kind = PointKind.INTERIOR
         kinds.append(kind)
         on = kind in (PointKind.SEGMENT, PointKind.CROSSING)

@@ -129,8 +129,8 @@ void mark_points(const MeshDataInput& in, MeshData& out) {
             kind = INPUT;
         else if (at.highest == -1)
             kind = HULL;  // on hull pieces only
-        else if (at.lowest >= 0 && at.lowest == at.highest)
-            kind = SEGMENT;
+        else if (at.highest >= 0 && at.lowest_segment == at.highest)
+            kind = SEGMENT;  // on one input segment (and maybe a hull piece: it lies on the segment)
         else if (at.highest >= 0 && at.lowest_segment < at.highest)
             kind = CROSSING;  // on two input segments (a split point next to a hull piece is on one)
         out.point_kind[v] = kind;
