@@ -8,14 +8,12 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
-find_package(CGAL CONFIG QUIET)
-if(NOT CGAL_FOUND)
-  message(FATAL_ERROR
-    "pydelaunay needs CGAL (>= 5.5) and it was not found.\n"
-    "On Debian or Ubuntu install it with:  apt-get install libcgal-dev\n"
-    "(or run scripts/setup.sh, which installs everything pydelaunay needs).")
-endif()
+# CGAL, found in this order (cmake/PydelaunayCGAL.cmake says how):
+#   1. -DPYDELAUNAY_CGAL_SOURCE=<an unpacked CGAL release>, or CGAL_DIR (CMake's own variable);
+#   2. the system package (libcgal-dev);
+#   3. the pinned release CGAL 5.5.1, fetched at configure time (PYDELAUNAY_FETCH_CGAL, ON);
+#   4. otherwise the build stops with a message naming what to install.
+include(cmake/PydelaunayCGAL.cmake)
 # AddressSanitizer and UndefinedBehaviorSanitizer on the core and the extension (scripts/check.sh
 # sanitizers runs the test suite against such a build; Python itself is not instrumented, so
 # libasan is preloaded). Off for pip builds.
