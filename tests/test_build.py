@@ -41,7 +41,8 @@ def _flat(text: str) -> str:
 
 def _configure(build: Path, *options: str, full: bool = False) -> subprocess.CompletedProcess[str]:
     """Configure the checkout into `build`; `full` also gives pybind11 and the Python to use."""
-    args = [str(CMAKE), "-S", str(ROOT), "-B", str(build), "-G", "Ninja", *options]
+    generator = ["-G", "Ninja"] if shutil.which("ninja") else []  # else CMake's default
+    args = [str(CMAKE), "-S", str(ROOT), "-B", str(build), *generator, *options]
     if full:
         pybind11 = pytest.importorskip("pybind11")
         args += [
