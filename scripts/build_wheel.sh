@@ -3,6 +3,8 @@
 #
 #   bash scripts/build_wheel.sh          # build, repair, check; print size, libraries, import time
 #   bash scripts/build_wheel.sh --test   # also run the test suite against the installed wheel
+#   bash scripts/build_wheel.sh --no-build [--test]   # repair and check the wheel a previous run
+#                                          # left in build/wheelhouse (no compile)
 #
 # Phases (each prints its wall time):
 #   1. tools:  a venv of its own (build/wheel-tools) with build, auditwheel and patchelf from PyPI;
@@ -17,7 +19,8 @@
 #              of `import pydelaunay` there (target < 0.2 s: printed, not enforced);
 #   6. test (--test): that venv gets the wheel's [test] extras, tests/ is copied beside it (with
 #              pyproject.toml for pytest's settings and README.md for test_readme.py), and
-#              `pytest --import-mode=importlib tests` runs there, after checking that the imported
+#              `pytest --import-mode=importlib tests` runs there (PYTHONPATH=tests for the tests'
+#              helpers), after checking that the imported
 #              pydelaunay is the venv's, not the checkout's.
 #
 # On this Debian 12 machine the tag is manylinux_2_36 (glibc 2.36): a release's manylinux_2_28
@@ -34,16 +37,18 @@ usage() {
 }
 
 RUN_TESTS=false
+BUILD=true
 for arg in "$@"; do
     case "$arg" in
         --test) RUN_TESTS=true ;;
+        --no-build) BUILD=false ;;
         -h | --help)
             usage
             exit 0
             ;;
         *)
             echo "build_wheel: unknown argument '$arg'" >&2
-            echo "usage: bash scripts/build_wheel.sh [--test] [--help]" >&2
+            echo "usage: bash scripts/build_wheel.sh [--test] [--no-build] [--help]" >&2
             exit 2
             ;;
     esac
@@ -86,13 +91,19 @@ export PATH="$ROOT/$TOOLS/bin:$PATH" # auditwheel runs patchelf from PATH
 phase_done tools
 
 # 2. wheel -------------------------------------------------------------------------------------
-echo "build_wheel: [2/6] wheel (pip wheel --no-deps, build isolation, fresh build/wheel-build)"
-rm -rf build/wheel-build build/wheelhouse
-nice -n 19 "$TOOLS/bin/python" -m pip wheel --no-deps -w build/wheelhouse \
-    -Cbuild-dir=build/wheel-build/{wheel_tag} .
 shopt -s nullglob
+if $BUILD; then
+    echo "build_wheel: [2/6] wheel (pip wheel --no-deps, build isolation, fresh build/wheel-build)"
+    rm -rf build/wheel-build build/wheelhouse
+    nice -n 19 "$TOOLS/bin/python" -m pip wheel --no-deps -w build/wheelhouse \
+        -Cbuild-dir=build/wheel-build/{wheel_tag} .
+else
+    echo "build_wheel: [2/6] wheel: --no-build, the one in build/wheelhouse"
+fi
 raw=(build/wheelhouse/pydelaunay-*.whl)
 [ ${#raw[@]} -eq 1 ] || fail "expected one wheel in build/wheelhouse, found ${#raw[@]}"
+cgal_dir=$(sed -n 's/^CGAL_DIR:[A-Z]*=//p' build/wheel-build/*/CMakeCache.txt | head -n 1)
+echo "build_wheel: built against the CGAL of ${cgal_dir:-?} (CGAL_DIR in the build's CMake cache)"
 phase_done wheel
 
 # 3. repair ------------------------------------------------------------------------------------
@@ -114,7 +125,8 @@ echo "wheel: ${WHEEL##*/}"
 echo "size:  $size_mb MB (target < 5 MB)"
 show=$(auditwheel show "$WHEEL")
 echo "$show" | sed 's/^/auditwheel show: /'
-echo "$show" | grep -Eq 'is consistent with the following platform tag: "manylinux' ||
+# auditwheel wraps its lines: match on the text with each run of whitespace made one space.
+echo "$show" | tr -s ' \n' '  ' | grep -Eq 'is consistent with the following platform tag: "manylinux' ||
     fail "auditwheel show reports no manylinux tag"
 case "${WHEEL##*/}" in
     *manylinux*) ;;
@@ -194,7 +206,9 @@ print(f"build_wheel: testing pydelaunay {pydelaunay.__version__} from {where}")
 if venv not in where.parents:
     sys.exit(f"build_wheel: FAILED: pydelaunay is imported from {where}, not from the venv {venv}")
 PY
-    "$VPY" -m pytest -q -p no:cacheprovider --import-mode=importlib tests
+    # importlib mode puts no test folder on sys.path: PYTHONPATH gives the tests their helpers
+    # (conftest, cdt_helpers), a folder with no pydelaunay in it.
+    PYTHONPATH=$TMP_VENV_DIR/tests "$VPY" -m pytest -q -p no:cacheprovider --import-mode=importlib tests
     cd "$ROOT"
     phase_done test
 else
