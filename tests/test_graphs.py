@@ -15,6 +15,7 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 import pydelaunay as pdl
+from cdt_helpers import run_isolated
 from conftest import edge_set, lowest_equal_index
 
 
@@ -242,6 +243,21 @@ def test_extreme_scales(rng: np.random.Generator) -> None:
         assert edge_set(pdl.relative_neighborhood_graph(pts * scale).edges) == edge_set(
             pdl.relative_neighborhood_graph(pts).edges
         )
+
+
+def test_a_tiny_extent_far_from_the_origin_is_not_scaled_to_infinity() -> None:
+    """Two points 1e-16 apart at y = 1e300 (the fuzz harness's find): scaled up by their
+    extent alone, they overflowed to infinity and the spanning tree never finished. In a
+    fresh interpreter, so that a hang fails the test instead of the run."""
+    result = run_isolated(
+        "import numpy as np\n"
+        "p = np.array([[1e-16, 1e300], [-2.2250738585072014e-308, 1e300]])\n"
+        "tree = pdl.euclidean_mst(p)\n"
+        "assert tree.edges.tolist() == [[0, 1]], tree.edges\n"
+        "assert tree.total_length == 1e-16, tree.total_length\n"
+        "assert pdl.gabriel_graph(p).edges.tolist() == [[0, 1]]\n"
+    )
+    assert result.returncode == 0, result.stderr[-2000:]
 
 
 # -- hypothesis ---------------------------------------------------------------------------------

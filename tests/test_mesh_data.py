@@ -624,6 +624,8 @@ def test_pickles_and_copies_keep_rows_markers_and_attributes(clone) -> None:
         ({"point_attributes": ["a"] * 6}, TypeError, "point_attributes must hold real"),
         ({"regions": [(0.5, 0.5)]}, ValueError, "regions rows must be"),
         ({"regions": [(0.5, np.inf, 1)]}, ValueError, "regions has a non-finite seed"),
+        ({"regions": [(0.5, 10**400, 1)]}, ValueError, "regions has a non-finite seed.*row 0"),
+        ({"regions": [(0.5, 0.5, 1, 10**400)]}, ValueError, "max_area that is not positive"),
         ({"regions": [(0.5, 0.5, 1, 0)]}, ValueError, "max_area that is not positive"),
         ({"regions": [(0.5, 0.5, "x")]}, TypeError, "regions must hold real numbers"),
     ],

@@ -1360,6 +1360,20 @@ void lloyd_smooth(ConstrainedTriangulation& ct, int iterations, const std::vecto
             // (A cell's mass can also come out infinite, and the move NaN: stays too.)
             const Point to = v->point() + move;
             if (!std::isfinite(to.x()) || !std::isfinite(to.y())) continue;
+            // A move that leaves the domain, or lands on a constrained edge, stays (frozen): CGAL's
+            // move is the centroid of the vertex's cell clipped by the constraints it sees, but
+            // a cell next to a sliver can put it across the boundary (a hypothesis polygon put
+            // a point outside its domain, where it made no triangle). The marks are the
+            // iteration's: no vertex has moved yet.
+            {
+                ConstrainedTriangulation::Locate_type lt;
+                int li;
+                const Face_handle at = ct.locate(to, lt, li, v->face());
+                if (lt == ConstrainedTriangulation::OUTSIDE_CONVEX_HULL ||
+                    lt == ConstrainedTriangulation::OUTSIDE_AFFINE_HULL || ct.is_infinite(at) ||
+                    !at->is_in_domain() || (lt == ConstrainedTriangulation::EDGE && at->is_constrained(li)))
+                    continue;
+            }
             const double size = move == CGAL::NULL_VECTOR ? 0.0 : min_sq_circumradius(ct, v);
             const double ratio = size > 0 ? move.squared_length() / size : 0.0;
             if (size == 0 || ratio < kSqFreeze) continue;  // frozen

@@ -191,8 +191,14 @@ def scale_factor(*boxes: Box | None) -> float:
     extent = float(np.max(0.5 * hi - 0.5 * lo))
     if extent == 0.0 or (2.0**-100 < extent < 2.0**100 and max(-lo.min(), hi.max()) < 2.0**150):
         return 1.0
-    # Bounded so that the factor itself stays finite for subnormal extents.
-    return math.ldexp(1.0, -min(max(math.frexp(extent)[1], -1020), 1020))
+    # Bounded so that the factor itself stays finite for subnormal extents, and so that the
+    # points stay finite: a tiny extent far from the origin (two points 1e-16 apart at y =
+    # 1e300) is scaled up only as far as its largest coordinate allows.
+    factor = math.ldexp(1.0, -min(max(math.frexp(extent)[1], -1020), 1020))
+    magnitude = float(max(-lo.min(), hi.max()))
+    if magnitude > 0 and factor > 1:
+        factor = min(factor, math.ldexp(1.0, min(max(1000 - math.frexp(magnitude)[1], 0), 1020)))
+    return factor
 
 
 def scaled(tri: Delaunay, *others: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:

@@ -455,6 +455,10 @@ def as_regions(x: Any, name: str = "regions") -> NDArray[np.float64]:
     Traceback (most recent call last):
         ...
     ValueError: regions has a max_area that is not positive (-2.0) at row 0
+    >>> as_regions([(10**400, 0, 1)])
+    Traceback (most recent call last):
+        ...
+    ValueError: regions has a non-finite seed or attribute at row 0
     """
     if x is None:
         return np.zeros((0, 4))
@@ -472,7 +476,10 @@ def as_regions(x: Any, name: str = "regions") -> NDArray[np.float64]:
                 continue
             if isinstance(v, bool) or not _is_real(v):
                 raise ArgumentTypeError(f"{name} must hold real numbers, got {v!r} at row {i}")
-            out[i, j] = float(v)
+            try:
+                out[i, j] = float(v)
+            except OverflowError:  # an int beyond the doubles: as a non-finite value
+                out[i, j] = np.inf
     finite = np.isfinite(out[:, :3])
     if not finite.all():
         row = _first_row(~finite)

@@ -583,6 +583,18 @@ def fuzz_polygon_batch(d: Draw) -> None:
         kwargs["on_intersection"] = d.pick(("split", "raise", 1))
     if d.bool():
         kwargs["conforming"] = d.pick((None, "delaunay", "gabriel", "no"))
+    # Per-polygon marks: plausible ones (a marker per vertex, one attribute column, a seed) or junk.
+    sizes = [len(np.asarray(p[0] if isinstance(p, tuple) else p).reshape(-1)) // 2 for p in polygons]
+    if d.bool():
+        kwargs["vertex_markers"] = d.pick(
+            ([np.arange(k) for k in sizes], [None] * len(sizes), [[1]], "m", [None] * (len(sizes) + 1))
+        )
+    if d.bool():
+        kwargs["point_attributes"] = d.pick(([d.floats(k, 1) for k in sizes], [np.nan], None))
+    if d.bool():
+        kwargs["regions"] = d.pick(
+            ([[[d.scalar(), d.scalar(), 1.0, d.positive()]] for _ in sizes], [[[0, 0, 1]]], [3])
+        )
     use_batch(d, pdl.triangulate_many_polygons(polygons, **kwargs))
 
 
@@ -621,6 +633,13 @@ def _valid_objects() -> dict[str, Any]:
             ),
             "PolygonBatch": pdl.triangulate_many_polygons(
                 [square, (square, [hole]), [[0, 0], [1, 0], [0, 1]]], max_area=1.0
+            ),
+            "MarkedPolygonBatch": pdl.triangulate_many_polygons(
+                [square, (square, [hole])],
+                max_area=1.0,
+                vertex_markers=[np.arange(4), np.arange(8)],
+                point_attributes=[rng.random((4, 1)), rng.random((8, 1))],
+                regions=[[[2, 2, 7.0, 0.5]], None],
             ),
         }
 
