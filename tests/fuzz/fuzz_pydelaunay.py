@@ -584,10 +584,18 @@ def fuzz_polygon_batch(d: Draw) -> None:
     if d.bool():
         kwargs["conforming"] = d.pick((None, "delaunay", "gabriel", "no"))
     # Per-polygon marks: plausible ones (a marker per vertex, one attribute column, a seed) or junk.
-    sizes = [len(np.asarray(p[0] if isinstance(p, tuple) else p).reshape(-1)) // 2 for p in polygons]
+    sizes = [
+        len(np.asarray(p[0] if isinstance(p, tuple) else p).reshape(-1)) // 2 for p in polygons
+    ]
     if d.bool():
         kwargs["vertex_markers"] = d.pick(
-            ([np.arange(k) for k in sizes], [None] * len(sizes), [[1]], "m", [None] * (len(sizes) + 1))
+            (
+                [np.arange(k) for k in sizes],
+                [None] * len(sizes),
+                [[1]],
+                "m",
+                [None] * (len(sizes) + 1),
+            )
         )
     if d.bool():
         kwargs["point_attributes"] = d.pick(([d.floats(k, 1) for k in sizes], [np.nan], None))
