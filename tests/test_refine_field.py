@@ -14,7 +14,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial import Delaunay
 
-from cdt_helpers import pslg, square
+from cdt_helpers import pslg, run_isolated, square
 from pydelaunay import _core
 from signal_helpers import INTERRUPTED, interrupted, signals_handled_during
 
@@ -405,3 +405,22 @@ def test_random_fields_are_met(n, seed, small, ratio, angle):
     assert_field_met(mesh, simplices, pts, tris, bounds)
     if angle:
         assert smallest_angle(mesh, simplices) >= angle - 1e-9
+
+
+def test_a_size_above_the_guarantee_stops_at_the_point_budget() -> None:
+    """refine(40, size=...) (the fuzz harness's find): the background mesh was refined at 40
+    degrees with no point budget, and never finished. It is refined at most at
+    GUARANTEED_MIN_ANGLE, under the call's max_points; the mesh stops at the budget."""
+    result = run_isolated(
+        "import warnings\n"
+        "import numpy as np\n"
+        "cdt = pdl.ConstrainedDelaunay(np.random.default_rng(0).random((10, 2)),"
+        " [[0, 1], [2, 3], [4, 5]])\n"
+        "with warnings.catch_warnings(record=True) as caught:\n"
+        "    warnings.simplefilter('always')\n"
+        "    mesh = cdt.refine(40.0, size=lambda xy: np.abs(xy[:, 0]) + 1e-3, max_points=210)\n"
+        "assert mesh.npoints <= 210 and not mesh.refinement_complete\n"
+        "assert abs(mesh.areas.sum() - cdt.areas.sum()) <= 1e-12 * cdt.areas.sum()\n"
+        "assert any('above 33' in str(w.message) for w in caught), caught\n"
+    )
+    assert result.returncode == 0, result.stderr[-2000:]

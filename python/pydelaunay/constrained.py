@@ -1022,8 +1022,13 @@ def _graded(
         unresolved = bounds < centroid / 2
         if ((areas <= _BACKGROUND_COARSENESS * centroid) & ~unresolved).all():
             break
+        # Under the final refinement's point budget, and at an angle refinement ends at: the
+        # background's points are not the mesh's (above the guarantee, or with no budget, a
+        # background refinement ran for ever).
         staged = _options(domain=options.domain.name, holes=options.holes)
-        _refinement(staged, options.min_angle, None, None)
+        _refinement(
+            staged, min(options.min_angle, GUARANTEED_MIN_ANGLE), None, None, 0, options.max_points
+        )
         wanted = np.where(unresolved, areas / 4, _BACKGROUND_COARSENESS * centroid)
         background = background._refined(staged, background._field(wanted, "size"), False, 4)
     mesh = start._refined(_options_copy(options), background._field(bounds, "size"), progress, 4)
