@@ -424,3 +424,23 @@ def test_a_size_above_the_guarantee_stops_at_the_point_budget() -> None:
         "assert any('above 33' in str(w.message) for w in caught), caught\n"
     )
     assert result.returncode == 0, result.stderr[-2000:]
+
+
+def test_a_graded_lattice_skips_its_slivers() -> None:
+    """A hull of ten random points under a size of |x| + 1e-3 at 20 degrees: the background
+    mesh's long slivers with small bounds had rows by the billion in the lattice, and the
+    refinement ran for minutes (the fuzz harness's find). Now the mesher fills them, and the
+    mesh is complete and within the sizes."""
+    result = run_isolated(
+        "import numpy as np\n"
+        "cdt = pdl.ConstrainedDelaunay(np.random.default_rng(0).random((10, 2)),"
+        " [[0, 1], [2, 3], [4, 5]])\n"
+        "size = lambda xy: np.abs(xy[:, 0]) + 1e-3\n"
+        "mesh = cdt.refine(20.0, size=size, max_points=210)\n"
+        "assert mesh.npoints <= 210\n"
+        "assert abs(mesh.areas.sum() - cdt.areas.sum()) <= 1e-12 * cdt.areas.sum()\n"
+        "if mesh.refinement_complete:\n"
+        "    c = mesh.points[mesh.simplices].mean(axis=1)\n"
+        "    assert (mesh.areas <= np.sqrt(3) / 4 * size(c) ** 2 * (1 + 1e-9)).all()\n"
+    )
+    assert result.returncode == 0, result.stderr[-2000:]

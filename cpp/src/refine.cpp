@@ -994,6 +994,12 @@ void ConstrainedCore::seed_lattice(const std::vector<LatticeTile>& tiles, const 
             const double far = std::max({std::abs(b.xmin), std::abs(b.xmax), std::abs(b.ymin),
                                          std::abs(b.ymax), std::abs(x0), std::abs(y0)});
             if (!(far + 0.25 * spacing > far)) continue;  // steps below the doubles' resolution
+            // A sliver of a tile (a long background triangle with a small bound) has rows by
+            // the billion and hardly a point in them: the mesher fills it instead (a hull of
+            // ten random points under a size of |x| + 1e-3 spent minutes here).
+            const double rows = (b.ymax - b.ymin) / (spacing * 0.8660254037844386) + 1;
+            const double expected = tile.area / (spacing * spacing * 0.8660254037844386);
+            if (rows > 64 * (expected + 1)) continue;
             const auto span = [&](double y, double& xl, double& xr) { tile.span(y, xl, xr); };
             lattice_rows(b, x0, y0, spacing, span, [&](double x, double y) {
                 if (poll && ++candidates % kLatticePerPoll == 0) poll();
