@@ -356,7 +356,9 @@ def refine(d: Draw, cdt: pdl.ConstrainedDelaunay) -> pdl.ConstrainedDelaunay:
     budget = d.pick((cdt.npoints + 50, cdt.npoints + 200, d.count(), cdt.npoints))
     # A valid budget of millions is honoured quickly now (a lattice fills it): gigabytes, not a
     # finding. Budgets that are no count still test the checks.
-    if isinstance(budget, int) and cdt.npoints + 10_000 < budget < 2**63:
+    # So is the default budget (None: 10 million) above the guarantee, where the mesher, not a
+    # lattice, fills it: minutes, not a finding.
+    if (isinstance(budget, int) and cdt.npoints + 10_000 < budget < 2**63) or budget is None:
         budget = cdt.npoints + 10_000
     kwargs["max_points"] = budget
     angle = d.pick((20.0, 0.0, 25.0, 33.0, 40.0, -5.0, np.nan, "20", d.scalar()))
