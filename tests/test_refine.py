@@ -364,14 +364,14 @@ def test_refine_a_sliver_with_a_tiny_angle(height: float) -> None:
 
 
 def test_the_meshers_assertions_are_compiled_in() -> None:
-    """A sliver 6e-162 high fails Refine_edges.h's n == zone.fh at 10 degrees, thrown as
+    """An obtuse sliver 1e-300 high fails Refine_edges.h's n == zone.fh at 10 degrees, thrown as
     CGAL's assertion (CGAL::Failure_exception) because refine.cpp compiles Mesh_2's assertions
     in (mesher_assertions.hpp): without them, the mesher would go on on a broken
     triangulation. Both the class and the batch report it. (The face base's own check,
     Face::index's v == V[2], in every build, is cpp/tests/test_core.cpp's.) With a point
     budget: without one, the sliver's angle is refused up front, as asking for too many points."""
     result = run_isolated(
-        "sliver = [[0.0, 0.0], [1.0, 0.0], [1.0, 5.95633307459549e-162]]\n"
+        "sliver = [[0.0, 0.0], [1.0, 0.0], [2.0, 1e-300]]\n"
         "cdt = pdl.triangulate_polygon(sliver)\n"
         "import warnings\n"
         "with warnings.catch_warnings(record=True) as caught:\n"

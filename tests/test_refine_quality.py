@@ -160,6 +160,29 @@ def test_convex_polygons_with_corners_of_60_degrees_or_more(
     assert_valid_cdt(mesh, points, segments, enclosed=True)
 
 
+@pytest.mark.parametrize("corner", [1e-9, 0.01, 0.1, 0.9])
+@pytest.mark.parametrize("min_angle", [20.0, 30.0, GUARANTEED_MIN_ANGLE])
+def test_a_corner_below_a_degree_ends_refinement_with_the_default_budget(
+    corner: float, min_angle: float
+) -> None:
+    """The isosceles wedge with an apex below one degree: the faces between the concentric
+    shells on its two sides keep the apex's angle whatever is done, and Miller, Pav and
+    Walkington's rule (Triangle's) leaves them unsplit. Refinement ends complete, without a
+    warning, with the default point budget and a few thousand points at most (splitting them
+    ran to any budget), and the mesh is a valid mesh of the wedge, with the apex's angle."""
+    t = math.radians(corner)
+    ring = np.array([[0.0, 0.0], [1.0, 0.0], [math.cos(t), math.sin(t)]])
+    cdt = pdl.triangulate_polygon(ring)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        mesh = cdt.refine(min_angle)
+    assert mesh.refinement_complete
+    assert mesh.npoints <= 5000
+    assert mesh.areas.sum() == pytest.approx(polygon_area(ring), rel=1e-9)
+    assert mesh.smallest_angle >= 0.999 * corner
+    assert_valid_cdt(mesh, ring, pslg([ring])[1], enclosed=True)
+
+
 @pytest.mark.parametrize("corner", [5.0, 10.0, 15.0])
 @pytest.mark.parametrize("max_area", [None, 2e-3])
 def test_a_sharp_corner_is_best_effort_and_the_rest_meets_the_bound(

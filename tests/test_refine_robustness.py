@@ -182,7 +182,6 @@ def strip(width: float, length: float = 1.0) -> list[list[float]]:
 @pytest.mark.parametrize(
     ("polygon", "named"),
     [
-        (wedge(1e-9), r"constrained edges meeting at an angle of 5.73e-08 degrees at \(0.0, 0.0\)"),
         (strip(1.0, 1e9), r"constrained edges 1 apart over a stretch of 1e\+09"),
         (
             [[0, 0], [4, 0], [4, 4], [-1e200, 4]],
@@ -195,6 +194,8 @@ def test_angles_that_ask_for_more_than_the_default_budget_are_refused_up_front(
 ) -> None:
     # Between constrained edges at an angle theta a mesh to min_angle needs about
     # 2 min_angle / theta points (radians), across a strip about 2.3 min_angle length / width.
+    # (Input corners below one degree take a few points per shell, where the doubles resolve
+    # the wedge's far end: this one's is 4 wide at 1e200, below their resolution.)
     cdt = pdl.triangulate_polygon(polygon)
     with pytest.raises(ValueError, match=f"min_angle=20.0 asks for about .* points.*{named}"):
         cdt.refine(20.0)
@@ -207,12 +208,14 @@ def test_angles_that_ask_for_more_than_the_default_budget_are_refused_up_front(
 @pytest.mark.parametrize("min_angle", [5.0, 20.0])
 @pytest.mark.parametrize(
     "polygon",
-    [wedge(1e-2), wedge(1e-4), strip(1e-2), strip(1e-4), strip(1e-3, 10.0)],
-    ids=["wedge 1e-2", "wedge 1e-4", "strip 1e-2", "strip 1e-4", "strip 1e-3 x 10"],
+    [wedge(2e-2), wedge(3e-2), strip(1e-2), strip(1e-4), strip(1e-3, 10.0)],
+    ids=["wedge 2e-2", "wedge 3e-2", "strip 1e-2", "strip 1e-4", "strip 1e-3 x 10"],
 )
 def test_the_estimate_of_what_angles_ask_for_is_no_more_than_the_mesh(
     polygon, min_angle: float
 ) -> None:
+    # (Wedges above one degree: below, Miller, Pav and Walkington's rule ends them in a few
+    # dozen points, as test_refine_quality.py's test_a_corner_below_a_degree_... tests.)
     # A lower bound, so that refusing by it never refuses a mesh the budget holds: before any
     # point is added, the progress reports' total is the estimate (on top of the input, 4 or 3
     # points and as many segments).

@@ -308,6 +308,9 @@ using Vertex_handle = ConstrainedTriangulation::Vertex_handle;
 // Triangle's documentation: "In practice, the algorithm often succeeds for minimum angles up
 // to 34 degrees".
 constexpr double kTriangleOrderMaxAngle = 34.0;
+// Input corners below this angle (one degree, in radians) get Miller, Pav and Walkington's rule
+// (Criteria::Is_bad::exempt).
+constexpr double kMpwMaxAngle = M_PI / 180;
 
 // CGAL's angle-and-edge-length criteria with area bounds on top: a triangle larger than
 // max_area, or than the area field's bound at its centroid, is as bad as one with too long an
@@ -318,10 +321,13 @@ class Criteria : public CGAL::Delaunay_mesh_size_criteria_2<ConstrainedTriangula
   public:
     // `unit`: the length the shells and the queues' classes count in (the domain's extent, so
     // that a domain scaled by any factor has the same mesh, up to rounding).
-    Criteria(double min_angle_degrees, double max_edge, double max_area, const AreaFieldIndex* field,
-             double unit)
+    // (`ct`'s vertices of indices below `input_points` are the input's.)
+    Criteria(ConstrainedTriangulation& ct, Index input_points, double min_angle_degrees, double max_edge,
+             double max_area, const AreaFieldIndex* field, double unit)
         : CGAL::Delaunay_mesh_criteria_2<ConstrainedTriangulation>(sine_squared(min_angle_degrees)),
           Base(sine_squared(min_angle_degrees), max_edge),
+          ct_(Is_bad::has_corner_for_the_rule(ct, input_points) ? &ct : nullptr),
+          input_points_(input_points),
           max_area_(max_area),
           field_(field),
           unit_(unit > 0 && std::isfinite(unit) ? unit : 1.0),
@@ -356,9 +362,11 @@ class Criteria : public CGAL::Delaunay_mesh_size_criteria_2<ConstrainedTriangula
 
     class Is_bad : public Base::Is_bad {
       public:
-        Is_bad(double b, double max_edge, double max_area, const AreaFieldIndex* field, bool shortest_first,
-               double unit, const Kernel& k)
+        Is_bad(ConstrainedTriangulation* ct, Index input_points, double b, double max_edge, double max_area,
+               const AreaFieldIndex* field, bool shortest_first, double unit, const Kernel& k)
             : Base::Is_bad(b, max_edge, k),
+              ct_(ct),
+              input_points_(input_points),
               max_area_(max_area > 0 ? max_area : HUGE_VAL),
               field_(field),
               edge_bound_underflows_(max_edge > 0 && max_edge * max_edge == 0),
@@ -379,18 +387,147 @@ class Criteria : public CGAL::Delaunay_mesh_size_criteria_2<ConstrainedTriangula
                 q.second = HUGE_VAL;
                 return CGAL::Mesh_2::IMPERATIVELY_BAD;
             }
-            if (max_area_ == HUGE_VAL && !field_) return badness;
+            if (max_area_ == HUGE_VAL && !field_) return exempt(f, badness);
             const double area = std::abs(CGAL::area(a, b, c));
             double bound = max_area_;
             if (field_ && area > 0)
                 bound = std::min(bound, field_->binding_bound(CGAL::centroid(a, b, c), area));
-            if (area <= bound) return badness;
+            if (area <= bound) return exempt(f, badness);
             q.second = std::max(q.second, area / bound);  // "size" above 1: split it first
             q.first = 1;
             return CGAL::Mesh_2::IMPERATIVELY_BAD;
         }
 
       private:
+        using Vertex_handle = ConstrainedTriangulation::Vertex_handle;
+
+        // Miller, Pav and Walkington's rule, as Triangle's testtriangle, at input angles below
+        // kMpwMaxAngle: a face bad by its angle alone is left unsplit where its shortest edge
+        // joins two points added on two input constraints that meet at an end at such an
+        // angle, at the same distance from it (to Triangle's 0.1%). The faces between the
+        // concentric shells that split the two constraints keep the corner's angle whatever is
+        // done: splitting them made ever more faces like them (a sliver of 1e-200 radians ran to
+        // any point budget, its steps ever slower). At larger input angles the mesher's
+        // clusters and shells end the refinement with the bound met on every face off the
+        // corner's vertex (corners of 5 to 15 degrees at 30, tested), where Triangle's rule
+        // leaves faces of 27 degrees unsplit further out: so the rule is kept for the corners
+        // that need it.
+        CGAL::Mesh_2::Face_badness exempt(const ConstrainedTriangulation::Face_handle& f,
+                                          CGAL::Mesh_2::Face_badness badness) const {
+            if (badness != CGAL::Mesh_2::BAD || ct_ == nullptr) return badness;
+            int shortest = 0;  // the edge opposite this corner
+            double least = HUGE_VAL;
+            for (int i = 0; i < 3; ++i) {
+                const double d =
+                    CGAL::squared_distance(f->vertex((i + 1) % 3)->point(), f->vertex((i + 2) % 3)->point());
+                if (d < least) least = d, shortest = i;
+            }
+            const Vertex_handle u = f->vertex((shortest + 1) % 3), w = f->vertex((shortest + 2) % 3);
+            // (Triangle's SEGMENTVERTEX: points added, not input points.)
+            if (is_input(u) || is_input(w)) return badness;
+            std::array<Vertex_handle, 4> along_u, along_w;
+            const std::size_t nu = constrained_neighbours(u, along_u);
+            if (nu == 0) return badness;
+            const std::size_t nw = constrained_neighbours(w, along_w);
+            for (std::size_t i = 0; i < nu; ++i)
+                for (std::size_t j = 0; j < nw; ++j)
+                    if (equidistant_from_lines(u, along_u[i], w, along_w[j]) &&
+                        joined(u, along_u[i], w, along_w[j]))
+                        return CGAL::Mesh_2::NOT_BAD;
+            return badness;
+        }
+        bool is_input(Vertex_handle v) const {
+            return v->info().index >= 0 && v->info().index < input_points_;
+        }
+
+      public:
+        // Whether two constraints meet at an input point below kMpwMaxAngle: where none do (most
+        // domains), the rule is not asked for at all (it took a seventh of the refinement).
+        static bool has_corner_for_the_rule(const ConstrainedTriangulation& ct, Index input_points) {
+            std::vector<Point> along;
+            for (auto v = ct.finite_vertices_begin(); v != ct.finite_vertices_end(); ++v) {
+                if (v->info().index < 0 || v->info().index >= input_points) continue;
+                along.clear();
+                auto g = ct.incident_faces(v), end = g;
+                if (g == nullptr) continue;
+                do {
+                    const int i = g->index(v);
+                    if (g->is_constrained(ConstrainedTriangulation::cw(i)))
+                        along.push_back(g->vertex(ConstrainedTriangulation::ccw(i))->point());
+                } while (++g != end);
+                for (std::size_t a = 0; a < along.size(); ++a)
+                    for (std::size_t b = a + 1; b < along.size(); ++b)
+                        if (angle(v->point(), along[a], along[b]) < kMpwMaxAngle) return true;
+            }
+            return false;
+        }
+
+      private:
+        // The other ends of v's constrained edges (at most out.size()). Each face around v is
+        // asked for its edge from v to its next vertex counter-clockwise: the faces' own
+        // flags, one per edge (an edge circulator took a tenth of the refinement).
+        std::size_t constrained_neighbours(Vertex_handle v, std::array<Vertex_handle, 4>& out) const {
+            std::size_t n = 0;
+            auto g = ct_->incident_faces(v), end = g;
+            if (g == nullptr) return 0;
+            do {
+                const int i = g->index(v);
+                if (g->is_constrained(ConstrainedTriangulation::cw(i)))
+                    out[n++] = g->vertex(ConstrainedTriangulation::ccw(i));
+            } while (n < out.size() && ++g != end);
+            return n;
+        }
+        // Whether the lines through u, x and through w, y meet at a point about as far from u as
+        // from w (in doubles: a cheap test before the hierarchy's).
+        static bool equidistant_from_lines(Vertex_handle u, Vertex_handle x, Vertex_handle w,
+                                           Vertex_handle y) {
+            const Point &p = u->point(), &q = w->point();
+            const double dx = x->point().x() - p.x(), dy = x->point().y() - p.y();
+            const double ex = y->point().x() - q.x(), ey = y->point().y() - q.y();
+            const double cross = dx * ey - dy * ex;
+            if (!(std::abs(cross) > 0)) return false;  // parallel (or not finite)
+            const double t = ((q.x() - p.x()) * ey - (q.y() - p.y()) * ex) / cross;
+            const double jx = p.x() + t * dx, jy = p.y() + t * dy;
+            const double du = (jx - p.x()) * (jx - p.x()) + (jy - p.y()) * (jy - p.y());
+            const double dw = (jx - q.x()) * (jx - q.x()) + (jy - q.y()) * (jy - q.y());
+            return du < kRoughlyEqual * dw && dw < kRoughlyEqual * du;
+        }
+        // Triangle's test proper: the input constraints through the pieces (u, x) and (w, y) are
+        // two, with an end in common, as far from u as from w.
+        bool joined(Vertex_handle u, Vertex_handle x, Vertex_handle w, Vertex_handle y) const {
+            if (!ct_->is_subconstraint(u, x) || !ct_->is_subconstraint(w, y)) return false;
+            for (auto c = ct_->contexts_begin(u, x), c_end = ct_->contexts_end(u, x); c != c_end; ++c)
+                for (auto d = ct_->contexts_begin(w, y), d_end = ct_->contexts_end(w, y); d != d_end; ++d) {
+                    const ConstrainedTriangulation::Constraint_id a = c->id(), b = d->id();
+                    if (a == b) continue;
+                    // (Their vertex iterators are not bidirectional: their lists' ends.)
+                    const Vertex_handle a_ends[] = {a.vl_ptr()->front().vertex(),
+                                                    a.vl_ptr()->back().vertex()};
+                    const Vertex_handle b_ends[] = {b.vl_ptr()->front().vertex(),
+                                                    b.vl_ptr()->back().vertex()};
+                    for (const Vertex_handle& join : a_ends) {
+                        if (join != b_ends[0] && join != b_ends[1]) continue;
+                        const double du = CGAL::squared_distance(join->point(), u->point());
+                        const double dw = CGAL::squared_distance(join->point(), w->point());
+                        if (du < kEqualShells * dw && dw < kEqualShells * du &&
+                            angle(join->point(), u->point(), w->point()) < kMpwMaxAngle)
+                            return true;
+                    }
+                }
+            return false;
+        }
+        // The angle at a between b and c, in radians.
+        static double angle(const Point& a, const Point& b, const Point& c) {
+            const double ux = b.x() - a.x(), uy = b.y() - a.y();
+            const double vx = c.x() - a.x(), vy = c.y() - a.y();
+            return std::atan2(std::abs(ux * vy - uy * vx), ux * vx + uy * vy);
+        }
+        // Triangle's 1.001 on squared distances; the lines' test a little looser.
+        static constexpr double kEqualShells = 1.001;
+        static constexpr double kRoughlyEqual = 1.01;
+
+        ConstrainedTriangulation* ct_;  // (CGAL's hierarchy lookups are not const)
+        Index input_points_;
         double max_area_;  // HUGE_VAL: none
         const AreaFieldIndex* field_;
         bool edge_bound_underflows_;
@@ -398,7 +535,7 @@ class Criteria : public CGAL::Delaunay_mesh_size_criteria_2<ConstrainedTriangula
         double unit_;
 
         // Triangle's queue of a squared length: its power of the square root of two. Within one
-        // queue, faces go first in, first out (the map keeps equal keys in insertion order):
+        // queue, faces go first in, first out (FacesBase's heap keeps them in insertion order):
         // faces of nearly equal sizes (a lattice's) are not ordered by their rounding errors,
         // which made a domain's mesh at 1e100 times the scale differ from its mesh at 1.
         static double length_class(double squared) {
@@ -409,7 +546,7 @@ class Criteria : public CGAL::Delaunay_mesh_size_criteria_2<ConstrainedTriangula
     };
 
     Is_bad is_bad_object() const {
-        return Is_bad(this->bound(), this->size_bound(), max_area_, field_,
+        return Is_bad(ct_, input_points_, this->bound(), this->size_bound(), max_area_, field_,
                       min_angle_ <= kTriangleOrderMaxAngle, unit_, Kernel());
     }
 
@@ -427,6 +564,8 @@ class Criteria : public CGAL::Delaunay_mesh_size_criteria_2<ConstrainedTriangula
         const double c = std::cos(degrees * M_PI / 180.0);
         return c < 1 ? 0.475 * std::sqrt((1 + c) / (1 - c)) : 0.0;
     }
+    ConstrainedTriangulation* ct_;
+    Index input_points_;
     double max_area_;
     const AreaFieldIndex* field_;
     double unit_, min_angle_, offcentre_;
@@ -547,7 +686,6 @@ class LensEdges
 
 using EdgesLevel =
     CGAL::Mesh_2::Refine_edges_with_clusters<ConstrainedTriangulation, DiametralLens, LensEdges>;
-using FacesLevel = CGAL::Mesh_2::Refine_faces<ConstrainedTriangulation, Criteria, EdgesLevel>;
 
 // The midpoint of a and b, also where a + b overflows (coordinates near the largest double):
 // CGAL's (a + b) / 2 is then infinite, and GMP raises SIGFPE on the predicates that take it.
@@ -608,6 +746,133 @@ auto CGAL::Mesh_2::Refine_faces_base<pydelaunay::ConstrainedTriangulation, pydel
 
 namespace pydelaunay {
 namespace {
+
+// CGAL's faces level keeps its bad faces in a Double_map keyed by the faces' vertex points
+// (so that its order does not depend on addresses): every insertion and erasure compares
+// points across a tree of faces scattered in memory, and on a polygon of 100,000 vertices
+// that map took half of the refinement's time. Here its order (the worst quality first, and
+// faces of equal quality first in, first out, which the map's hinted insertions did not quite
+// keep) comes from a binary heap in one vector, keyed by (quality, ticket): a face's ticket,
+// kept in its row field while the mesher runs (rows are numbered again when the arrays are
+// read), says which entry of the heap is its live one; erasing a face zeroes it, and entries
+// whose ticket no longer matches are skipped.
+class FacesBase : public CGAL::Mesh_2::Refine_faces_base<ConstrainedTriangulation, Criteria, EdgesLevel> {
+    using Base = CGAL::Mesh_2::Refine_faces_base<ConstrainedTriangulation, Criteria, EdgesLevel>;
+    using Tr = ConstrainedTriangulation;
+    using Face_handle = Tr::Face_handle;
+    using Vertex_handle = Tr::Vertex_handle;
+    using Quality = Criteria::Quality;
+    using Zone = CGAL::Triangulation_mesher_level_traits_2<Tr>::Zone;
+
+  public:
+    using Base::Base;
+
+    void scan_triangulation_impl() {
+        heap_.clear();
+        live_ = 0;
+        ticket_ = 0;
+        Tr& tr = this->triangulation_ref_impl();
+        for (auto f = tr.all_faces_begin(); f != tr.all_faces_end(); ++f) f->info().row = 0;
+        for (auto f = tr.finite_faces_begin(); f != tr.finite_faces_end(); ++f) {
+            if (!f->is_in_domain()) continue;
+            Quality q;
+            if (this->is_bad(f, q) != CGAL::Mesh_2::NOT_BAD) push(f, q);
+        }
+    }
+    bool no_longer_element_to_refine_impl() const {
+        purge();
+        return heap_.empty();
+    }
+    Face_handle get_next_element_impl() {
+        purge();
+        this->current_badness = this->is_bad(heap_.front().quality);
+        return heap_.front().face;
+    }
+    void pop_next_element_impl() {
+        purge();
+        remove_bad_face(heap_.front().face);
+        purge();
+    }
+    // As CGAL's: the conflict zone's faces leave the map (all of them: a face the zone reuses
+    // must not keep its ticket) and the domain until the insertion marks the new faces.
+    void before_insertion_impl(const Face_handle&, const pydelaunay::Point&, Zone& zone) {
+        for (const Face_handle& f : zone.faces) {
+            remove_bad_face(f);
+            f->set_in_domain(false);
+        }
+    }
+    void after_insertion_impl(const Vertex_handle& v) {
+        auto fc = this->triangulation_ref_impl().incident_faces(v), end = fc;
+        do fc->set_in_domain(true);
+        while (++fc != end);
+        compute_new_bad_faces(v);
+    }
+    void compute_new_bad_faces(Vertex_handle v) {
+        Tr& tr = this->triangulation_ref_impl();
+        auto fc = tr.incident_faces(v), end = fc;
+        do {
+            if (!tr.is_infinite(fc) && fc->is_in_domain()) {
+                Quality q;
+                if (this->is_bad(fc, q) != CGAL::Mesh_2::NOT_BAD) push(fc, q);
+            }
+        } while (++fc != end);
+    }
+    void remove_bad_face(Face_handle f) {
+        if (f->info().row <= 0) return;
+        f->info().row = 0;
+        --live_;
+    }
+
+  private:
+    struct Entry {
+        Quality quality;
+        Index ticket;
+        Face_handle face;
+    };
+    // Whether a comes after b in the queue (so the heap's top is the first): by Quality's <,
+    // then first in, first out.
+    static bool after(const Entry& a, const Entry& b) {
+        if (b.quality < a.quality) return true;
+        if (a.quality < b.quality) return false;
+        return a.ticket > b.ticket;
+    }
+    bool stale(const Entry& e) const { return e.face->info().row != e.ticket; }
+    void purge() const {
+        while (!heap_.empty() && stale(heap_.front())) {
+            std::pop_heap(heap_.begin(), heap_.end(), after);
+            heap_.pop_back();
+        }
+    }
+    // (As the map's insert: a face already in it keeps its entry.)
+    void push(Face_handle f, const Quality& q) {
+        if (f->info().row > 0) return;
+        if (ticket_ == std::numeric_limits<Index>::max()) renumber();
+        f->info().row = ++ticket_;
+        heap_.push_back({q, ticket_, f});
+        std::push_heap(heap_.begin(), heap_.end(), after);
+        ++live_;
+        if (heap_.size() > 2 * live_ + 4096) compact();
+    }
+    void compact() {
+        heap_.erase(std::remove_if(heap_.begin(), heap_.end(), [&](const Entry& e) { return stale(e); }),
+                    heap_.end());
+        std::make_heap(heap_.begin(), heap_.end(), after);
+    }
+    // Tickets 1, 2, ... again in the heap's order, where they would overflow.
+    void renumber() {
+        compact();
+        std::sort(heap_.begin(), heap_.end(), [](const Entry& a, const Entry& b) { return after(b, a); });
+        ticket_ = 0;
+        for (Entry& e : heap_) e.face->info().row = e.ticket = ++ticket_;
+        std::make_heap(heap_.begin(), heap_.end(), after);
+    }
+
+    mutable std::vector<Entry> heap_;
+    std::size_t live_ = 0;
+    Index ticket_ = 0;
+};
+
+using FacesLevel = CGAL::Mesh_2::Refine_faces<ConstrainedTriangulation, Criteria, EdgesLevel, FacesBase>;
 
 // Delaunay_mesher_2<ConstrainedTriangulation, Criteria>, put together from its levels as it
 // does (its init(true), is_refinement_done and try_one_step_refine_mesh), but with LensEdges
@@ -1101,7 +1366,8 @@ struct FeatureEstimate {
     std::string where;
 };
 
-FeatureEstimate feature_estimate(const ConstrainedTriangulation& ct, double min_angle, int k) {
+FeatureEstimate feature_estimate(const ConstrainedTriangulation& ct, Index input_points, double min_angle,
+                                 int k) {
     FeatureEstimate out;
     if (!(min_angle > 0) || ct.dimension() < 2) return out;
     const double sine = std::sin(std::min(min_angle, 90.0) * M_PI / 180);
@@ -1147,7 +1413,13 @@ FeatureEstimate feature_estimate(const ConstrainedTriangulation& ct, double min_
                          lb = CGAL::squared_distance(v->point(), b);
             const Point& end = la < lb ? a : b;
             const double width = std::sqrt(std::min(la, lb)) * std::sin(std::min(theta, M_PI / 2));
-            if (theta > 0 && theta < M_PI / 3 && width > resolution(end))
+            // Two input segments meeting below kMpwMaxAngle, at a gap the doubles resolve at
+            // both ends: the rule leaves the faces between their shells unsplit, and the wedge
+            // takes a few points per shell, not this term (a wedge of 1e-9 radians, 60 points).
+            const bool ruled = theta < kMpwMaxAngle && v->info().index >= 0 &&
+                               v->info().index < input_points &&
+                               width > std::max(resolution(v->point()), resolution(end));
+            if (theta > 0 && theta < M_PI / 3 && width > resolution(end) && !ruled)
                 add(sine / theta, [&] {
                     return "constrained edges meeting at an angle of " + short_repr(theta * 180 / M_PI) +
                            " degrees at " + at(v->point());
@@ -1451,7 +1723,7 @@ RefineResult ConstrainedCore::refine(const RefineParameters& p, const RefinePoll
         result.estimate_by_field = graded > result.estimated_points;
         result.estimated_points = std::max(result.estimated_points, graded);
     }
-    const FeatureEstimate features = feature_estimate(ct_, p.min_angle, k);
+    const FeatureEstimate features = feature_estimate(ct_, input_points_, p.min_angle, k);
     if (now + features.points > result.estimated_points) {
         result.estimated_points = now + features.points;
         result.estimate_reason = features.where;
@@ -1468,7 +1740,7 @@ RefineResult ConstrainedCore::refine(const RefineParameters& p, const RefinePoll
     std::function<void()> lattice_poll;
     if (poll) lattice_poll = [&] { poll(ct_.number_of_vertices(), estimate); };
     if (p.min_angle <= kLatticeMaxAngle) seed_lattice(tiles, field.get(), p.max_points, lattice_poll);
-    const Criteria criteria(p.min_angle, max_edge, max_area, field.get(),
+    const Criteria criteria(ct_, input_points_, p.min_angle, max_edge, max_area, field.get(),
                             std::max(box.xmax - box.xmin, box.ymax - box.ymin));
     Mesher mesher(ct_, criteria);
     mesher.init();

@@ -517,7 +517,10 @@ class ConstrainedDelaunay:
             diametral lenses, concentric shells); larger angles are attempted with a warning,
             and the point budget ``max_points`` bounds the work. The guarantee assumes input
             corners of at least 60°: near input corners sharper than the bound allows, the
-            mesh there is best effort (as Triangle's); elsewhere the bound holds.
+            mesh there is best effort (as Triangle's); elsewhere the bound holds. At input
+            corners below 1°, triangles between the corner's concentric shells keep its angle
+            unsplit (Miller, Pav and Walkington's rule, as Triangle's), so that such a corner
+            takes a few points per shell rather than any point budget.
         max_area, max_edge : float, optional
             Upper bounds on triangle area and edge length.
         triangle_max_area : array_like of float, shape (m,), optional
