@@ -641,12 +641,17 @@ def _valid_objects() -> dict[str, Any]:
             "DelaunayBatch": pdl.triangulate_many(
                 [rng.random((6, 2)), [[0.0, np.nan]], rng.random((3, 2))], errors="collect"
             ),
+            # (With a point budget, carried in their state: a damaged polygon, a needle 1e-16
+            # wide and 9e15 long, filled the default 10 million points, as refine() would.)
             "PolygonBatch": pdl.triangulate_many_polygons(
-                [square, (square, [hole]), [[0, 0], [1, 0], [0, 1]]], max_area=1.0
+                [square, (square, [hole]), [[0, 0], [1, 0], [0, 1]]],
+                max_area=1.0,
+                max_points=20_000,
             ),
             "MarkedPolygonBatch": pdl.triangulate_many_polygons(
                 [square, (square, [hole])],
                 max_area=1.0,
+                max_points=20_000,
                 vertex_markers=[np.arange(4), np.arange(8)],
                 point_attributes=[rng.random((4, 1)), rng.random((8, 1))],
                 regions=[[[2, 2, 7.0, 0.5]], None],
