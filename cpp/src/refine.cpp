@@ -1222,6 +1222,82 @@ std::vector<LatticeTile> lattice_tiles(const Box& domain, double spacing, const 
 // least half a spacing from its constrained edges, inserted in Hilbert order. Coarser where
 // max_points would not hold them all: most of the budget's points then go in as cheap lattice
 // points rather than one by one through the mesher's queue.
+// The points of lattice_rows(box, x0, y0, spacing) in the domain and at least half a spacing
+// from the constrained edges of the face they lie in, in the order lattice_rows visits them,
+// found face by face: each face's rows, and in each row the columns between its edges. A
+// point on an edge between two faces of the domain is kept once (in the face whose opposite
+// corner is the smaller point) and kept clear of both faces' constrained edges; a point on a
+// vertex is left out (it would add no point).
+void ConstrainedCore::lattice_in_domain_faces(const Box& box, double x0, double y0, double spacing,
+                                              const std::function<void()>& poll, std::size_t& candidates,
+                                              std::vector<double>& xy) {
+    const double row_height = spacing * std::sqrt(3.0) / 2, clearance = 0.25 * spacing * spacing;
+    const double far = std::max({std::abs(box.xmin), std::abs(box.xmax), std::abs(box.ymin),
+                                 std::abs(box.ymax), std::abs(x0), std::abs(y0)});
+    if (!(far + 0.25 * spacing > far)) return;  // steps below the doubles' resolution
+    const auto clear_of = [&](Face_handle f, const Point& p) {
+        for (int i = 0; i < 3; ++i)
+            if (f->is_constrained(i) && CGAL::squared_distance(p, ct_.segment(f, i)) < clearance)
+                return false;
+        return true;
+    };
+    std::vector<std::array<double, 2>> found;
+    for (auto f = ct_.finite_faces_begin(); f != ct_.finite_faces_end(); ++f) {
+        if (!f->is_in_domain()) continue;
+        const Point* corner[] = {&f->vertex(0)->point(), &f->vertex(1)->point(), &f->vertex(2)->point()};
+        const double ylo = std::max(box.ymin, std::min({corner[0]->y(), corner[1]->y(), corner[2]->y()}));
+        const double yhi = std::min(box.ymax, std::max({corner[0]->y(), corner[1]->y(), corner[2]->y()}));
+        if (!(ylo <= yhi)) continue;
+        const double slack = 1e-9 * (box.xmax - box.xmin);
+        for (double row = std::max(0.0, std::floor((ylo - y0) / row_height - 0.5));; ++row) {
+            const double y = y0 + (row + 0.5) * row_height;
+            if (!(y <= yhi) || !(y < box.ymax)) break;
+            if (y < ylo || y < box.ymin) continue;
+            if (poll && ++candidates % kLatticePerPoll == 0) poll();  // (a sliver's rows, pointless)
+            double lo = HUGE_VAL, hi = -HUGE_VAL;
+            for (int i = 0; i < 3; ++i) {
+                const Point &p = *corner[i], &q = *corner[(i + 1) % 3];
+                if (!(std::min(p.y(), q.y()) <= y && y <= std::max(p.y(), q.y()))) continue;
+                if (p.y() == q.y()) {
+                    lo = std::min({lo, p.x(), q.x()}), hi = std::max({hi, p.x(), q.x()});
+                    continue;
+                }
+                const double x = p.x() + (y - p.y()) * (q.x() - p.x()) / (q.y() - p.y());
+                lo = std::min(lo, x), hi = std::max(hi, x);
+            }
+            const double xl = std::max(box.xmin, lo - slack), xr = std::min(box.xmax, hi + slack);
+            if (!(xl <= xr)) continue;
+            const double shift = (std::fmod(row, 2.0) == 1 ? 0.5 : 0.0) + 0.25;
+            for (double column = std::max(0.0, std::floor((xl - x0) / spacing - shift));; ++column) {
+                const double x = x0 + (column + shift) * spacing;
+                if (!(x <= xr)) break;
+                if (!(x >= xl && x >= box.xmin && x < box.xmax)) continue;
+                if (poll && ++candidates % kLatticePerPoll == 0) poll();
+                const Point p(x, y);
+                int on = -1, zeros = 0;
+                bool outside = false;
+                for (int i = 0; i < 3 && !outside; ++i) {
+                    const CGAL::Orientation o =
+                        CGAL::orientation(*corner[(i + 1) % 3], *corner[(i + 2) % 3], p);
+                    if (o == CGAL::RIGHT_TURN) outside = true;
+                    if (o == CGAL::COLLINEAR) on = i, ++zeros;
+                }
+                if (outside || zeros > 1) continue;  // not in f, or on a vertex
+                if (!clear_of(f, p)) continue;
+                if (on >= 0) {  // on the edge opposite corner `on`: f's, or its neighbour's
+                    const Face_handle g = f->neighbor(on);
+                    if (ct_.is_infinite(g) || !g->is_in_domain() || !clear_of(g, p)) continue;
+                    if (!(*corner[on] < g->vertex(ct_.mirror_index(f, on))->point())) continue;
+                }
+                found.push_back({y, x});
+            }
+        }
+    }
+    std::sort(found.begin(), found.end());  // lattice_rows' order: by row, then column
+    xy.reserve(2 * found.size());
+    for (const auto& [y, x] : found) xy.push_back(x), xy.push_back(y);
+}
+
 void ConstrainedCore::seed_lattice(const std::vector<LatticeTile>& tiles, const AreaFieldIndex* field,
                                    std::size_t max_points, const std::function<void()>& poll) {
     const double room = static_cast<double>(max_points) - static_cast<double>(ct_.number_of_vertices());
@@ -1243,9 +1319,22 @@ void ConstrainedCore::seed_lattice(const std::vector<LatticeTile>& tiles, const 
     };
     std::vector<double> xy;
     std::size_t candidates = 0;
+    // One tile of one spacing (a uniform bound: the common case): its points are found face by
+    // face of the domain, rather than each located in a triangulation whose faces may be
+    // slivers across the whole domain (a polygon's, before any point is inside it: locating
+    // the lattice's points in a 100k-vertex polygon's took over half its refinement).
+    const bool by_faces = tiles.size() == 1 && !tiles[0].triangle && !field;
     for (int pass = 0; pass < 4; ++pass) {
         xy.clear();
         Face_handle hint;
+        if (by_faces) {
+            lattice_in_domain_faces(tiles[0].box, x0, y0, tiles[0].spacing * thinning, poll, candidates, xy);
+            const double kept = static_cast<double>(xy.size() / 2);
+            if (kept <= room) break;
+            thinning *= std::sqrt(kept / (0.95 * room));
+            xy.clear();
+            continue;
+        }
         for (const LatticeTile& tile : tiles) {
             const double spacing = spacing_of(tile), clearance = 0.25 * spacing * spacing;
             std::array<double, 3> margin{};

@@ -206,6 +206,7 @@ struct RefineResult {
 };
 
 class AreaFieldIndex;
+struct Box;
 struct LatticeTile;
 
 // An input segment by its end points (vertex indices, lower first) and the source it reports;
@@ -302,6 +303,9 @@ class ConstrainedCore {
     // bound, and one per field triangle at the spacing of its bound).
     void seed_lattice(const std::vector<LatticeTile>& tiles, const AreaFieldIndex* field,
                       std::size_t max_points, const std::function<void()>& poll);
+    void lattice_in_domain_faces(const Box& box, double x0, double y0, double spacing,
+                                 const std::function<void()>& poll, std::size_t& candidates,
+                                 std::vector<double>& xy);
     void constrain_hull();
     bool valid_unlocked() const;  // CGAL's check (structure, counter-clockwise faces), finite points
     // A point inside each region of the domain (poll: as refine's).
