@@ -503,15 +503,36 @@ def test_a_tampered_batch_row_is_named_with_its_set(kind, field, damage, message
     assert found is not None and offsets[k] <= int(found.group(1)) < offsets[k + 1]
 
 
+@pytest.mark.parametrize("kind", ["DelaunayBatch", "PolygonBatch"])
+def test_a_batch_state_whose_triangles_do_not_turn_left_is_refused(kind: str) -> None:
+    """A state whose points were moved so that triangles collapse (the fuzz harness's find:
+    six points at the origin, five triangles on them, and the Voronoi diagram of that set
+    divided by their zero area) or flip: the first such triangle is named with its set."""
+    batch = delaunay_batch() if kind == "DelaunayBatch" else polygon_batch()
+    state = batch.__getstate__()
+    offsets = state["point_offsets"]
+    k = int(np.argmax(np.diff(state["simplex_offsets"])))
+    for moved in (np.zeros(2), None):
+        points = np.array(state["points"])
+        if moved is None:
+            points[offsets[k] : offsets[k + 1], 0] *= -1  # mirrored: every triangle clockwise
+        else:
+            points[offsets[k] : offsets[k + 1]] = moved
+        fresh = object.__new__(type(batch))
+        with pytest.raises(ValueError, match=rf"not counter-clockwise .* at row (\d+) \(set {k}\)"):
+            fresh.__setstate__({**state, "points": points})
+
+
 def test_a_polygon_batch_whose_points_were_moved_is_refused_when_its_pieces_are_asked_for() -> None:
     """Points moved in the state (the fuzz harness's find): the triangles still index the right
     rows, but the input no longer triangulates to them, and the pieces rebuilt from the input
-    indexed points beyond the mesh's (IndexError in plot)."""
+    indexed points beyond the mesh's (IndexError in plot). Moved by a scaling and a shift, so
+    that every triangle still turns counter-clockwise (random points are refused at once)."""
     square = [[0, 0], [4, 0], [4, 4], [0, 4]]
     hole = [[1, 1], [1, 3], [3, 3], [3, 1]]
     batch = pdl.triangulate_many_polygons([(square, [hole]), square], max_area=1.0)
     state = batch.__getstate__()
-    state["points"] = np.random.default_rng(0).random(state["points"].shape)
+    state["points"] = 2.0 * state["points"] + [10.0, 0.0]
     fresh = object.__new__(type(batch))
     fresh.__setstate__(state)
     with pytest.raises(ValueError, match="not the triangulation of its input"):

@@ -381,6 +381,8 @@ def test_spike_is_dropped() -> None:
         ((1, 0, 0, 1), "clip must have xmin < xmax and ymin < ymax"),
         ((0, 1, 1, 1), "clip must have xmin < xmax and ymin < ymax"),
         ((0, 0, np.nan, 1), "clip has a non-finite bound"),
+        ((-np.inf, 0, 0, 1), "clip has a non-finite bound"),
+        ((0, 0, 1, np.inf), "clip has a non-finite bound"),
         (
             [[0, 0], [1, 0], [np.nan, 1]],
             "clip is not a valid polygon: exterior has a non-finite coordinate (nan) at row 2",

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "pydelaunay/delaunay.hpp"
+#include "pydelaunay/kernel.hpp"
 #include "pydelaunay/ragged.hpp"
 
 namespace pydelaunay {
@@ -46,6 +47,14 @@ inline bool pairs_up(const Index* simplices, const Index* neighbors, Offset firs
     return (match != 3) & (back[j] == local) & (t[next[j]] == s[prev[i]]) & (t[prev[j]] == s[next[i]]);
 }
 
+// Whether the triangle's corners (rows of xy) are counter-clockwise, exactly: as a
+// triangulation's faces are (a triangle of one point three times, or of collinear points, has
+// no circumcentre, and the Voronoi diagram built on it divides by its zero area).
+bool turns_left(const double* xy, const Index* s) {
+    const auto at = [xy](Index v) { return Point(xy[2 * v], xy[2 * v + 1]); };
+    return CGAL::orientation(at(s[0]), at(s[1]), at(s[2])) == CGAL::LEFT_TURN;
+}
+
 // Every check at once, set by set: whether the batch's triangles are good. (Split over two
 // threads it measured no faster on the 2-core machine.)
 bool triangles_are_good(const RaggedSets& sets, const Index* simplices, const Offset* simplex_offsets,
@@ -67,6 +76,8 @@ bool triangles_are_good(const RaggedSets& sets, const Index* simplices, const Of
         for (Offset r = first; r < first + rows; ++r)
             for (int i = 0; i < 3; ++i)
                 good &= (neighbors[3 * r + i] < 0) || pairs_up(simplices, neighbors, first, r, i);
+        if (!sets.skipped(k))
+            for (Offset r = first; r < first + rows && good; ++r) good &= turns_left(sets.set(k), simplices + 3 * r);
     }
     return good;
 }
@@ -113,6 +124,11 @@ void check_batch_triangles(const RaggedSets& sets, const Index* simplices, const
             if (neighbors[3 * r + i] >= 0 && !pairs_up(simplices, neighbors, simplex_offsets[k], r, i))
                 bad_row("neighbors does not match simplices", r, k,
                         ": the triangle across an edge must share it and have this one across it");
+    });
+    each_row([&](std::size_t k, Offset r) {
+        if (!sets.skipped(k) && !turns_left(sets.set(k), simplices + 3 * r))
+            bad_row("simplices has a triangle that is not counter-clockwise (" + row_values(simplices + 3 * r) + ")",
+                    r, k, ": its corners are collinear, coincide or turn clockwise");
     });
     throw std::logic_error("check_batch_triangles: a check failed and none names a row");
 }

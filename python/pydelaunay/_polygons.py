@@ -32,7 +32,7 @@ def box_ring(polygon: Any) -> NDArray[np.float64] | None:
     if raw.shape != (4,) or raw.dtype.kind not in "iuf":
         return None
     xmin, ymin, xmax, ymax = raw.astype(np.float64).tolist()
-    if not (xmin < xmax and ymin < ymax):  # NaN too
+    if not (xmin < xmax and ymin < ymax and np.isfinite(raw.astype(np.float64)).all()):
         raise ValueError(
             f"a box must have xmin < xmax and ymin < ymax (finite), got {raw.tolist()}"
         )

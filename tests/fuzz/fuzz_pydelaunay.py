@@ -396,7 +396,9 @@ def use_voronoi(d: Draw, vor: pdl.Voronoi) -> None:
     ):
         getattr(vor, name)
     if d.bool():
-        use_cells(d, vor.cells(d.within()))
+        within = d.within()
+        note("cells", within)
+        use_cells(d, vor.cells(within))
     elif d.bool():
         plot(d, vor)
 
@@ -507,7 +509,10 @@ def fuzz_polygon(d: Draw) -> None:
 
 
 def fuzz_voronoi(d: Draw) -> None:
-    use_voronoi(d, pdl.Voronoi(d.points() if d.bool() else pdl.Delaunay(d.points())))
+    of_points = d.bool()
+    points = d.points()
+    note("voronoi", points, of_points)
+    use_voronoi(d, pdl.Voronoi(points if of_points else pdl.Delaunay(points)))
 
 
 def fuzz_graphs(d: Draw) -> None:
@@ -585,6 +590,12 @@ def fuzz_polygon_batch(d: Draw) -> None:
         kwargs["on_intersection"] = d.pick(("split", "raise", 1))
     if d.bool():
         kwargs["conforming"] = d.pick((None, "delaunay", "gabriel", "no"))
+    # As in refine(): the default budget (10 million points) is filled by the mesher, not a
+    # lattice, on a polygon that no budget satisfies (a strip 0.75 wide and 1e300 long, whose
+    # width is under 16 ulps of its base, so the estimate does not refuse it): minutes, not a
+    # finding. Budgets that are no count still test the checks.
+    budget = d.pick((None, 200, d.count(), -1, "1"))
+    kwargs["max_points"] = 20_000 if budget is None or (isinstance(budget, int) and budget > 20_000) else budget
     # Per-polygon marks: plausible ones (a marker per vertex, one attribute column, a seed) or junk.
     sizes = [
         len(np.asarray(p[0] if isinstance(p, tuple) else p).reshape(-1)) // 2 for p in polygons
@@ -605,6 +616,7 @@ def fuzz_polygon_batch(d: Draw) -> None:
         kwargs["regions"] = d.pick(
             ([[[d.scalar(), d.scalar(), 1.0, d.positive()]] for _ in sizes], [[[0, 0, 1]]], [3])
         )
+    note("triangulate_many_polygons", polygons, kwargs)
     use_batch(d, pdl.triangulate_many_polygons(polygons, **kwargs))
 
 
