@@ -458,6 +458,22 @@ def test_the_core_pass_agrees_with_the_reference_on_a_refined_polygon_with_a_hol
         check_against_reference(cdt.refine(max_area=0.05, max_points=5_000))
 
 
+@pytest.mark.parametrize("spokes", [33, 400])
+def test_the_core_pass_agrees_with_the_reference_at_a_vertex_of_many_triangles(spokes) -> None:
+    """A hub: every triangle of a ring around one point has a side at it, more than the
+    core pairs by scanning (32): those sides are sorted instead. The linked lists this replaced
+    took time quadratic in the hub's degree."""
+    t = np.linspace(0, 2 * np.pi, spokes, endpoint=False)
+    points = np.vstack([[0.0, 0.0], np.column_stack([np.cos(t), np.sin(t)])])
+    ring = np.arange(1, spokes + 1)
+    segments = np.column_stack([ring, np.roll(ring, -1)])
+    cdt = pdl.ConstrainedDelaunay(
+        points, np.vstack([segments, [[0, 1]]]), segment_markers=np.arange(spokes + 1) % 3
+    )
+    assert cdt.nsimplex == spokes and np.all(np.sum(cdt.simplices == 0, axis=1) == 1)
+    check_against_reference(cdt)
+
+
 def test_the_core_pass_agrees_with_the_reference_on_a_batch_polygon() -> None:
     polygons = [L_OUTER, (L_OUTER, [L_HOLE]), regular_polygon(7)]
     batch = pdl.triangulate_many_polygons(polygons, max_area=0.02, ring_markers=[[3], [4, 9], [2]])

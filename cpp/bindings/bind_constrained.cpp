@@ -43,18 +43,29 @@ py::array_t<Index> find_simplex(const CdtQueries& self, const PointArray& xi) {
     return to_numpy(std::move(out), {static_cast<py::ssize_t>(n)});
 }
 
-// values: (points, a) per point of the triangulation, in its point rows.
-py::array_t<double> interpolate(const CdtQueries& self, const PointArray& xi, const PointArray& values) {
+// values: (points, a) per point of the triangulation, in its point rows. The queries are the
+// `rows` of xi, and their values are written into those rows of out (of xi's length and
+// values' width): no copies of the picked points and values. Returns out.
+py::array_t<double> interpolate_rows(const CdtQueries& self, const PointArray& xi, const PointArray& values,
+                                     const IndexArray& rows, py::array_t<double, py::array::c_style> out) {
     require_points(xi, "xi");
     if (values.ndim() != 2) throw std::invalid_argument("values must have shape (n, a)");
     const auto n = static_cast<std::size_t>(xi.shape(0)), width = static_cast<std::size_t>(values.shape(1));
-    std::vector<double> out(n * width);
+    if (rows.ndim() != 1) throw std::invalid_argument("rows must have shape (k,)");
+    if (out.ndim() != 2 || static_cast<std::size_t>(out.shape(0)) != n ||
+        static_cast<std::size_t>(out.shape(1)) != width || !out.writeable())
+        throw std::invalid_argument("out must be a writeable array of shape (len(xi), values.shape[1])");
+    const auto k = static_cast<std::size_t>(rows.shape(0));
+    for (std::size_t r = 0; r < k; ++r)
+        if (rows.data()[r] < 0 || static_cast<std::size_t>(rows.data()[r]) >= n)
+            throw std::invalid_argument("rows: index out of range in row " + std::to_string(r));
+    double* into = out.mutable_data();
     {
         py::gil_scoped_release release;
-        self.interpolate(xi.data(), n, values.data(), static_cast<std::size_t>(values.shape(0)), width,
-                         out.data());
+        self.interpolate(xi.data(), k, values.data(), static_cast<std::size_t>(values.shape(0)), width, into,
+                         rows.data());
     }
-    return to_numpy(std::move(out), {static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(width)});
+    return out;
 }
 
 // The area field from numpy arrays, checked: the Python layer validates first, and this keeps
@@ -179,7 +190,8 @@ void bind_constrained(py::module_& m) {
         .def("constraint_pieces",
              [](const CdtQueries& self) { return without_gil([&] { return self.constraint_pieces(); }); })
         .def("find_simplex", &find_simplex, py::arg("xi").noconvert())
-        .def("interpolate", &interpolate, py::arg("xi").noconvert(), py::arg("values").noconvert());
+        .def("interpolate", &interpolate_rows, py::arg("xi").noconvert(), py::arg("values").noconvert(),
+             py::arg("rows").noconvert(), py::arg("out").noconvert());
     bind_results(m);
     m.def("triangulate_constrained", &triangulate, py::arg("points").noconvert(),
           py::arg("segments").noconvert(), py::arg("options"), py::arg("sources").noconvert() = py::none(),

@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "pydelaunay/insertion.hpp"
+#include "pydelaunay/parallel.hpp"
 #include "pydelaunay/snap_rounding.hpp"
 #include "pydelaunay/spatial_sort.hpp"
 
@@ -687,26 +688,28 @@ void ConstrainedCore::find_simplex(const double* xy, std::size_t n, Index* out) 
 }
 
 void ConstrainedCore::interpolate(const double* xy, std::size_t n, const double* values, std::size_t rows,
-                                  std::size_t width, double* out) const {
+                                  std::size_t width, double* out, const Index* pick) const {
     std::shared_lock lock(mutex_);
     if (rows < static_cast<std::size_t>(next_index_))
         throw std::invalid_argument("values must have a row per point of the triangulation (" +
                                     std::to_string(next_index_) + "), got " + std::to_string(rows));
+    // Query k is point (and out row) pick[k], or k.
+    const auto query = [pick](std::size_t k) { return pick ? static_cast<std::size_t>(pick[k]) : k; };
     const Cdt& tr = tri();
     if (tr.dimension() < 2) {  // no triangles: nothing to interpolate in
-        std::fill(out, out + n * width, std::numeric_limits<double>::quiet_NaN());
+        for (std::size_t k = 0; k < n; ++k)
+            std::fill_n(out + width * query(k), width, std::numeric_limits<double>::quiet_NaN());
         return;
     }
     const auto value = [&](Vertex_handle v, std::size_t c) {
         return values[width * static_cast<std::size_t>(v->info().index) + c];
     };
-    Face_handle hint;
-    for_each_query(xy, n, [&](std::size_t k) {
+    const auto at = [&](std::size_t q, Face_handle& hint) {
         CT::Locate_type lt;
         int li;
-        const Point p = point_at(xy, k);
+        const Point p = point_at(xy, q);
         const Face_handle f = tr.locate(p, lt, li, hint);
-        double* row = out + width * k;
+        double* row = out + width * q;
         if (tr.is_infinite(f)) {  // beyond the hull (a hull split point rounded outwards)
             const int i = f->index(tr.infinite_vertex());
             const Vertex_handle a = f->vertex(Cdt::ccw(i)), b = f->vertex(Cdt::cw(i));
@@ -726,7 +729,29 @@ void ConstrainedCore::interpolate(const double* xy, std::size_t n, const double*
         for (std::size_t col = 0; col < width; ++col)
             row[col] =
                 wa * value(f->vertex(0), col) + wb * value(f->vertex(1), col) + wc * value(f->vertex(2), col);
-    });
+    };
+    // In Hilbert order where the walks are long enough for it to pay (a refined square's points
+    // in its two input triangles: not), on every core.
+    constexpr std::size_t kSortFromFaces = 256, kSortFromQueries = 64, kPerSlice = 1 << 14;
+    std::vector<std::uint32_t> order;
+    if (n >= kSortFromQueries && tr.number_of_faces() >= kSortFromFaces) {
+        if (pick) {
+            std::vector<double> picked(2 * n);
+            for (std::size_t k = 0; k < n; ++k)
+                picked[2 * k] = xy[2 * query(k)], picked[2 * k + 1] = xy[2 * query(k) + 1];
+            order = hilbert_order(picked.data(), n);
+        } else {
+            order = hilbert_order(xy, n);
+        }
+    }
+    Watch watch;
+    parallel_for(
+        n, kPerSlice, worker_count(0),
+        [&](std::size_t, std::size_t begin, std::size_t end) {
+            Face_handle hint;
+            for (std::size_t k = begin; k < end; ++k) at(query(order.empty() ? k : order[k]), hint);
+        },
+        watch);
 }
 
 }  // namespace pydelaunay

@@ -171,8 +171,8 @@ void CdtQueries::find_simplex(const double* xy, std::size_t n, Index* out) const
 }
 
 void CdtQueries::interpolate(const double* xy, std::size_t n, const double* values, std::size_t rows,
-                             std::size_t width, double* out) const {
-    core_->interpolate(xy, n, values, rows, width, out);
+                             std::size_t width, double* out, const Index* pick) const {
+    core_->interpolate(xy, n, values, rows, width, out, pick);
 }
 
 }  // namespace pydelaunay

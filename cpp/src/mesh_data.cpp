@@ -4,6 +4,10 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
+
+#include "pydelaunay/parallel.hpp"
 
 namespace pydelaunay {
 namespace {
@@ -12,6 +16,8 @@ constexpr Index kNone = std::numeric_limits<Index>::max();  // "no source yet" f
 
 // PointKind (python/pydelaunay/mesh_data.py).
 enum Kind : std::int8_t { INPUT = 0, CROSSING = 1, SEGMENT = 2, INTERIOR = 3, HULL = 4 };
+
+constexpr int kNext[3] = {1, 2, 0}, kPrev[3] = {2, 0, 1};  // (i + 1) % 3, (i + 2) % 3
 
 // The ends of side i of triangle t (opposite corner i), counter-clockwise.
 inline Index first_end(const Index* s, std::size_t t, int i) { return s[3 * t + (i + 1) % 3]; }
@@ -26,43 +32,100 @@ void check_range(const Index* values, std::size_t count, std::size_t width, Inde
 }
 
 // Every edge once, numbered in the order of the side that owns it (the first met in row order:
-// the lower row's), with both its sides (edge_sides) and its piece's source. Each edge is
-// listed at its lower end (next: the list's links); the lists stay short (a vertex's degree),
-// and with rows and points both in CGAL's order, which is local, they mostly stay in cache.
+// the lower row's), with both its sides (edge_sides) and its piece's source. The sides are
+// bucketed by their edge's lower end (a counting sort, in side order within a bucket), a side
+// pairs with the first later side in its bucket that has the same upper end and no pair yet (a
+// third side of one edge, which no triangulation has, starts an edge of its own), and the
+// edges are numbered in side order. Each pass is split over the cores: slices of the sides,
+// or of the vertices for the pairing.
 void number_edges(const MeshDataInput& in, MeshData& out) {
     const Index* s = in.simplices;
-    std::vector<Index> head(in.points, -1), next;
-    const std::size_t most = 3 * in.triangles / 2 + 3;  // E <= 3m / 2 + the boundary's half
-    out.edges.reserve(2 * most);
-    out.edge_sides.reserve(2 * most);
-    next.reserve(most);
-    const auto find = [&](Index lo, Index hi, bool waiting) {
-        Index e = head[lo];
-        while (e >= 0 && !(out.edges[2 * e + 1] == hi && (!waiting || out.edge_sides[2 * e + 1] < 0)))
-            e = next[e];
-        return e;
+    const std::size_t sides = 3 * in.triangles, n = in.points;
+    const auto ends = [s](std::size_t k) {
+        const std::size_t t = k / 3 * 3;
+        const Index a = s[t + kNext[k % 3]], b = s[t + kPrev[k % 3]];
+        return std::pair{std::min(a, b), std::max(a, b)};
     };
-    for (std::size_t t = 0; t < in.triangles; ++t)
-        for (int i = 0; i < 3; ++i) {
-            const Index a = first_end(s, t, i), b = second_end(s, t, i);
-            const Index lo = std::min(a, b), hi = std::max(a, b), side = static_cast<Index>(3 * t + i);
-            const Index e = find(lo, hi, true);
-            if (e >= 0) {
-                out.edge_sides[2 * e + 1] = side;
-                continue;
-            }
-            out.edges.push_back(lo);
-            out.edges.push_back(hi);
-            out.edge_sides.push_back(side);
-            out.edge_sides.push_back(-1);
-            next.push_back(head[lo]);
-            head[lo] = static_cast<Index>(next.size() - 1);
+    constexpr std::size_t kPerSlice = 1 << 16;
+    const unsigned slices =
+        static_cast<unsigned>(std::clamp<std::size_t>(sides / kPerSlice, 1, worker_count(0)));
+    const auto each_slice = [&](std::size_t items, auto work) {
+        parallel_for(items, kPerSlice, slices, work);
+    };
+    // Per slice, the sides at each lower end; then each slice's first place in each bucket.
+    std::vector<std::vector<Index>> place(slices, std::vector<Index>(n));
+    each_slice(sides, [&](std::size_t t, std::size_t begin, std::size_t end) {
+        for (std::size_t k = begin; k < end; ++k) ++place[t][ends(k).first];
+    });
+    std::vector<Index> start(n + 1);
+    Index at = 0;
+    for (std::size_t v = 0; v < n; ++v) {
+        start[v] = at;
+        for (unsigned t = 0; t < slices; ++t) std::swap(at, place[t][v]), at += place[t][v];
+    }
+    start[n] = at;
+    struct Side {
+        Index upper, side;
+    };
+    std::vector<Side> bucket(sides);
+    each_slice(sides, [&](std::size_t t, std::size_t begin, std::size_t end) {
+        for (std::size_t k = begin; k < end; ++k) {
+            const auto [lo, hi] = ends(k);
+            bucket[place[t][lo]++] = {hi, static_cast<Index>(k)};
         }
-    // The pieces' edges (a piece outside the domain has none).
-    out.edge_source.assign(next.size(), kNoIndex);
+    });
+    place.clear();
+    std::vector<Index> partner(sides, -1);
+    parallel_for(n, kPerSlice / 4, slices, [&](std::size_t, std::size_t begin, std::size_t end) {
+        for (std::size_t v = begin; v < end; ++v) {
+            Side *first = bucket.data() + start[v], *last = bucket.data() + start[v + 1];
+            if (last - first > 32)  // a fan of many triangles: by upper end, in side order within one
+                std::sort(first, last, [](const Side& x, const Side& y) {
+                    return x.upper < y.upper || (x.upper == y.upper && x.side < y.side);
+                });
+            for (Side* a = first; a < last; ++a)
+                if (partner[a->side] < 0)
+                    for (Side* b = a + 1; b < last; ++b)
+                        if (b->upper == a->upper && partner[b->side] < 0) {
+                            partner[a->side] = b->side, partner[b->side] = a->side;
+                            break;
+                        }
+        }
+    });
+    // A side owns its edge unless its pair comes before it. Owners per slice, then numbered.
+    const auto owns = [&](std::size_t k) {
+        return partner[k] < 0 || static_cast<std::size_t>(partner[k]) > k;
+    };
+    std::vector<Index> first_edge(slices + 1, 0);
+    each_slice(sides, [&](std::size_t t, std::size_t begin, std::size_t end) {
+        Index count = 0;
+        for (std::size_t k = begin; k < end; ++k) count += owns(k);
+        first_edge[t + 1] = count;
+    });
+    for (unsigned t = 0; t < slices; ++t) first_edge[t + 1] += first_edge[t];
+    const auto edges = static_cast<std::size_t>(first_edge[slices]);
+    out.edges.resize(2 * edges);
+    out.edge_sides.resize(2 * edges);
+    each_slice(sides, [&](std::size_t t, std::size_t begin, std::size_t end) {
+        Index e = first_edge[t];
+        for (std::size_t k = begin; k < end; ++k) {
+            if (!owns(k)) continue;
+            const auto [lo, hi] = ends(k);
+            out.edges[2 * e] = lo, out.edges[2 * e + 1] = hi;
+            out.edge_sides[2 * e] = static_cast<Index>(k), out.edge_sides[2 * e + 1] = partner[k];
+            partner[k] = e++;  // from here on, an owner's entry is its edge
+        }
+    });
+    // The pieces' edges (a piece outside the domain has none): the side first in the bucket
+    // with (lo, hi) owns it.
+    out.edge_source.assign(edges, kNoIndex);
     for (std::size_t k = 0; k < in.piece_count; ++k) {
-        const Index e = find(in.pieces[2 * k], in.pieces[2 * k + 1], false);
-        if (e >= 0) out.edge_source[e] = in.piece_source[k];
+        const Index lo = in.pieces[2 * k], hi = in.pieces[2 * k + 1];
+        for (Index b = start[lo]; b < start[lo + 1]; ++b)
+            if (bucket[b].upper == hi) {
+                out.edge_source[partner[bucket[b].side]] = in.piece_source[k];
+                break;
+            }
     }
 }
 

@@ -347,7 +347,11 @@ class CdtQueries(_Result):
     def constraint_pieces(self) -> CdtPieces: ...
     def find_simplex(self, xi: NDArray[np.float64]) -> NDArray[np.int32]: ...
     def interpolate(
-        self, xi: NDArray[np.float64], values: NDArray[np.float64]
+        self,
+        xi: NDArray[np.float64],
+        values: NDArray[np.float64],
+        rows: NDArray[np.int32],
+        out: NDArray[np.float64],
     ) -> NDArray[np.float64]: ...
 
 class CdtResult(_Result):

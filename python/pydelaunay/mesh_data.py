@@ -278,7 +278,7 @@ def point_attributes(cdt: Mesh) -> NDArray[np.float64]:
     inside = np.flatnonzero((kinds == PointKind.INTERIOR) | (kinds == PointKind.HULL))
     inside = inside[inside >= n0]
     if len(inside):
-        out[inside] = _linear_in(base, base_values, cdt.points[inside])
+        _linear_in(base, base_values, cdt.points, inside.astype(np.int32), out)
     return out
 
 
@@ -331,14 +331,18 @@ def _base_attributes(base: Mesh, marks: MeshInput) -> NDArray[np.float64]:
 
 
 def _linear_in(
-    base: Mesh, values: NDArray[np.float64], points: NDArray[np.float64]
-) -> NDArray[np.float64]:
-    """The piecewise-linear interpolation of ``values`` (per base point) at ``points``, over
-    the base's whole triangulation (beyond its hull, along the hull edge there)."""
-    out: NDArray[np.float64] = base._whole()._core.interpolate(
-        np.ascontiguousarray(points), np.ascontiguousarray(values)
+    base: Mesh,
+    values: NDArray[np.float64],
+    points: NDArray[np.float64],
+    rows: IndexArray,
+    out: NDArray[np.float64],
+) -> None:
+    """Writes into ``out[rows]`` the piecewise-linear interpolation of ``values`` (per base
+    point) at ``points[rows]``, over the base's whole triangulation (beyond its hull, along the
+    hull edge there)."""
+    base._whole()._core.interpolate(
+        np.ascontiguousarray(points), np.ascontiguousarray(values), rows, out
     )
-    return out
 
 
 # -- regions -------------------------------------------------------------------------------------
