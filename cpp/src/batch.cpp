@@ -77,7 +77,8 @@ bool triangles_are_good(const RaggedSets& sets, const Index* simplices, const Of
             for (int i = 0; i < 3; ++i)
                 good &= (neighbors[3 * r + i] < 0) || pairs_up(simplices, neighbors, first, r, i);
         if (!sets.skipped(k))
-            for (Offset r = first; r < first + rows && good; ++r) good &= turns_left(sets.set(k), simplices + 3 * r);
+            for (Offset r = first; r < first + rows && good; ++r)
+                good &= turns_left(sets.set(k), simplices + 3 * r);
     }
     return good;
 }
@@ -127,7 +128,8 @@ void check_batch_triangles(const RaggedSets& sets, const Index* simplices, const
     });
     each_row([&](std::size_t k, Offset r) {
         if (!sets.skipped(k) && !turns_left(sets.set(k), simplices + 3 * r))
-            bad_row("simplices has a triangle that is not counter-clockwise (" + row_values(simplices + 3 * r) + ")",
+            bad_row("simplices has a triangle that is not counter-clockwise (" +
+                        row_values(simplices + 3 * r) + ")",
                     r, k, ": its corners are collinear, coincide or turn clockwise");
     });
     throw std::logic_error("check_batch_triangles: a check failed and none names a row");

@@ -595,7 +595,8 @@ def fuzz_polygon_batch(d: Draw) -> None:
     # width is under 16 ulps of its base, so the estimate does not refuse it): minutes, not a
     # finding. Budgets that are no count still test the checks.
     budget = d.pick((None, 200, d.count(), -1, "1"))
-    kwargs["max_points"] = 20_000 if budget is None or (isinstance(budget, int) and budget > 20_000) else budget
+    too_many = budget is None or (isinstance(budget, int) and budget > 20_000)
+    kwargs["max_points"] = 20_000 if too_many else budget
     # Per-polygon marks: plausible ones (a marker per vertex, one attribute column, a seed) or junk.
     sizes = [
         len(np.asarray(p[0] if isinstance(p, tuple) else p).reshape(-1)) // 2 for p in polygons
