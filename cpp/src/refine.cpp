@@ -1052,6 +1052,38 @@ void ConstrainedCore::constrain_hull() {
 }
 
 // A piece of the seeding lattice: its rows over `box` at `spacing` (times the thinning factor).
+namespace {
+
+// The span [xl, xr] of the triangle with these corners along the row at y, within the box, a
+// little wider (a billionth of the box's width) for the rounding of the edges' crossings:
+// the caller decides which points of it lie in the triangle. False where the row misses it.
+bool row_span(const std::array<const Point*, 3>& corner, const Box& box, double y, double& xl, double& xr) {
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (int i = 0; i < 3; ++i) {
+        const Point &p = *corner[i], &q = *corner[(i + 1) % 3];
+        if (!(std::min(p.y(), q.y()) <= y && y <= std::max(p.y(), q.y()))) continue;
+        if (p.y() == q.y()) {  // an edge along the row
+            lo = std::min({lo, p.x(), q.x()}), hi = std::max({hi, p.x(), q.x()});
+            continue;
+        }
+        const double x = p.x() + (y - p.y()) * (q.x() - p.x()) / (q.y() - p.y());
+        lo = std::min(lo, x), hi = std::max(hi, x);
+    }
+    const double slack = 1e-9 * (box.xmax - box.xmin);
+    xl = std::max(box.xmin, lo - slack), xr = std::min(box.xmax, hi + slack);
+    return xl <= xr;
+}
+
+// Whether a lattice of that spacing over the box, counted from (x0, y0), has steps the doubles
+// resolve there.
+bool resolves(const Box& b, double x0, double y0, double spacing) {
+    const double far = std::max(
+        {std::abs(b.xmin), std::abs(b.xmax), std::abs(b.ymin), std::abs(b.ymax), std::abs(x0), std::abs(y0)});
+    return far + 0.25 * spacing > far;
+}
+
+}  // namespace
+
 // In a field triangle, only the points inside it, half a spacing from each edge where the tile
 // across (neighbor[i] for the edge from corner i to corner i + 1) has another spacing, or none;
 // elsewhere, only the points where the field has no bound.
@@ -1062,21 +1094,12 @@ struct LatticeTile {
     double area = box.area();  // what the lattice covers: the box, or the triangle in it
     std::array<long, 3> neighbor{-1, -1, -1};
 
-    // Narrows [xl, xr] to the tile's span along row y: the box's, or the triangle's (a little
-    // wider, for rounding: inside() decides).
-    void span(double y, double& xl, double& xr) const {
+    // The tile's span [xl, xr] along row y: the box's, or the triangle's (as row_span: a
+    // little wider, for rounding, and inside() decides); false where the row misses it.
+    bool span(double y, double& xl, double& xr) const {
+        if (triangle) return row_span({&triangle->a, &triangle->b, &triangle->c}, box, y, xl, xr);
         xl = box.xmin, xr = box.xmax;
-        if (!triangle) return;
-        double lo = HUGE_VAL, hi = -HUGE_VAL;
-        const Point* corners[] = {&triangle->a, &triangle->b, &triangle->c};
-        for (int i = 0; i < 3; ++i) {
-            const Point &p = *corners[i], &q = *corners[(i + 1) % 3];
-            if (!(std::min(p.y(), q.y()) <= y && y <= std::max(p.y(), q.y())) || p.y() == q.y()) continue;
-            const double x = p.x() + (y - p.y()) * (q.x() - p.x()) / (q.y() - p.y());
-            lo = std::min(lo, x), hi = std::max(hi, x);
-        }
-        const double slack = 1e-9 * (box.xmax - box.xmin);
-        xl = std::max(xl, lo - slack), xr = std::min(xr, hi + slack);
+        return true;
     }
 
     // Whether (x, y) is margin[i] or more inside edge i (in doubles: a seed needs no more).
@@ -1138,20 +1161,23 @@ double clipped_area(const AreaFieldIndex::Triangle& t, const Box& box) {
     return std::abs(twice) / 2;
 }
 
-// Calls visit(x, y) for the points over the box of the triangular lattice of the spacing whose
-// rows start at (x0, y0): half a row above it, every other row shifted by half a spacing. Each
-// point is computed from its row and column alone, so tiles on one lattice share its points.
-// span(y, xl, xr) narrows each row to [xl, xr].
+// Calls visit(x, y) for the points over the box (rows y in [ymin, ymax), points x in [xmin,
+// xmax)) of the triangular lattice of the spacing whose rows start at (x0, y0): half a row
+// above it, every other row shifted by half a spacing. Each point is computed from its row and
+// column alone, so tiles and faces on one lattice share its points. Rows are kept to [ylo,
+// yhi] (within the box's), and span(y, xl, xr) narrows each row to [xl, xr] (within the box's;
+// false: no points).
 template <class Span, class Visit>
-void lattice_rows(const Box& box, double x0, double y0, double spacing, Span span, Visit visit) {
+void lattice_rows(const Box& box, double ylo, double yhi, double x0, double y0, double spacing, Span span,
+                  Visit visit) {
     const double row_height = spacing * std::sqrt(3.0) / 2;
+    ylo = std::max(ylo, box.ymin);
     // (From a row and a column early, for rounding in the first ones' arithmetic.)
-    for (double row = std::max(0.0, std::floor((box.ymin - y0) / row_height - 0.5));; ++row) {
+    for (double row = std::max(0.0, std::floor((ylo - y0) / row_height - 0.5));; ++row) {
         const double y = y0 + (row + 0.5) * row_height;
-        if (!(y < box.ymax)) break;
-        if (y < box.ymin) continue;
+        if (!(y <= yhi) || !(y < box.ymax)) break;
         double xl, xr;
-        span(y, xl, xr);
+        if (y < ylo || !span(y, xl, xr)) continue;
         const double shift = (std::fmod(row, 2.0) == 1 ? 0.5 : 0.0) + 0.25;
         for (double column = std::max(0.0, std::floor((xl - x0) / spacing - shift));; ++column) {
             const double x = x0 + (column + shift) * spacing;
@@ -1231,10 +1257,8 @@ std::vector<LatticeTile> lattice_tiles(const Box& domain, double spacing, const 
 void ConstrainedCore::lattice_in_domain_faces(const Box& box, double x0, double y0, double spacing,
                                               const std::function<void()>& poll, std::size_t& candidates,
                                               std::vector<double>& xy) {
-    const double row_height = spacing * std::sqrt(3.0) / 2, clearance = 0.25 * spacing * spacing;
-    const double far = std::max({std::abs(box.xmin), std::abs(box.xmax), std::abs(box.ymin),
-                                 std::abs(box.ymax), std::abs(x0), std::abs(y0)});
-    if (!(far + 0.25 * spacing > far)) return;  // steps below the doubles' resolution
+    const double clearance = 0.25 * spacing * spacing;
+    if (!resolves(box, x0, y0, spacing)) return;
     const auto clear_of = [&](Face_handle f, const Point& p) {
         for (int i = 0; i < 3; ++i)
             if (f->is_constrained(i) && CGAL::squared_distance(p, ct_.segment(f, i)) < clearance)
@@ -1244,54 +1268,30 @@ void ConstrainedCore::lattice_in_domain_faces(const Box& box, double x0, double 
     std::vector<std::array<double, 2>> found;
     for (auto f = ct_.finite_faces_begin(); f != ct_.finite_faces_end(); ++f) {
         if (!f->is_in_domain()) continue;
-        const Point* corner[] = {&f->vertex(0)->point(), &f->vertex(1)->point(), &f->vertex(2)->point()};
-        const double ylo = std::max(box.ymin, std::min({corner[0]->y(), corner[1]->y(), corner[2]->y()}));
-        const double yhi = std::min(box.ymax, std::max({corner[0]->y(), corner[1]->y(), corner[2]->y()}));
-        if (!(ylo <= yhi)) continue;
-        const double slack = 1e-9 * (box.xmax - box.xmin);
-        for (double row = std::max(0.0, std::floor((ylo - y0) / row_height - 0.5));; ++row) {
-            const double y = y0 + (row + 0.5) * row_height;
-            if (!(y <= yhi) || !(y < box.ymax)) break;
-            if (y < ylo || y < box.ymin) continue;
+        const std::array<const Point*, 3> corner{&f->vertex(0)->point(), &f->vertex(1)->point(),
+                                                 &f->vertex(2)->point()};
+        const auto [ylo, yhi] = std::minmax({corner[0]->y(), corner[1]->y(), corner[2]->y()});
+        const auto span = [&](double y, double& xl, double& xr) {
             if (poll && ++candidates % kLatticePerPoll == 0) poll();  // (a sliver's rows, pointless)
-            double lo = HUGE_VAL, hi = -HUGE_VAL;
+            return row_span(corner, box, y, xl, xr);
+        };
+        lattice_rows(box, ylo, yhi, x0, y0, spacing, span, [&](double x, double y) {
+            if (poll && ++candidates % kLatticePerPoll == 0) poll();
+            const Point p(x, y);
+            int on = -1, zeros = 0;
             for (int i = 0; i < 3; ++i) {
-                const Point &p = *corner[i], &q = *corner[(i + 1) % 3];
-                if (!(std::min(p.y(), q.y()) <= y && y <= std::max(p.y(), q.y()))) continue;
-                if (p.y() == q.y()) {
-                    lo = std::min({lo, p.x(), q.x()}), hi = std::max({hi, p.x(), q.x()});
-                    continue;
-                }
-                const double x = p.x() + (y - p.y()) * (q.x() - p.x()) / (q.y() - p.y());
-                lo = std::min(lo, x), hi = std::max(hi, x);
+                const CGAL::Orientation o = CGAL::orientation(*corner[(i + 1) % 3], *corner[(i + 2) % 3], p);
+                if (o == CGAL::RIGHT_TURN) return;  // not in f
+                if (o == CGAL::COLLINEAR) on = i, ++zeros;
             }
-            const double xl = std::max(box.xmin, lo - slack), xr = std::min(box.xmax, hi + slack);
-            if (!(xl <= xr)) continue;
-            const double shift = (std::fmod(row, 2.0) == 1 ? 0.5 : 0.0) + 0.25;
-            for (double column = std::max(0.0, std::floor((xl - x0) / spacing - shift));; ++column) {
-                const double x = x0 + (column + shift) * spacing;
-                if (!(x <= xr)) break;
-                if (!(x >= xl && x >= box.xmin && x < box.xmax)) continue;
-                if (poll && ++candidates % kLatticePerPoll == 0) poll();
-                const Point p(x, y);
-                int on = -1, zeros = 0;
-                bool outside = false;
-                for (int i = 0; i < 3 && !outside; ++i) {
-                    const CGAL::Orientation o =
-                        CGAL::orientation(*corner[(i + 1) % 3], *corner[(i + 2) % 3], p);
-                    if (o == CGAL::RIGHT_TURN) outside = true;
-                    if (o == CGAL::COLLINEAR) on = i, ++zeros;
-                }
-                if (outside || zeros > 1) continue;  // not in f, or on a vertex
-                if (!clear_of(f, p)) continue;
-                if (on >= 0) {  // on the edge opposite corner `on`: f's, or its neighbour's
-                    const Face_handle g = f->neighbor(on);
-                    if (ct_.is_infinite(g) || !g->is_in_domain() || !clear_of(g, p)) continue;
-                    if (!(*corner[on] < g->vertex(ct_.mirror_index(f, on))->point())) continue;
-                }
-                found.push_back({y, x});
+            if (zeros > 1 || !clear_of(f, p)) return;  // on a vertex, or too near an edge
+            if (on >= 0) {  // on the edge opposite corner `on`: f's, or its neighbour's
+                const Face_handle g = f->neighbor(on);
+                if (ct_.is_infinite(g) || !g->is_in_domain() || !clear_of(g, p)) return;
+                if (!(*corner[on] < g->vertex(ct_.mirror_index(f, on))->point())) return;
             }
-        }
+            found.push_back({y, x});
+        });
     }
     std::sort(found.begin(), found.end());  // lattice_rows' order: by row, then column
     xy.reserve(2 * found.size());
@@ -1345,17 +1345,15 @@ void ConstrainedCore::seed_lattice(const std::vector<LatticeTile>& tiles, const 
                                 : 0.5 * spacing;
             }
             const Box& b = tile.box;  // (the points count from the origin, which may be farther)
-            const double far = std::max({std::abs(b.xmin), std::abs(b.xmax), std::abs(b.ymin),
-                                         std::abs(b.ymax), std::abs(x0), std::abs(y0)});
-            if (!(far + 0.25 * spacing > far)) continue;  // steps below the doubles' resolution
+            if (!resolves(b, x0, y0, spacing)) continue;
             // A sliver of a tile (a long background triangle with a small bound) has rows by
             // the billion and hardly a point in them: the mesher fills it instead (a hull of
             // ten random points under a size of |x| + 1e-3 spent minutes here).
             const double rows = (b.ymax - b.ymin) / (spacing * 0.8660254037844386) + 1;
             const double expected = tile.area / (spacing * spacing * 0.8660254037844386);
             if (rows > 64 * (expected + 1)) continue;
-            const auto span = [&](double y, double& xl, double& xr) { tile.span(y, xl, xr); };
-            lattice_rows(b, x0, y0, spacing, span, [&](double x, double y) {
+            const auto span = [&](double y, double& xl, double& xr) { return tile.span(y, xl, xr); };
+            lattice_rows(b, b.ymin, b.ymax, x0, y0, spacing, span, [&](double x, double y) {
                 if (poll && ++candidates % kLatticePerPoll == 0) poll();
                 if (tile.triangle ? !tile.inside(x, y, margin)
                                   : field && field->bound_at(Point(x, y)) < HUGE_VAL)
