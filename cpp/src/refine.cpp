@@ -312,6 +312,36 @@ constexpr double kTriangleOrderMaxAngle = 34.0;
 // (Criteria::Is_bad::exempt).
 constexpr double kMpwMaxAngle = M_PI / 180;
 
+// Whether a point that locate() put at (lt, f) lies in a face of the domain (not beyond the
+// hull, not in a face outside the domain).
+bool located_in_domain(const ConstrainedTriangulation& ct, ConstrainedTriangulation::Locate_type lt,
+                       Face_handle f) {
+    return lt != ConstrainedTriangulation::OUTSIDE_CONVEX_HULL &&
+           lt != ConstrainedTriangulation::OUTSIDE_AFFINE_HULL && !ct.is_infinite(f) && f->is_in_domain();
+}
+
+// The angle at v between a and b, in radians (in [0, pi]).
+double angle_at(const Point& v, const Point& a, const Point& b) {
+    const double ux = a.x() - v.x(), uy = a.y() - v.y(), wx = b.x() - v.x(), wy = b.y() - v.y();
+    return std::atan2(std::abs(ux * wy - uy * wx), ux * wx + uy * wy);
+}
+
+// Calls visit(w) for the far end w of each constrained edge at v, counter-clockwise from some
+// face, until visit returns false. Each face around v is asked for its edge from v to its
+// next vertex counter-clockwise: the faces' own flags, one per edge (an edge circulator took a
+// tenth of the refinement).
+template <class Visit>
+void for_constrained_ends(const ConstrainedTriangulation& ct, Vertex_handle v, Visit visit) {
+    auto g = ct.incident_faces(v), end = g;
+    if (g == nullptr) return;
+    do {
+        const int i = g->index(v);
+        if (g->is_constrained(ConstrainedTriangulation::cw(i)) &&
+            !visit(g->vertex(ConstrainedTriangulation::ccw(i))))
+            return;
+    } while (++g != end);
+}
+
 // CGAL's angle-and-edge-length criteria with area bounds on top: a triangle larger than
 // max_area, or than the area field's bound at its centroid, is as bad as one with too long an
 // edge.
@@ -448,33 +478,25 @@ class Criteria : public CGAL::Delaunay_mesh_size_criteria_2<ConstrainedTriangula
             for (auto v = ct.finite_vertices_begin(); v != ct.finite_vertices_end(); ++v) {
                 if (v->info().index < 0 || v->info().index >= input_points) continue;
                 along.clear();
-                auto g = ct.incident_faces(v), end = g;
-                if (g == nullptr) continue;
-                do {
-                    const int i = g->index(v);
-                    if (g->is_constrained(ConstrainedTriangulation::cw(i)))
-                        along.push_back(g->vertex(ConstrainedTriangulation::ccw(i))->point());
-                } while (++g != end);
+                for_constrained_ends(ct, v, [&](Vertex_handle w) {
+                    along.push_back(w->point());
+                    return true;
+                });
                 for (std::size_t a = 0; a < along.size(); ++a)
                     for (std::size_t b = a + 1; b < along.size(); ++b)
-                        if (angle(v->point(), along[a], along[b]) < kMpwMaxAngle) return true;
+                        if (angle_at(v->point(), along[a], along[b]) < kMpwMaxAngle) return true;
             }
             return false;
         }
 
       private:
-        // The other ends of v's constrained edges (at most out.size()). Each face around v is
-        // asked for its edge from v to its next vertex counter-clockwise: the faces' own
-        // flags, one per edge (an edge circulator took a tenth of the refinement).
+        // The other ends of v's constrained edges (at most out.size()).
         std::size_t constrained_neighbours(Vertex_handle v, std::array<Vertex_handle, 4>& out) const {
             std::size_t n = 0;
-            auto g = ct_->incident_faces(v), end = g;
-            if (g == nullptr) return 0;
-            do {
-                const int i = g->index(v);
-                if (g->is_constrained(ConstrainedTriangulation::cw(i)))
-                    out[n++] = g->vertex(ConstrainedTriangulation::ccw(i));
-            } while (n < out.size() && ++g != end);
+            for_constrained_ends(*ct_, v, [&](Vertex_handle w) {
+                out[n++] = w;
+                return n < out.size();
+            });
             return n;
         }
         // Whether the lines through u, x and through w, y meet at a point about as far from u as
@@ -510,17 +532,11 @@ class Criteria : public CGAL::Delaunay_mesh_size_criteria_2<ConstrainedTriangula
                         const double du = CGAL::squared_distance(join->point(), u->point());
                         const double dw = CGAL::squared_distance(join->point(), w->point());
                         if (du < kEqualShells * dw && dw < kEqualShells * du &&
-                            angle(join->point(), u->point(), w->point()) < kMpwMaxAngle)
+                            angle_at(join->point(), u->point(), w->point()) < kMpwMaxAngle)
                             return true;
                     }
                 }
             return false;
-        }
-        // The angle at a between b and c, in radians.
-        static double angle(const Point& a, const Point& b, const Point& c) {
-            const double ux = b.x() - a.x(), uy = b.y() - a.y();
-            const double vx = c.x() - a.x(), vy = c.y() - a.y();
-            return std::atan2(std::abs(ux * vy - uy * vx), ux * vx + uy * vy);
         }
         // Triangle's 1.001 on squared distances; the lines' test a little looser.
         static constexpr double kEqualShells = 1.001;
@@ -644,8 +660,7 @@ class LensEdges
         const CGAL::Mesher_level_conflict_status status =
             Base::test_point_conflict_from_superior_impl(p, zone);
         if (status == CGAL::NO_CONFLICT && f != Face_handle() &&
-            (zone.locate_type == Tr::OUTSIDE_CONVEX_HULL || zone.locate_type == Tr::OUTSIDE_AFFINE_HULL ||
-             this->tr.is_infinite(zone.fh) || !zone.fh->is_in_domain())) {
+            !located_in_domain(this->tr, zone.locate_type, zone.fh)) {
             ++dropped_;
             return CGAL::CONFLICT_AND_ELEMENT_SHOULD_BE_DROPPED;
         }
@@ -1458,10 +1473,6 @@ FeatureEstimate feature_estimate(const ConstrainedTriangulation& ct, Index input
     FeatureEstimate out;
     if (!(min_angle > 0) || ct.dimension() < 2) return out;
     const double sine = std::sin(std::min(min_angle, 90.0) * M_PI / 180);
-    const auto angle_at = [](const Point& v, const Point& a, const Point& b) {
-        const double ux = a.x() - v.x(), uy = a.y() - v.y(), wx = b.x() - v.x(), wy = b.y() - v.y();
-        return std::atan2(std::abs(ux * wy - uy * wx), ux * wx + uy * wy);
-    };
     const auto at = [k](const Point& p) {
         return "(" + python_repr(std::ldexp(p.x(), k)) + ", " + python_repr(std::ldexp(p.y(), k)) + ")";
     };
@@ -1734,9 +1745,8 @@ void lloyd_smooth(ConstrainedTriangulation& ct, int iterations, const std::vecto
                 ConstrainedTriangulation::Locate_type lt;
                 int li;
                 const Face_handle at = ct.locate(to, lt, li, v->face());
-                if (lt == ConstrainedTriangulation::OUTSIDE_CONVEX_HULL ||
-                    lt == ConstrainedTriangulation::OUTSIDE_AFFINE_HULL || ct.is_infinite(at) ||
-                    !at->is_in_domain() || (lt == ConstrainedTriangulation::EDGE && at->is_constrained(li)))
+                if (!located_in_domain(ct, lt, at) ||
+                    (lt == ConstrainedTriangulation::EDGE && at->is_constrained(li)))
                     continue;
             }
             const double size = move == CGAL::NULL_VECTOR ? 0.0 : min_sq_circumradius(ct, v);
