@@ -305,6 +305,25 @@ def test_boundary_edges_are_the_domain_boundary_and_the_constraint_pieces() -> N
 # -- the core's one pass against a straightforward reference ------------------------------------
 
 
+def reference_edges(mesh: pdl.ConstrainedDelaunay) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Every edge once, lower index first, in the order of the triangle side that owns it (the
+    lower row's, or the only one's), from CGAL's own neighbours (face_arrays): the edges, their
+    owners as (row, side), and each side's edge (side i is opposite corner i)."""
+    simplices, neighbors = mesh.simplices, mesh._face_arrays().neighbors
+    m = len(simplices)
+    t, i = np.divmod(np.arange(3 * m), 3)
+    other = neighbors.reshape(-1).astype(np.int64)
+    owns = (other < 0) | (other > t)
+    a, b = simplices[t, (i + 1) % 3], simplices[t, (i + 2) % 3]
+    edges = np.stack([np.minimum(a, b), np.maximum(a, b)], axis=1)[owns]
+    edge_of_side = np.full(3 * m, -1)
+    edge_of_side[owns] = np.arange(owns.sum())
+    across = np.flatnonzero(~owns)  # the side across, in the lower row, has the edge
+    j = np.argmax(neighbors[other[across]] == t[across, None], axis=1)
+    edge_of_side[across] = edge_of_side[3 * other[across] + j]
+    return edges, np.stack([t[owns], i[owns]], axis=1), edge_of_side.reshape(m, 3)
+
+
 def reference_mesh_data(mesh: pdl.ConstrainedDelaunay) -> dict[str, np.ndarray]:
     """Edge sources and markers, point markers, kinds and segments, boundary facets by their
     definitions (the module's docstring), in Python loops over the triangulation's own
@@ -324,7 +343,7 @@ def reference_mesh_data(mesh: pdl.ConstrainedDelaunay) -> dict[str, np.ndarray]:
         at_point[b].add(s)
     edge_source, edge_markers, boundary = [], [], np.zeros(n, dtype=bool)
     facets: dict[str, list] = {"ends": [], "triangles": [], "sides": [], "edge": []}
-    for e, (t, i) in enumerate(faces.edge_owner.tolist()):
+    for e, (t, i) in enumerate(reference_edges(mesh)[1].tolist()):
         a, b = int(simplices[t, (i + 1) % 3]), int(simplices[t, (i + 2) % 3])
         on_boundary = neighbors[t, i] < 0
         assert constrained[t, i] == ((min(a, b), max(a, b)) in piece_source)
@@ -374,13 +393,13 @@ def reference_mesh_data(mesh: pdl.ConstrainedDelaunay) -> dict[str, np.ndarray]:
 
 def check_against_reference(mesh: pdl.ConstrainedDelaunay) -> None:
     ref = reference_mesh_data(mesh)
-    data, faces = pdl.mesh_data.core_data(mesh), mesh._face_arrays()
-    # The edge table is the core's face_arrays' own, row for row.
-    np.testing.assert_array_equal(data.edges, faces.edges.reshape(-1, 2))
-    np.testing.assert_array_equal(mesh._edge_table().sides, faces.edge_of_side.reshape(-1, 3))
-    owner = faces.edge_owner.reshape(-1, 2)
+    data = pdl.mesh_data.core_data(mesh)
+    # The edge table is the one CGAL's neighbours give, row for row.
+    edges, owner, edge_of_side = reference_edges(mesh)
+    np.testing.assert_array_equal(data.edges, edges)
+    np.testing.assert_array_equal(mesh._edge_table().sides, edge_of_side)
     np.testing.assert_array_equal(data.edge_sides[:, 0], 3 * owner[:, 0] + owner[:, 1])
-    np.testing.assert_array_equal(mesh.edges, faces.edges.reshape(-1, 2))
+    np.testing.assert_array_equal(mesh.edges, edges)
     np.testing.assert_array_equal(data.edge_source, ref["edge_source"])
     np.testing.assert_array_equal(mesh.edge_markers, ref["edge_markers"])
     np.testing.assert_array_equal(mesh.point_markers, ref["point_markers"])

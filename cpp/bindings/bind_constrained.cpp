@@ -160,9 +160,6 @@ void bind_results(py::module_& m) {
     def_array(faces, "neighbors", &CdtFaceArrays::neighbors, 3);
     def_array(faces, "is_constrained", &CdtFaceArrays::is_constrained, 3);
     def_array(faces, "region", &CdtFaceArrays::region, 1);
-    def_array(faces, "edges", &CdtFaceArrays::edges, 2);
-    def_array(faces, "edge_owner", &CdtFaceArrays::edge_owner, 2);
-    def_array(faces, "edge_of_side", &CdtFaceArrays::edge_of_side, 3);
     py::class_<CdtPieces> pieces(m, "CdtPieces");
     def_array(pieces, "constraint_edges", &CdtPieces::constraint_edges, 2);
     def_array(pieces, "constraint_source", &CdtPieces::constraint_source, 1);

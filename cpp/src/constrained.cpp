@@ -613,28 +613,11 @@ CdtFaceArrays ConstrainedCore::face_arrays() const {
     CdtFaceArrays out;
     out.neighbors.resize(3 * rows);
     out.is_constrained.resize(3 * rows);
-    out.edge_of_side.resize(3 * rows);
-    out.edges.reserve(3 * rows + 6);  // E <= 3m / 2 + the boundary's half
-    out.edge_owner.reserve(3 * rows + 6);
     for (std::size_t row = 0; row < rows; ++row) {
         const Face_handle f = rows_[row];
         for (int i = 0; i < 3; ++i) {
-            const Index other = f->neighbor(i)->info().row;
-            out.neighbors[3 * row + i] = other;
+            out.neighbors[3 * row + i] = f->neighbor(i)->info().row;
             out.is_constrained[3 * row + i] = f->is_constrained(i);
-            // A side owns its edge unless a lower row across it has it already.
-            if (other >= 0 && static_cast<std::size_t>(other) < row) {
-                const int j = f->neighbor(i)->index(f);
-                out.edge_of_side[3 * row + i] = out.edge_of_side[3 * static_cast<std::size_t>(other) + j];
-                continue;
-            }
-            out.edge_of_side[3 * row + i] = static_cast<Index>(out.edges.size() / 2);
-            const auto [lo, hi] =
-                ordered(f->vertex(Cdt::ccw(i))->info().index, f->vertex(Cdt::cw(i))->info().index);
-            out.edges.push_back(lo);
-            out.edges.push_back(hi);
-            out.edge_owner.push_back(static_cast<Index>(row));
-            out.edge_owner.push_back(i);
         }
     }
     // Regions: connected across unconstrained edges, numbered in row order.

@@ -86,14 +86,13 @@ struct CdtArrays {
     std::vector<Index> points_outside_domain;  // input points in no domain triangle, in order
 };
 
-// Per domain triangle, in the rows of CdtArrays::simplices. Every edge once, lower index first,
-// in the order of the triangle side that owns it (the lower row's, or the only one's):
-// edge_owner is that (row, side), edge_of_side the edge of each side (side i is opposite
-// corner i).
+// Per domain triangle, in the rows of CdtArrays::simplices: the triangle across each side (side
+// i is opposite corner i; -1 across the domain's boundary), whether that side is constrained,
+// and the triangle's region (connected across unconstrained sides, numbered in row order).
+// (The edge table is mesh_data's.)
 struct CdtFaceArrays {
     std::vector<Index> neighbors, region;
     std::vector<std::uint8_t> is_constrained;
-    std::vector<Index> edges, edge_owner, edge_of_side;
 };
 
 // Pieces of constraint: consecutive vertices along each constraint, ends lower first, and the

@@ -28,10 +28,10 @@ struct MeshDataInput {
     std::size_t segments = 0;
 };
 
-// Triangle's conventions (python/pydelaunay/mesh_data.py's docstring). Edges as CdtFaceArrays
-// numbers them: every edge once, lower index first, in the order of the side that owns it (the
-// lower row's, or the only one's); edge_sides: that side and the edge's other one (-1: none),
-// each as 3 row + i (side i is opposite corner i).
+// Triangle's conventions (python/pydelaunay/mesh_data.py's docstring). Edges: every edge once,
+// lower index first, in the order of the side that owns it (the lower row's, or the only
+// one's); edge_sides: that side and the edge's other one (-1: none), each as 3 row + i (side i
+// is opposite corner i).
 struct MeshData {
     std::vector<Index> edges, edge_sides;
     std::vector<Index> edge_source;   // per edge: its piece's source (-1 hull), kNoIndex if none
