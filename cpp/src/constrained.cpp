@@ -30,18 +30,21 @@ Vertex_handle other_end(const Cdt::Edge& e, Vertex_handle v) {
 
 // The constrained edge from v to the next vertex on its segment towards b: b itself, or the
 // vertex strictly between them on the segment (exactly collinear while no crossing made one).
+// Each face around v is asked for its edge from v to its next vertex counter-clockwise: every
+// edge at v once, from the faces' own flags (cheaper than CGAL's edge circulator).
 Cdt::Edge next_piece(const Cdt& t, Vertex_handle v, Vertex_handle b) {
     Cdt::Edge next;
-    auto e = t.incident_edges(v), done = e;
+    auto f = t.incident_faces(v), done = f;
     do {
-        if (t.is_infinite(e) || !e->first->is_constrained(e->second)) continue;
-        const Vertex_handle w = other_end(*e, v);
-        if (w == b) return *e;
+        const int i = f->index(v), e = Cdt::cw(i);
+        const Vertex_handle w = f->vertex(Cdt::ccw(i));
+        if (!f->is_constrained(e) || t.is_infinite(w)) continue;
+        if (w == b) return {f, e};
         if (next.first == Face_handle() &&
             CGAL::orientation(v->point(), w->point(), b->point()) == CGAL::COLLINEAR &&
             CGAL::collinear_are_strictly_ordered_along_line(v->point(), w->point(), b->point()))
-            next = *e;
-    } while (++e != done);
+            next = {f, e};
+    } while (++f != done);
     if (next.first == Face_handle()) throw std::logic_error("a segment's pieces are not on it");
     return next;
 }
