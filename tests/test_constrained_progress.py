@@ -144,6 +144,20 @@ polygons = [square + k for k in range(4)]
 def call():
     return pdl.triangulate_many_polygons(polygons, max_area=2e-6, workers=2).simplices
 """,
+    # Polygons with region seeds are triangulated one by one: on threads, whose cores poll a
+    # flag the main thread sets, or with one worker on the main thread, whose core polls.
+    "seeded polygon batch": """
+polygons = [square + k for k in range(4)]
+seeds = [[[k + 0.5, 0.5, 1.0, 2e-6]] for k in range(4)]
+def call():
+    return pdl.triangulate_many_polygons(polygons, regions=seeds, min_angle=20, workers=2).simplices
+""",
+    "seeded polygon batch, one worker": """
+polygons = [square + k for k in range(2)]
+seeds = [[[k + 0.5, 0.5, 1.0, 2e-6]] for k in range(2)]
+def call():
+    return pdl.triangulate_many_polygons(polygons, regions=seeds, min_angle=20, workers=1).simplices
+""",
 }
 
 

@@ -299,11 +299,16 @@ class ConstrainedDelaunay:
         segments: IndexArray,
         options: _core.ConstrainedOptions,
         marks: mesh_data.MeshInput | None = None,
+        progress: Callable[[int, int], object] | None = None,
     ) -> ConstrainedDelaunay:
-        """The pipeline's triangulation of checked input, without the constructor's warnings."""
+        """The pipeline's triangulation of checked input, without the constructor's warnings.
+        It stops for Ctrl-C on the main thread, and where ``progress`` (called every few
+        milliseconds) raises."""
         out = object.__new__(cls)
         out._init(
-            _core.triangulate_constrained(points, segments, options),
+            _core.triangulate_constrained(
+                points, segments, options, None, progress, on_main_thread()
+            ),
             options,
             (points, segments, None),
             marks=marks,

@@ -5,7 +5,10 @@ polygons with region seeds triangulated as ``triangulate_polygon(...).refine(...
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import os
+import threading
+from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass
 from typing import Any
 
@@ -145,22 +148,25 @@ def polygon_mesh(
     segments: IndexArray,
     marks: MeshInput,
     options: _core.ConstrainedOptions,
+    progress: Callable[[int, int], object] | None = None,
 ) -> tuple[ConstrainedDelaunay, NDArray[np.int64]]:
     """One polygon triangulated as ``triangulate_polygon(...)``, refined as its ``refine(...)``
     (the regions' area bounds over the unrefined mesh), and the seeds that lie outside its
-    domain. Raises where two seeds of one region disagree, as the constructor does."""
+    domain. Raises where two seeds of one region disagree, as the constructor does, and where
+    ``progress`` (called every few milliseconds of the core's work) raises."""
     points, segments = np.ascontiguousarray(points), np.ascontiguousarray(segments)
     if not len(marks.regions):
-        return ConstrainedDelaunay._built(points, segments, options, marks), np.zeros(0, np.int64)
+        built = ConstrainedDelaunay._built(points, segments, options, marks, progress)
+        return built, np.zeros(0, np.int64)
     base = options if not options.refine else _unrefined(options)
-    unrefined = ConstrainedDelaunay._built(points, segments, base, marks)
+    unrefined = ConstrainedDelaunay._built(points, segments, base, marks, progress)
     lost = np.flatnonzero(unrefined.find_simplex(marks.regions[:, :2]) < 0)
     field = unrefined._field(None)  # (the region data: raises for disagreeing seeds)
     if not options.refine:
         return unrefined, lost
     refined = _options_from_state(_options_state(options))
     refined.area_field = field
-    return ConstrainedDelaunay._built(points, segments, refined, marks), lost
+    return ConstrainedDelaunay._built(points, segments, refined, marks, progress), lost
 
 
 @dataclass
@@ -171,17 +177,26 @@ class Replaced:
     lost: dict[int, NDArray[np.int64]]
 
 
+class _Stopped(Exception):
+    """Raised in a worker's progress callback once the batch is being abandoned."""
+
+
 def triangulate_seeded(
     packed: _Packed,
     rings: PackedRings,
     segment_markers: IndexArray,
     marks: PolygonMarks,
     options: _core.ConstrainedOptions,
+    workers: int = 0,
 ) -> Replaced:
-    """The polygons with region seeds, one by one; a failure fails its polygon only."""
+    """The polygons with region seeds, one by one on `workers` threads (0: one per core; the
+    core runs without the GIL); a failure fails its polygon only, reported in polygon order.
+    Ctrl-C stops the workers within milliseconds, their cores polling a flag the main thread
+    sets."""
     out = Replaced({}, {})
     with_seeds = np.flatnonzero((np.diff(marks.region_offsets) > 0) & (packed.skip == 0))
-    for k in with_seeds.tolist():
+
+    def one(k: int, progress: Callable[[int, int], object] | None) -> Any:
         lo, hi = packed.offsets[k], packed.offsets[k + 1]
         s0, s1 = rings.offsets[k], rings.offsets[k + 1]
         points, segments = packed.points[lo:hi], rings.segments[s0:s1]
@@ -195,9 +210,37 @@ def triangulate_seeded(
             regions,
         )
         try:
-            out.meshes[k], out.lost[k] = polygon_mesh(points, segments, given, options)
+            return polygon_mesh(points, segments, given, options, progress)
         except _POLYGON_ERRORS as exc:
-            _fail(packed, k, exc)
+            return exc
+
+    results: dict[int, Any] = {}
+    threads = min(workers or os.cpu_count() or 1, len(with_seeds))
+    if threads <= 1:
+        for k in with_seeds.tolist():  # on this thread: the core polls for Ctrl-C itself
+            results[k] = one(k, None)
+    else:
+        stop = threading.Event()
+
+        def check(*_: object) -> None:
+            if stop.is_set():
+                raise _Stopped
+
+        with ThreadPoolExecutor(threads) as pool:
+            futures = {pool.submit(one, k, check): k for k in with_seeds.tolist()}
+            try:
+                for future in as_completed(futures):
+                    results[futures[future]] = future.result()
+            except BaseException:  # Ctrl-C (or a worker's unexpected error): stop the rest
+                stop.set()
+                for future in futures:
+                    future.cancel()
+                raise
+    for k in sorted(results):
+        if isinstance(results[k], Exception):
+            _fail(packed, k, results[k])
+        else:
+            out.meshes[k], out.lost[k] = results[k]
     return out
 
 

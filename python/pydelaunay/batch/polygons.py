@@ -412,7 +412,7 @@ def triangulate_many_polygons(
     for k, error in rings.bad.items():
         packed.fail(k, error)
     marks = checked_marks(rings, packed, vertex_markers, point_attributes, regions)
-    seeded = triangulate_seeded(packed, rings, segment_markers, marks, options)
+    seeded = triangulate_seeded(packed, rings, segment_markers, marks, options, nworkers)
     skip = packed.skip_mask
     if seeded.meshes:
         skip = packed.skip.copy()
