@@ -10,6 +10,7 @@
 #include <CGAL/Delaunay_mesher_2.h>
 #include <CGAL/Mesh_2/Lloyd_move_2.h>
 #include <CGAL/Triangulation_conformer_2.h>
+#include <boost/container/small_vector.hpp>
 
 #include <algorithm>
 #include <array>
@@ -27,6 +28,48 @@
 
 #include "pydelaunay/extent.hpp"
 #include "pydelaunay/spatial_sort.hpp"
+
+// The mesher's conflict zones (the faces a new point removes, the edges around them) in small
+// vectors on the stack instead of CGAL's std::lists: a zone holds a handful of each, and the
+// lists' node per face and per edge, allocated and freed for every point tried, were about 8%
+// of a polygon's refinement. Otherwise CGAL's own traits (Meshes/
+// Triangulation_mesher_level_traits_2.h), specialized for the one triangulation refined here.
+namespace CGAL {
+template <>
+struct Triangulation_mesher_level_traits_2<pydelaunay::ConstrainedTriangulation>
+    : public Triangulation_ref_impl<pydelaunay::ConstrainedTriangulation> {
+    using Tr = pydelaunay::ConstrainedTriangulation;
+    typedef Tr Triangulation;
+    typedef Tr::Point Point;
+    typedef Tr::Vertex_handle Vertex_handle;
+    typedef Tr::Face_handle Face_handle;
+    typedef Tr::Edge Edge;
+
+    using Triangulation_ref_impl<Tr>::triangulation_ref_impl;
+
+    explicit Triangulation_mesher_level_traits_2(Tr& tr) : Triangulation_ref_impl<Tr>(tr) {}
+
+    struct Zone {
+        typedef boost::container::small_vector<Face_handle, 16> Faces;
+        typedef boost::container::small_vector<Edge, 16> Edges;
+        typedef Faces::iterator Faces_iterator;
+        typedef Edges::iterator Edges_iterator;
+
+        Tr::Locate_type locate_type;
+        Face_handle fh;
+        int i;
+        Face_handle parent_face;  // the face whose circumcentre the point is, if it is one
+        Faces faces;
+        Edges boundary_edges;
+    };
+
+    Vertex_handle insert_impl(const Point& p, Zone& zone) {
+        if (zone.locate_type == Tr::VERTEX) return zone.fh->vertex(zone.i);
+        return triangulation_ref_impl().star_hole(p, zone.boundary_edges.begin(), zone.boundary_edges.end(),
+                                                  zone.faces.begin(), zone.faces.end());
+    }
+};
+}  // namespace CGAL
 
 namespace pydelaunay {
 namespace {
