@@ -12,7 +12,9 @@
 # (tests/fuzz/fuzz_pydelaunay.py under atheris for FUZZ_SECONDS, 60 by default, seed FUZZ_SEED,
 # 1 by default; corpus and findings in build/fuzz), sanitizers (the test files that reach every
 # binding against an AddressSanitizer and UndefinedBehaviorSanitizer build of the extension;
-# zero reports).
+# zero reports), wheel (scripts/build_wheel.sh --test: the manylinux wheel built with build
+# isolation, repaired, its libraries checked, and the test suite run against it installed alone
+# in a fresh venv; the size and import time printed).
 #
 # It uses the tools of the virtual environment that `bash scripts/setup.sh --dev` makes (.venv,
 # or $VENV): ruff, mypy, pytest, cmake and ninja from the [dev] extra, pydelaunay installed into
@@ -25,7 +27,7 @@ VENV=$(realpath -m "${VENV:-.venv}")  # absolute: CMake runs its tools from its 
 BIN=$VENV/bin
 PY=$BIN/python
 ALL=(ruff format mypy clang-format stubtest doctests cpp-tests assertion-scope pytest memory fuzz
-    sanitizers)
+    sanitizers wheel)
 
 # The test files that reach every binding, for the sanitizer build, checked by
 # scripts/binding_coverage.py in the same run (it fails the run if a binding is never called):
@@ -118,6 +120,7 @@ run_check() {
                     "${SANITIZER_DESELECT[@]/#/--deselect=}"
             ;;
         pytest) "$PY" -m pytest -p no:cacheprovider ;;
+        wheel) PYTHON="$PY" bash scripts/build_wheel.sh --test ;;
         memory) PYDELAUNAY_MEMORY_CALLS=20000 "$PY" -m pytest -q -p no:cacheprovider tests/test_memory.py ;;
         fuzz)
             # A fixed seed and a fresh corpus (build/ is not committed) make the run repeatable;
