@@ -170,6 +170,18 @@ while read -r line; do
     printf '  %-28s %s\n' "$name" "$verdict"
 done < <(env -u LD_LIBRARY_PATH ldd "${extensions[0]}")
 [ $bad -eq 0 ] || fail "the extension loads libraries that are neither manylinux's nor the wheel's"
+# A grafted GMP or MPFR (LGPL) comes with its notice and the licence texts (licenses/README.md).
+licences=("$unpacked"/pydelaunay-*.dist-info/licenses)
+for lib in GMP MPFR; do
+    lower=$(echo "$lib" | tr '[:upper:]' '[:lower:]')
+    if compgen -G "$unpacked/pydelaunay.libs/lib$lower-*" >/dev/null; then
+        for text in "$lib-NOTICE.txt" LGPL-3.0.txt LICENSE; do
+            [ -f "${licences[0]}/licenses/$text" ] || [ -f "${licences[0]}/$text" ] ||
+                fail "the wheel carries lib$lower but not $text"
+        done
+        echo "licences: lib$lower grafted; $lib-NOTICE.txt and LGPL-3.0.txt in the wheel"
+    fi
+done
 phase_done check
 
 # 5. import ------------------------------------------------------------------------------------

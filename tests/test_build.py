@@ -212,6 +212,9 @@ def test_sdist_holds_the_sources_and_tests_and_nothing_built(tmp_path: Path) -> 
 
     needed = {"CMakeLists.txt", "cmake/PydelaunayCGAL.cmake", "pyproject.toml", "README.md"}
     needed |= {"LICENSE", "PKG-INFO", "python/pydelaunay/__init__.py", "tests/conftest.py"}
+    # The licences of the libraries a wheel grafts (GMP, MPFR: licenses/README.md), which a
+    # wheel built from the sdist must carry.
+    needed |= {f"licenses/{name}" for name in ("GMP-NOTICE.txt", "MPFR-NOTICE.txt", "LGPL-3.0.txt")}
     # Every source file CMakeLists.txt compiles, every header, the package's files and the tests.
     cmake_lists = (ROOT / "CMakeLists.txt").read_text()
     needed |= set(re.findall(r"cpp/(?:src|bindings)/\w+\.cpp", cmake_lists))
