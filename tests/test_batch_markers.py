@@ -252,3 +252,22 @@ def test_seeds_outside_the_domain_warn_naming_the_polygons() -> None:
         )
     assert_same_mesh(batch[1], alone)
     assert not batch[1].triangle_attributes.any()
+
+
+def test_seeded_polygons_on_threads_give_what_one_worker_gives() -> None:
+    """More seeded polygons than the threads keep in flight (four per thread), one of them
+    failing: every mesh, and the failure, as with one worker on the main thread."""
+    polygons = [np.add(SQUARE, [5.0 * k, 0.0]) for k in range(20)]
+    regions: list[Any] = [[(5.0 * k + 0.5, 0.5, float(k), 0.05 + 0.01 * k)] for k in range(20)]
+    regions[7] = [(35.5, 0.5, 1.0), (38.5, 3.5, 2.0)]  # two seeds of one region that disagree
+    kwargs: dict[str, Any] = {"regions": regions, "min_angle": 25, "errors": "collect"}
+    one = pdl.triangulate_many_polygons(polygons, workers=1, **kwargs)
+    two = pdl.triangulate_many_polygons(polygons, workers=2, **kwargs)
+    assert list(one.errors) == list(two.errors) == [7]
+    assert one.errors[7] == two.errors[7]
+    for k in range(20):
+        if k == 7:
+            continue
+        assert_same_mesh(two[k], one[k])
+        np.testing.assert_array_equal(two[k].triangle_attributes, one[k].triangle_attributes)
+        assert set(two[k].triangle_attributes.tolist()) == {float(k)}

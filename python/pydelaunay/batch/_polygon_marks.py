@@ -8,7 +8,7 @@ from __future__ import annotations
 import os
 import threading
 from collections.abc import Callable, Sequence
-from concurrent.futures import ThreadPoolExecutor, as_completed
+from concurrent.futures import FIRST_COMPLETED, Future, ThreadPoolExecutor, as_completed, wait
 from dataclasses import dataclass
 from typing import Any
 
@@ -226,14 +226,23 @@ def triangulate_seeded(
             if stop.is_set():
                 raise _Stopped
 
+        def run(k: int) -> tuple[int, Any]:
+            return k, one(k, check)
+
+        # A few polygons per thread in flight at a time (not a future per polygon of a batch of
+        # millions), and Ctrl-C anywhere here stops the workers before the pool is joined.
+        pending: set[Future[tuple[int, Any]]] = set()
         with ThreadPoolExecutor(threads) as pool:
-            futures = {pool.submit(one, k, check): k for k in with_seeds.tolist()}
             try:
-                for future in as_completed(futures):
-                    results[futures[future]] = future.result()
+                for k in with_seeds.tolist():
+                    pending.add(pool.submit(run, k))
+                    if len(pending) >= 4 * threads:
+                        done, pending = wait(pending, return_when=FIRST_COMPLETED)
+                        results.update(future.result() for future in done)
+                results.update(future.result() for future in as_completed(pending))
             except BaseException:  # Ctrl-C (or a worker's unexpected error): stop the rest
                 stop.set()
-                for future in futures:
+                for future in pending:
                     future.cancel()
                 raise
     for k in sorted(results):
