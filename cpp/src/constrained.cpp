@@ -679,8 +679,8 @@ void ConstrainedCore::interpolate(const double* xy, std::size_t n, const double*
     if (rows < static_cast<std::size_t>(next_index_))
         throw std::invalid_argument("values must have a row per point of the triangulation (" +
                                     std::to_string(next_index_) + "), got " + std::to_string(rows));
-    // Query k is point (and out row) pick[k], or k.
-    const auto query = [pick](std::size_t k) { return pick ? static_cast<std::size_t>(pick[k]) : k; };
+    // Query k is point (and out row) pick[k].
+    const auto query = [pick](std::size_t k) { return static_cast<std::size_t>(pick[k]); };
     const Cdt& tr = tri();
     if (tr.dimension() < 2) {  // no triangles: nothing to interpolate in
         for (std::size_t k = 0; k < n; ++k)
@@ -718,17 +718,13 @@ void ConstrainedCore::interpolate(const double* xy, std::size_t n, const double*
     };
     // In Hilbert order where the walks are long enough for it to pay (a refined square's points
     // in its two input triangles: not), on every core.
-    constexpr std::size_t kSortFromFaces = 256, kSortFromQueries = 64, kPerSlice = 1 << 14;
+    constexpr std::size_t kSortFromFaces = 256, kPerSlice = 1 << 14;
     std::vector<std::uint32_t> order;
-    if (n >= kSortFromQueries && tr.number_of_faces() >= kSortFromFaces) {
-        if (pick) {
-            std::vector<double> picked(2 * n);
-            for (std::size_t k = 0; k < n; ++k)
-                picked[2 * k] = xy[2 * query(k)], picked[2 * k + 1] = xy[2 * query(k) + 1];
-            order = hilbert_order(picked.data(), n);
-        } else {
-            order = hilbert_order(xy, n);
-        }
+    if (n >= kSortQueriesFrom && tr.number_of_faces() >= kSortFromFaces) {
+        std::vector<double> picked(2 * n);
+        for (std::size_t k = 0; k < n; ++k)
+            picked[2 * k] = xy[2 * query(k)], picked[2 * k + 1] = xy[2 * query(k) + 1];
+        order = hilbert_order(picked.data(), n);
     }
     Watch watch;
     parallel_for(

@@ -1132,6 +1132,16 @@ bool row_span(const std::array<const Point*, 3>& corner, const Box& box, double 
     return xl <= xr;
 }
 
+// Whether a lattice point p of that spacing is at least half a spacing from f's constrained
+// edges (a seed nearer one would only be split off it again).
+bool clear_of_constraints(const ConstrainedTriangulation& ct, ConstrainedTriangulation::Face_handle f,
+                          const Point& p, double spacing) {
+    for (int i = 0; i < 3; ++i)
+        if (f->is_constrained(i) && CGAL::squared_distance(p, ct.segment(f, i)) < 0.25 * spacing * spacing)
+            return false;
+    return true;
+}
+
 // Whether a lattice of that spacing over the box, counted from (x0, y0), has steps the doubles
 // resolve there.
 bool resolves(const Box& b, double x0, double y0, double spacing) {
@@ -1315,13 +1325,9 @@ std::vector<LatticeTile> lattice_tiles(const Box& domain, double spacing, const 
 void ConstrainedCore::lattice_in_domain_faces(const Box& box, double x0, double y0, double spacing,
                                               const std::function<void()>& poll, std::size_t& candidates,
                                               std::vector<double>& xy) {
-    const double clearance = 0.25 * spacing * spacing;
     if (!resolves(box, x0, y0, spacing)) return;
     const auto clear_of = [&](Face_handle f, const Point& p) {
-        for (int i = 0; i < 3; ++i)
-            if (f->is_constrained(i) && CGAL::squared_distance(p, ct_.segment(f, i)) < clearance)
-                return false;
-        return true;
+        return clear_of_constraints(ct_, f, p, spacing);
     };
     std::vector<std::array<double, 2>> found;
     for (auto f = ct_.finite_faces_begin(); f != ct_.finite_faces_end(); ++f) {
@@ -1394,7 +1400,7 @@ void ConstrainedCore::seed_lattice(const std::vector<LatticeTile>& tiles, const 
             continue;
         }
         for (const LatticeTile& tile : tiles) {
-            const double spacing = spacing_of(tile), clearance = 0.25 * spacing * spacing;
+            const double spacing = spacing_of(tile);
             std::array<double, 3> margin{};
             for (std::size_t i = 0; i < 3 && tile.triangle; ++i) {
                 const long across = tile.neighbor[i];
@@ -1420,10 +1426,7 @@ void ConstrainedCore::seed_lattice(const std::vector<LatticeTile>& tiles, const 
                 const Face_handle f = ct_.locate(p, hint);
                 if (ct_.is_infinite(f)) return;
                 hint = f;
-                if (!f->is_in_domain()) return;
-                for (int i = 0; i < 3; ++i)
-                    if (f->is_constrained(i) && CGAL::squared_distance(p, ct_.segment(f, i)) < clearance)
-                        return;
+                if (!f->is_in_domain() || !clear_of_constraints(ct_, f, p, spacing)) return;
                 xy.push_back(x);
                 xy.push_back(y);
             });

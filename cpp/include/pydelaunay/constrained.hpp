@@ -253,7 +253,7 @@ class ConstrainedCore {
     void find_simplex(const double* xy, std::size_t n, Index* out) const;
     // As CdtQueries::interpolate.
     void interpolate(const double* xy, std::size_t n, const double* values, std::size_t rows,
-                     std::size_t width, double* out, const Index* pick = nullptr) const;
+                     std::size_t width, double* out, const Index* pick) const;
 
     // Splits constrained edges until they are Delaunay (gabriel = false) or Gabriel edges, up
     // to max_points points. Returns whether every constrained edge conforms.

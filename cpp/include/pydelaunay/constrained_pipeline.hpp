@@ -115,10 +115,10 @@ class CdtQueries {
     // The piecewise-linear interpolation over the whole triangulation (domain or not) of
     // `width` values per point (values[width * index], `rows` of them: at least one per point,
     // or std::invalid_argument) at each query point; beyond the hull, along the hull edge
-    // located there. With `pick`, query k is point pick[k] of xy, and its values go to row
-    // pick[k] of out. On every core.
+    // located there. Query k is point pick[k] of xy, and its values go to row pick[k] of out.
+    // On every core.
     void interpolate(const double* xy, std::size_t n, const double* values, std::size_t rows,
-                     std::size_t width, double* out, const Index* pick = nullptr) const;
+                     std::size_t width, double* out, const Index* pick) const;
 
   private:
     std::shared_ptr<const ConstrainedCore> core_;

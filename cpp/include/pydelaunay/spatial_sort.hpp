@@ -19,11 +19,13 @@ struct HilbertKey {
 std::vector<std::uint32_t> hilbert_order(const double* xy, std::size_t n,
                                          const std::function<void()>& poll = {});
 
+// From how many query points a batch of point locations is taken in Hilbert order.
+constexpr std::size_t kSortQueriesFrom = 64;
+
 // Runs visit(k) for every query point k, in Hilbert order when the batch is large, so that
 // each point-location walk starts near its target instead of crossing the triangulation.
 template <class Visit>
 void for_each_query(const double* xy, std::size_t n, Visit visit) {
-    constexpr std::size_t kSortQueriesFrom = 64;
     if (n < kSortQueriesFrom) {
         for (std::size_t k = 0; k < n; ++k) visit(k);
         return;
