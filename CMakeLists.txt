@@ -13,6 +13,7 @@ endif()
 #   2. the system package (libcgal-dev);
 #   3. the pinned release CGAL 5.5.1, fetched at configure time (PYDELAUNAY_FETCH_CGAL, ON);
 #   4. otherwise the build stops with a message naming what to install.
+# and its exact arithmetic: GMP and MPFR, or Boost.Multiprecision (-DPYDELAUNAY_EXACT=auto|gmp|boost).
 include(cmake/PydelaunayCGAL.cmake)
 # AddressSanitizer and UndefinedBehaviorSanitizer on the core and the extension (scripts/check.sh
 # sanitizers runs the test suite against such a build; Python itself is not instrumented, so

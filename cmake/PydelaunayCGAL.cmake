@@ -51,6 +51,73 @@ if(NOT Boost_FOUND)
     "-DBoost_INCLUDE_DIR=/path/to/include (the folder with boost/version.hpp).")
 endif()
 
+# The exact arithmetic behind crossings, snap rounding and the predicates' fallback
+# (cpp/include/pydelaunay/exact.hpp; benchmarks/bench_exact.py measures the two):
+#   gmp    GMP and MPFR, CGAL's default: faster (benchmarks/README.md); LGPL shared libraries that
+#          a wheel grafts, with their licence texts (licenses/);
+#   boost  Boost.Multiprecision's cpp_int, header-only (CGAL_DISABLE_GMP): nothing to link;
+#   auto   gmp when GMP and MPFR are found, otherwise boost.
+# Prints one STATUS line saying which. A build that has neither stops here: there is no inexact
+# fallback. -DCMAKE_DISABLE_FIND_PACKAGE_GMP=ON means "no GMP".
+set(PYDELAUNAY_EXACT "auto" CACHE STRING "Exact arithmetic: auto, gmp (GMP and MPFR) or boost")
+set_property(CACHE PYDELAUNAY_EXACT PROPERTY STRINGS auto gmp boost)
+if(NOT PYDELAUNAY_EXACT MATCHES "^(auto|gmp|boost)$")
+  message(FATAL_ERROR "PYDELAUNAY_EXACT=${PYDELAUNAY_EXACT}: give auto, gmp or boost")
+endif()
+set(_pydelaunay_gmp_found FALSE)
+if(NOT CMAKE_DISABLE_FIND_PACKAGE_GMP AND NOT PYDELAUNAY_EXACT STREQUAL "boost")
+  # Where CGAL's own FindGMP and FindMPFR look (which then find the same files).
+  find_path(PYDELAUNAY_GMP_H gmp.h HINTS ENV GMP_INC_DIR ENV GMP_DIR PATH_SUFFIXES include)
+  find_library(PYDELAUNAY_GMP_LIB NAMES gmp libgmp-10 mpir HINTS ENV GMP_LIB_DIR ENV GMP_DIR
+               PATH_SUFFIXES lib)
+  find_path(PYDELAUNAY_MPFR_H mpfr.h HINTS ENV MPFR_INC_DIR ENV MPFR_DIR PATH_SUFFIXES include)
+  find_library(PYDELAUNAY_MPFR_LIB NAMES mpfr libmpfr-4 libmpfr-1 HINTS ENV MPFR_LIB_DIR
+               ENV MPFR_DIR PATH_SUFFIXES lib)
+  if(PYDELAUNAY_GMP_H AND PYDELAUNAY_GMP_LIB AND PYDELAUNAY_MPFR_H AND PYDELAUNAY_MPFR_LIB)
+    set(_pydelaunay_gmp_found TRUE)
+  endif()
+endif()
+set(_pydelaunay_boost_mp FALSE)
+foreach(dir IN LISTS Boost_INCLUDE_DIRS)
+  if(EXISTS "${dir}/boost/multiprecision/cpp_int.hpp")
+    set(_pydelaunay_boost_mp TRUE)
+  endif()
+endforeach()
+set(_pydelaunay_gmp_hint
+    "On Debian or Ubuntu:  apt-get install libgmp-dev libmpfr-dev  (on AlmaLinux/RHEL: dnf "
+    "install gmp-devel mpfr-devel; on macOS: brew install gmp mpfr); or give where they are in "
+    "GMP_DIR and MPFR_DIR.")
+if(PYDELAUNAY_EXACT STREQUAL "gmp" AND NOT _pydelaunay_gmp_found)
+  if(CMAKE_DISABLE_FIND_PACKAGE_GMP)
+    set(_searched "CMAKE_DISABLE_FIND_PACKAGE_GMP is on")
+  else()
+    set(_searched "gmp.h: ${PYDELAUNAY_GMP_H}, libgmp: ${PYDELAUNAY_GMP_LIB}, mpfr.h: "
+                  "${PYDELAUNAY_MPFR_H}, libmpfr: ${PYDELAUNAY_MPFR_LIB}")
+  endif()
+  message(FATAL_ERROR
+    "PYDELAUNAY_EXACT=gmp, and GMP or MPFR was not found (${_searched}).\n"
+    ${_pydelaunay_gmp_hint} "\nOr build with Boost.Multiprecision: -DPYDELAUNAY_EXACT=boost.")
+endif()
+if(_pydelaunay_gmp_found)
+  set(CGAL_DISABLE_GMP FALSE)
+  message(STATUS "pydelaunay: exact arithmetic: GMP and MPFR (${PYDELAUNAY_GMP_LIB}, "
+                 "${PYDELAUNAY_MPFR_LIB})")
+elseif(_pydelaunay_boost_mp)
+  set(CGAL_DISABLE_GMP TRUE)
+  message(STATUS "pydelaunay: exact arithmetic: Boost.Multiprecision (header-only; "
+                 "CGAL_DISABLE_GMP)")
+elseif(PYDELAUNAY_EXACT STREQUAL "boost")
+  message(FATAL_ERROR
+    "PYDELAUNAY_EXACT=boost, and the Boost headers found (${Boost_INCLUDE_DIRS}) have no "
+    "Boost.Multiprecision (boost/multiprecision/cpp_int.hpp). Install the full Boost headers "
+    "(apt-get install libboost-dev), or build with GMP: -DPYDELAUNAY_EXACT=gmp.")
+else()
+  message(FATAL_ERROR
+    "pydelaunay needs exact arithmetic, and neither GMP with MPFR nor Boost.Multiprecision "
+    "(boost/multiprecision/cpp_int.hpp in ${Boost_INCLUDE_DIRS}) was found.\n"
+    ${_pydelaunay_gmp_hint} "\nOr install the full Boost headers (apt-get install libboost-dev).")
+endif()
+
 set(_pydelaunay_cgal_from "")
 if(CMAKE_DISABLE_FIND_PACKAGE_CGAL)
   set(_pydelaunay_cgal_from "")

@@ -27,7 +27,9 @@
 # wheels come from cibuildwheel's containers ([tool.cibuildwheel] in pyproject.toml).
 #
 # Environment: PYTHON (the interpreter the wheel is for; default .venv/bin/python if present, else
-# python3), KEEP=1 keeps the temporary venv and prints where it is.
+# python3), EXACT (the exact arithmetic, cmake/PydelaunayCGAL.cmake's PYDELAUNAY_EXACT: auto, the
+# default, is GMP and MPFR where found, grafted; boost is header-only Boost.Multiprecision, and
+# nothing is grafted), KEEP=1 keeps the temporary venv and prints where it is.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -96,7 +98,7 @@ if $BUILD; then
     echo "build_wheel: [2/6] wheel (pip wheel --no-deps, build isolation, fresh build/wheel-build)"
     rm -rf build/wheel-build build/wheelhouse
     nice -n 19 "$TOOLS/bin/python" -m pip wheel --no-deps -w build/wheelhouse \
-        -Cbuild-dir=build/wheel-build/{wheel_tag} .
+        -Cbuild-dir=build/wheel-build/{wheel_tag} -Ccmake.define.PYDELAUNAY_EXACT="${EXACT:-auto}" .
 else
     echo "build_wheel: [2/6] wheel: --no-build, the one in build/wheelhouse"
 fi
@@ -196,6 +198,14 @@ for _ in 1 2 3; do
     import_times+=("$("$VPY" -c 'import time; t = time.perf_counter(); import pydelaunay; print(f"{time.perf_counter() - t:.3f}")')")
 done
 echo "import pydelaunay: ${import_times[*]} s in three fresh processes (target < 0.2 s)"
+exact=$("$VPY" -c 'from pydelaunay import _core; print(_core.EXACT_ARITHMETIC)')
+grafted_gmp=false
+compgen -G "$unpacked/pydelaunay.libs/libgmp-*" >/dev/null && grafted_gmp=true
+echo "exact arithmetic: $exact (libgmp grafted: $grafted_gmp)"
+case "$exact:$grafted_gmp" in
+    gmp:true | boost:false) ;;
+    *) fail "the wheel's exact arithmetic is '$exact' and libgmp grafted is $grafted_gmp" ;;
+esac
 cd "$ROOT"
 phase_done import
 

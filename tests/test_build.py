@@ -190,6 +190,95 @@ def test_missing_boost_names_the_package(tmp_path: Path) -> None:
     assert "apt-get install libboost-dev" in message and "-DBoost_ROOT=" in message
 
 
+def _exact_line(output: str) -> str:
+    lines = [line for line in output.splitlines() if "-- pydelaunay: exact arithmetic: " in line]
+    assert len(lines) == 1, output
+    return lines[0]
+
+
+def _compile_command(build: Path) -> str:
+    commands = json.loads((build / "compile_commands.json").read_text())
+    return next(c["command"] for c in commands if c["file"].endswith("cpp/src/snap_rounding.cpp"))
+
+
+def _links_gmp(build: Path) -> bool:
+    """Whether the extension's link line names libgmp or libmpfr (Ninja's or Make's files)."""
+    files = [build / "build.ninja", build / "CMakeFiles" / "_core.dir" / "link.txt"]
+    text = "".join(f.read_text() for f in files if f.is_file())
+    assert text, f"no build file in {build}"
+    return re.search(r"lib(gmp|mpfr)\b", text) is not None
+
+
+@needs_cmake
+@needs_checkout
+@needs_system_cgal
+def test_exact_arithmetic_is_gmp_where_it_is_found(tmp_path: Path) -> None:
+    build = tmp_path / "b"
+    result = _configure(build, "-DCMAKE_EXPORT_COMPILE_COMMANDS=ON", full=True)
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "exact arithmetic: GMP and MPFR" in _exact_line(result.stdout)
+    assert "CGAL_DISABLE_GMP" not in _compile_command(build)
+    assert _links_gmp(build)
+
+
+@needs_cmake
+@needs_checkout
+@needs_system_cgal
+@pytest.mark.parametrize(
+    "option", ["-DPYDELAUNAY_EXACT=boost", "-DCMAKE_DISABLE_FIND_PACKAGE_GMP=ON"]
+)
+def test_exact_arithmetic_boost_is_header_only(tmp_path: Path, option: str) -> None:
+    """Asked for, or where GMP is not found (auto): Boost.Multiprecision, and no GMP linked."""
+    build = tmp_path / "b"
+    result = _configure(build, "-DCMAKE_EXPORT_COMPILE_COMMANDS=ON", option, full=True)
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "exact arithmetic: Boost.Multiprecision" in _exact_line(result.stdout)
+    assert "-DCGAL_DISABLE_GMP=1" in _compile_command(build)
+    assert not _links_gmp(build)
+
+
+@needs_cmake
+@needs_checkout
+def test_gmp_asked_for_and_missing_names_the_packages(tmp_path: Path) -> None:
+    result = _configure(
+        tmp_path / "b", "-DPYDELAUNAY_EXACT=gmp", "-DCMAKE_DISABLE_FIND_PACKAGE_GMP=ON"
+    )
+    assert result.returncode != 0, result.stdout
+    message = _flat(result.stderr)
+    assert "PYDELAUNAY_EXACT=gmp, and GMP or MPFR was not found" in message
+    assert "apt-get install libgmp-dev libmpfr-dev" in message
+    assert "-DPYDELAUNAY_EXACT=boost" in message
+
+
+@needs_cmake
+@needs_checkout
+def test_neither_gmp_nor_boost_multiprecision_stops_the_build(tmp_path: Path) -> None:
+    """Boost headers without Boost.Multiprecision, and no GMP: no build without exact arithmetic."""
+    include = tmp_path / "boost-headers"
+    (include / "boost").mkdir(parents=True)
+    shutil.copy2("/usr/include/boost/version.hpp", include / "boost")
+    result = _configure(
+        tmp_path / "b",
+        "-DCMAKE_DISABLE_FIND_PACKAGE_GMP=ON",
+        f"-DBoost_INCLUDE_DIR={include}",
+        "-DBoost_NO_SYSTEM_PATHS=ON",
+        "-DBoost_NO_BOOST_CMAKE=ON",
+    )
+    assert result.returncode != 0, result.stdout
+    message = _flat(result.stderr)
+    assert "neither GMP with MPFR nor Boost.Multiprecision" in message, message
+    assert str(include) in message
+    assert "apt-get install libgmp-dev libmpfr-dev" in message
+
+
+@needs_cmake
+@needs_checkout
+def test_an_unknown_exact_arithmetic_is_refused(tmp_path: Path) -> None:
+    result = _configure(tmp_path / "b", "-DPYDELAUNAY_EXACT=mpir")
+    assert result.returncode != 0
+    assert "PYDELAUNAY_EXACT=mpir: give auto, gmp or boost" in _flat(result.stderr)
+
+
 @needs_checkout
 def test_sdist_holds_the_sources_and_tests_and_nothing_built(tmp_path: Path) -> None:
     """The sdist (scikit-build-core's, as `python -m build --sdist` makes it; no compile)."""

@@ -2,6 +2,8 @@
 #include <CGAL/exceptions.h>
 #include <pybind11/pybind11.h>
 
+#include "pydelaunay/exact.hpp"
+
 namespace py = pybind11;
 
 namespace pydelaunay {
@@ -21,6 +23,8 @@ PYBIND11_MODULE(_core, m) {
     m.doc() = "pydelaunay's compiled core over CGAL. Use the pydelaunay package, not this module.";
     // std::invalid_argument -> ValueError and std::bad_alloc -> MemoryError are pybind11's own.
     py::register_exception<CGAL::Failure_exception>(m, "CGALError", PyExc_RuntimeError);
+    // Which exact arithmetic the build uses: "gmp" or "boost" (cmake/PydelaunayCGAL.cmake).
+    m.attr("EXACT_ARITHMETIC") = pydelaunay::kExactArithmetic;
     pydelaunay::bind_delaunay(m);
     pydelaunay::bind_constrained(m);
     pydelaunay::bind_mesh_data(m);

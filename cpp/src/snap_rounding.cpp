@@ -16,7 +16,7 @@ namespace pydelaunay {
 namespace {
 
 using Point = CGAL::Epick::Point_2;
-using Q = CGAL::Gmpq;
+using Q = Rational;
 
 // A uniform grid over the points' box. A segment is listed in every cell it meets, widened by
 // more than the rounding of the computation (its path sampled every half cell, each step's box

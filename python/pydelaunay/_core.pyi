@@ -6,6 +6,8 @@ from numpy.typing import NDArray
 
 class CGALError(RuntimeError): ...
 
+EXACT_ARITHMETIC: str  # "gmp" or "boost": the build's exact arithmetic
+
 # pybind11 gives every bound class this metaclass (pybind11_builtins.pybind11_type); stubtest
 # wants the stubs to say so.
 class _pybind11_type(type): ...

@@ -12,7 +12,6 @@
 #include <CGAL/Delaunay_mesh_vertex_base_2.h>
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Gmpq.h>
 
 #include <cmath>
 #include <cstddef>
@@ -42,7 +41,7 @@ template <>
 inline bool intersection<Epick>(const Epick&, const Epick::Point_2& pa, const Epick::Point_2& pb,
                                 const Epick::Point_2& pc, const Epick::Point_2& pd, Epick::Point_2& pi,
                                 Exact_predicates_tag) {
-    using Q = Gmpq;
+    using Q = pydelaunay::Rational;
     const Q ax(pa.x()), ay(pa.y()), bx(pb.x()), by(pb.y()), cx(pc.x()), cy(pc.y()), dx(pd.x()), dy(pd.y());
     const Q denominator = (bx - ax) * (dy - cy) - (by - ay) * (dx - cx);
     if (CGAL::sign(denominator) == ZERO) return false;  // parallel
