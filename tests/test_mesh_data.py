@@ -506,24 +506,56 @@ def test_the_core_pass_refuses_indices_out_of_range() -> None:
     marks = mesh._marks
     args = [
         mesh.simplices,
+        mesh.neighbors,
         mesh.npoints,
         mesh.constraint_edges,
         mesh._raw_constraint_source(),
         marks.vertex_markers,
         marks.segment_markers,
     ]
+    out_of_range = np.full(mesh.simplices.shape, mesh.npoints, dtype=np.int32)
     with pytest.raises(ValueError, match="simplices: index out of range in row 0"):
-        pdl._core.mesh_data(np.full((1, 3), mesh.npoints, dtype=np.int32), *args[1:])
+        pdl._core.mesh_data(out_of_range, *args[1:])
     bad = mesh._raw_constraint_source().copy()
     bad[2] = len(marks.segment_markers)
     with pytest.raises(ValueError, match="constraint_source: index out of range in row 2"):
-        pdl._core.mesh_data(*args[:3], bad, *args[4:])
+        pdl._core.mesh_data(*args[:4], bad, *args[5:])
     flipped = np.ascontiguousarray(mesh.constraint_edges[:, ::-1])
     with pytest.raises(ValueError, match="constraint_edges: not lower end first in row 0"):
-        pdl._core.mesh_data(*args[:2], flipped, *args[3:])
+        pdl._core.mesh_data(*args[:3], flipped, *args[4:])
     with pytest.raises(ValueError, match="input_points"):
-        pdl._core.mesh_data(args[0], 1, *args[2:])
+        pdl._core.mesh_data(*args[:2], 1, *args[3:])
     assert len(data.core_data(mesh).edges) == len(mesh.edges)
+
+
+def test_the_core_pass_refuses_neighbours_that_are_not_reciprocal() -> None:
+    mesh = l_mesh()
+    args = [
+        mesh.simplices,
+        mesh.neighbors,
+        mesh.npoints,
+        mesh.constraint_edges,
+        mesh._raw_constraint_source(),
+        mesh._marks.vertex_markers,
+        mesh._marks.segment_markers,
+    ]
+    inner = np.argwhere(mesh.neighbors >= 0)[0]
+    row, side = int(inner[0]), int(inner[1])
+    one_way = mesh.neighbors.copy()
+    one_way[row, side] = -1  # its neighbour still points back
+    with pytest.raises(ValueError, match=r"neighbors: row \d+ is not the neighbour"):
+        pdl._core.mesh_data(args[0], one_way, *args[2:])
+    elsewhere = mesh.neighbors.copy()
+    elsewhere[row, side] = row  # itself
+    with pytest.raises(ValueError, match=r"neighbors: row \d+ is not the neighbour"):
+        pdl._core.mesh_data(args[0], elsewhere, *args[2:])
+    with pytest.raises(ValueError, match="neighbors: index out of range in row 0"):
+        pdl._core.mesh_data(args[0], np.full_like(mesh.neighbors, mesh.nsimplex), *args[2:])
+    with pytest.raises(ValueError, match="neighbors must have one row per triangle"):
+        pdl._core.mesh_data(args[0], mesh.neighbors[:1].copy(), *args[2:])
+    unsorted = np.ascontiguousarray(mesh.constraint_edges[::-1])
+    with pytest.raises(ValueError, match="constraint_edges: not sorted by lower end"):
+        pdl._core.mesh_data(*args[:3], unsorted, *args[4:])
 
 
 # -- regions -------------------------------------------------------------------------------------

@@ -14,10 +14,13 @@ void require_shape(const IndexArray& a, py::ssize_t width, const char* name) {
         throw std::invalid_argument(std::string(name) + " must have " + std::to_string(width) + " column(s)");
 }
 
-MeshData compute(const IndexArray& simplices, std::size_t points, const IndexArray& constraint_edges,
-                 const IndexArray& constraint_source, const IndexArray& vertex_markers,
-                 const IndexArray& segment_markers) {
+MeshData compute(const IndexArray& simplices, const IndexArray& neighbors, std::size_t points,
+                 const IndexArray& constraint_edges, const IndexArray& constraint_source,
+                 const IndexArray& vertex_markers, const IndexArray& segment_markers) {
     require_shape(simplices, 3, "simplices");
+    require_shape(neighbors, 3, "neighbors");
+    if (neighbors.shape(0) != simplices.shape(0))
+        throw std::invalid_argument("neighbors must have one row per triangle");
     require_shape(constraint_edges, 2, "constraint_edges");
     require_shape(constraint_source, 1, "constraint_source");
     require_shape(vertex_markers, 1, "vertex_markers");
@@ -26,6 +29,7 @@ MeshData compute(const IndexArray& simplices, std::size_t points, const IndexArr
         throw std::invalid_argument("constraint_source must have one entry per constraint edge");
     MeshDataInput in;
     in.simplices = simplices.data();
+    in.neighbors = neighbors.data();
     in.triangles = static_cast<std::size_t>(simplices.shape(0));
     in.points = points;
     in.input_points = static_cast<std::size_t>(vertex_markers.shape(0));
@@ -56,9 +60,10 @@ void bind_mesh_data(py::module_& m) {
     def_array(data, "facet_ends", &MeshData::facet_ends, 2, "(f, 2) first triangle on the left");
     def_array(data, "facet_triangles", &MeshData::facet_triangles, 2);
     def_array(data, "facet_sides", &MeshData::facet_sides, 2);
-    m.def("mesh_data", &compute, py::arg("simplices").noconvert(), py::arg("points"),
-          py::arg("constraint_edges").noconvert(), py::arg("constraint_source").noconvert(),
-          py::arg("vertex_markers").noconvert(), py::arg("segment_markers").noconvert(),
+    m.def("mesh_data", &compute, py::arg("simplices").noconvert(), py::arg("neighbors").noconvert(),
+          py::arg("points"), py::arg("constraint_edges").noconvert(),
+          py::arg("constraint_source").noconvert(), py::arg("vertex_markers").noconvert(),
+          py::arg("segment_markers").noconvert(),
           "Edges, their sources and markers, point markers and kinds, boundary facets: one pass.");
 }
 

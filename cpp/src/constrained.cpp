@@ -616,13 +616,15 @@ CdtFaceArrays ConstrainedCore::face_arrays() const {
     CdtFaceArrays out;
     out.neighbors.resize(3 * rows);
     out.is_constrained.resize(3 * rows);
-    for (std::size_t row = 0; row < rows; ++row) {
-        const Face_handle f = rows_[row];
-        for (int i = 0; i < 3; ++i) {
-            out.neighbors[3 * row + i] = f->neighbor(i)->info().row;
-            out.is_constrained[3 * row + i] = f->is_constrained(i);
+    parallel_for(rows, 1 << 15, worker_count(0), [&](std::size_t, std::size_t begin, std::size_t end) {
+        for (std::size_t row = begin; row < end; ++row) {
+            const Face_handle f = rows_[row];
+            for (int i = 0; i < 3; ++i) {
+                out.neighbors[3 * row + i] = f->neighbor(i)->info().row;
+                out.is_constrained[3 * row + i] = f->is_constrained(i);
+            }
         }
-    }
+    });
     // Regions: connected across unconstrained edges, numbered in row order.
     out.region.assign(rows, -1);
     Index regions = 0;

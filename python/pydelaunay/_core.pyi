@@ -410,6 +410,7 @@ class MeshData(_Result):
 
 def mesh_data(
     simplices: NDArray[np.int32],
+    neighbors: NDArray[np.int32],
     points: int,
     constraint_edges: NDArray[np.int32],
     constraint_source: NDArray[np.int32],

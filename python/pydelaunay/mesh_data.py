@@ -156,6 +156,7 @@ def core_data(cdt: Mesh) -> _core.MeshData:
         marks = whole._marks
         return _core.mesh_data(
             whole.simplices,
+            whole.neighbors,
             whole.npoints,
             whole.constraint_edges,
             whole._raw_constraint_source(),

@@ -17,6 +17,7 @@ inline constexpr Index kNoIndex = INT32_MIN;
 // Borrowed input, already checked (check_mesh_data_input says what must hold).
 struct MeshDataInput {
     const Index* simplices = nullptr;  // (m, 3) counter-clockwise, domain triangles only
+    const Index* neighbors = nullptr;  // (m, 3) the triangle across side i (-1: none), reciprocal
     std::size_t triangles = 0;
     std::size_t points = 0;               // of the mesh
     std::size_t input_points = 0;         // the first points: the original input's
