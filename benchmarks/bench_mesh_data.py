@@ -4,14 +4,20 @@ against Triangle.
 Cost of markers. The constrained benchmark's polygonal domain (bench_constrained.py: a wavy
 polygon of 100,000 vertices with a 2,000-vertex hole and 100,000 points inside) and its
 refinement (the unit square to a smallest angle of 20.6° and about 1.2 million triangles),
-each three ways, in alternating rounds:
+each four ways, in alternating rounds:
 
 - plain: ``ConstrainedDelaunay(points, segments, domain="nesting").simplices`` (and
   ``triangulate_polygon(square).refine(20.6, max_area=A).simplices``);
-- given: the same with ``vertex_markers``, ``segment_markers`` (the outer ring 1, the hole 2)
+- topology: plain, and then the topology a solver reads with or without markers:
+  ``neighbors``, ``edges``, ``boundary_edges``;
+- given: plain with ``vertex_markers``, ``segment_markers`` (the outer ring 1, the hole 2)
   and ``point_attributes`` (x and y) passed in;
-- read: given, and then what a solver reads: ``point_markers``, ``edge_markers``,
-  ``boundary_edges``, ``point_attributes``, ``point_kind``, ``triangle_attributes``.
+- read: given, and then the topology and what the markers, attributes and provenance add:
+  ``point_markers``, ``edge_markers``, ``point_attributes``, ``point_kind``,
+  ``triangle_attributes``.
+
+The markers' cost is given against plain and read against topology: the same work, with the
+markers and without.
 
 Graded sizes. The unit square refined to ``size(xy) = h0 (1 + 9 x)`` (edge lengths growing 10x
 from left to right, h0 chosen for about 1 million triangles) with ``refine(20.6, size=size)``,
@@ -23,6 +29,11 @@ bound 8 times smaller than the right part's; a global min_angle of 20.6°, about
 triangles in all. pydelaunay ``ConstrainedDelaunay(..., regions=[(x, y, attribute,
 max_area), ...]).refine(20.6)`` against Triangle ``"pq20.6aA"`` with the same regions, by
 triangles per second (meshers make different numbers of triangles for one bound).
+
+Seeded batches. Eight unit squares, each with one region seed (its own attribute and an area
+bound for about 300,000 triangles), in one ``triangulate_many_polygons(..., min_angle=20.6,
+regions=...)`` on one thread (``workers=1``) and on every core, against Triangle's
+``pq20.6aA`` on each square in turn, by triangles per second.
 
 Medians of R runs. Usage::
 
@@ -55,12 +66,17 @@ from _common import (
     markdown_table,
     positive_int,
 )
-from bench_constrained import FULL, MIN_ANGLE, QUICK, SQUARE, make_domain
+from bench_constrained import FULL, MIN_ANGLE, QUICK, SQUARE, make_domain, ring_segments
 
 PACKAGES = ("pydelaunay", "triangle", "numpy")
-TASKS = ("domain", "refine", "graded", "regions")
-MODES = ("plain", "given", "read")
+TASKS = ("domain", "refine", "graded", "regions", "seeded")
+SEEDED_POLYGONS = 8  # the seeded batch's squares
+MODES = ("plain", "topology", "given", "read")
+#: What a solver reads with or without markers: the neighbours, the edges, the boundary facets.
+TOPOLOGY = ("neighbors", "edges", "boundary_edges")
+#: And what the markers, attributes and provenance add.
 READ = (
+    *TOPOLOGY,
     "point_markers",
     "edge_markers",
     "boundary_edges",
@@ -74,20 +90,29 @@ SPLIT = 0.3  # the regions benchmark's dividing segment
 FINER = 8.0  # the left region's area bound is this many times smaller
 
 
-def read_all(mesh: pdl.ConstrainedDelaunay) -> None:
-    for name in READ:
+def read_all(mesh: pdl.ConstrainedDelaunay, names: Sequence[str]) -> None:
+    for name in names:
         getattr(mesh, name)
 
 
 def three_ways(plain: Callable[[], Any], given: Callable[[], Any]) -> dict[str, Callable[[], Any]]:
-    """The modes of MODES: plain, given, and given then every array a solver reads."""
+    """The modes of MODES: plain; plain, then its topology read; given; and given, then every
+    array a solver reads."""
 
-    def read() -> Any:
-        mesh, simplices = given()
-        read_all(mesh)
-        return mesh, simplices
+    def reading(run: Callable[[], Any], names: Sequence[str]) -> Callable[[], Any]:
+        def read() -> Any:
+            mesh, simplices = run()
+            read_all(mesh, names)
+            return mesh, simplices
 
-    return {"plain": plain, "given": given, "read": read}
+        return read
+
+    return {
+        "plain": plain,
+        "topology": reading(plain, TOPOLOGY),
+        "given": given,
+        "read": reading(given, READ),
+    }
 
 
 def domain_runs(sizes: Any) -> dict[str, Callable[[], Any]]:
@@ -173,6 +198,52 @@ def regions_runs(triangles: int) -> dict[str, Callable[[], Any]]:
     return {"pydelaunay": ours, "triangle": theirs}
 
 
+def seeded_runs(triangles: int) -> dict[str, Callable[[], Any]]:
+    """A polygon batch of squares with region seeds, on one thread and on every core, against
+    Triangle's pq20.6aA on each square in turn (the same seeds); `triangles` in all."""
+    squares = [SQUARE + np.array([2.0 * k, 0.0]) for k in range(SEEDED_POLYGONS)]
+    area = 1.5 * SEEDED_POLYGONS / triangles  # about 0.8 triangles per bound, as refine_runs
+    seeds = [[[2.0 * k + 0.5, 0.5, float(k + 1), area]] for k in range(SEEDED_POLYGONS)]
+
+    def batch(workers: int | None) -> Callable[[], Any]:
+        def run() -> Any:
+            out = pdl.triangulate_many_polygons(
+                squares, min_angle=MIN_ANGLE, regions=seeds, workers=workers
+            )
+            return out, range(sum(out[k].nsimplex for k in range(len(out))))
+
+        return run
+
+    def theirs() -> Any:
+        outs = [
+            triangle.triangulate(
+                {"vertices": sq, "segments": ring_segments(0, 4), "regions": seeds[k]},
+                f"pq{MIN_ANGLE:g}aA",
+            )
+            for k, sq in enumerate(squares)
+        ]
+        return outs, range(sum(len(o["triangles"]) for o in outs))
+
+    return {"one thread": batch(1), "all cores": batch(None), "triangle loop": theirs}
+
+
+def seeded_table(result: dict[str, dict[str, float]]) -> str:
+    rate = {p: r["triangles"] / r["seconds"] for p, r in result.items()}
+    rows = [
+        [
+            run,
+            f"{r['seconds'] * 1e3:,.0f}",
+            f"{r['triangles']:,}",
+            f"{rate[run] / 1e6:.2f}",
+            f"{rate[run] / rate['triangle loop']:.2f}x",
+        ]
+        for run, r in result.items()
+    ]
+    header = ["", "ms", "triangles", "M triangles/s", "rate / Triangle's"]
+    title = f"**{SEEDED_POLYGONS} seeded squares in one polygon batch**\n\n"
+    return title + markdown_table(header, rows)
+
+
 def graded_size(h0: float) -> Callable[[np.ndarray], np.ndarray]:
     return lambda xy: h0 * (1 + 9 * xy[:, 0])
 
@@ -217,17 +288,25 @@ def graded_table(result: dict[str, dict[str, float]]) -> str:
 
 
 def cost_table(name: str, result: dict[str, dict[str, float]]) -> str:
+    """Each mode against plain; given against plain and read against topology again, as the
+    cost of the markers (the same work with and without them)."""
     plain = result["plain"]["seconds"]
+    base = {"given": "plain", "read": "topology"}
     rows = [
         [
             mode,
             f"{result[mode]['seconds'] * 1e3:,.0f}",
             f"{result[mode]['triangles']:,}",
             f"{result[mode]['seconds'] / plain:.2f}",
+            f"{result[mode]['seconds'] / result[base[mode]]['seconds']:.2f}"
+            if mode in base
+            else "",
         ]
         for mode in MODES
+        if mode in result
     ]
-    return f"**{name}**\n\n" + markdown_table(["", "ms", "triangles", "time / plain"], rows)
+    header = ["", "ms", "triangles", "time / plain", "markers' cost"]
+    return f"**{name}**\n\n" + markdown_table(header, rows)
 
 
 def regions_table(result: dict[str, dict[str, float]]) -> str:
@@ -276,6 +355,7 @@ def main(argv: Sequence[str] | None = None) -> None:
         "refine": ("plain, given, read", lambda: refine_runs(sizes.triangles)),
         "graded": ("size=, uniform", lambda: graded_runs(sizes.triangles)),
         "regions": ("pydelaunay, triangle", lambda: regions_runs(sizes.triangles)),
+        "seeded": ("one thread, all cores, triangle", lambda: seeded_runs(2 * sizes.triangles)),
     }
     for task in TASKS:
         if task in args.tasks:
@@ -287,6 +367,7 @@ def main(argv: Sequence[str] | None = None) -> None:
         "refine": lambda r: cost_table("Refinement of the square", r),
         "graded": graded_table,
         "regions": regions_table,
+        "seeded": seeded_table,
     }
     for task in TASKS:
         if task in results:

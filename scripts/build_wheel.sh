@@ -8,17 +8,19 @@
 #
 # Phases (each prints its wall time):
 #   1. tools:  a venv of its own (build/wheel-tools) with build, auditwheel and patchelf from PyPI;
-#   2. wheel:  `pip wheel --no-deps .` with build isolation (what `pip install` from source does:
+#   2. wheel:  the sdist (`python -m build --sdist`, into build/sdist), then `pip wheel --no-deps`
+#              of that sdist with build isolation (what `pip install` of the sdist does:
 #              scikit-build-core and pybind11 from PyPI, CGAL found as CMakeLists.txt says), in a
-#              fresh build tree (build/wheel-build), niced;
+#              fresh build tree (build/wheel-build), niced: so the sdist is shown to build;
 #   3. repair: `auditwheel repair` into dist/ (grafts libgmp and libmpfr into pydelaunay.libs);
 #   4. check:  the wheel's name and size (target < 5 MB), `auditwheel show`, and every library the
 #              installed extension loads (ldd) is one manylinux allows or inside the wheel: else it
 #              fails;
 #   5. import: a fresh venv in an empty temporary folder with only the wheel installed, and the time
 #              of `import pydelaunay` there (target < 0.2 s: printed, not enforced);
-#   6. test (--test): that venv gets the wheel's [test] extras, tests/ is copied beside it (with
-#              pyproject.toml for pytest's settings and README.md for test_readme.py), and
+#   6. test (--test): that venv gets the wheel's [test] extras, the sdist's tests/ is copied
+#              beside it (with its pyproject.toml for pytest's settings and README.md for
+#              test_readme.py), and
 #              `pytest --import-mode=importlib tests` runs there (PYTHONPATH=tests for the tests'
 #              helpers), after checking that the imported
 #              pydelaunay is the venv's, not the checkout's.
@@ -95,10 +97,15 @@ phase_done tools
 # 2. wheel -------------------------------------------------------------------------------------
 shopt -s nullglob
 if $BUILD; then
-    echo "build_wheel: [2/6] wheel (pip wheel --no-deps, build isolation, fresh build/wheel-build)"
-    rm -rf build/wheel-build build/wheelhouse
+    echo "build_wheel: [2/6] the sdist, then its wheel (pip wheel --no-deps, build isolation, fresh build/wheel-build)"
+    rm -rf build/wheel-build build/wheelhouse build/sdist
+    "$TOOLS/bin/python" -m build --sdist --outdir build/sdist . >/dev/null
+    sdists=(build/sdist/pydelaunay-*.tar.gz)
+    [ ${#sdists[@]} -eq 1 ] || fail "expected one sdist in build/sdist, found ${#sdists[@]}"
+    echo "build_wheel: ${sdists[0]} ($(stat -c %s "${sdists[0]}") bytes)"
     nice -n 19 "$TOOLS/bin/python" -m pip wheel --no-deps -w build/wheelhouse \
-        -Cbuild-dir=build/wheel-build/{wheel_tag} -Ccmake.define.PYDELAUNAY_EXACT="${EXACT:-auto}" .
+        -Cbuild-dir="$ROOT/build/wheel-build/{wheel_tag}" \
+        -Ccmake.define.PYDELAUNAY_EXACT="${EXACT:-auto}" "${sdists[0]}"
 else
     echo "build_wheel: [2/6] wheel: --no-build, the one in build/wheelhouse"
 fi
@@ -213,8 +220,12 @@ phase_done import
 if $RUN_TESTS; then
     echo "build_wheel: [6/6] the test suite against the installed wheel"
     "$VPY" -m pip install -q "$ROOT/$WHEEL[test]"
-    cp -r tests pyproject.toml README.md "$TMP_VENV_DIR/"
-    rm -rf "$TMP_VENV_DIR/tests/__pycache__"
+    sdists=(build/sdist/pydelaunay-*.tar.gz)
+    [ ${#sdists[@]} -eq 1 ] || fail "expected one sdist in build/sdist, found ${#sdists[@]}"
+    mkdir "$TMP_VENV_DIR/sdist"
+    tar -C "$TMP_VENV_DIR/sdist" --strip-components=1 -xzf "${sdists[0]}"
+    cp -r "$TMP_VENV_DIR"/sdist/{tests,pyproject.toml,README.md} "$TMP_VENV_DIR/"
+    rm -rf "$TMP_VENV_DIR/sdist"
     cd "$TMP_VENV_DIR"
     "$VPY" - "$TMP_VENV_DIR/venv" <<'PY'
 import sys

@@ -55,7 +55,8 @@ ALL=(ruff format mypy clang-format stubtest doctests cpp-tests assertion-scope p
 SANITIZER_TESTS=(tests/test_delaunay.py tests/test_constrained.py tests/test_refine.py tests/test_refine_field.py
     tests/test_batch.py tests/test_voronoi.py tests/test_voronoi_cells.py tests/test_empty_circle.py
     tests/test_graphs.py tests/test_neighbors.py tests/test_predicates.py tests/test_errors.py
-    tests/test_pickle_hardening.py tests/test_input_hardening.py tests/test_mesh_data.py)
+    tests/test_pickle_hardening.py tests/test_input_hardening.py tests/test_mesh_data.py
+    tests/test_snap_rounding.py tests/test_degenerate.py)
 # Bound by time, which the sanitizers' slowdown breaks (they reach no binding the others miss):
 # the tampered-state search (its child's 600 s), Ctrl-C during a batch (the batch ends first),
 # the signal checks of a field's refinement (children that reach no binding), and the markers'
@@ -104,8 +105,11 @@ run_check() {
         sanitizers)
             local build=build/sanitizers pkg
             pkg=$(mktemp -d)
-            # -O1 and no link-time optimization: the build is most of the step's time.
+            # -O1 and no link-time optimization: the build is most of the step's time. Its exact
+            # arithmetic is Boost.Multiprecision, so that the suite runs on both backends (the
+            # pytest and wheel checks run the GMP build): wheels without GMP ship it.
             "$BIN/cmake" -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPYDELAUNAY_SANITIZE=ON \
+                -DPYDELAUNAY_EXACT=boost \
                 -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" -DCMAKE_INTERPROCEDURAL_OPTIMIZATION=OFF \
                 -DCMAKE_MAKE_PROGRAM="$BIN/ninja" -DPython_EXECUTABLE="$PY" \
                 -Dpybind11_DIR="$("$PY" -m pybind11 --cmakedir)" >/dev/null &&

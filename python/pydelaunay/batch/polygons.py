@@ -373,10 +373,10 @@ def triangulate_many_polygons(
         Every polygon's ``point_attributes`` must have the same ``a``; a polygon given None
         gets zeros. Each ``batch[k]`` carries them as triangulate_polygon's mesh does
         (``point_markers``, ``point_attributes``, ``triangle_attributes``), and a region's
-        ``max_area`` bounds its refinement as ``refine()`` does. A polygon with region seeds is
-        triangulated apart from the thread pool, on the calling thread (its seeds need its
-        unrefined mesh); a seed outside its polygon's domain warns, naming the polygons. A bad
-        entry fails its polygon (``errors="collect"``: that polygon only).
+        ``max_area`` bounds its refinement as ``refine()`` does. The polygons with region seeds
+        are triangulated apart from the others (a seed needs its polygon's unrefined mesh), a
+        few at a time on ``workers`` threads; a seed outside its polygon's domain warns, naming
+        the polygons. A bad entry fails its polygon (``errors="collect"``: that polygon only).
     workers, errors, progress
         As for :func:`triangulate_many`; error messages name ``polygons[k]``. Ctrl-C stops
         within a fraction of a second, refinements included.
