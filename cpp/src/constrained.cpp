@@ -33,18 +33,20 @@ Vertex_handle other_end(const Cdt::Edge& e, Vertex_handle v) {
 // Each face around v is asked for its edge from v to its next vertex counter-clockwise: every
 // edge at v once, from the faces' own flags (cheaper than CGAL's edge circulator).
 Cdt::Edge next_piece(const Cdt& t, Vertex_handle v, Vertex_handle b) {
-    Cdt::Edge next;
-    auto f = t.incident_faces(v), done = f;
-    do {
-        const int i = f->index(v), e = Cdt::cw(i);
-        const Vertex_handle w = f->vertex(Cdt::ccw(i));
-        if (!f->is_constrained(e) || t.is_infinite(w)) continue;
-        if (w == b) return {f, e};
+    Cdt::Edge to_b, next;
+    for_constrained_edges(t, v, [&](Face_handle f, int e, Vertex_handle w) {
+        if (t.is_infinite(w)) return true;
+        if (w == b) {
+            to_b = {f, e};
+            return false;
+        }
         if (next.first == Face_handle() &&
             CGAL::orientation(v->point(), w->point(), b->point()) == CGAL::COLLINEAR &&
             CGAL::collinear_are_strictly_ordered_along_line(v->point(), w->point(), b->point()))
             next = {f, e};
-    } while (++f != done);
+        return true;
+    });
+    if (to_b.first != Face_handle()) return to_b;
     if (next.first == Face_handle()) throw std::logic_error("a segment's pieces are not on it");
     return next;
 }

@@ -369,22 +369,6 @@ double angle_at(const Point& v, const Point& a, const Point& b) {
     return std::atan2(std::abs(ux * wy - uy * wx), ux * wx + uy * wy);
 }
 
-// Calls visit(w) for the far end w of each constrained edge at v, counter-clockwise from some
-// face, until visit returns false. Each face around v is asked for its edge from v to its
-// next vertex counter-clockwise: the faces' own flags, one per edge (an edge circulator took a
-// tenth of the refinement).
-template <class Visit>
-void for_constrained_ends(const ConstrainedTriangulation& ct, Vertex_handle v, Visit visit) {
-    auto g = ct.incident_faces(v), end = g;
-    if (g == nullptr) return;
-    do {
-        const int i = g->index(v);
-        if (g->is_constrained(ConstrainedTriangulation::cw(i)) &&
-            !visit(g->vertex(ConstrainedTriangulation::ccw(i))))
-            return;
-    } while (++g != end);
-}
-
 // CGAL's angle-and-edge-length criteria with area bounds on top: a triangle larger than
 // max_area, or than the area field's bound at its centroid, is as bad as one with too long an
 // edge.
@@ -521,7 +505,7 @@ class Criteria : public CGAL::Delaunay_mesh_size_criteria_2<ConstrainedTriangula
             for (auto v = ct.finite_vertices_begin(); v != ct.finite_vertices_end(); ++v) {
                 if (v->info().index < 0 || v->info().index >= input_points) continue;
                 along.clear();
-                for_constrained_ends(ct, v, [&](Vertex_handle w) {
+                for_constrained_edges(ct, v, [&](Face_handle, int, Vertex_handle w) {
                     along.push_back(w->point());
                     return true;
                 });
@@ -536,7 +520,7 @@ class Criteria : public CGAL::Delaunay_mesh_size_criteria_2<ConstrainedTriangula
         // The other ends of v's constrained edges (at most out.size()).
         std::size_t constrained_neighbours(Vertex_handle v, std::array<Vertex_handle, 4>& out) const {
             std::size_t n = 0;
-            for_constrained_ends(*ct_, v, [&](Vertex_handle w) {
+            for_constrained_edges(*ct_, v, [&](Face_handle, int, Vertex_handle w) {
                 out[n++] = w;
                 return n < out.size();
             });

@@ -127,6 +127,23 @@ class ConstrainedTriangulation : public CGAL::Constrained_triangulation_plus_2<C
         }
     }
 };
+
+// Calls visit(f, e, w) for each constrained edge (f, e) at v, w its far end, counter-clockwise
+// from some face, until visit returns false. Each face around v is asked for its edge from v to
+// its next vertex counter-clockwise: the faces' own flags, one per edge (an edge circulator took
+// a tenth of the refinement). For a Cdt or its hierarchy (ConstrainedTriangulation).
+template <class Triangulation, class Visit>
+void for_constrained_edges(const Triangulation& t, typename Triangulation::Vertex_handle v, Visit visit) {
+    auto f = t.incident_faces(v), done = f;
+    if (f == nullptr) return;
+    do {
+        const int i = f->index(v), e = Triangulation::cw(i);
+        if (f->is_constrained(e) &&
+            !visit(typename Triangulation::Face_handle(f), e, f->vertex(Triangulation::ccw(i))))
+            return;
+    } while (++f != done);
+}
+
 // Visits every face reachable from the start faces without crossing a constrained edge, once
 // each: enter(f) returns whether f is to be entered (and marks it).
 template <class Enter>
