@@ -53,69 +53,62 @@ endif()
 
 # The exact arithmetic behind crossings, snap rounding and the predicates' fallback
 # (cpp/include/pydelaunay/exact.hpp; benchmarks/bench_exact.py measures the two):
-#   gmp    GMP and MPFR, CGAL's default: faster (benchmarks/README.md); LGPL shared libraries that
-#          a wheel grafts, with their licence texts (licenses/);
-#   boost  Boost.Multiprecision's cpp_int, header-only (CGAL_DISABLE_GMP): nothing to link;
-#   auto   gmp when GMP and MPFR are found, otherwise boost.
-# Prints one STATUS line saying which. A build that has neither stops here: there is no inexact
-# fallback. -DCMAKE_DISABLE_FIND_PACKAGE_GMP=ON means "no GMP".
-set(PYDELAUNAY_EXACT "auto" CACHE STRING "Exact arithmetic: auto, gmp (GMP and MPFR) or boost")
+#   gmp    GMP and MPFR, CGAL's default; auto takes it, and stops where it is not found. A wheel
+#          grafts them (LGPL), with their licence texts (licenses/).
+#   boost  Boost.Multiprecision, header-only (CGAL_DISABLE_GMP), only when asked for: it is
+#          1.03-1.37x slower, and with the Boost of Debian 12 (1.74, where CGAL's rationals are
+#          unreduced cpp_int quotients) crossings among the smallest doubles run out of memory
+#          (benchmarks/README.md). For measuring, not for wheels.
+# Prints one STATUS line saying which. -DCMAKE_DISABLE_FIND_PACKAGE_GMP=ON means "no GMP".
+set(PYDELAUNAY_EXACT "auto" CACHE STRING "Exact arithmetic: auto (GMP), gmp, or boost")
 set_property(CACHE PYDELAUNAY_EXACT PROPERTY STRINGS auto gmp boost)
 if(NOT PYDELAUNAY_EXACT MATCHES "^(auto|gmp|boost)$")
   message(FATAL_ERROR "PYDELAUNAY_EXACT=${PYDELAUNAY_EXACT}: give auto, gmp or boost")
 endif()
-set(_pydelaunay_gmp_found FALSE)
-if(NOT CMAKE_DISABLE_FIND_PACKAGE_GMP AND NOT PYDELAUNAY_EXACT STREQUAL "boost")
-  # Where CGAL's own FindGMP and FindMPFR look (which then find the same files).
-  find_path(PYDELAUNAY_GMP_H gmp.h HINTS ENV GMP_INC_DIR ENV GMP_DIR PATH_SUFFIXES include)
-  find_library(PYDELAUNAY_GMP_LIB NAMES gmp libgmp-10 mpir HINTS ENV GMP_LIB_DIR ENV GMP_DIR
-               PATH_SUFFIXES lib)
-  find_path(PYDELAUNAY_MPFR_H mpfr.h HINTS ENV MPFR_INC_DIR ENV MPFR_DIR PATH_SUFFIXES include)
-  find_library(PYDELAUNAY_MPFR_LIB NAMES mpfr libmpfr-4 libmpfr-1 HINTS ENV MPFR_LIB_DIR
-               ENV MPFR_DIR PATH_SUFFIXES lib)
-  if(PYDELAUNAY_GMP_H AND PYDELAUNAY_GMP_LIB AND PYDELAUNAY_MPFR_H AND PYDELAUNAY_MPFR_LIB)
-    set(_pydelaunay_gmp_found TRUE)
+if(PYDELAUNAY_EXACT STREQUAL "boost")
+  set(_pydelaunay_boost_mp FALSE)
+  foreach(dir IN LISTS Boost_INCLUDE_DIRS)
+    if(EXISTS "${dir}/boost/multiprecision/cpp_int.hpp")
+      set(_pydelaunay_boost_mp TRUE)
+    endif()
+  endforeach()
+  if(NOT _pydelaunay_boost_mp)
+    message(FATAL_ERROR
+      "PYDELAUNAY_EXACT=boost, and the Boost headers found (${Boost_INCLUDE_DIRS}) have no "
+      "Boost.Multiprecision (boost/multiprecision/cpp_int.hpp). Install the full Boost headers "
+      "(apt-get install libboost-dev), or build with GMP: -DPYDELAUNAY_EXACT=gmp.")
   endif()
-endif()
-set(_pydelaunay_boost_mp FALSE)
-foreach(dir IN LISTS Boost_INCLUDE_DIRS)
-  if(EXISTS "${dir}/boost/multiprecision/cpp_int.hpp")
-    set(_pydelaunay_boost_mp TRUE)
-  endif()
-endforeach()
-set(_pydelaunay_gmp_hint
-    "On Debian or Ubuntu:  apt-get install libgmp-dev libmpfr-dev  (on AlmaLinux/RHEL: dnf "
-    "install gmp-devel mpfr-devel; on macOS: brew install gmp mpfr); or give where they are in "
-    "GMP_DIR and MPFR_DIR.")
-if(PYDELAUNAY_EXACT STREQUAL "gmp" AND NOT _pydelaunay_gmp_found)
+  set(CGAL_DISABLE_GMP TRUE)
+  message(STATUS "pydelaunay: exact arithmetic: Boost.Multiprecision (header-only; "
+                 "CGAL_DISABLE_GMP; slower, and not for the smallest doubles)")
+else()
   if(CMAKE_DISABLE_FIND_PACKAGE_GMP)
     set(_searched "CMAKE_DISABLE_FIND_PACKAGE_GMP is on")
   else()
+    # Where CGAL's own FindGMP and FindMPFR look (which then find the same files).
+    find_path(PYDELAUNAY_GMP_H gmp.h HINTS ENV GMP_INC_DIR ENV GMP_DIR PATH_SUFFIXES include)
+    find_library(PYDELAUNAY_GMP_LIB NAMES gmp libgmp-10 mpir HINTS ENV GMP_LIB_DIR ENV GMP_DIR
+                 PATH_SUFFIXES lib)
+    find_path(PYDELAUNAY_MPFR_H mpfr.h HINTS ENV MPFR_INC_DIR ENV MPFR_DIR PATH_SUFFIXES include)
+    find_library(PYDELAUNAY_MPFR_LIB NAMES mpfr libmpfr-4 libmpfr-1 HINTS ENV MPFR_LIB_DIR
+                 ENV MPFR_DIR PATH_SUFFIXES lib)
     set(_searched "gmp.h: ${PYDELAUNAY_GMP_H}, libgmp: ${PYDELAUNAY_GMP_LIB}, mpfr.h: "
                   "${PYDELAUNAY_MPFR_H}, libmpfr: ${PYDELAUNAY_MPFR_LIB}")
   endif()
-  message(FATAL_ERROR
-    "PYDELAUNAY_EXACT=gmp, and GMP or MPFR was not found (${_searched}).\n"
-    ${_pydelaunay_gmp_hint} "\nOr build with Boost.Multiprecision: -DPYDELAUNAY_EXACT=boost.")
-endif()
-if(_pydelaunay_gmp_found)
+  if(CMAKE_DISABLE_FIND_PACKAGE_GMP OR NOT (PYDELAUNAY_GMP_H AND PYDELAUNAY_GMP_LIB AND
+                                            PYDELAUNAY_MPFR_H AND PYDELAUNAY_MPFR_LIB))
+    message(FATAL_ERROR
+      "pydelaunay needs GMP and MPFR for its exact arithmetic, and they were not found "
+      "(${_searched}).\n"
+      "On Debian or Ubuntu:  apt-get install libgmp-dev libmpfr-dev  (on AlmaLinux/RHEL: dnf "
+      "install gmp-devel mpfr-devel; on macOS: brew install gmp mpfr); or give where they are "
+      "in GMP_DIR and MPFR_DIR.\n"
+      "(-DPYDELAUNAY_EXACT=boost builds with header-only Boost.Multiprecision instead: slower, "
+      "and not for coordinates near the smallest doubles.)")
+  endif()
   set(CGAL_DISABLE_GMP FALSE)
   message(STATUS "pydelaunay: exact arithmetic: GMP and MPFR (${PYDELAUNAY_GMP_LIB}, "
                  "${PYDELAUNAY_MPFR_LIB})")
-elseif(_pydelaunay_boost_mp)
-  set(CGAL_DISABLE_GMP TRUE)
-  message(STATUS "pydelaunay: exact arithmetic: Boost.Multiprecision (header-only; "
-                 "CGAL_DISABLE_GMP)")
-elseif(PYDELAUNAY_EXACT STREQUAL "boost")
-  message(FATAL_ERROR
-    "PYDELAUNAY_EXACT=boost, and the Boost headers found (${Boost_INCLUDE_DIRS}) have no "
-    "Boost.Multiprecision (boost/multiprecision/cpp_int.hpp). Install the full Boost headers "
-    "(apt-get install libboost-dev), or build with GMP: -DPYDELAUNAY_EXACT=gmp.")
-else()
-  message(FATAL_ERROR
-    "pydelaunay needs exact arithmetic, and neither GMP with MPFR nor Boost.Multiprecision "
-    "(boost/multiprecision/cpp_int.hpp in ${Boost_INCLUDE_DIRS}) was found.\n"
-    ${_pydelaunay_gmp_hint} "\nOr install the full Boost headers (apt-get install libboost-dev).")
 endif()
 
 set(_pydelaunay_cgal_from "")

@@ -105,11 +105,8 @@ run_check() {
         sanitizers)
             local build=build/sanitizers pkg
             pkg=$(mktemp -d)
-            # -O1 and no link-time optimization: the build is most of the step's time. Its exact
-            # arithmetic is Boost.Multiprecision, so that the suite runs on both backends (the
-            # pytest and wheel checks run the GMP build): wheels without GMP ship it.
+            # -O1 and no link-time optimization: the build is most of the step's time.
             "$BIN/cmake" -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPYDELAUNAY_SANITIZE=ON \
-                -DPYDELAUNAY_EXACT=boost \
                 -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" -DCMAKE_INTERPROCEDURAL_OPTIMIZATION=OFF \
                 -DCMAKE_MAKE_PROGRAM="$BIN/ninja" -DPython_EXECUTABLE="$PY" \
                 -Dpybind11_DIR="$("$PY" -m pybind11 --cmakedir)" >/dev/null &&

@@ -224,13 +224,11 @@ def test_exact_arithmetic_is_gmp_where_it_is_found(tmp_path: Path) -> None:
 @needs_cmake
 @needs_checkout
 @needs_system_cgal
-@pytest.mark.parametrize(
-    "option", ["-DPYDELAUNAY_EXACT=boost", "-DCMAKE_DISABLE_FIND_PACKAGE_GMP=ON"]
-)
-def test_exact_arithmetic_boost_is_header_only(tmp_path: Path, option: str) -> None:
-    """Asked for, or where GMP is not found (auto): Boost.Multiprecision, and no GMP linked."""
+def test_exact_arithmetic_boost_when_asked_for_is_header_only(tmp_path: Path) -> None:
     build = tmp_path / "b"
-    result = _configure(build, "-DCMAKE_EXPORT_COMPILE_COMMANDS=ON", option, full=True)
+    result = _configure(
+        build, "-DCMAKE_EXPORT_COMPILE_COMMANDS=ON", "-DPYDELAUNAY_EXACT=boost", full=True
+    )
     assert result.returncode == 0, result.stdout + result.stderr
     assert "exact arithmetic: Boost.Multiprecision" in _exact_line(result.stdout)
     assert "-DCGAL_DISABLE_GMP=1" in _compile_command(build)
@@ -239,36 +237,38 @@ def test_exact_arithmetic_boost_is_header_only(tmp_path: Path, option: str) -> N
 
 @needs_cmake
 @needs_checkout
-def test_gmp_asked_for_and_missing_names_the_packages(tmp_path: Path) -> None:
+@pytest.mark.parametrize("asked", ["auto", "gmp"])
+def test_missing_gmp_stops_the_build_naming_the_packages(tmp_path: Path, asked: str) -> None:
+    """No silent fallback to the slower backend, which fails on the smallest doubles."""
     result = _configure(
-        tmp_path / "b", "-DPYDELAUNAY_EXACT=gmp", "-DCMAKE_DISABLE_FIND_PACKAGE_GMP=ON"
+        tmp_path / "b", f"-DPYDELAUNAY_EXACT={asked}", "-DCMAKE_DISABLE_FIND_PACKAGE_GMP=ON"
     )
     assert result.returncode != 0, result.stdout
     message = _flat(result.stderr)
-    assert "PYDELAUNAY_EXACT=gmp, and GMP or MPFR was not found" in message
+    assert "pydelaunay needs GMP and MPFR for its exact arithmetic" in message
     assert "apt-get install libgmp-dev libmpfr-dev" in message
     assert "-DPYDELAUNAY_EXACT=boost" in message
 
 
 @needs_cmake
 @needs_checkout
-def test_neither_gmp_nor_boost_multiprecision_stops_the_build(tmp_path: Path) -> None:
-    """Boost headers without Boost.Multiprecision, and no GMP: no build without exact arithmetic."""
+def test_boost_without_multiprecision_stops_the_build(tmp_path: Path) -> None:
+    """Boost headers without Boost.Multiprecision: no build without exact arithmetic."""
     include = tmp_path / "boost-headers"
     (include / "boost").mkdir(parents=True)
     shutil.copy2("/usr/include/boost/version.hpp", include / "boost")
     result = _configure(
         tmp_path / "b",
-        "-DCMAKE_DISABLE_FIND_PACKAGE_GMP=ON",
+        "-DPYDELAUNAY_EXACT=boost",
         f"-DBoost_INCLUDE_DIR={include}",
         "-DBoost_NO_SYSTEM_PATHS=ON",
         "-DBoost_NO_BOOST_CMAKE=ON",
     )
     assert result.returncode != 0, result.stdout
     message = _flat(result.stderr)
-    assert "neither GMP with MPFR nor Boost.Multiprecision" in message, message
+    assert "have no Boost.Multiprecision (boost/multiprecision/cpp_int.hpp)" in message, message
     assert str(include) in message
-    assert "apt-get install libgmp-dev libmpfr-dev" in message
+    assert "-DPYDELAUNAY_EXACT=gmp" in message
 
 
 @needs_cmake

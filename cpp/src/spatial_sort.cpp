@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 
+#include "pydelaunay/exact.hpp"
 #include "pydelaunay/extent.hpp"
 
 namespace pydelaunay {

@@ -17,6 +17,12 @@ NO_INDEX, PointKind, BoundaryEdges, QuadraticMesh, MeshInput
 read_mesh, write_mesh, MeshFile
     Any format meshio writes (Gmsh 2.2 and 4.1, VTK, ...), markers and regions kept.
 
+Interpolation
+-------------
+``pydelaunay.interpolate``: scipy.interpolate's LinearNDInterpolator, NearestNDInterpolator and
+griddata in 2-D, on the exact triangulation (imported on its own:
+``from pydelaunay.interpolate import griddata``).
+
 Files
 -----
 Triangle's own file formats, read and written (``pydelaunay.triangle_files``):

@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "pydelaunay/exact.hpp"  // before any exact arithmetic is instantiated
 #include "pydelaunay/extent.hpp"
 #include "pydelaunay/index.hpp"
 
