@@ -62,7 +62,8 @@ def best_of(run: Callable[[], Any], repeats: int) -> tuple[float, Any]:
 
 def bench(points: int, side: int, method: str, repeats: int) -> Result:
     xy, values, grid = make_input(points, side)
-    name = f"{points // 1000}k points onto {side} x {side}"
+    count = f"{points // 1_000_000}M" if points >= 1_000_000 else f"{points // 1000}k"
+    name = f"{count} points onto {side} x {side}"
     result = Result(name, method)
     outs = {}
     for peer, module in (("pydelaunay", pdl_interpolate), ("scipy", scipy.interpolate)):
