@@ -228,20 +228,10 @@ def seeded_runs(triangles: int) -> dict[str, Callable[[], Any]]:
 
 
 def seeded_table(result: dict[str, dict[str, float]]) -> str:
-    rate = {p: r["triangles"] / r["seconds"] for p, r in result.items()}
-    rows = [
-        [
-            run,
-            f"{r['seconds'] * 1e3:,.0f}",
-            f"{r['triangles']:,}",
-            f"{rate[run] / 1e6:.2f}",
-            f"{rate[run] / rate['triangle loop']:.2f}x",
-        ]
-        for run, r in result.items()
-    ]
-    header = ["", "ms", "triangles", "M triangles/s", "rate / Triangle's"]
-    title = f"**{SEEDED_POLYGONS} seeded squares in one polygon batch**\n\n"
-    return title + markdown_table(header, rows)
+    title = f"{SEEDED_POLYGONS} seeded squares in one polygon batch"
+    return rate_table(
+        title, result, "rate / Triangle's", lambda rate, run: rate[run] / rate["triangle loop"]
+    )
 
 
 def graded_size(h0: float) -> Callable[[np.ndarray], np.ndarray]:
@@ -310,19 +300,34 @@ def cost_table(name: str, result: dict[str, dict[str, float]]) -> str:
 
 
 def regions_table(result: dict[str, dict[str, float]]) -> str:
+    return rate_table(
+        "Refinement with two regions' area bounds",
+        result,
+        "pydelaunay's rate / peer's",
+        lambda rate, peer: rate["pydelaunay"] / rate[peer],
+    )
+
+
+def rate_table(
+    title: str,
+    result: dict[str, dict[str, float]],
+    label: str,
+    ratio: Callable[[dict[str, float], str], float],
+) -> str:
+    """Each run's time, triangles and triangles per second, and `ratio` of the rates."""
     rate = {p: r["triangles"] / r["seconds"] for p, r in result.items()}
     rows = [
         [
-            peer,
+            run,
             f"{r['seconds'] * 1e3:,.0f}",
             f"{r['triangles']:,}",
-            f"{rate[peer] / 1e6:.2f}",
-            f"{rate['pydelaunay'] / rate[peer]:.2f}x",
+            f"{rate[run] / 1e6:.2f}",
+            f"{ratio(rate, run):.2f}x",
         ]
-        for peer, r in result.items()
+        for run, r in result.items()
     ]
-    headers = ["", "ms", "triangles", "M triangles/s", "pydelaunay's rate / peer's"]
-    return "**Refinement with two regions' area bounds**\n\n" + markdown_table(headers, rows)
+    header = ["", "ms", "triangles", "M triangles/s", label]
+    return f"**{title}**\n\n" + markdown_table(header, rows)
 
 
 def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:

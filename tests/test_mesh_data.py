@@ -500,19 +500,24 @@ def test_the_core_pass_agrees_with_the_reference_on_a_batch_polygon() -> None:
         check_against_reference(batch[k])
 
 
-def test_the_core_pass_refuses_indices_out_of_range() -> None:
-    mesh = l_mesh()
-    data = pdl.mesh_data
-    marks = mesh._marks
-    args = [
+def core_args(mesh: pdl.ConstrainedDelaunay) -> list:
+    """The arguments of ``_core.mesh_data`` for ``mesh``, as core_data gives them."""
+    return [
         mesh.simplices,
         mesh.neighbors,
         mesh.npoints,
         mesh.constraint_edges,
         mesh._raw_constraint_source(),
-        marks.vertex_markers,
-        marks.segment_markers,
+        mesh._marks.vertex_markers,
+        mesh._marks.segment_markers,
     ]
+
+
+def test_the_core_pass_refuses_indices_out_of_range() -> None:
+    mesh = l_mesh()
+    data = pdl.mesh_data
+    marks = mesh._marks
+    args = core_args(mesh)
     out_of_range = np.full(mesh.simplices.shape, mesh.npoints, dtype=np.int32)
     with pytest.raises(ValueError, match="simplices: index out of range in row 0"):
         pdl._core.mesh_data(out_of_range, *args[1:])
@@ -530,15 +535,7 @@ def test_the_core_pass_refuses_indices_out_of_range() -> None:
 
 def test_the_core_pass_refuses_neighbours_that_are_not_reciprocal() -> None:
     mesh = l_mesh()
-    args = [
-        mesh.simplices,
-        mesh.neighbors,
-        mesh.npoints,
-        mesh.constraint_edges,
-        mesh._raw_constraint_source(),
-        mesh._marks.vertex_markers,
-        mesh._marks.segment_markers,
-    ]
+    args = core_args(mesh)
     inner = np.argwhere(mesh.neighbors >= 0)[0]
     row, side = int(inner[0]), int(inner[1])
     one_way = mesh.neighbors.copy()
