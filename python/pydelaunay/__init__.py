@@ -17,11 +17,15 @@ NO_INDEX, PointKind, BoundaryEdges, QuadraticMesh, MeshInput
 read_mesh, write_mesh, MeshFile
     Any format meshio writes (Gmsh 2.2 and 4.1, VTK, ...), markers and regions kept.
 
-Interpolation
+scipy's names
 -------------
-``pydelaunay.interpolate``: scipy.interpolate's LinearNDInterpolator, NearestNDInterpolator and
-griddata in 2-D, on the exact triangulation (imported on its own:
-``from pydelaunay.interpolate import griddata``).
+Modules imported on their own, whose names and conventions are scipy's (change the import):
+
+``pydelaunay.interpolate``
+    LinearNDInterpolator, NearestNDInterpolator and griddata in 2-D, on the exact
+    triangulation (``from pydelaunay.interpolate import griddata``).
+``pydelaunay.spatial``
+    ConvexHull in 2-D, exact (``from pydelaunay.spatial import ConvexHull``).
 
 Files
 -----
