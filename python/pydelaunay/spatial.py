@@ -145,11 +145,13 @@ class ConvexHull:
 
     @property
     def min_bound(self) -> NDArray[np.float64]:
-        return self.points.min(axis=0)
+        bound: NDArray[np.float64] = self.points.min(axis=0)
+        return bound
 
     @property
     def max_bound(self) -> NDArray[np.float64]:
-        return self.points.max(axis=0)
+        bound: NDArray[np.float64] = self.points.max(axis=0)
+        return bound
 
     def add_points(self, points: Any, restart: bool = False) -> None:
         """Add points (only with ``incremental=True``, before :meth:`close`); the hull is that
@@ -183,4 +185,5 @@ def _corners(points: NDArray[np.float64], loop: IndexArray) -> IndexArray:
     if len(corners) == 0:  # all on a line: its two extreme points
         order = np.lexsort((p[:, 1], p[:, 0]))
         return loop[[order[0], order[-1]]].astype(np.int32)
-    return np.roll(corners, -int(np.argmin(corners))).astype(np.int32)
+    first: IndexArray = np.roll(corners, -int(np.argmin(corners))).astype(np.int32)
+    return first
