@@ -3,7 +3,8 @@
 Scattered points uniform in the unit square with the values of a smooth function, interpolated
 onto a square grid over the unit square (``griddata(points, values, (X, Y), method=...)``, the
 triangulation or tree included), for ``method="linear"`` and ``"nearest"``. Both results are
-checked to agree (to 1e-9 for linear, exactly for nearest). Medians of R runs (one run of
+checked to agree (to 1e-9 for linear, exactly for nearest). ``method="natural"`` (Sibson's, which
+scipy has not) is timed against pydelaunay's own ``"linear"``. Medians of R runs (one run of
 scipy's at a million points, which takes tens of seconds). Usage::
 
     python benchmarks/bench_interpolate.py           # 100k onto 500 x 500, 1M onto 1000 x 1000
@@ -30,7 +31,7 @@ import pydelaunay.interpolate as pdl_interpolate
 from _common import SEED, log, markdown_table, positive_int
 
 PACKAGES = ("pydelaunay", "scipy", "numpy")
-METHODS = ("linear", "nearest")
+METHODS = ("linear", "nearest", "natural")
 FULL = ((100_000, 500), (1_000_000, 1000))
 QUICK = ((10_000, 200), (100_000, 500))
 PEERS = ("pydelaunay", "scipy")
@@ -66,13 +67,21 @@ def bench(points: int, side: int, method: str, repeats: int) -> Result:
     name = f"{count} points onto {side} x {side}"
     result = Result(name, method)
     outs = {}
-    for peer, module in (("pydelaunay", pdl_interpolate), ("scipy", scipy.interpolate)):
-        r = 1 if peer == "scipy" and points >= 1_000_000 else repeats
-        log(f"[{method}] {name}: {peer} x{r} ...")
+    # natural: scipy has none; its column is pydelaunay's linear.
+    peers = (
+        (("pydelaunay", pdl_interpolate, method), ("scipy", pdl_interpolate, "linear"))
+        if method == "natural"
+        else (("pydelaunay", pdl_interpolate, method), ("scipy", scipy.interpolate, method))
+    )
+    for peer, module, how in peers:
+        r = 1 if module is scipy.interpolate and points >= 1_000_000 else repeats
+        log(f"[{method}] {name}: {module.__name__}.griddata({how!r}) x{r} ...")
         result.seconds[peer], outs[peer] = best_of(
-            lambda m=module: m.griddata(xy, values, grid, method=method), r
+            lambda m=module, h=how: m.griddata(xy, values, grid, method=h), r
         )
     ours, theirs = outs["pydelaunay"], outs["scipy"]
+    if method == "natural":
+        return result
     if method == "linear":
         np.testing.assert_allclose(ours, theirs, rtol=1e-9, atol=1e-12)
     else:
@@ -85,7 +94,7 @@ def table(results: Sequence[Result]) -> str:
         [
             f"{r.name}, {r.method}",
             f"{r.seconds['pydelaunay'] * 1e3:,.0f}",
-            f"{r.seconds['scipy'] * 1e3:,.0f}",
+            f"{r.seconds['scipy'] * 1e3:,.0f}" + (" (our linear)" if r.method == "natural" else ""),
             f"{r.seconds['pydelaunay'] / r.seconds['scipy']:.3f}x",
         ]
         for r in results

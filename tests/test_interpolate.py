@@ -10,7 +10,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import pydelaunay as pdl
-from pydelaunay.interpolate import LinearNDInterpolator, NearestNDInterpolator, griddata
+from pydelaunay.interpolate import (
+    LinearNDInterpolator,
+    NaturalNeighborInterpolator,
+    NearestNDInterpolator,
+    griddata,
+)
 
 scipy_interpolate = pytest.importorskip("scipy.interpolate")
 
@@ -212,9 +217,8 @@ def test_griddata_agrees_with_scipy_on_a_grid(method: str) -> None:
 
 def test_griddata_methods_not_implemented_and_unknown_are_named() -> None:
     xy = scattered(20)
-    for method in ("cubic", "natural"):
-        with pytest.raises(NotImplementedError, match=f"method='{method}' is not implemented yet"):
-            griddata(xy, np.arange(20), xy, method=method)
+    with pytest.raises(NotImplementedError, match="method='cubic' is not implemented yet"):
+        griddata(xy, np.arange(20), xy, method="cubic")
     with pytest.raises(ValueError, match=r"unknown method 'spline': known are \['linear'"):
         griddata(xy, np.arange(20), xy, method="spline")
 
@@ -247,3 +251,75 @@ def test_bad_input_gets_errors_naming_the_argument() -> None:
         f([["a", "b"]])
     with pytest.raises(TypeError, match="expected xi, or x and y: got 3 arguments"):
         f(1.0, 2.0, 3.0)
+
+
+# -- natural neighbours ----------------------------------------------------------------------
+
+
+def sibson_by_voronoi_areas(xy: np.ndarray, values: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """Sibson's interpolant from its definition, with pydelaunay's own clipped Voronoi cells:
+    the area each data point's cell loses when q is inserted, over the area of q's cell."""
+    box = (-10.0, -10.0, 11.0, 11.0)
+    before = pdl.Voronoi(xy).cells(clip=box).areas
+    out = []
+    for point in q:
+        after = pdl.Voronoi(np.vstack([xy, point])).cells(clip=box).areas
+        stolen = before - after[:-1]
+        out.append(stolen @ values / after[-1])
+    return np.array(out)
+
+
+def test_natural_neighbours_are_sibsons_by_definition() -> None:
+    xy = scattered(40, 8)
+    values = smooth(xy)
+    tri = pdl.Delaunay(xy)
+    q = queries(40, 9)
+    q = q[tri.find_simplex(q) >= 0][:15]
+    np.testing.assert_allclose(
+        NaturalNeighborInterpolator(xy, values)(q),
+        sibson_by_voronoi_areas(xy, values, q),
+        rtol=1e-9,
+        atol=1e-12,
+    )
+
+
+def test_natural_neighbours_reproduce_linear_functions_and_the_data() -> None:
+    xy = scattered(2_000, 11)
+    plane = 0.5 + 3 * xy[:, 0] - xy[:, 1]
+    f = NaturalNeighborInterpolator(xy, np.column_stack([plane, -plane]) * (1 + 1j))
+    q = queries(5_000, 12)
+    inside = pdl.Delaunay(xy).find_simplex(q) >= 0
+    got = f(q)
+    expected = (0.5 + 3 * q[:, 0] - q[:, 1])[:, None] * [1, -1] * (1 + 1j)
+    np.testing.assert_allclose(got[inside], expected[inside], rtol=1e-10, atol=1e-12)
+    assert np.isnan(got[~inside]).all()
+    np.testing.assert_array_equal(NaturalNeighborInterpolator(xy, plane)(xy), plane)
+
+
+def test_natural_neighbours_are_continuous_and_bounded_by_the_data() -> None:
+    xy = scattered(500, 13)
+    values = smooth(xy)
+    f = NaturalNeighborInterpolator(xy, values, fill_value=-9.0)
+    q = queries(3_000, 14)
+    got = f(q)
+    inside = got != -9.0
+    assert inside.sum() > 1_000
+    assert (got[inside] >= values.min() - 1e-12).all() and (
+        got[inside] <= values.max() + 1e-12
+    ).all()
+    near = f(q + 1e-9)
+    both = inside & (near != -9.0)
+    assert np.abs(near[both] - got[both]).max() < 1e-6
+
+
+def test_natural_neighbours_handle_what_the_others_do() -> None:
+    xy = scattered(300, 15)
+    f = NaturalNeighborInterpolator(xy, smooth(xy), fill_value=2.5)
+    out = f(np.array([[0.5, 0.5], [np.nan, 0.5], [5.0, 5.0]]))
+    assert out[1] == 2.5 and out[2] == 2.5 and np.isfinite(out[0])
+    grid = np.meshgrid(np.linspace(0, 1, 9), np.linspace(0, 1, 7))
+    assert griddata(xy, smooth(xy), tuple(grid), method="natural").shape == (7, 9)
+    line = np.column_stack([np.arange(4.0), np.arange(4.0)])
+    assert np.isnan(NaturalNeighborInterpolator(line, np.arange(4.0))([[1.0, 1.0]])).all()
+    with pytest.raises(ValueError, match="values must have a row per data point"):
+        NaturalNeighborInterpolator(xy, np.arange(5))

@@ -21,6 +21,25 @@ py::array_t<Index> run_query(const DelaunayCore& self, const PointArray& xi) {
     return to_numpy(std::move(out), {static_cast<py::ssize_t>(n)});
 }
 
+// Into `out` (q x width, C order), as the core's interpolation writes it.
+void natural_neighbor_interpolate(const DelaunayCore& self, const PointArray& xi,
+                                  const py::array_t<double, py::array::c_style>& values,
+                                  const py::array_t<double, py::array::c_style>& fill,
+                                  py::array_t<double, py::array::c_style>& out) {
+    require_points(xi, "xi");
+    if (values.ndim() != 2 || out.ndim() != 2 || out.shape(0) != xi.shape(0) ||
+        out.shape(1) != values.shape(1))
+        throw std::invalid_argument("values must be (n, k) and out (q, k) for q queries");
+    if (fill.ndim() != 1 || fill.shape(0) != values.shape(1))
+        throw std::invalid_argument("fill must have a value per column of values");
+    const auto n = static_cast<std::size_t>(xi.shape(0));
+    const auto rows = static_cast<std::size_t>(values.shape(0)),
+               width = static_cast<std::size_t>(values.shape(1));
+    double* target = out.mutable_data();
+    py::gil_scoped_release release;
+    self.natural_neighbor_interpolate(xi.data(), n, values.data(), rows, width, fill.data(), target);
+}
+
 FaceArrays insert(DelaunayCore& self, const PointArray& points, Index first_index, const py::object& progress,
                   bool check_interrupts) {
     require_points(points, "points");
@@ -57,7 +76,9 @@ void bind_delaunay(py::module_& m) {
         .def_property_readonly("dimension", &DelaunayCore::dimension)
         .def_property_readonly("number_of_vertices", &DelaunayCore::number_of_vertices)
         .def("find_simplex", &run_query<&DelaunayCore::find_simplex>, py::arg("xi").noconvert())
-        .def("nearest_vertex", &run_query<&DelaunayCore::nearest_vertex>, py::arg("xi").noconvert());
+        .def("nearest_vertex", &run_query<&DelaunayCore::nearest_vertex>, py::arg("xi").noconvert())
+        .def("natural_neighbor_interpolate", &natural_neighbor_interpolate, py::arg("xi").noconvert(),
+             py::arg("values").noconvert(), py::arg("fill").noconvert(), py::arg("out").noconvert());
 }
 
 }  // namespace pydelaunay

@@ -1,11 +1,16 @@
 #include "pydelaunay/delaunay.hpp"
 
+#include <CGAL/natural_neighbor_coordinates_2.h>
+
 #include <algorithm>
 #include <iterator>
 #include <limits>
 #include <mutex>
 #include <stdexcept>
+#include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "pydelaunay/insertion.hpp"
 #include "pydelaunay/parallel.hpp"
@@ -29,6 +34,7 @@ DelaunayCore::DelaunayCore(const DelaunayCore& other) {
     dt_ = other.dt_;  // copies vertex and face infos with the triangulation
     extent_ = other.extent_;
     next_rank_ = other.next_rank_;
+    points_ = other.points_;
     numbered_ = other.numbered_;
     order_line();  // handles into the copied triangulation, not the original's
 }
@@ -55,6 +61,7 @@ FaceArrays DelaunayCore::insert(const double* xy, std::size_t n, Index first_ind
         free_in_background(std::move(doomed));
         throw;
     }
+    points_ = std::max(points_, static_cast<std::size_t>(first_index) + n);
     order_line();
     // Polled as the insertion was, reporting all n in (numbering 8 million faces takes a while).
     std::function<void()> poll;
@@ -217,6 +224,50 @@ void DelaunayCore::nearest_vertex(const double* xy, std::size_t n, Index* out) c
         out[k] = v->info().index;
         hint = v->face();
     });
+}
+
+void DelaunayCore::natural_neighbor_interpolate(const double* xy, std::size_t n, const double* values,
+                                                std::size_t rows, std::size_t width, const double* fill,
+                                                double* out) const {
+    std::shared_lock lock(mutex_);
+    if (rows < points_)
+        throw std::invalid_argument("values must have a row per point of the triangulation (" +
+                                    std::to_string(points_) + "), got " + std::to_string(rows));
+    if (dt_.dimension() < 2) {
+        for (std::size_t k = 0; k < n; ++k) std::copy(fill, fill + width, out + width * k);
+        return;
+    }
+    using Coordinate = std::pair<Vertex_handle, double>;
+    const auto at = [&](std::size_t k, Face_handle& hint, std::vector<Coordinate>& coordinates) {
+        coordinates.clear();
+        const auto result = CGAL::natural_neighbor_coordinates_2(
+            dt_, point_at(xy, k), std::back_inserter(coordinates), [](const Coordinate& c) { return c; },
+            hint);
+        double* row = out + width * k;
+        if (!result.third || coordinates.empty()) {  // outside the hull
+            std::copy(fill, fill + width, row);
+            return;
+        }
+        std::fill(row, row + width, 0.0);
+        for (const auto& [v, weight] : coordinates) {
+            const double w = weight / result.second;
+            const double* value = values + width * static_cast<std::size_t>(v->info().index);
+            for (std::size_t c = 0; c < width; ++c) row[c] += w * value[c];
+        }
+        hint = coordinates.front().first->face();
+    };
+    constexpr std::size_t kPerSlice = 1 << 12;
+    std::vector<std::uint32_t> order;
+    if (n >= kSortQueriesFrom) order = hilbert_order(xy, n);
+    Watch watch;
+    parallel_for(
+        n, kPerSlice, worker_count(0),
+        [&](std::size_t, std::size_t begin, std::size_t end) {
+            Face_handle hint;
+            std::vector<Coordinate> coordinates;
+            for (std::size_t k = begin; k < end; ++k) at(order.empty() ? k : order[k], hint, coordinates);
+        },
+        watch);
 }
 
 }  // namespace pydelaunay

@@ -23,7 +23,8 @@ Modules imported on their own, whose names and conventions are scipy's (change t
 
 ``pydelaunay.interpolate``
     LinearNDInterpolator, NearestNDInterpolator and griddata in 2-D, on the exact
-    triangulation (``from pydelaunay.interpolate import griddata``).
+    triangulation, and NaturalNeighborInterpolator (Sibson's), which scipy has not
+    (``from pydelaunay.interpolate import griddata``).
 ``pydelaunay.spatial``
     ConvexHull in 2-D, exact (``from pydelaunay.spatial import ConvexHull``).
 

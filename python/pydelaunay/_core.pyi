@@ -43,6 +43,13 @@ class DelaunayCore(metaclass=_pybind11_type):
     def number_of_vertices(self) -> int: ...
     def find_simplex(self, xi: NDArray[np.float64]) -> NDArray[np.int32]: ...
     def nearest_vertex(self, xi: NDArray[np.float64]) -> NDArray[np.int32]: ...
+    def natural_neighbor_interpolate(
+        self,
+        xi: NDArray[np.float64],
+        values: NDArray[np.float64],
+        fill: NDArray[np.float64],
+        out: NDArray[np.float64],
+    ) -> None: ...
 
 def orient2d(
     a: NDArray[np.float64], b: NDArray[np.float64], c: NDArray[np.float64]

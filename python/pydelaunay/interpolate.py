@@ -12,8 +12,10 @@ array([ 2., nan])
 LinearNDInterpolator, NearestNDInterpolator
     Piecewise linear on the Delaunay triangulation (``fill_value`` outside its hull), and the
     value of the nearest data point; ``points`` may be a :class:`~pydelaunay.Delaunay`.
+NaturalNeighborInterpolator
+    Sibson's natural-neighbour interpolation (not in scipy): smooth, no overshoot.
 griddata
-    Either, in one call: ``method="linear"`` or ``"nearest"``.
+    Any of them, in one call: ``method="linear"``, ``"nearest"`` or ``"natural"``.
 
 What differs from scipy:
 
@@ -30,8 +32,8 @@ What differs from scipy:
   interpolant is ``fill_value`` everywhere (Qhull raises ``QhullError``).
 - Query points with a NaN or infinite coordinate get ``fill_value`` (linear) or NaN (nearest),
   as with scipy.
-- ``method="cubic"`` (Clough-Tocher) and ``"natural"`` (Sibson's natural neighbours) are not
-  implemented yet: ``griddata`` raises ``NotImplementedError`` for them.
+- ``method="cubic"`` (Clough-Tocher) is not implemented yet: ``griddata`` raises
+  ``NotImplementedError`` for it.
 """
 
 from __future__ import annotations
@@ -45,7 +47,12 @@ from ._arrays import _scaled_to_unit
 from ._validation import ArgumentTypeError, as_points
 from .delaunay import Delaunay
 
-__all__ = ["LinearNDInterpolator", "NearestNDInterpolator", "griddata"]
+__all__ = [
+    "LinearNDInterpolator",
+    "NaturalNeighborInterpolator",
+    "NearestNDInterpolator",
+    "griddata",
+]
 
 #: griddata's methods; those not yet implemented raise NotImplementedError.
 METHODS = ("linear", "nearest", "cubic", "natural")
@@ -168,13 +175,7 @@ class LinearNDInterpolator(_Interpolator):
         self, points: Any, values: Any, fill_value: Any = np.nan, rescale: bool = False
     ) -> None:
         super().__init__(points, values, rescale, "values")
-        kind = complex if self.values.dtype == np.complex128 else float
-        try:
-            self.fill_value = kind(fill_value)
-        except (TypeError, ValueError):
-            raise ArgumentTypeError(
-                f"fill_value must be a {kind.__name__} number, got {fill_value!r}"
-            ) from None
+        self.fill_value = _fill(fill_value, self.values.dtype)
         self._triangulation()
 
     def __call__(self, *args: Any) -> NDArray[Any]:
@@ -281,6 +282,68 @@ class NearestNDInterpolator(_Interpolator):
         return self._shaped(out, shape)
 
 
+class NaturalNeighborInterpolator(_Interpolator):
+    """Sibson's natural-neighbour interpolation on the Delaunay triangulation: what scipy
+    does not have. The weight of a data point at x is the share of x's Voronoi cell (were x
+    inserted) taken from that point's cell (CGAL's ``natural_neighbor_coordinates_2``).
+
+    It reproduces linear functions, is continuous (with continuous derivatives away from the
+    data points), and each value is a convex combination of the data values of x's natural
+    neighbours: no overshoot. Outside the convex hull it is ``fill_value``; on a hull edge,
+    linear along the edge. The arguments are :class:`LinearNDInterpolator`'s.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> rng = np.random.default_rng(2)
+    >>> xy = rng.random((200, 2))
+    >>> f = NaturalNeighborInterpolator(xy, 2 * xy[:, 0] - xy[:, 1])
+    >>> bool(np.allclose(f([[0.5, 0.5]]), 0.5))
+    True
+    """
+
+    def __init__(
+        self, points: Any, values: Any, fill_value: Any = np.nan, rescale: bool = False
+    ) -> None:
+        super().__init__(points, values, rescale, "values")
+        self.fill_value = _fill(fill_value, self.values.dtype)
+        self._triangulation()
+
+    def __call__(self, *args: Any) -> NDArray[Any]:
+        """The interpolant at ``xi`` (shape (..., 2)) or at ``x, y``, as
+        :class:`LinearNDInterpolator`'s. Queries run on every core, without the GIL."""
+        flat, shape = self._queries(args)
+        out = np.full((len(flat), self.values.shape[1]), self.fill_value, dtype=self.values.dtype)
+        finite = np.isfinite(flat).all(axis=1)
+        rows = None if finite.all() else np.flatnonzero(finite)
+        queries = np.ascontiguousarray(flat if rows is None else flat[rows])
+        # Complex values as pairs of real columns: the interpolation is linear in them.
+        values = self.values.view(np.float64)
+        fill = np.full(self.values.shape[1], self.fill_value, dtype=self.values.dtype).view(
+            np.float64
+        )
+        result = np.empty((len(queries), values.shape[1]))
+        self._triangulation()._with_core(
+            lambda core: core.natural_neighbor_interpolate(queries, values, fill, result)
+        )
+        result_values = result.view(self.values.dtype)
+        if rows is None:
+            out = result_values
+        else:
+            out[rows] = result_values
+        return self._shaped(out, shape)
+
+
+def _fill(fill_value: Any, dtype: np.dtype[Any]) -> Any:
+    kind = complex if dtype == np.complex128 else float
+    try:
+        return kind(fill_value)
+    except (TypeError, ValueError):
+        raise ArgumentTypeError(
+            f"fill_value must be a {kind.__name__} number, got {fill_value!r}"
+        ) from None
+
+
 def griddata(
     points: Any,
     values: Any,
@@ -299,9 +362,10 @@ def griddata(
         The values at them.
     xi : array_like, shape (..., 2), or a tuple (x, y) of arrays broadcast together
         The points to interpolate at.
-    method : {"linear", "nearest"}
-        :class:`LinearNDInterpolator` or :class:`NearestNDInterpolator`. ``"cubic"`` and
-        ``"natural"`` raise NotImplementedError (not implemented yet).
+    method : {"linear", "nearest", "natural"}
+        :class:`LinearNDInterpolator`, :class:`NearestNDInterpolator` or
+        :class:`NaturalNeighborInterpolator` (not in scipy). ``"cubic"`` raises
+        NotImplementedError (not implemented yet).
     fill_value : float, optional
         Outside the convex hull, for "linear" (default NaN).
     rescale : bool, optional
@@ -320,8 +384,13 @@ def griddata(
         return LinearNDInterpolator(points, values, fill_value=fill_value, rescale=rescale)(xi)
     if method == "nearest":
         return NearestNDInterpolator(points, values, rescale=rescale)(xi)
+    if method == "natural":
+        return NaturalNeighborInterpolator(points, values, fill_value=fill_value, rescale=rescale)(
+            xi
+        )
     if method in METHODS:
         raise NotImplementedError(
-            f"griddata: method={method!r} is not implemented yet (only 'linear' and 'nearest')"
+            f"griddata: method={method!r} is not implemented yet "
+            "(only 'linear', 'nearest' and 'natural')"
         )
     raise ValueError(f"griddata: unknown method {method!r}: known are {list(METHODS)}")

@@ -49,6 +49,12 @@ class DelaunayCore {
     void find_simplex(const double* xy, std::size_t n, Index* out) const;
     // Index of a nearest vertex for each query point, -1 when the triangulation is empty.
     void nearest_vertex(const double* xy, std::size_t n, Index* out) const;
+    // Sibson's natural-neighbour interpolation (CGAL's natural_neighbor_coordinates_2) of the
+    // rows of `values` (rows x width, a row per point inserted) at each query point, into row k
+    // of `out` (n x width); the row `fill` (width) outside the convex hull, or without a
+    // triangle. On every core.
+    void natural_neighbor_interpolate(const double* xy, std::size_t n, const double* values, std::size_t rows,
+                                      std::size_t width, const double* fill, double* out) const;
 
   private:
     FaceArrays number_faces(const std::function<void()>& poll = {});  // poll: may throw
@@ -57,8 +63,9 @@ class DelaunayCore {
     Index nearest_on_line(const Point& p) const;
 
     DelaunayTriangulation dt_;
-    Extent extent_;        // of every point inserted so far, for the insertion's predicates
-    Index next_rank_ = 0;  // the insertion rank the next vertex gets (VertexIndex::rank)
+    Extent extent_;           // of every point inserted so far, for the insertion's predicates
+    Index next_rank_ = 0;     // the insertion rank the next vertex gets (VertexIndex::rank)
+    std::size_t points_ = 0;  // one past the highest index inserted
     bool numbered_ = false;
     // Vertices of a collinear triangulation (dimension 1) in order along the line, for
     // nearest-vertex queries by binary search; empty otherwise.
