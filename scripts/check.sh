@@ -56,7 +56,7 @@ SANITIZER_TESTS=(tests/test_delaunay.py tests/test_constrained.py tests/test_ref
     tests/test_batch.py tests/test_voronoi.py tests/test_voronoi_cells.py tests/test_empty_circle.py
     tests/test_graphs.py tests/test_neighbors.py tests/test_predicates.py tests/test_errors.py
     tests/test_pickle_hardening.py tests/test_input_hardening.py tests/test_mesh_data.py
-    tests/test_snap_rounding.py tests/test_degenerate.py)
+    tests/test_snap_rounding.py tests/test_degenerate.py tests/test_interpolate.py)
 # Bound by time, which the sanitizers' slowdown breaks (they reach no binding the others miss):
 # the tampered-state search (its child's 600 s), Ctrl-C during a batch (the batch ends first),
 # the signal checks of a field's refinement (children that reach no binding), and the markers'
