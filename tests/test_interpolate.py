@@ -321,5 +321,8 @@ def test_natural_neighbours_handle_what_the_others_do() -> None:
     assert griddata(xy, smooth(xy), tuple(grid), method="natural").shape == (7, 9)
     line = np.column_stack([np.arange(4.0), np.arange(4.0)])
     assert np.isnan(NaturalNeighborInterpolator(line, np.arange(4.0))([[1.0, 1.0]])).all()
+    # No data points at all: every query gets the fill value.
+    for cls in (LinearNDInterpolator, NaturalNeighborInterpolator, NearestNDInterpolator):
+        assert np.isnan(cls(np.empty((0, 2)), np.empty(0))([[0.5, 0.5]])).all()
     with pytest.raises(ValueError, match="values must have a row per data point"):
         NaturalNeighborInterpolator(xy, np.arange(5))

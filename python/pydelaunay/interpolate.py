@@ -118,7 +118,8 @@ class _Interpolator:
             )
         self.values_shape: tuple[int, ...] = raw.shape[1:]
         dtype = np.complex128 if raw.dtype.kind == "c" else np.float64
-        self.values: NDArray[Any] = np.ascontiguousarray(raw.reshape(len(xy), -1), dtype=dtype)
+        width = int(np.prod(self.values_shape))
+        self.values: NDArray[Any] = np.ascontiguousarray(raw.reshape(len(xy), width), dtype=dtype)
 
     def _triangulation(self) -> Delaunay:
         if self.tri is None:
