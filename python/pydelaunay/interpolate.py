@@ -139,7 +139,41 @@ class _Interpolator:
         return out.reshape(shape + self.values_shape)
 
 
-class LinearNDInterpolator(_Interpolator):
+class _OnTriangles(_Interpolator):
+    """An interpolant on the triangulation: ``fill_value`` outside its hull and at queries with
+    a non-finite coordinate; ``_inside`` gives the rows of the others."""
+
+    def __init__(
+        self, points: Any, values: Any, fill_value: Any = np.nan, rescale: bool = False
+    ) -> None:
+        super().__init__(points, values, rescale, "values")
+        self.fill_value = _fill(fill_value, self.values.dtype)
+        self._triangulation()
+
+    def __call__(self, *args: Any) -> NDArray[Any]:
+        """The interpolant at ``xi`` (shape (..., 2)) or at ``x, y`` (broadcast): shape
+        ``(...) + values.shape[1:]``."""
+        flat, shape = self._queries(args)
+        out = np.full((len(flat), self.values.shape[1]), self.fill_value, dtype=self.values.dtype)
+        finite = np.flatnonzero(np.isfinite(flat).all(axis=1))
+        out[finite] = self._inside(np.ascontiguousarray(flat[finite]))
+        return self._shaped(out, shape)
+
+    def _inside(self, queries: NDArray[np.float64]) -> NDArray[Any]:
+        raise NotImplementedError  # each interpolant's own
+
+
+def _fill(fill_value: Any, dtype: np.dtype[Any]) -> Any:
+    kind = complex if dtype == np.complex128 else float
+    try:
+        return kind(fill_value)
+    except (TypeError, ValueError):
+        raise ArgumentTypeError(
+            f"fill_value must be a {kind.__name__} number, got {fill_value!r}"
+        ) from None
+
+
+class LinearNDInterpolator(_OnTriangles):
     """Piecewise linear interpolation on the Delaunay triangulation of the data points:
     scipy.interpolate.LinearNDInterpolator's interface, in 2-D.
 
@@ -172,31 +206,19 @@ class LinearNDInterpolator(_Interpolator):
     ((), (3, 4))
     """
 
-    def __init__(
-        self, points: Any, values: Any, fill_value: Any = np.nan, rescale: bool = False
-    ) -> None:
-        super().__init__(points, values, rescale, "values")
-        self.fill_value = _fill(fill_value, self.values.dtype)
-        self._triangulation()
-
-    def __call__(self, *args: Any) -> NDArray[Any]:
-        """The interpolant at ``xi`` (shape (..., 2)) or at ``x, y`` (broadcast): shape
-        ``(...) + values.shape[1:]``."""
-        flat, shape = self._queries(args)
+    def _inside(self, queries: NDArray[np.float64]) -> NDArray[Any]:
         tri = self._triangulation()
-        out = np.full((len(flat), self.values.shape[1]), self.fill_value, dtype=self.values.dtype)
-        finite = np.isfinite(flat).all(axis=1)
-        rows = np.flatnonzero(finite) if not finite.all() else None
-        queries = flat if rows is None else flat[rows]
+        out = np.full(
+            (len(queries), self.values.shape[1]), self.fill_value, dtype=self.values.dtype
+        )
         simplex = tri.find_simplex(queries)
         inside = np.flatnonzero(simplex >= 0)
         if len(inside):
             weights, corners = _barycentric(
                 tri.points, tri.simplices[simplex[inside]], queries[inside]
             )
-            target = inside if rows is None else rows[inside]
-            out[target] = np.einsum("qc,qck->qk", weights, self.values[corners])
-        return self._shaped(out, shape)
+            out[inside] = np.einsum("qc,qck->qk", weights, self.values[corners])
+        return out
 
 
 def _barycentric(
@@ -283,7 +305,7 @@ class NearestNDInterpolator(_Interpolator):
         return self._shaped(out, shape)
 
 
-class NaturalNeighborInterpolator(_Interpolator):
+class NaturalNeighborInterpolator(_OnTriangles):
     """Sibson's natural-neighbour interpolation on the Delaunay triangulation: what scipy
     does not have. The weight of a data point at x is the share of x's Voronoi cell (were x
     inserted) taken from that point's cell (CGAL's ``natural_neighbor_coordinates_2``).
@@ -303,46 +325,18 @@ class NaturalNeighborInterpolator(_Interpolator):
     True
     """
 
-    def __init__(
-        self, points: Any, values: Any, fill_value: Any = np.nan, rescale: bool = False
-    ) -> None:
-        super().__init__(points, values, rescale, "values")
-        self.fill_value = _fill(fill_value, self.values.dtype)
-        self._triangulation()
-
-    def __call__(self, *args: Any) -> NDArray[Any]:
-        """The interpolant at ``xi`` (shape (..., 2)) or at ``x, y``, as
-        :class:`LinearNDInterpolator`'s. Queries run on every core, without the GIL."""
-        flat, shape = self._queries(args)
-        out = np.full((len(flat), self.values.shape[1]), self.fill_value, dtype=self.values.dtype)
-        finite = np.isfinite(flat).all(axis=1)
-        rows = None if finite.all() else np.flatnonzero(finite)
-        queries = np.ascontiguousarray(flat if rows is None else flat[rows])
-        # Complex values as pairs of real columns: the interpolation is linear in them.
+    def _inside(self, queries: NDArray[np.float64]) -> NDArray[Any]:
+        # On every core, without the GIL; complex values as pairs of real columns (the
+        # interpolation is linear in them).
         values = self.values.view(np.float64)
-        fill = np.full(self.values.shape[1], self.fill_value, dtype=self.values.dtype).view(
-            np.float64
-        )
+        fill = np.full(self.values.shape[1], self.fill_value, dtype=self.values.dtype)
         result = np.empty((len(queries), values.shape[1]))
         self._triangulation()._with_core(
-            lambda core: core.natural_neighbor_interpolate(queries, values, fill, result)
+            lambda core: core.natural_neighbor_interpolate(
+                queries, values, fill.view(np.float64), result
+            )
         )
-        result_values = result.view(self.values.dtype)
-        if rows is None:
-            out = result_values
-        else:
-            out[rows] = result_values
-        return self._shaped(out, shape)
-
-
-def _fill(fill_value: Any, dtype: np.dtype[Any]) -> Any:
-    kind = complex if dtype == np.complex128 else float
-    try:
-        return kind(fill_value)
-    except (TypeError, ValueError):
-        raise ArgumentTypeError(
-            f"fill_value must be a {kind.__name__} number, got {fill_value!r}"
-        ) from None
+        return result.view(self.values.dtype)
 
 
 def griddata(
