@@ -64,13 +64,16 @@ SANITIZER_TESTS=(tests/test_delaunay.py tests/test_constrained.py tests/test_ref
 # And the sliver CGAL's mesher fails on: the steps it takes depend on vertex addresses (its
 # clusters are ordered by them), and under ASan's allocator every replay before the failure
 # breaks too, so refine() returns the valid unrefined copy, which the test's "points were added"
-# refuses (no sanitizer report; the Release build adds 821 and 105 points).
+# refuses (no sanitizer report; the Release build adds 821 and 105 points). And the subnormal
+# snap rounding's child, which limits its address space to 2 GiB: ASan's shadow memory needs
+# more (the other snap rounding tests reach the same bindings).
 SANITIZER_DESELECT=(tests/test_pickle_hardening.py::test_tampered_states_are_errors_not_crashes
     tests/test_batch.py::test_ctrl_c_stops_the_batch_and_joins_the_pool
     tests/test_refine.py::test_refine_a_sliver_with_a_tiny_angle
     tests/test_refine_field.py::test_signals_are_handled_while_a_field_refines
     tests/test_refine_field.py::test_ctrl_c_stops_a_field_refinement
-    tests/test_mesh_data.py::test_added_points_on_segments_lie_on_them_and_carry_their_marker)
+    tests/test_mesh_data.py::test_added_points_on_segments_lie_on_them_and_carry_their_marker
+    tests/test_snap_rounding.py::test_segments_among_the_subnormal_doubles_are_snap_rounded)
 
 # Tracked and new (not ignored) files, so that build trees are never checked.
 cpp_files() { git ls-files --cached --others --exclude-standard -- 'cpp/*.cpp' 'cpp/*.hpp'; }
