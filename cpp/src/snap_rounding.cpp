@@ -117,13 +117,11 @@ bool pierces(const Point& a, const Point& b, const Point& h) {
     if (std::isfinite(cross) && std::isfinite(length) && length > 0 && scale > 1e-280 && scale < 1e280 &&
         std::abs(cross) > margin * length)
         return false;
-    const Q hx = to_rational(h.x()), hy = to_rational(h.y());
-    const Q lox = (to_rational(std::nextafter(h.x(), -HUGE_VAL)) + hx) / 2;
-    const Q hix = (hx + to_rational(std::nextafter(h.x(), HUGE_VAL))) / 2;
-    const Q loy = (to_rational(std::nextafter(h.y(), -HUGE_VAL)) + hy) / 2;
-    const Q hiy = (hy + to_rational(std::nextafter(h.y(), HUGE_VAL))) / 2;
-    const Q ax = to_rational(a.x()), ay = to_rational(a.y()), bx = to_rational(b.x()),
-            by = to_rational(b.y());
+    const Q lox = (Q(std::nextafter(h.x(), -HUGE_VAL)) + Q(h.x())) / 2;
+    const Q hix = (Q(h.x()) + Q(std::nextafter(h.x(), HUGE_VAL))) / 2;
+    const Q loy = (Q(std::nextafter(h.y(), -HUGE_VAL)) + Q(h.y())) / 2;
+    const Q hiy = (Q(h.y()) + Q(std::nextafter(h.y(), HUGE_VAL))) / 2;
+    const Q ax(a.x()), ay(a.y()), bx(b.x()), by(b.y());
     if (CGAL::max(ax, bx) < lox || CGAL::min(ax, bx) > hix || CGAL::max(ay, by) < loy ||
         CGAL::min(ay, by) > hiy)
         return false;
@@ -140,9 +138,7 @@ bool pierces(const Point& a, const Point& b, const Point& h) {
 
 // The exact crossing of a-b and c-d (which cross properly), rounded to the nearest doubles.
 Point rounded_crossing(const Point& a, const Point& b, const Point& c, const Point& d) {
-    const Q ax = to_rational(a.x()), ay = to_rational(a.y()), bx = to_rational(b.x()),
-            by = to_rational(b.y()), cx = to_rational(c.x()), cy = to_rational(c.y()),
-            dx = to_rational(d.x()), dy = to_rational(d.y());
+    const Q ax(a.x()), ay(a.y()), bx(b.x()), by(b.y()), cx(c.x()), cy(c.y()), dx(d.x()), dy(d.y());
     const Q t =
         ((cx - ax) * (dy - cy) - (cy - ay) * (dx - cx)) / ((bx - ax) * (dy - cy) - (by - ay) * (dx - cx));
     return {nearest_double(ax + t * (bx - ax)), nearest_double(ay + t * (by - ay))};

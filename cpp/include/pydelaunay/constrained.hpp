@@ -42,10 +42,7 @@ inline bool intersection<Epick>(const Epick&, const Epick::Point_2& pa, const Ep
                                 const Epick::Point_2& pc, const Epick::Point_2& pd, Epick::Point_2& pi,
                                 Exact_predicates_tag) {
     using Q = pydelaunay::Rational;
-    using pydelaunay::to_rational;
-    const Q ax = to_rational(pa.x()), ay = to_rational(pa.y()), bx = to_rational(pb.x()),
-            by = to_rational(pb.y()), cx = to_rational(pc.x()), cy = to_rational(pc.y()),
-            dx = to_rational(pd.x()), dy = to_rational(pd.y());
+    const Q ax(pa.x()), ay(pa.y()), bx(pb.x()), by(pb.y()), cx(pc.x()), cy(pc.y()), dx(pd.x()), dy(pd.y());
     const Q denominator = (bx - ax) * (dy - cy) - (by - ay) * (dx - cx);
     if (CGAL::sign(denominator) == ZERO) return false;  // parallel
     const Q t = ((cx - ax) * (dy - cy) - (cy - ay) * (dx - cx)) / denominator;

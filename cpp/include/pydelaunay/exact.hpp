@@ -57,9 +57,6 @@ using Rational = CGAL::Gmpq;
 inline constexpr const char* kExactArithmetic = "gmp";
 #endif
 
-// d exactly.
-inline Rational to_rational(double d) { return Rational(d); }
-
 // The double nearest to q (ties to even).
 inline double nearest_double(const Rational& q) {
     // Equal or neighbouring doubles, but for Boost's below the normal doubles: [0, DBL_MIN].
@@ -68,12 +65,12 @@ inline double nearest_double(const Rational& q) {
     while (lo != hi && std::nextafter(lo, hi) != hi) {
         const double mid = lo / 2 + hi / 2;
         if (mid == lo || mid == hi) break;  // (no such pair of doubles: a guard against a loop)
-        const CGAL::Comparison_result side = CGAL::compare(q, to_rational(mid));
+        const CGAL::Comparison_result side = CGAL::compare(q, Rational(mid));
         if (side == CGAL::EQUAL) return mid;
         (side == CGAL::SMALLER ? hi : lo) = mid;
     }
     if (lo == hi) return lo;
-    const CGAL::Comparison_result side = CGAL::compare(q, (to_rational(lo) + to_rational(hi)) / 2);
+    const CGAL::Comparison_result side = CGAL::compare(q, (Rational(lo) + Rational(hi)) / 2);
     if (side != CGAL::EQUAL) return side == CGAL::SMALLER ? lo : hi;
     int exponent;
     return std::fmod(std::ldexp(std::frexp(lo, &exponent), 53), 2.0) == 0 ? lo : hi;
